@@ -255,7 +255,7 @@ void run_bevameter_cli(const BevameterOptions& o) {
     fmt::print(stderr, "{}dem bevameter: {} {} {:.0f} % ({:.0f} s){}", tty ? "\r" : "", run, stage, 100.0 * f,
                std::chrono::duration<double>(now - t0).count(), tty ? "          " : "\n");
     std::fflush(stderr);
-  });
+  }, (fs::path(work) / "bevameter_runs").string());
   if (show && tty) fmt::print(stderr, "\r{:100}\r", "");
 
   write_atomically(o.out, soil_toml(r, o));
@@ -315,14 +315,14 @@ void run_bevameter_cli(const BevameterOptions& o) {
         "\"plates\": [{}], \"shears\": [{}], \"speed_check\": {}, "
         "\"bed\": {{\"particles\": {}, \"surface_z_m\": {}, \"time_step_s\": {}, \"settle_time_s\": {}, \"from_cache\": {}, "
         "\"checkpoint\": {}}}, "
-        "\"scale\": {}, \"seed\": {}, \"threads\": {}, \"runs\": {}, \"seconds\": {}, \"soil_file\": {}, \"soil_file_valid\": {}, "
+        "\"scale\": {}, \"seed\": {}, \"threads\": {}, \"runs\": {}, \"runs_from_store\": {}, \"seconds\": {}, \"soil_file\": {}, \"soil_file_valid\": {}, "
         "\"soil_file_error\": {}, \"plot\": {}}}\n",
         jnum(b.n), jnum(b.n_se), jnum(b.k_c), jnum(b.k_c_se), jnum(b.k_phi), jnum(b.k_phi_se), jnum(c.c), jnum(c.c_se),
         jnum(c.phi_deg), jnum(c.phi_se_deg), jnum(r.janosi.K), jnum(r.janosi.K_se), jnum(r.bulk_density_kg_m3), b.points,
         jnum(b.rms_log_residual), jnum(b.r2_log), jlist(b.k), jlist(b.k_se), janosi_json(r.janosi), janosi_json(r.janosi_free),
         coulomb_json(c), coulomb_json(r.coulomb_asymptote), plates, shears, speed, r.bed.particles,
         jnum(r.bed.surface_z_m), jnum(r.bed.time_step_s), jnum(r.bed.settle_time_s), r.bed.from_cache, json::quote(bed),
-        json::quote(o.scale), o.seed, o.threads, r.runs, jnum(r.wall_seconds), json::quote(o.out), model_error.empty(),
+        json::quote(o.scale), o.seed, o.threads, r.runs, r.runs_from_store, jnum(r.wall_seconds), json::quote(o.out), model_error.empty(),
         model_error.empty() ? std::string("null") : json::quote(model_error),
         o.plot.empty() ? std::string("null") : json::quote(o.plot));
   } else {
@@ -369,7 +369,7 @@ void setup_dem_bevameter(CLI::App& dem) {
   c->add_option("--out", o->out, "The soil file (TOML, MODEL.md section 9)")->capture_default_str();
   c->add_flag("--json", o->json, "Print one JSON object");
   c->add_option("--plot", o->plot, "PNG of the p-z and tau-j curves with their fits (and F-coulomb.png: the Mohr-Coulomb line)");
-  c->add_option("--work", o->work, "Directory of the settled beds (default: beds/ beside --out); beds are reused");
+  c->add_option("--work", o->work, "Directory of the settled beds and of the finished runs (WORK/bevameter_runs; default: beds/ beside --out); both are reused, so an interrupted test resumes");
   c->add_flag("--speed-check", o->speed_check, "Also push the narrowest plate at half the speed (quasi-static check)");
   c->add_flag("--progress", o->progress, "Progress lines on stderr even when it is not a terminal");
   c->callback([o] { run_bevameter_cli(*o); });

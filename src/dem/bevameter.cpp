@@ -10,12 +10,18 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <mutex>
 #include <numbers>
+#include <sstream>
 #include <thread>
+#include <type_traits>
 
+#include "common/hash.hpp"
 #include "dem/engine.hpp"
+#include "dem/point_store.hpp"
 #include "terra/core/error.hpp"
 
 namespace terra::dem {
@@ -821,10 +827,120 @@ auto fit_coulomb(const std::vector<double>& sigma, const std::vector<double>& ta
   return f;
 }
 
+// --- the run store: each finished run's curves in a file of their own ---------------------------------
+
+namespace {
+
+// Every field of the curves, in one list for writing and reading (f(name, field&)).
+template <class F>
+void visit(SinkageCurve& c, F&& f) {
+  f("width_m", c.width_m), f("length_m", c.length_m), f("speed_m_s", c.speed_m_s), f("x_m", c.x_m);
+  f("sinkage_m", c.sinkage_m), f("pressure_Pa", c.pressure_Pa);
+  f("max_inertial_number", c.max_inertial_number), f("run_particles", c.run_particles);
+  f("simulated_s", c.simulated_s), f("steps", c.steps), f("wall_seconds", c.wall_seconds);
+}
+template <class F>
+void visit(ShearCurve& c, F&& f) {
+  f("target_normal_stress_Pa", c.target_normal_stress_Pa), f("x_m", c.x_m), f("normal_stress_Pa", c.normal_stress_Pa);
+  f("displacement_m", c.displacement_m), f("shear_stress_Pa", c.shear_stress_Pa);
+  f("normal_stress_series_Pa", c.normal_stress_series_Pa), f("rise_m", c.rise_m);
+  f("peak_shear_stress_Pa", c.peak_shear_stress_Pa), f("peak_se_Pa", c.peak_se_Pa);
+  f("peak_displacement_m", c.peak_displacement_m), f("bulldozing_fraction", c.bulldozing_fraction);
+  f("side_fraction", c.side_fraction), f("embedment_m", c.embedment_m), f("inertial_number", c.inertial_number);
+  f("run_particles", c.run_particles), f("simulated_s", c.simulated_s), f("steps", c.steps);
+  f("wall_seconds", c.wall_seconds);
+}
+
+// One line per field: its name, then its values ({} prints the shortest text that reads back exactly).
+template <class Curve>
+void write_curve(std::string& out, const char* kind, Curve c) {
+  out += fmt::format("curve {}\n", kind);
+  visit(c, [&](const char* name, auto& v) {
+    using T = std::decay_t<decltype(v)>;
+    out += name;
+    if constexpr (std::is_same_v<T, std::vector<double>>)
+      for (double x : v) out += fmt::format(" {}", x);
+    else
+      out += fmt::format(" {}", v);
+    out += '\n';
+  });
+}
+
+// The next curve of a run file at `at`; false (with `why`) when the text is not one.
+template <class Curve>
+auto read_curve(const std::string& text, std::size_t& at, const char* kind, Curve& c, std::string& why) -> bool {
+  auto line = [&](std::string& l) {
+    const std::size_t end = text.find('\n', at);
+    if (end == std::string::npos) return false;
+    l = text.substr(at, end - at);
+    at = end + 1;
+    return true;
+  };
+  std::string l;
+  if (!line(l) || l != fmt::format("curve {}", kind)) {
+    why = fmt::format("expected 'curve {}', found '{}'", kind, l.substr(0, 80));
+    return false;
+  }
+  bool ok = true;
+  visit(c, [&](const char* name, auto& v) {
+    if (!ok) return;
+    using T = std::decay_t<decltype(v)>;
+    const std::string head = std::string(name);
+    if (!line(l) || l.compare(0, head.size(), head) != 0 || (l.size() > head.size() && l[head.size()] != ' ')) {
+      why = fmt::format("expected the field '{}', found '{}'", name, l.substr(0, 80));
+      ok = false;
+      return;
+    }
+    const char* p = l.c_str() + head.size();
+    std::vector<double> values;
+    while (*p == ' ') {
+      char* end = nullptr;
+      const double x = std::strtod(p + 1, &end);
+      if (end == p + 1) break;
+      values.push_back(x);
+      p = end;
+    }
+    if (*p != '\0') {
+      why = fmt::format("field '{}': not a list of numbers", name);
+      ok = false;
+    } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+      v = std::move(values);
+    } else if (values.size() != 1) {
+      why = fmt::format("field '{}': {} values, must be one", name, values.size());
+      ok = false;
+    } else if constexpr (std::is_same_v<T, double>) {
+      v = values[0];
+    } else {
+      if (!(values[0] >= 0.0 && values[0] < 1.8e19 && values[0] == std::floor(values[0]))) {
+        why = fmt::format("field '{}': {} is not a count", name, values[0]);
+        ok = false;
+      } else {
+        v = static_cast<T>(values[0]);
+      }
+    }
+  });
+  return ok;
+}
+
+// Every setting the runs depend on (not the threads: a run is bit-identical for any count).
+auto settings_key(const BevameterSettings& s, std::uint64_t seed) -> std::string {
+  std::string widths, stresses;
+  for (double w : s.plate_widths) widths += fmt::format(" {}", w);
+  for (double v : s.normal_stresses) stresses += fmt::format(" {}", v);
+  return fmt::format(
+      "terra bevameter run v1; {}; plates{} aspect {} speed {} max {}; shear{} L {} B {} h {} spacing {} t {} speed {} "
+      "travel {} press {} load {} hold {} servo {} every {}",
+      bed_key(s.bed, seed), widths, s.plate_aspect, s.sinkage_speed, s.max_sinkage, stresses, s.shear_length,
+      s.shear_width, s.grouser_height, s.grouser_spacing, s.wall_thickness, s.shear_speed, s.shear_travel,
+      s.press_speed, s.load_speed, s.hold_time, s.servo_time, s.servo_interval);
+}
+
+}  // namespace
+
 // --- the whole test ------------------------------------------------------------------------------------
 
 auto run_bevameter(const BevameterSettings& s, std::uint64_t seed, const std::string& checkpoint_path,
-                   const BevameterProgress& progress) -> BevameterResult {
+                   const BevameterProgress& progress, const std::string& run_store) -> BevameterResult {
   validate(s);
   const auto t0 = clock_type::now();
   BevameterResult r;
@@ -902,6 +1018,12 @@ auto run_bevameter(const BevameterSettings& s, std::uint64_t seed, const std::st
   const int inner = std::max(1, s.threads / workers);
   std::vector<std::exception_ptr> errors(jobs.size());
   std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> from_store{0};
+  if (!run_store.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(run_store, ec);
+    if (!std::filesystem::is_directory(run_store, ec)) raise_field("run store", run_store, "must be a directory that can be created");
+  }
   auto work = [&] {
     for (;;) {
       const std::size_t o = next.fetch_add(1);
@@ -909,23 +1031,66 @@ auto run_bevameter(const BevameterSettings& s, std::uint64_t seed, const std::st
       const std::size_t k = order[o];
       const Job& j = jobs[k];
       try {
-        if (items[j.items[0]].kind == 1) {
+        // The run's file in the store: its key names the settings, the bed and the run's items.
+        const bool trays = items[j.items[0]].kind == 1;
+        std::string key = settings_key(s, seed) + (trays ? "; run of trays:" : "; run of plates:");
+        for (std::size_t q = 0; q < j.items.size(); ++q) {
+          const Item& it = items[j.items[q]];
+          key += trays ? fmt::format(" sigma {} at {}", s.normal_stresses[it.index], j.x[q])
+                       : fmt::format(" b {} v {} at {}", s.plate_widths[it.index],
+                                     it.kind == 2 ? 0.5 * s.sinkage_speed : s.sinkage_speed, j.x[q]);
+        }
+        const std::string file =
+            run_store.empty() ? std::string{}
+                              : (std::filesystem::path(run_store) / fmt::format("bevameter_{:016x}.run", hash::fnv1a(key))).string();
+        std::vector<ShearCurve> shear_curves;
+        std::vector<SinkageCurve> plate_curves;
+        bool stored = false;
+        if (!file.empty() && std::filesystem::exists(file)) {
+          std::ifstream in(file, std::ios::binary);
+          std::ostringstream ss;
+          ss << in.rdbuf();
+          const std::string text = ss.str();
+          const std::string key_line = "# key: " + key + "\n";
+          if (!in || text.compare(0, key_line.size(), key_line) != 0)
+            raise_field("bevameter run key", text.substr(0, std::min<std::size_t>(text.find('\n'), 200)),
+                        "must name this run's settings, bed and items (delete the file to rerun the run)", file);
+          std::size_t at = key_line.size();
+          std::string why;
+          bool ok = true;
+          for (std::size_t q = 0; q < j.items.size() && ok; ++q)
+            ok = trays ? read_curve(text, at, "shear", shear_curves.emplace_back(), why)
+                       : read_curve(text, at, "plate", plate_curves.emplace_back(), why);
+          if (ok && text.compare(at, std::string::npos, "end\n") != 0) ok = false, why = "expected 'end' after the curves";
+          if (!ok) raise_field("bevameter run", why, "must be a run file written by terra (delete it to rerun the run)", file);
+          stored = true;
+        } else if (trays) {
           std::vector<ShearSpec> specs;
           for (std::size_t q = 0; q < j.items.size(); ++q) specs.push_back({s.normal_stresses[items[j.items[q]].index], j.x[q]});
-          std::vector<ShearCurve> c = run_shears(s, r.bed, specs, inner, progress);
-          for (std::size_t q = 0; q < j.items.size(); ++q) r.shears[items[j.items[q]].index] = std::move(c[q]);
+          shear_curves = run_shears(s, r.bed, specs, inner, progress);
         } else {
           std::vector<PlateSpec> specs;
           for (std::size_t q = 0; q < j.items.size(); ++q) {
             const Item& it = items[j.items[q]];
             specs.push_back({s.plate_widths[it.index], it.kind == 2 ? 0.5 * s.sinkage_speed : s.sinkage_speed, j.x[q]});
           }
-          std::vector<SinkageCurve> c = run_plates(s, r.bed, specs, inner, progress);
-          for (std::size_t q = 0; q < j.items.size(); ++q) {
-            const Item& it = items[j.items[q]];
-            if (it.kind == 2) r.half_speed = std::move(c[q]);
-            else r.plates[it.index] = std::move(c[q]);
-          }
+          plate_curves = run_plates(s, r.bed, specs, inner, progress);
+        }
+        if (!stored && !file.empty()) {
+          std::string text = "# key: " + key + "\n";
+          for (const ShearCurve& c : shear_curves) write_curve(text, "shear", c);
+          for (const SinkageCurve& c : plate_curves) write_curve(text, "plate", c);
+          write_durably(file, text + "end\n");
+        }
+        if (stored) {
+          ++from_store;
+          report(progress, trays ? "trays" : "plates", "from the run store", 1.0);
+        }
+        for (std::size_t q = 0; q < j.items.size(); ++q) {
+          const Item& it = items[j.items[q]];
+          if (trays) r.shears[it.index] = std::move(shear_curves[q]);
+          else if (it.kind == 2) r.half_speed = std::move(plate_curves[q]);
+          else r.plates[it.index] = std::move(plate_curves[q]);
         }
       } catch (...) {
         errors[k] = std::current_exception();
@@ -938,6 +1103,7 @@ auto run_bevameter(const BevameterSettings& s, std::uint64_t seed, const std::st
   for (std::thread& t : pool) t.join();
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
+  r.runs_from_store = from_store.load();
 
   r.bekker = fit_bekker(r.plates, s.fit_min_sinkage, s.max_sinkage);
   // Mohr–Coulomb through the peak strengths, K with τ_max held at them (the model's

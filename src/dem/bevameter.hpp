@@ -192,6 +192,7 @@ struct BevameterResult {
   CoulombFit coulomb;                  ///< through the peak strengths (the soil file's c, φ)
   CoulombFit coulomb_asymptote;        ///< through janosi_free's τ_max (a cross-check)
   std::size_t runs = 0;                ///< engine runs (plates and trays share runs where they fit)
+  std::size_t runs_from_store = 0;     ///< of them, read back from the run store (not rerun)
   double wall_seconds = 0.0;
 };
 
@@ -200,10 +201,15 @@ struct BevameterResult {
 using BevameterProgress = std::function<void(std::string_view run, std::string_view stage, double fraction)>;
 
 /// Settle (or reuse) the bed at checkpoint_path (settle_bed), run every test and fit.
-/// Throws terra::error(bad_input) for bad settings, no_convergence when the bed does not settle or
-/// the tray cannot reach its normal load.
+/// run_store (a directory; empty: none) keeps each finished run's curves in a file of its own,
+/// bevameter_<FNV-1a of its key>.run, written durably (write_durably) as soon as the run ends; its
+/// first line is the key (the settings but the threads, the bed's key, the run's items). A rerun
+/// reads the stored runs back instead of running them again, so an interrupted test loses at most
+/// the runs in progress, and the result equals an uninterrupted one's (the runs are bit-identical).
+/// Throws terra::error(bad_input) for bad settings or a store file that is not this run's (naming
+/// the file), no_convergence when the bed does not settle or the tray cannot reach its normal load.
 auto run_bevameter(const BevameterSettings& s, std::uint64_t seed, const std::string& checkpoint_path,
-                   const BevameterProgress& progress = {}) -> BevameterResult;
+                   const BevameterProgress& progress = {}, const std::string& run_store = {}) -> BevameterResult;
 
 /// A plate of a run: its width b, its speed and the x of its centre (y = 0).
 struct PlateSpec {

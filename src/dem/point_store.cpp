@@ -24,8 +24,9 @@ auto join(const std::vector<std::string>& v) -> std::string {
   return s;
 }
 
-// Write the whole file through a temporary and rename it over the old one, fsync'ed.
-void write_whole(const std::string& path, const std::string& content) {
+}  // namespace
+
+void write_durably(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd < 0) raise(errc::io, fmt::format("{}: cannot write: {}", tmp, std::strerror(errno)));
@@ -45,8 +46,6 @@ void write_whole(const std::string& path, const std::string& content) {
   std::filesystem::rename(tmp, path, ec);
   if (ec) raise(errc::io, fmt::format("{}: cannot rename to {}: {}", tmp, path, ec.message()));
 }
-
-}  // namespace
 
 PointStore::PointStore(std::string path, std::string key, std::vector<std::string> columns)
     : path_(std::move(path)), columns_(std::move(columns)) {
@@ -91,7 +90,7 @@ PointStore::PointStore(std::string path, std::string key, std::vector<std::strin
       kept += line + "\n";
     }
   }
-  write_whole(path_, kept);  // drops a half-written last row, or creates the store
+  write_durably(path_, kept);  // drops a half-written last row, or creates the store
   fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND);
   if (fd_ < 0) raise(errc::io, fmt::format("{}: cannot open for appending: {}", path_, std::strerror(errno)));
 }

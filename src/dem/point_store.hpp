@@ -10,6 +10,10 @@
 
 namespace terra::dem {
 
+/// Write a whole file durably: a temporary beside it, write(2), fsync(2), then rename(2) over
+/// `path`; a reader sees the old file or the new one, never a part. Throws terra::error(io).
+void write_durably(const std::string& path, const std::string& content);
+
 class PointStore {
  public:
   /// Open or create. Throws terra::error(bad_input) when the file's key differs from `key` or its

@@ -42,4 +42,12 @@ if(TARGET terra_cli)
   add_test(NAME "dem: bevameter cli" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_bevameter_cli.py
                                              $<TARGET_FILE:terra_cli> ${PROJECT_SOURCE_DIR}/models)
   set_tests_properties("dem: bevameter cli" PROPERTIES TIMEOUT 900)
+  # The bevameter killed (SIGKILL) after its first stored run and resumed: no finished run lost or
+  # rerun, the same soil; a damaged run file refused. Release only (the sanitizer build runs the
+  # bevameter cli test above).
+  if(NOT TERRA_SANITIZE)
+    add_test(NAME "dem: bevameter kill" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_bevameter_kill.py
+                                                $<TARGET_FILE:terra_cli>)
+    set_tests_properties("dem: bevameter kill" PROPERTIES TIMEOUT 900)
+  endif()
 endif()

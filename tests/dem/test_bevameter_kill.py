@@ -1,0 +1,146 @@
+#!/usr/bin/env python3
+"""`terra dem bevameter` killed midway and resumed: the run store (WORK/bevameter_runs).
+
+Runs the smoke-scale bevameter (three engine runs: one per plate, one of the three trays)
+uninterrupted into A; copies A's settled bed into B, runs it there, SIGKILLs
+it at a random moment after the first run has been stored, restarts it, and checks:
+  - no finished run is lost: every run file present at the kill is still there, byte for byte;
+  - a stored run equals the uninterrupted test's (every line but its wall time);
+  - no half-written run file: each is complete (its key line first, 'end' last);
+  - the restart did not rerun the stored runs (the JSON's runs_from_store);
+  - the result equals the uninterrupted one exactly (every number but the wall times and paths);
+  - a damaged run file is refused (exit 2), naming the file and what is wrong, not read as data.
+
+usage: test_bevameter_kill.py TERRA_BINARY        (Python standard library only)
+The environment variable TERRA_KILL_SEED fixes the random kill moment (it is printed either way).
+"""
+import json
+import os
+import random
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+TERRA = sys.argv[1]
+passed = failed = 0
+
+
+def check(name, cond, detail=""):
+    global passed, failed
+    if cond:
+        passed += 1
+    else:
+        failed += 1
+        print("FAIL %s %s" % (name, str(detail)[:2000]), flush=True)
+
+
+def args(d):
+    return [TERRA, "dem", "bevameter", "--scale", "smoke", "--seed", "2", "--threads", "1", "--json",
+            "--progress", "--out", os.path.join(d, "soil.toml"), "--work", os.path.join(d, "beds")]
+
+
+def run_files(d):
+    s = os.path.join(d, "beds", "bevameter_runs")
+    if not os.path.isdir(s):
+        return {}
+    out = {}
+    for f in os.listdir(s):
+        if f.endswith(".run"):
+            with open(os.path.join(s, f), "rb") as h:
+                out[f] = h.read()
+    return out
+
+
+# The numbers of a result, without what differs between two runs of the same test: wall times,
+# paths, whether the bed or the runs came from a cache.
+VOLATILE = ("seconds", "soil_file", "checkpoint", "plot", "from_cache", "runs_from_store")
+
+
+def strip(x):
+    if isinstance(x, dict):
+        return {k: strip(v) for k, v in x.items() if not any(w in k for w in VOLATILE)}
+    if isinstance(x, list):
+        return [strip(v) for v in x]
+    return x
+
+
+tmp = tempfile.mkdtemp(prefix="terra_bevameter_kill_")
+a = os.path.join(tmp, "A")
+os.makedirs(a)
+r = subprocess.run(args(a), capture_output=True, text=True, timeout=900)
+check("uninterrupted exit 0", r.returncode == 0, r.stderr[-2000:])
+ref = json.loads(r.stdout) if r.returncode == 0 else {}
+ref_files = run_files(a)
+runs = ref.get("runs", 0)
+check("uninterrupted: at least two runs, each stored", runs >= 2 and len(ref_files) == runs, (runs, sorted(ref_files)))
+check("uninterrupted: nothing from the store", ref.get("runs_from_store") == 0, ref.get("runs_from_store"))
+for name, data in ref_files.items():
+    check("run file %s: key first, end last" % name, data.startswith(b"# key: terra bevameter run v1; terra sand bed v1; seed 2;")
+          and data.endswith(b"\nend\n"), data[:120])
+
+# The same again, into B from A's bed, killed after the first stored run.
+b = os.path.join(tmp, "B")
+os.makedirs(os.path.join(b, "beds"))
+for f in os.listdir(os.path.join(a, "beds")):
+    if f.startswith("bed_"):
+        shutil.copy(os.path.join(a, "beds", f), os.path.join(b, "beds", f))
+seed = int(os.environ.get("TERRA_KILL_SEED", str(random.randrange(1 << 30))))
+rng = random.Random(seed)
+p = subprocess.Popen(args(b), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+t0 = time.time()
+while time.time() - t0 < 600 and p.poll() is None and not run_files(b):
+    time.sleep(0.02)
+delay = rng.uniform(0.0, 1.5)
+time.sleep(delay)
+killed = p.poll() is None
+if killed:
+    p.send_signal(signal.SIGKILL)
+p.communicate()
+at_kill = run_files(b)
+print("kill seed %d: killed %s %.2f s after the first stored run; %d of %d runs stored" % (seed, killed, delay, len(at_kill),
+                                                                                      runs), flush=True)
+check("killed while running (not finished)", killed and 1 <= len(at_kill) < runs, (killed, len(at_kill)))
+timeless = lambda data: [l for l in data.split(b"\n") if not l.startswith(b"wall_seconds ")]
+check("stored runs equal the uninterrupted ones (but their wall times)",
+      all(k in ref_files and timeless(ref_files[k]) == timeless(v) for k, v in at_kill.items()), sorted(at_kill))
+
+r = subprocess.run(args(b), capture_output=True, text=True, timeout=900)
+check("resumed exit 0", r.returncode == 0, r.stderr[-2000:])
+d = json.loads(r.stdout) if r.returncode == 0 else {}
+after = run_files(b)
+check("resume kept every stored run unchanged", all(after.get(k) == v for k, v in at_kill.items()), sorted(after))
+check("resume did not rerun the stored runs", d.get("runs_from_store") == len(at_kill), (d.get("runs_from_store"), len(at_kill)))
+check("resume: every run stored", sorted(after) == sorted(ref_files), (sorted(after), sorted(ref_files)))
+check("resumed result equals the uninterrupted one", strip(d) == strip(ref),
+      [k for k in strip(ref) if strip(ref).get(k) != strip(d).get(k)])
+soil_a = [l for l in open(os.path.join(a, "soil.toml")).read().splitlines() if " s on " not in l]
+soil_b = [l for l in open(os.path.join(b, "soil.toml")).read().splitlines() if " s on " not in l] if d else []
+check("resumed soil file equals the uninterrupted one (but its wall time)", soil_a == soil_b)
+store = os.path.join(b, "beds", "bevameter_runs")
+left = [f for f in os.listdir(store) if not f.endswith(".run")]
+check("no temporary files left after the resume", not left, left)
+
+# A damaged run file is refused, naming the file and the field, never read as data.
+c = os.path.join(tmp, "C")
+shutil.copytree(os.path.join(a, "beds"), os.path.join(c, "beds"))
+victim = sorted(ref_files)[0]
+path = os.path.join(c, "beds", "bevameter_runs", victim)
+text = ref_files[victim].decode()
+lines = text.split("\n")
+bad = next(i for i, l in enumerate(lines) if l.startswith("x_m "))
+lines[bad] = "x_m 0.5 oops"
+open(path, "w").write("\n".join(lines))
+r = subprocess.run(args(c), capture_output=True, text=True, timeout=900)
+check("damaged run file: exit 2", r.returncode == 2, (r.returncode, r.stderr[-1000:]))
+check("damaged run file: names the file and the field", victim in r.stderr and "x_m" in r.stderr, r.stderr[-1000:])
+open(path, "w").write(text.replace("# key: terra bevameter run v1;", "# key: terra bevameter run v0;", 1))
+r = subprocess.run(args(c), capture_output=True, text=True, timeout=900)
+check("foreign key: exit 2", r.returncode == 2, (r.returncode, r.stderr[-1000:]))
+check("foreign key: names the file and the rule", victim in r.stderr and "delete the file" in r.stderr, r.stderr[-1000:])
+
+shutil.rmtree(tmp, ignore_errors=True)
+print("%d passed, %d failed" % (passed, failed))
+sys.exit(1 if failed else 0)
