@@ -271,6 +271,10 @@ void write_run_plots(const std::string& dir, const std::string& title, const dem
   plot::write_png(sv, (fs::path(dir) / "side.png").string());
 }
 
+// A stored point's slip is the asked one within 1e-9 (a store of 3 x 0.1 = 0.30000000000000004
+// serves a sweep asking for 0.3).
+auto same_slip(double stored, double asked) -> bool { return std::abs(stored - asked) <= 1e-9; }
+
 struct Job {
   double slip;
   std::uint64_t seed;
@@ -298,7 +302,7 @@ void run_bin_cli(const BinOptions& o) {
       const std::uint64_t seed = static_cast<std::uint64_t>(o.first_seed) + static_cast<std::uint64_t>(k);
       bool done = false;
       if (store)
-        for (const auto& row : store->rows()) done = done || (row[0] == i && row[1] == static_cast<double>(seed));
+        for (const auto& row : store->rows()) done = done || (same_slip(row[0], i) && row[1] == static_cast<double>(seed));
       if (!done) jobs.push_back({i, seed});
     }
 
@@ -395,7 +399,7 @@ void run_bin_cli(const BinOptions& o) {
     Point p{i, 0, {}, {}};
     std::vector<std::vector<double>> mine;
     for (const auto& row : rows)
-      if (row[0] == i && row[1] >= static_cast<double>(o.first_seed) && row[1] < static_cast<double>(o.first_seed + o.seeds))
+      if (same_slip(row[0], i) && row[1] >= static_cast<double>(o.first_seed) && row[1] < static_cast<double>(o.first_seed + o.seeds))
         mine.push_back(row);
     p.n = static_cast<int>(mine.size());
     for (int q = 0; q < 4; ++q) {

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -116,6 +117,7 @@ auto parse_range(const std::string& spec, const char* field) -> std::vector<doub
   for (int k = 0; k < static_cast<int>(count); ++k) {
     double x = a + k * h;
     if (std::abs(x) < 1e-12 * h) x = 0.0;
+    x = std::strtod(fmt::format("{:.12g}", x).c_str(), nullptr);  // 0.3, not 0.30000000000000004 (3 x 0.1)
     v.push_back(x);
   }
   return v;
