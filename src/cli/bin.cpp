@@ -375,6 +375,15 @@ void run_bin_cli(const BinOptions& o) {
       say(fmt::format("dem bin: slip {} seed {} {} t = {:.3f} s x = {:.3f} m", jobs[k].slip, jobs[k].seed, stage, t, x), false);
     }, tmp);
     fs::rename(tmp, csv);  // the series is complete only once the point is
+    if (o.sweep && !o.no_plot) {
+      // Each point's figures (force, sinkage, flow field, side view) and its flow VTK, before
+      // the point counts as done. PLplot is one state per process: one figure at a time.
+      const std::string dir = (fs::path(o.out) / fmt::format("slip{}_seed{}", slip_tag(jobs[k].slip), jobs[k].seed)).string();
+      const std::lock_guard<std::mutex> lock(io);
+      fs::create_directories(dir);
+      write_run_plots(dir, fmt::format("205/55 R16 {} ({} scale), slip {}, seed {}", o.tire, o.scale, jobs[k].slip, jobs[k].seed),
+                      results[k], s);
+    }
     if (store) {
       const std::lock_guard<std::mutex> lock(store_lock);
       store->append(point_row(jobs[k].slip, jobs[k].seed, results[k]));

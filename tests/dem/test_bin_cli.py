@@ -67,6 +67,10 @@ if len(pts) == 2:
     check("towed at 0 slip: rolling resistance (DP < 0)", p0["drawbar_pull_N"] < 0.0, p0)
 for f in ("points.csv", "sweep.csv", "sweep.png", "series_slip0.000_seed1.csv", "series_slip0.300_seed1.csv"):
     check("sweep wrote " + f, os.path.exists(os.path.join(out, f)), os.listdir(out) if os.path.isdir(out) else out)
+for point in ("slip0.000_seed1", "slip0.300_seed1"):  # each point's figures and flow field
+    for f in ("force.png", "sinkage.png", "flow.png", "flow.vtk", "side.png"):
+        path = os.path.join(out, point, f)
+        check("sweep wrote %s/%s" % (point, f), os.path.exists(path) and os.path.getsize(path) > 500, path)
 check("no partial series left", not any(f.endswith(".part") or f.endswith(".tmp") for f in os.listdir(out)))
 
 # Resume: nothing to run again, the same numbers.
