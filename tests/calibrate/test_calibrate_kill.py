@@ -26,22 +26,15 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from checks import check, finish  # noqa: E402
+
 TERRA = sys.argv[1]
 CONFIG = sys.argv[2:]
 TARGET = 31.579
 BASE = [TERRA, "calibrate", "repose", "--target", str(TARGET),
         "--factor", "restitution=0.15:0.75", "--factor", "static_friction=0.44:2.5",
         "--factor", "rolling_friction=0.05:0.3", "--json", "--progress", *CONFIG]
-passed = failed = 0
-
-
-def check(name, cond, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL %s %s" % (name, detail), flush=True)
 
 
 def store_lines(path):
@@ -167,5 +160,4 @@ try:
 finally:
     shutil.rmtree(tmp, ignore_errors=True)
 
-print("%d passed, %d failed" % (passed, failed))
-sys.exit(1 if failed else 0)
+finish()

@@ -13,25 +13,18 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from checks import check, finish  # noqa: E402
+
 TERRA = sys.argv[1]
 HERE = os.path.dirname(os.path.abspath(__file__))
 SEED = os.path.join(HERE, "..", "..", "validation", "calibrate", "seed_table3.csv")
 FACTORS = ["--factor", "restitution=0.51:0.75", "--factor", "static_friction=1.676:2.5",
            "--factor", "rolling_friction=0.2:0.3"]
-passed = failed = 0
 
 
 def run(*args):
     return subprocess.run([TERRA, "rsm", *args], capture_output=True, text=True, timeout=120)
-
-
-def check(name, cond, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL %s %s" % (name, detail))
 
 
 def printed(got, want, decimals):
@@ -179,5 +172,4 @@ bad("bbd with 2 factors", ["design", "--factor", "a=0:1", "--factor", "b=0:1", "
 bad("unknown design", ["design", *FACTORS, "--type", "latin"], "--type", "latin")
 bad("factor syntax", ["design", "--factor", "a=0", "--type", "factorial"], "NAME=LOW:HIGH")
 
-print("%d passed, %d failed" % (passed, failed))
-sys.exit(1 if failed else 0)
+finish()

@@ -12,23 +12,16 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from checks import check, finish  # noqa: E402
+
 TERRA, MODELS = sys.argv[1], sys.argv[2]
 COLUMNS = ["slip", "load_N", "theta1_rad", "theta_m_rad", "theta2_rad", "sinkage_m", "drawbar_pull_N",
            "torque_Nm", "thrust_N", "resistance_N", "dp_over_w", "efficiency"]
-passed = failed = 0
 
 
 def run(*args):
     return subprocess.run([TERRA, *args], capture_output=True, text=True, timeout=120)
-
-
-def check(name, cond, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL %s %s" % (name, detail))
 
 
 def model(*names):
@@ -195,5 +188,4 @@ bad("synth effect", ["synth", "--model", *DRY, "--effect", "bulldozer=1"], "--ef
 bad("synth noise", ["synth", "--model", *DRY, "--noise", "-1"], "noise", "-1", ">= 0")
 bad("synth channels", ["synth", "--model", *DRY, "--channels", "dp"], "--channels", "dp")
 
-print("%d passed, %d failed" % (passed, failed))
-sys.exit(1 if failed else 0)
+finish()

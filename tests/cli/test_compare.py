@@ -12,17 +12,10 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from checks import check, finish  # noqa: E402
+
 TERRA, MODELS = sys.argv[1], sys.argv[2]
-passed = failed = 0
-
-
-def check(name, cond, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL %s %s" % (name, detail))
 
 
 tmp = tempfile.mkdtemp(prefix="terra_compare_")
@@ -74,5 +67,4 @@ for args, needles in ((["--dem", "slick=" + bad], (bad, "line 2", "abc", "must")
     check("bad %s exit 2" % args[-1], r.returncode == 2, (r.returncode, r.stderr))
     check("bad %s message" % args[-1], all(n in r.stderr for n in needles), r.stderr)
 
-print("%d passed, %d failed" % (passed, failed))
-sys.exit(1 if failed else 0)
+finish()

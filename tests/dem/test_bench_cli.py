@@ -10,21 +10,14 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from checks import check, finish  # noqa: E402
+
 TERRA = sys.argv[1]
-passed = failed = 0
 
 
 def run(*args):
     return subprocess.run([TERRA, "dem", "bench", *args], capture_output=True, text=True, timeout=120)
-
-
-def check(name, cond, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL %s %s" % (name, detail))
 
 
 tmp = tempfile.mkdtemp(prefix="terra_bench_")
@@ -85,5 +78,4 @@ with open(bad, "w") as f:
 r = run("--data", bad)
 check("bad data exit 2", r.returncode == 2 and "bad.data:11" in r.stderr and "Atoms" in r.stderr, r.stderr)
 
-print("%d passed, %d failed" % (passed, failed))
-sys.exit(1 if failed else 0)
+finish()

@@ -24,17 +24,10 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from checks import check, finish  # noqa: E402
+
 TERRA = sys.argv[1]
-passed = failed = 0
-
-
-def check(name, cond, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL %s %s" % (name, str(detail)[:2000]), flush=True)
 
 
 def args(d):
@@ -142,5 +135,4 @@ check("foreign key: exit 2", r.returncode == 2, (r.returncode, r.stderr[-1000:])
 check("foreign key: names the file and the rule", victim in r.stderr and "delete the file" in r.stderr, r.stderr[-1000:])
 
 shutil.rmtree(tmp, ignore_errors=True)
-print("%d passed, %d failed" % (passed, failed))
-sys.exit(1 if failed else 0)
+finish()

@@ -14,21 +14,14 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from checks import check, finish  # noqa: E402
+
 TERRA = sys.argv[1]
-passed = failed = 0
 
 
 def run(*args, timeout=900):
     return subprocess.run([TERRA, "dem", *args], capture_output=True, text=True, timeout=timeout)
-
-
-def check(name, cond, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL %s %s" % (name, detail))
 
 
 tmp = tempfile.mkdtemp(prefix="terra_bin_")
@@ -109,5 +102,4 @@ for args, option, value in ((["bin", "--slip", "1.2"], "--slip", "1.2"), (["bin"
     check("bad %s exit 2" % option, r.returncode == 2, (r.returncode, r.stderr))
     check("bad %s message" % option, option in r.stderr and value in r.stderr and "must" in r.stderr, r.stderr)
 
-print("%d passed, %d failed" % (passed, failed))
-sys.exit(1 if failed else 0)
+finish()

@@ -5,24 +5,18 @@ option (exit 2, the message names the option and its value).
 usage: test_collide.py TERRA_BINARY      (Python standard library only)
 """
 import json
+import os
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from checks import check, finish  # noqa: E402
+
 TERRA = sys.argv[1]
-passed = failed = 0
 
 
 def run(*args):
     return subprocess.run([TERRA, "dem", "collide", *args], capture_output=True, text=True, timeout=60)
-
-
-def check(name, cond, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL %s %s" % (name, detail))
 
 
 def close(got, want, tol):
@@ -71,5 +65,4 @@ check("bad restitution exit 2", r.returncode == 2 and "--restitution" in r.stder
 r = run("--radius", "0.01")
 check("missing option exit 2", r.returncode == 2, r.returncode)
 
-print("%d passed, %d failed" % (passed, failed))
-sys.exit(1 if failed else 0)
+finish()

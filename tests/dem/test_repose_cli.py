@@ -11,22 +11,15 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from checks import check, finish  # noqa: E402
+
 TERRA = sys.argv[1]
 SEEDS = sys.argv[2] if len(sys.argv) > 2 else "2"
-passed = failed = 0
 
 
 def run(*args, timeout=500):
     return subprocess.run([TERRA, "dem", "repose", *args], capture_output=True, text=True, timeout=timeout)
-
-
-def check(name, cond, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL %s %s" % (name, detail))
 
 
 tmp = tempfile.mkdtemp(prefix="terra_repose_")
@@ -85,5 +78,4 @@ for args, option, value in ((["--seeds", "0"], "--seeds", "0"), (["--threads", "
     check("bad %s exit 2" % option, r.returncode == 2, (r.returncode, r.stderr))
     check("bad %s message" % option, option in r.stderr and value in r.stderr and "must" in r.stderr, r.stderr)
 
-print("%d passed, %d failed" % (passed, failed))
-sys.exit(1 if failed else 0)
+finish()

@@ -21,17 +21,10 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from checks import check, finish  # noqa: E402
+
 TERRA = sys.argv[1]
-passed = failed = 0
-
-
-def check(name, cond, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL %s %s" % (name, detail), flush=True)
 
 
 def rows(path):
@@ -87,5 +80,4 @@ check("final points equal the uninterrupted ones", sorted(map(key, final)) == so
 left = [f for f in os.listdir(b) if f.endswith(".part") or f.endswith(".tmp")]
 check("no partial files left", not left, left)
 
-print("%d passed, %d failed" % (passed, failed))
-sys.exit(1 if failed else 0)
+finish()

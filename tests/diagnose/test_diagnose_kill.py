@@ -26,17 +26,10 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from checks import check, finish  # noqa: E402
+
 TERRA = sys.argv[1]
-passed = failed = 0
-
-
-def check(name, cond, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL %s %s" % (name, str(detail)[:2000]), flush=True)
 
 
 tmp = tempfile.mkdtemp(prefix="terra_diagnose_kill_")
@@ -166,5 +159,4 @@ check("bad file: nothing diagnosed", results(c) == {}, sorted(results(c)))
 r = subprocess.run([TERRA, "diagnose", "--data", files[0], files[1]], capture_output=True, text=True, timeout=120)
 check("several files without --batch: exit 2", r.returncode == 2 and "--batch" in r.stderr, r.stderr)
 
-print("%d passed, %d failed (%d kills)" % (passed, failed, kills))
-sys.exit(1 if failed else 0)
+finish("%d kills" % kills)
