@@ -217,8 +217,10 @@ void write_run_plots(const std::string& dir, const std::string& title, const dem
   rim.colour = 1;
   const double zc = r.reference_z_m - r.sinkage_m;
   const double rr = r.reference_z_m - r.surface_z_m;
+  const double ztop = (fl.nz * fl.cell);  // the field's top (a quarter radius above the surface)
   for (int k = 0; k <= 180; ++k) {
     const double a = std::numbers::pi * (1.0 + k / 180.0);
+    if (zc + rr * std::sin(a) > ztop) continue;  // the part of the rim in the field's window
     rim.x.push_back(1e3 * rr * std::cos(a));
     rim.y.push_back(1e3 * (zc + rr * std::sin(a)));
   }
@@ -230,8 +232,8 @@ void write_run_plots(const std::string& dir, const std::string& title, const dem
   q.xlabel = "x - x_tire [mm] (travel to the right)";
   q.panels.push_back({"z [mm]", {arrows, rim, surface}});
   q.equal_aspect = true;
-  q.width_px = 1200;
-  q.height_px_per_panel = 560;
+  q.width_px = 1400;
+  q.height_px_per_panel = 480;
   q.legend_width = 0.27;
   plot::write_png(q, (fs::path(dir) / "flow.png").string());
   dem::write_flow_vtk((fs::path(dir) / "flow.vtk").string(), fl);
@@ -267,7 +269,7 @@ void write_run_plots(const std::string& dir, const std::string& title, const dem
   sv.equal_aspect = true;
   sv.width_px = 1400;
   sv.height_px_per_panel = 520;
-  sv.legend_width = 0.18;
+  sv.legend_width = 0.22;
   plot::write_png(sv, (fs::path(dir) / "side.png").string());
 }
 

@@ -81,8 +81,10 @@ void write_png(const Figure& fig, const std::string& path) {
     xr.hi = static_cast<double>(fig.xticks.size()) - 0.4;
   }
 
-  const double top = 0.93;
-  const double bottom = 0.08;
+  // margins of at least 40 px above (the title) and 60 px below (the x labels), whatever the height
+  const double page_px = static_cast<double>(fig.height_px_per_panel) * np;
+  const double top = 1.0 - std::max(0.07, 40.0 / page_px);
+  const double bottom = std::max(0.08, 60.0 / page_px);
   const double gap = 0.05 / np;
   const double h = (top - bottom - gap * (np - 1)) / np;
   pladv(0);
@@ -131,7 +133,6 @@ void write_png(const Figure& fig, const std::string& path) {
     }
     plmtex("l", 5.0, 0.5, 0.5, p.ylabel.c_str());
     if (last) plmtex("b", 3.2, 0.5, 0.5, fig.xlabel.c_str());
-    if (k == 0) plmtex("t", 1.5, 0.5, 0.5, fig.title.c_str());
     std::vector<PLINT> opt, lcol, lsty, scol, snum;
     std::vector<PLFLT> lwid, sscale;
     std::vector<const char*> text, symbols;
@@ -206,6 +207,11 @@ void write_png(const Figure& fig, const std::string& path) {
                scol.data(), sscale.data(), snum.data(), symbols.data());
     }
   }
+  // The title over the whole page (a long one is not cut off by the legend's margin).
+  plvpor(0.02, 0.98, top, top + 0.01);
+  plwind(0.0, 1.0, 0.0, 1.0);
+  plcol0(ink);
+  plmtex("t", 1.5, 0.5, 0.5, fig.title.c_str());
   plend();
   std::error_code ec;
   fs::rename(tmp, target, ec);

@@ -15,17 +15,8 @@ for t in slick treaded; do
   cp "$work/$t/sweep.csv" ${t}_sweep.csv
   cp "$work/$t/sweep.png" ${t}_sweep.png
   # the sweep as measured data (MODEL.md §8): sigma = the sd of the steady-phase samples
-  python3 - "$t" <<'PY'
-import csv, sys
-t = sys.argv[1]
-rows = list(csv.DictReader(open(t + "_sweep.csv")))
-with open(t + "_data.csv", "w") as f:
-    f.write("# terra dem sweep --scale smoke --tire %s --slips 0:0.6:0.1 (one seed); sigma = sd of the steady-phase samples\n" % t)
-    f.write("slip,load_N,drawbar_pull_N,torque_Nm,sinkage_m,sigma_drawbar_pull_N,sigma_torque_Nm,sigma_sinkage_m\n")
-    for r in rows:
-        f.write(",".join([r["slip"], "1000", r["drawbar_pull_N"], r["torque_Nm"], r["sinkage_m"],
-                          r["drawbar_pull_N_sd"], r["torque_Nm_sd"], r["sinkage_m_sd"]]) + "\n")
-PY
+  python3 ../sweep_to_data.py ${t}_sweep.csv ${t}_data.csv \
+    "terra dem sweep --scale smoke --tire $t --slips 0:0.6:0.1 (one seed)"
 done
 "$terra" compare --dem slick=slick_sweep.csv --dem treaded=treaded_sweep.csv --soil sand_smoke.toml \
   --plot compare.png --csv compare.csv | tee compare.txt

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# The default-scale soil-bin experiment of issue 6 (README "DEM soil bin"): both tires swept over
+# 0-60 % slip on bed seed 1; the 30 % point repeated on beds 2 and 3 (mean +- sd over seeds); the
+# model on the virtual bevameter's soil of the same sand beside the sweeps (terra compare); each
+# sweep diagnosed against that model (terra diagnose). Writes validation/dem/bin/default/.
+#   bash validation/dem/bin/run.sh [TERRA] [WORK]
+# WORK (default /tmp/terra_bin_default) keeps the settled beds and the sweeps' point stores: a rerun,
+# or a run after an interruption, computes only what is missing. About 10 min a point on one core
+# of this 2-core machine: 14 sweep points + 4 repeats + 2 beds, about 2 h on 2 threads.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+terra=$(realpath "${1:-build/terra}")
+work=$(realpath -m "${2:-/tmp/terra_bin_default}")
+models=$(cd "$here/../../../models" && pwd)
+soil=$(cd "$here/../bevameter" && pwd)/default_seed1.toml
+out=$here/default
+mkdir -p "$work" "$out"
+for t in slick treaded; do
+  "$terra" dem sweep --scale default --tire $t --slips 0:0.6:0.1 --out "$work/$t" --work "$work/beds" --threads 2 --progress
+  mkdir -p "$out/$t"
+  cp "$work/$t/sweep.csv" "$work/$t/sweep.png" "$work/$t/points.csv" "$work/$t"/series_slip*_seed1.csv "$out/$t/"
+  python3 "$here/../sweep_to_data.py" "$out/$t/sweep.csv" "$out/${t}_data.csv" \
+    "terra dem sweep --scale default --tire $t --slips 0:0.6:0.1 (bed seed 1)"
+done
+# The 30 % point on three beds (seeds 1-3; seed 1 is the sweep's point): the spread over beds.
+for t in slick treaded; do
+  "$terra" dem sweep --scale default --tire $t --slips 0.3 --seeds 3 --out "$work/$t" --work "$work/beds" --threads 2 \
+    --progress --json > "$out/$t/seeds_slip0.3.json"
+  cp "$work/$t/sweep.csv" "$out/$t/seeds_slip0.3.csv"
+  for s in 2 3; do
+    mkdir -p "$out/$t/slip0.300_seed$s"
+    cp "$work/$t/slip0.300_seed$s"/*.png "$out/$t/slip0.300_seed$s/"
+  done
+done
+cd "$out"
+"$terra" compare --dem slick=slick/sweep.csv --dem treaded=treaded/sweep.csv --soil "$soil" \
+  --plot compare.png --csv compare.csv | tee compare.txt
+for t in slick treaded; do
+  "$terra" diagnose --data ${t}_data.csv --model "$soil" "$models/wheels/205_55_R16_$t.toml" \
+    "$models/contact/seed_paper.toml" --fit k_phi --folds 3 --plot diagnose_$t.png --out-model diagnose_${t}_fitted.toml \
+    | tee diagnose_$t.txt
+done
