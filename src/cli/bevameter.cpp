@@ -37,6 +37,8 @@ struct BevameterOptions {
   std::string work;  // default: beds/ beside --out
   bool speed_check = false;
   bool progress = false;
+  double sinkage_speed = 0.0;  // 0: the scale's
+  bool plates_only = false;
 };
 
 auto num(double v) -> std::string { return fmt::format("{}", v); }
@@ -66,6 +68,8 @@ void check(const BevameterOptions& o) {
   if (!(o.seed >= 0 && o.seed <= 4000000000LL)) raise_field("--seed", num(static_cast<double>(o.seed)), "must satisfy 0 <= seed <= 4e9");
   if (!(o.threads >= 1 && o.threads <= 1024)) raise_field("--threads", num(o.threads), "must satisfy 1 <= threads <= 1024");
   check_output_file("--out", o.out);
+  if (!(o.sinkage_speed == 0.0 || (o.sinkage_speed > 0.0 && o.sinkage_speed <= 10.0)))
+    raise_field("--sinkage-speed", num(o.sinkage_speed), "must satisfy 0 < v <= 10 (m/s)");
   if (!o.plot.empty()) check_output_file("--plot", o.plot);
 }
 
@@ -75,6 +79,8 @@ auto settings_of(const BevameterOptions& o) -> dem::BevameterSettings {
                                                  : dem::BevameterSettings::default_scale();
   s.threads = o.threads;
   s.speed_check = o.speed_check;
+  if (o.sinkage_speed > 0.0) s.sinkage_speed = o.sinkage_speed;
+  s.shear = !o.plates_only;
   return s;
 }
 
@@ -178,6 +184,19 @@ void write_plots(const std::string& path, const dem::BevameterResult& r, const B
     tj.series.push_back(std::move(f));
   }
   plot::Figure fig;
+  if (o.plates_only) {
+    double imax = 0.0;
+    for (const dem::SinkageCurve& c : r.plates) imax = std::max(imax, c.max_inertial_number);
+    fig.title = fmt::format("{}, seed {}, plates at {} m/s (max inertial number {:.2g}): n {:.3f}, k_c {:.3g}, k_phi {:.3g}",
+                            o.scale, o.seed, r.settings.sinkage_speed, imax, r.bekker.n, r.bekker.k_c, r.bekker.k_phi);
+    fig.xlabel = "sinkage z [mm]";
+    fig.panels = {std::move(pz)};
+    fig.width_px = 1200;
+    fig.height_px_per_panel = 560;
+    fig.legend_width = 0.22;
+    plot::write_png(fig, path);
+    return;
+  }
   fig.title = fmt::format("{}, seed {}: n {:.3f}, k_c {:.3g}, k_phi {:.3g}; c {:.3g} Pa, phi {:.1f} deg, K {:.1f} mm",
                           o.scale, o.seed, r.bekker.n, r.bekker.k_c, r.bekker.k_phi, r.coulomb.c, r.coulomb.phi_deg,
                           1e3 * r.janosi.K);
@@ -228,6 +247,38 @@ auto plate_json(const dem::SinkageCurve& c) -> std::string {
       jnum(c.max_inertial_number), jnum(c.simulated_s), c.steps, jnum(c.wall_seconds), jlist(c.sinkage_m), jlist(c.pressure_Pa));
 }
 
+// --plates-only: the plate curves and the Bekker fit (no soil file: c, phi and K need the shear).
+void print_plates_only(const dem::BevameterResult& r, const BevameterOptions& o, const std::string& bed) {
+  const dem::BekkerFit& b = r.bekker;
+  double imax = 0.0;
+  for (const dem::SinkageCurve& p : r.plates) imax = std::max(imax, p.max_inertial_number);
+  if (o.json) {
+    std::string plates;
+    for (std::size_t i = 0; i < r.plates.size(); ++i) plates += (i ? ", " : "") + plate_json(r.plates[i]);
+    fmt::print("{{\"n\": {}, \"n_se\": {}, \"k_c\": {}, \"k_c_se\": {}, \"k_phi\": {}, \"k_phi_se\": {}, "
+               "\"sinkage_speed_m_s\": {}, \"max_inertial_number\": {}, "
+               "\"bekker\": {{\"points\": {}, \"rms_log_residual\": {}, \"r2_log\": {}, \"k\": {}, \"k_se\": {}}}, "
+               "\"plates\": [{}], \"bed\": {{\"particles\": {}, \"surface_z_m\": {}, \"checkpoint\": {}}}, "
+               "\"scale\": {}, \"seed\": {}, \"runs\": {}, \"runs_from_store\": {}, \"seconds\": {}, \"plot\": {}}}\n",
+               jnum(b.n), jnum(b.n_se), jnum(b.k_c), jnum(b.k_c_se), jnum(b.k_phi), jnum(b.k_phi_se),
+               jnum(r.settings.sinkage_speed), jnum(imax), b.points, jnum(b.rms_log_residual), jnum(b.r2_log), jlist(b.k),
+               jlist(b.k_se), plates, r.bed.particles, jnum(r.bed.surface_z_m), json::quote(bed), json::quote(o.scale), o.seed,
+               r.runs, r.runs_from_store, jnum(r.wall_seconds), o.plot.empty() ? std::string("null") : json::quote(o.plot));
+    return;
+  }
+  fmt::print("# dem bevameter --plates-only, {} scale, seed {}: plates at {} m/s (max inertial number {:.2g}); {:.0f} s\n",
+             o.scale, o.seed, r.settings.sinkage_speed, imax, r.wall_seconds);
+  fmt::print("{:>10} {:>10} {:>16} {:>22} {:>8}\n", "plate b", "l [m]", "n (alone)", "k [N/m^(n+2)]", "max I");
+  for (const dem::SinkageCurve& p : r.plates)
+    fmt::print("{:>10} {:>10} {:>7.3f} +- {:<5.3f} {:>11.4g} +- {:<8.2g} {:>8.2g}\n", p.width_m, p.length_m, p.n, p.n_se, p.k,
+               p.k_se, p.max_inertial_number);
+  fmt::print("n     = {:.4f} +- {:.4f}\n", b.n, b.n_se);
+  fmt::print("k_c   = {:.5g} +- {:.3g} N/m^(n+1)\n", b.k_c, b.k_c_se);
+  fmt::print("k_phi = {:.5g} +- {:.3g} N/m^(n+2)   (RMS ln residual {:.3f})\n", b.k_phi, b.k_phi_se, b.rms_log_residual);
+  fmt::print("(no soil file: --plates-only runs no direct shear)\n");
+  if (!o.plot.empty()) fmt::print("wrote {}\n", o.plot);
+}
+
 void run_bevameter_cli(const BevameterOptions& o) {
   check(o);
   const dem::BevameterSettings s = settings_of(o);
@@ -258,8 +309,12 @@ void run_bevameter_cli(const BevameterOptions& o) {
   }, (fs::path(work) / "bevameter_runs").string());
   if (show && tty) fmt::print(stderr, "\r{:100}\r", "");
 
-  write_atomically(o.out, soil_toml(r, o));
   if (!o.plot.empty()) write_plots(o.plot, r, o);
+  if (o.plates_only) {
+    print_plates_only(r, o, bed);
+    return;
+  }
+  write_atomically(o.out, soil_toml(r, o));
   // The file must read as a model (with the bundled slick tire and the seed's contact rule).
   std::string model_error;
   try {
@@ -371,6 +426,9 @@ void setup_dem_bevameter(CLI::App& dem) {
   c->add_option("--plot", o->plot, "PNG of the p-z and tau-j curves with their fits (and F-coulomb.png: the Mohr-Coulomb line)");
   c->add_option("--work", o->work, "Directory of the settled beds and of the finished runs (WORK/bevameter_runs; default: beds/ beside --out); both are reused, so an interrupted test resumes");
   c->add_flag("--speed-check", o->speed_check, "Also push the narrowest plate at half the speed (quasi-static check)");
+  c->add_option("--sinkage-speed", o->sinkage_speed, "The plates' speed, m/s (default: the scale's, 0.05: quasi-static)");
+  c->add_flag("--plates-only", o->plates_only,
+              "Plate sinkage alone (n, k_c, k_phi; no direct shear, no soil file): e.g. at a tire's speed, against the quasi-static plates");
   c->add_flag("--progress", o->progress, "Progress lines on stderr even when it is not a terminal");
   c->callback([o] { run_bevameter_cli(*o); });
 }

@@ -209,8 +209,8 @@ void validate(const BevameterSettings& s) {
   }
   require(wmax >= 1.2 * wmin, "plate widths", wmax / wmin,
           "must span a ratio of at least 1.2 (largest / smallest)");
-  require(finite_positive(s.sinkage_speed) && s.sinkage_speed <= 1.0, "sinkage speed", s.sinkage_speed,
-          "must satisfy 0 < v <= 1 (m/s; quasi-static)");
+  require(finite_positive(s.sinkage_speed) && s.sinkage_speed <= 10.0, "sinkage speed", s.sinkage_speed,
+          "must satisfy 0 < v <= 10 (m/s; quasi-static below about 0.1: see the max inertial number)");
   require(finite_positive(s.max_sinkage) && s.max_sinkage <= 0.5 * b.depth, "max sinkage", s.max_sinkage,
           fmt::format("must satisfy 0 < z <= half the bed depth ({} m)", 0.5 * b.depth));
   require(finite_positive(s.fit_min_sinkage) && s.fit_min_sinkage <= 0.5 * s.max_sinkage, "fit min sinkage",
@@ -935,6 +935,27 @@ auto settings_key(const BevameterSettings& s, std::uint64_t seed) -> std::string
       s.press_speed, s.load_speed, s.hold_time, s.servo_time, s.servo_interval);
 }
 
+// Mohr–Coulomb through the peak strengths, K with τ_max held at them (the model's
+// τ_max = c + σ tan φ is the curve's plateau); the free-asymptote fit is the cross-check.
+void fit_shear(BevameterResult& r) {
+  std::vector<double> sigma;
+  std::vector<double> peak;
+  Matrix peak_cov(r.shears.size(), std::vector<double>(r.shears.size(), 0.0));
+  for (std::size_t i = 0; i < r.shears.size(); ++i) {
+    sigma.push_back(r.shears[i].normal_stress_Pa);
+    peak.push_back(r.shears[i].peak_shear_stress_Pa);
+    peak_cov[i][i] = r.shears[i].peak_se_Pa * r.shears[i].peak_se_Pa;
+  }
+  r.janosi = fit_janosi(r.shears, &peak);
+  r.janosi_free = fit_janosi(r.shears, nullptr);
+  for (std::size_t i = 0; i < r.shears.size(); ++i) {
+    r.shears[i].tau_max_Pa = r.janosi_free.tau_max[i];
+    r.shears[i].tau_max_se_Pa = r.janosi_free.tau_max_se[i];
+  }
+  r.coulomb = fit_coulomb(sigma, peak, peak_cov);
+  r.coulomb_asymptote = fit_coulomb(sigma, r.janosi_free.tau_max, r.janosi_free.tau_max_cov);
+}
+
 }  // namespace
 
 // --- the whole test ------------------------------------------------------------------------------------
@@ -974,8 +995,9 @@ auto run_bevameter(const BevameterSettings& s, std::uint64_t seed, const std::st
   std::vector<Item> items;
   for (std::size_t i = 0; i < s.plate_widths.size(); ++i) items.push_back({0, i, 5.0 * s.plate_widths[i]});
   const std::size_t first_tray = items.size();
-  for (std::size_t i = 0; i < s.normal_stresses.size(); ++i)
-    items.push_back({1, i, 2.0 * s.shear_length + s.shear_travel});
+  if (s.shear)
+    for (std::size_t i = 0; i < s.normal_stresses.size(); ++i)
+      items.push_back({1, i, 2.0 * s.shear_length + s.shear_travel});
   const std::size_t packed = items.size();
   if (s.speed_check) items.push_back({2, narrow, 5.0 * s.plate_widths[narrow]});
   struct Job {
@@ -1012,7 +1034,7 @@ auto run_bevameter(const BevameterSettings& s, std::uint64_t seed, const std::st
   if (s.speed_check) order.push_back(jobs.size() - 1);
   for (std::size_t k = 0; k + (s.speed_check ? 1 : 0) < jobs.size(); ++k) order.push_back(k);
   r.plates.resize(s.plate_widths.size());
-  r.shears.resize(s.normal_stresses.size());
+  r.shears.resize(s.shear ? s.normal_stresses.size() : 0);
   r.runs = jobs.size();
   const int workers = std::min<int>(s.threads, static_cast<int>(jobs.size()));
   const int inner = std::max(1, s.threads / workers);
@@ -1106,24 +1128,7 @@ auto run_bevameter(const BevameterSettings& s, std::uint64_t seed, const std::st
   r.runs_from_store = from_store.load();
 
   r.bekker = fit_bekker(r.plates, s.fit_min_sinkage, s.max_sinkage);
-  // Mohr–Coulomb through the peak strengths, K with τ_max held at them (the model's
-  // τ_max = c + σ tan φ is the curve's plateau); the free-asymptote fit is the cross-check.
-  std::vector<double> sigma;
-  std::vector<double> peak;
-  Matrix peak_cov(r.shears.size(), std::vector<double>(r.shears.size(), 0.0));
-  for (std::size_t i = 0; i < r.shears.size(); ++i) {
-    sigma.push_back(r.shears[i].normal_stress_Pa);
-    peak.push_back(r.shears[i].peak_shear_stress_Pa);
-    peak_cov[i][i] = r.shears[i].peak_se_Pa * r.shears[i].peak_se_Pa;
-  }
-  r.janosi = fit_janosi(r.shears, &peak);
-  r.janosi_free = fit_janosi(r.shears, nullptr);
-  for (std::size_t i = 0; i < r.shears.size(); ++i) {
-    r.shears[i].tau_max_Pa = r.janosi_free.tau_max[i];
-    r.shears[i].tau_max_se_Pa = r.janosi_free.tau_max_se[i];
-  }
-  r.coulomb = fit_coulomb(sigma, peak, peak_cov);
-  r.coulomb_asymptote = fit_coulomb(sigma, r.janosi_free.tau_max, r.janosi_free.tau_max_cov);
+  if (s.shear) fit_shear(r);
   if (s.speed_check) {
     r.speed_checked = true;
     const SinkageCurve& full = r.plates[narrow];

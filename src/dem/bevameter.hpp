@@ -93,6 +93,7 @@ struct BevameterSettings {
   double servo_time = 0.02;         ///< τ_servo, s
   double servo_interval = 5e-4;     ///< s between velocity updates (each costs one force pass)
   bool speed_check = false;         ///< rerun the narrowest plate at half the speed
+  bool shear = true;                ///< run the direct shear (false: the plates alone, no c, φ, K)
   int threads = 1;                  ///< all runs together (split between and inside runs)
 
   static auto smoke() -> BevameterSettings;

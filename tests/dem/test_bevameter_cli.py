@@ -80,8 +80,38 @@ print("smoke bevameter: n %.3f +- %.3f, k_c %.4g +- %.2g, k_phi %.4g +- %.2g, c 
                                       d.get("k_phi", 0), d.get("k_phi_se", 0), d.get("c", 0), d.get("phi_deg", 0),
                                       d.get("phi_se_deg", 0), d.get("K", 0), d.get("K_se", 0), d.get("seconds", 0)))
 
+# --plates-only on the same bed: at the test's own speed the plate runs come from the run store (the
+# same key) and give the same fit; at 2 m/s (the smoke tire's speed) the sand is stiffer (the rate
+# effect: the inertial number rises 40-fold); no soil file either time.
+only = os.path.join(tmp, "plates_only.toml")
+common = ("dem", "bevameter", "--scale", "smoke", "--seed", "3", "--plates-only", "--json", "--out", only,
+          "--work", os.path.join(tmp, "beds"))
+r = run(*common)
+check("plates only exit 0", r.returncode == 0, r.stderr[-2000:])
+q = json.loads(r.stdout) if r.returncode == 0 else {}
+check("plates only: the runs from the store", q.get("runs", 0) >= 1 and q.get("runs_from_store") == q.get("runs"),
+      (q.get("runs"), q.get("runs_from_store")))
+check("plates only: the same fit", q.get("n") == d.get("n") and q.get("k_phi") == d.get("k_phi"), (q.get("n"), d.get("n")))
+check("plates only: no shear keys", "c" not in q and "shears" not in q, sorted(q))
+r = run(*common, "--sinkage-speed", "2", "--plot", os.path.join(tmp, "fast.png"))
+check("fast plates exit 0", r.returncode == 0, r.stderr[-2000:])
+f = json.loads(r.stdout) if r.returncode == 0 else {}
+check("fast plates: the speed", f.get("sinkage_speed_m_s") == 2, f.get("sinkage_speed_m_s"))
+check("fast plates: ran (not stored)", f.get("runs_from_store") == 0, f.get("runs_from_store"))
+check("fast plates: inertial number up > 10x", f.get("max_inertial_number", 0) > 10 * q.get("max_inertial_number", 1),
+      (f.get("max_inertial_number"), q.get("max_inertial_number")))
+k_at = lambda x, b: x["k_c"] / b + x["k_phi"]
+check("fast plates: stiffer at a tire's width (k_c/b + k_phi, b 0.2 m)", f and q and k_at(f, 0.2) > 2 * k_at(q, 0.2),
+      (f.get("k_c"), f.get("k_phi"), q.get("k_c"), q.get("k_phi")))
+check("fast plates: png", os.path.exists(os.path.join(tmp, "fast.png")))
+check("plates only: no soil file", not os.path.exists(only))
+print("plates at 2 m/s: n %.3f, k_c %.4g, k_phi %.4g (quasi-static: n %.3f, k_c %.4g, k_phi %.4g)" %
+      (f.get("n", 0), f.get("k_c", 0), f.get("k_phi", 0), q.get("n", 0), q.get("k_c", 0), q.get("k_phi", 0)))
+
 # Bad options: exit 2, naming the option, its value and the rule.
 for args, option, value in ((["--scale", "huge"], "--scale", "huge"), (["--threads", "0"], "--threads", "0"),
+                            (["--sinkage-speed", "-1"], "--sinkage-speed", "-1"),
+                            (["--sinkage-speed", "50"], "--sinkage-speed", "50"),
                             (["--seed", "-1"], "--seed", "-1"),
                             (["--out", os.path.join(tmp, "missing", "x.toml")], "--out", "missing"),
                             (["--plot", os.path.join(tmp, "missing", "x.png")], "--plot", "missing")):
