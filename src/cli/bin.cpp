@@ -269,7 +269,7 @@ void write_run_plots(const std::string& dir, const std::string& title, const dem
   sv.equal_aspect = true;
   sv.width_px = 1400;
   sv.height_px_per_panel = 520;
-  sv.legend_width = 0.22;
+  sv.legend_width = 0.26;
   plot::write_png(sv, (fs::path(dir) / "side.png").string());
 }
 
