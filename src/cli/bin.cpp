@@ -271,6 +271,46 @@ void write_run_plots(const std::string& dir, const std::string& title, const dem
   sv.height_px_per_panel = 520;
   sv.legend_width = 0.26;
   plot::write_png(sv, (fs::path(dir) / "side.png").string());
+
+  // The grains' paths as the tire passes (seed Figs. 13 and 17), coloured by where they end.
+  if (!r.trajectories.empty()) {
+    plot::Series up{"ends above the surface", {}, {}}, level{"ends on it", {}, {}}, down{"ends below it", {}, {}};
+    up.colour = 1;
+    level.colour = 0;
+    down.colour = 2;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    double xlo = std::numeric_limits<double>::infinity(), xhi = -xlo;
+    for (const dem::Trajectory& p : r.trajectories) {
+      plot::Series& t = p.level > 0 ? up : p.level == 0 ? level : down;
+      for (std::size_t k = 0; k < p.x.size(); ++k) {
+        t.x.push_back(1e3 * p.x[k]);
+        t.y.push_back(1e3 * p.z[k]);
+        xlo = std::min(xlo, p.x[k]);
+        xhi = std::max(xhi, p.x[k]);
+      }
+      t.x.push_back(nan);
+      t.y.push_back(nan);
+    }
+    plot::Series start{"start", {}, {}, true};
+    start.colour = 7;
+    start.marker_scale = 0.35;
+    for (const dem::Trajectory& p : r.trajectories) {
+      start.x.push_back(1e3 * p.x.front());
+      start.y.push_back(1e3 * p.z.front());
+    }
+    plot::Series orig{"original surface", {1e3 * xlo, 1e3 * xhi}, {1e3 * r.surface_z_m, 1e3 * r.surface_z_m}};
+    orig.colour = 7;
+    orig.line_style = 2;
+    plot::Figure tf;
+    tf.title = title + fmt::format(": paths of {} grains near the surface as the tire passes", r.trajectories.size());
+    tf.xlabel = "x [mm] (ground frame; travel to the right)";
+    tf.panels.push_back({"z [mm]", {up, level, down, start, orig}});
+    tf.equal_aspect = true;
+    tf.width_px = 1400;
+    tf.height_px_per_panel = 520;
+    tf.legend_width = 0.28;
+    plot::write_png(tf, (fs::path(dir) / "trajectories.png").string());
+  }
 }
 
 // A stored point's slip is the asked one within 1e-9 (a store of 3 x 0.1 = 0.30000000000000004

@@ -197,6 +197,33 @@ auto run_bin(const BinSettings& s, const TriangleMesh& tire, const SettledBed& b
   std::vector<double> sx, sz, st, ss;
   std::uint64_t k = 0;
   const double cd = s.drive_time_constant > 0.0 ? m / s.drive_time_constant : 0.0;
+  // The grains whose paths are followed: in the mid-plane slab, within 4 grain diameters of the
+  // surface, where the tire passes in its steady phase (0.3 r past its start, 0.3 r short of the
+  // end); by id (the engine may reorder its particles).
+  std::vector<std::uint32_t> followed;
+  {
+    const ParticleStore& p = e.particles();
+    const double x_lo = x_steady + 0.3 * r;
+    const double x_hi = s.end_x - 0.3 * r;
+    std::vector<std::uint32_t> pool;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec3& x = p.position[i];
+      if (std::abs(x.y) <= slab && x.x >= x_lo && x.x <= x_hi && x.z >= res.surface_z_m - 4.0 * grain) pool.push_back(e.ids()[i]);
+    }
+    std::sort(pool.begin(), pool.end());
+    const std::size_t keep = std::min<std::size_t>(pool.size(), 400);
+    for (std::size_t q = 0; q < keep; ++q) followed.push_back(pool[q * pool.size() / keep]);
+    res.trajectories.resize(followed.size());
+  }
+  auto follow = [&] {
+    const ParticleStore& p = e.particles();
+    for (std::size_t q = 0; q < followed.size(); ++q) {
+      const Vec3& x = p.position[e.index_of(followed[q])];
+      res.trajectories[q].x.push_back(x.x);
+      res.trajectories[q].z.push_back(x.z);
+    }
+  };
+  follow();
   e.set_mesh_motion(tm, {s.speed, 0.0, vz}, {0.0, omega, 0.0});
   while (e.mesh(tm).point.x < s.end_x) {
     e.step(dt);
@@ -204,6 +231,7 @@ auto run_bin(const BinSettings& s, const TriangleMesh& tire, const SettledBed& b
     vz += dt * (l.force.z - W - cd * vz) / m;
     e.set_mesh_motion(tm, {s.speed, 0.0, vz}, {0.0, omega, 0.0});
     const MeshWall& w = e.mesh(tm);
+    if (e.steps() % flow_every == 0) follow();
     const bool steady = w.point.x >= x_steady;
     if (steady) {
       if (steady_steps == 0) res.t_steady_s = e.time() - t0;
@@ -264,6 +292,13 @@ auto run_bin(const BinSettings& s, const TriangleMesh& tire, const SettledBed& b
     if (std::abs(x.y) > slab) continue;
     const int level = x.z + p.radius[i] > zs + grain ? 1 : x.z > zs - grain ? 0 : -1;
     res.side.push_back({x.x, x.z, level});
+  }
+  for (std::size_t q = 0; q < followed.size(); ++q) {
+    const std::size_t i = e.index_of(followed[q]);
+    const Vec3& x = p.position[i];
+    res.trajectories[q].x.push_back(x.x);
+    res.trajectories[q].z.push_back(x.z);
+    res.trajectories[q].level = x.z + p.radius[i] > zs + grain ? 1 : x.z > zs - grain ? 0 : -1;
   }
   res.final_particles = p;
   res.final_ids.assign(e.ids().begin(), e.ids().end());

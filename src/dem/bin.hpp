@@ -89,6 +89,14 @@ struct SidePoint {
   int level = 0;
 };
 
+/// The path of a grain near the surface that the tire passes over in the steady phase (mid-plane
+/// slab, ground frame, every 2 ms of the drive), with its final level as SidePoint::level: the
+/// trajectory picture of the seed's Figs. 13 and 17.
+struct Trajectory {
+  std::vector<double> x, z;
+  int level = 0;
+};
+
 struct BinResult {
   double drawbar_pull_N = 0.0, drawbar_pull_sd_N = 0.0;
   double vertical_force_N = 0.0, vertical_force_sd_N = 0.0;
@@ -109,6 +117,7 @@ struct BinResult {
   std::vector<BinSample> series;
   FlowField flow;
   std::vector<SidePoint> side;
+  std::vector<Trajectory> trajectories;  ///< up to 400, spread evenly over the chosen grains
   ParticleStore final_particles;  ///< for VTK
   std::vector<std::uint32_t> final_ids;
   TriangleMesh final_tire;         ///< the tire at its final pose, m

@@ -179,8 +179,23 @@ void write_png(const Figure& fig, const std::string& path) {
         plssym(0.0, ser.marker_scale);
         plpoin(static_cast<PLINT>(xs.size()), xs.data(), ys.data(), 4);
         plssym(0.0, 1.0);
-      } else if (xs.size() > 1) {
-        plline(static_cast<PLINT>(xs.size()), xs.data(), ys.data());
+      } else {
+        // a line, broken where a point is not finite (NaN separates the paths of one series)
+        std::vector<PLFLT> rx, ry;
+        auto flush = [&] {
+          if (rx.size() > 1) plline(static_cast<PLINT>(rx.size()), rx.data(), ry.data());
+          rx.clear();
+          ry.clear();
+        };
+        for (std::size_t i = 0; i < std::min(ser.x.size(), ser.y.size()); ++i) {
+          if (std::isfinite(ser.x[i]) && std::isfinite(ser.y[i])) {
+            rx.push_back(ser.x[i]);
+            ry.push_back(ser.y[i]);
+          } else {
+            flush();
+          }
+        }
+        flush();
       }
       pllsty(1);
       opt.push_back(ser.bars ? PL_LEGEND_COLOR_BOX : ser.points ? PL_LEGEND_SYMBOL : PL_LEGEND_LINE);

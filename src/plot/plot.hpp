@@ -6,7 +6,7 @@
 
 namespace terra::plot {
 
-/// One line: a label for the legend, and its points.
+/// One line: a label for the legend, and its points (a NaN breaks the line: one series, many paths).
 struct Series {
   std::string label;
   std::vector<double> x, y;

@@ -61,7 +61,7 @@ if len(pts) == 2:
 for f in ("points.csv", "sweep.csv", "sweep.png", "series_slip0.000_seed1.csv", "series_slip0.300_seed1.csv"):
     check("sweep wrote " + f, os.path.exists(os.path.join(out, f)), os.listdir(out) if os.path.isdir(out) else out)
 for point in ("slip0.000_seed1", "slip0.300_seed1"):  # each point's figures and flow field
-    for f in ("force.png", "sinkage.png", "flow.png", "flow.vtk", "side.png"):
+    for f in ("force.png", "sinkage.png", "flow.png", "flow.vtk", "side.png", "trajectories.png"):
         path = os.path.join(out, point, f)
         check("sweep wrote %s/%s" % (point, f), os.path.exists(path) and os.path.getsize(path) > 500, path)
 check("no partial series left", not any(f.endswith(".part") or f.endswith(".tmp") for f in os.listdir(out)))
@@ -85,7 +85,7 @@ check("bin with an STL tire exit 0", r.returncode == 0, r.stderr)
 d = json.loads(r.stdout) if r.returncode == 0 else {}
 for key in ("drawbar_pull_N", "drawbar_pull_N_sd", "vertical_force_N", "torque_Nm", "sinkage_m", "sinkage_m_sd", "runs"):
     check("bin key " + key, key in d, sorted(d))
-for f in ("force.png", "sinkage.png", "flow.png", "flow.vtk", "side.png", "final.vtk", "tire_final.stl",
+for f in ("force.png", "sinkage.png", "flow.png", "flow.vtk", "side.png", "trajectories.png", "final.vtk", "tire_final.stl",
           "series_slip0.300_seed1.csv"):
     check("bin wrote " + f, os.path.exists(os.path.join(one, f)) and os.path.getsize(os.path.join(one, f)) > 200, f)
 with open(os.path.join(one, "series_slip0.300_seed1.csv")) as f:
