@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # The default-scale soil-bin experiment of issue 6 (README "DEM soil bin"): both tires swept over
-# 0-60 % slip on bed seed 1; the 30 % point repeated on beds 2 and 3 (mean +- sd over seeds); the
-# model on the virtual bevameter's soil of the same sand beside the sweeps (terra compare); each
-# sweep diagnosed against that model (terra diagnose). Writes validation/dem/bin/default/.
+# 0-60 % slip on bed seed 1; the 30 % point repeated on beds 2 and 3 (mean +- sd over seeds); a run
+# of each tire at 30 % with every figure; the model on the virtual bevameter's soil of the same sand
+# beside the sweeps (terra compare; also with the plates' law at 1 m/s); each sweep diagnosed
+# against that model (terra diagnose). Writes validation/dem/bin/default/.
 #   bash validation/dem/bin/run.sh [TERRA] [WORK]
 # WORK (default /tmp/terra_bin_default) keeps the settled beds and the sweeps' point stores: a rerun,
 # or a run after an interruption, computes only what is missing. About 10 min a point on one core
-# of this 2-core machine: 14 sweep points + 4 repeats + 2 beds, about 2 h on 2 threads.
+# of this 2-core machine: 14 sweep points + 4 repeats + 2 runs + 2 beds, about 2 h on 2 threads.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 terra=$(realpath "${1:-build/terra}")
@@ -32,9 +33,17 @@ for t in slick treaded; do
     cp "$work/$t/slip0.300_seed$s"/*.png "$out/$t/slip0.300_seed$s/"
   done
 done
+# One run of each tire at 30 % on bed 1 with every figure (flow field, side view, grain paths) and the VTK files.
+for t in slick treaded; do
+  "$terra" dem bin --scale default --tire $t --slip 0.3 --out "$work/bin_$t" --work "$work/beds" --json > "$out/$t/bin_slip0.3.json"
+  mkdir -p "$out/$t/slip0.300_seed1"
+  cp "$work/bin_$t"/*.png "$work/bin_$t/flow.vtk" "$out/$t/slip0.300_seed1/"
+done
 cd "$out"
 "$terra" compare --dem slick=slick/sweep.csv --dem treaded=treaded/sweep.csv --soil "$soil" \
   --plot compare.png --csv compare.csv | tee compare.txt
+"$terra" compare --dem slick=slick/sweep.csv --dem treaded=treaded/sweep.csv --soil "${soil%.toml}_plates1.toml" \
+  --plot compare_plates1.png --csv compare_plates1.csv | tee compare_plates1.txt
 for t in slick treaded; do
   "$terra" diagnose --data ${t}_data.csv --model "$soil" "$models/wheels/205_55_R16_$t.toml" \
     "$models/contact/seed_paper.toml" --fit k_phi --folds 3 --plot diagnose_$t.png --out-model diagnose_${t}_fitted.toml \
