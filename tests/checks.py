@@ -25,3 +25,23 @@ def check(name, cond, detail=""):
 def finish(extra=""):
     print("%d passed, %d failed%s" % (passed, failed, " (%s)" % extra if extra else ""), flush=True)
     sys.exit(1 if failed else 0)
+
+
+def kill_when(argv, ready, rng, max_delay, poll=0.02, timeout=600):
+    """Start argv, wait until ready() holds (or the process ends, or timeout s pass), sleep a random
+    delay in [0, max_delay] s drawn from rng, and SIGKILL the process if it is still running.
+    Returns (killed, delay)."""
+    import signal
+    import subprocess
+    import time
+    p = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    t0 = time.time()
+    while time.time() - t0 < timeout and p.poll() is None and not ready():
+        time.sleep(poll)
+    delay = rng.uniform(0.0, max_delay)
+    time.sleep(delay)
+    killed = p.poll() is None
+    if killed:
+        p.send_signal(signal.SIGKILL)
+    p.communicate()
+    return killed, delay

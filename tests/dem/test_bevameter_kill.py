@@ -18,14 +18,12 @@ import json
 import os
 import random
 import shutil
-import signal
 import subprocess
 import sys
 import tempfile
-import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from checks import check, finish  # noqa: E402
+from checks import check, finish, kill_when  # noqa: E402
 
 TERRA = sys.argv[1]
 
@@ -82,16 +80,7 @@ for f in os.listdir(os.path.join(a, "beds")):
         shutil.copy(os.path.join(a, "beds", f), os.path.join(b, "beds", f))
 seed = int(os.environ.get("TERRA_KILL_SEED", str(random.randrange(1 << 30))))
 rng = random.Random(seed)
-p = subprocess.Popen(args(b), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-t0 = time.time()
-while time.time() - t0 < 600 and p.poll() is None and not run_files(b):
-    time.sleep(0.02)
-delay = rng.uniform(0.0, 1.5)
-time.sleep(delay)
-killed = p.poll() is None
-if killed:
-    p.send_signal(signal.SIGKILL)
-p.communicate()
+killed, delay = kill_when(args(b), lambda: bool(run_files(b)), rng, 1.5)
 at_kill = run_files(b)
 print("kill seed %d: killed %s %.2f s after the first stored run; %d of %d runs stored" % (seed, killed, delay, len(at_kill),
                                                                                       runs), flush=True)

@@ -15,14 +15,12 @@ The environment variable TERRA_KILL_SEED fixes the random kill moment (it is pri
 import json
 import os
 import random
-import signal
 import subprocess
 import sys
 import tempfile
-import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from checks import check, finish  # noqa: E402
+from checks import check, finish, kill_when  # noqa: E402
 
 TERRA = sys.argv[1]
 
@@ -52,16 +50,7 @@ seed = int(os.environ.get("TERRA_KILL_SEED", str(random.randrange(1 << 30))))
 rng = random.Random(seed)
 b = os.path.join(tmp, "B")
 store = os.path.join(b, "points.csv")
-p = subprocess.Popen(args(b), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-t0 = time.time()
-while time.time() - t0 < 600 and p.poll() is None and len(rows(store)[0]) < 1:
-    time.sleep(0.05)
-delay = rng.uniform(0.0, 4.0)
-time.sleep(delay)
-killed = p.poll() is None
-if killed:
-    p.send_signal(signal.SIGKILL)
-p.wait()
+killed, delay = kill_when(args(b), lambda: len(rows(store)[0]) >= 1, rng, 4.0, poll=0.05)
 at_kill, torn = rows(store)
 print("kill seed %d: killed %s after the first point + %.2f s; %d points stored, torn tail %r" %
       (seed, killed, delay, len(at_kill), torn[:40]), flush=True)
