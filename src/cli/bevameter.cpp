@@ -140,6 +140,12 @@ auto soil_toml(const dem::BevameterResult& r, const BevameterOptions& o) -> std:
   return t;
 }
 
+auto max_inertial_number(const dem::BevameterResult& r) -> double {
+  double imax = 0.0;
+  for (const dem::SinkageCurve& p : r.plates) imax = std::max(imax, p.max_inertial_number);
+  return imax;
+}
+
 void write_plots(const std::string& path, const dem::BevameterResult& r, const BevameterOptions& o) {
   // p–z and τ–j (both against mm), stacked.
   plot::Panel pz{"pressure p [kPa]", {}};
@@ -185,10 +191,8 @@ void write_plots(const std::string& path, const dem::BevameterResult& r, const B
   }
   plot::Figure fig;
   if (o.plates_only) {
-    double imax = 0.0;
-    for (const dem::SinkageCurve& c : r.plates) imax = std::max(imax, c.max_inertial_number);
     fig.title = fmt::format("{}, seed {}, plates at {} m/s (max inertial number {:.2g}): n {:.3f}, k_c {:.3g}, k_phi {:.3g}",
-                            o.scale, o.seed, r.settings.sinkage_speed, imax, r.bekker.n, r.bekker.k_c, r.bekker.k_phi);
+                            o.scale, o.seed, r.settings.sinkage_speed, max_inertial_number(r), r.bekker.n, r.bekker.k_c, r.bekker.k_phi);
     fig.xlabel = "sinkage z [mm]";
     fig.panels = {std::move(pz)};
     fig.width_px = 1200;
@@ -247,11 +251,23 @@ auto plate_json(const dem::SinkageCurve& c) -> std::string {
       jnum(c.max_inertial_number), jnum(c.simulated_s), c.steps, jnum(c.wall_seconds), jlist(c.sinkage_m), jlist(c.pressure_Pa));
 }
 
+// The text table of the plates, and the lines of the joint Bekker fit (both outputs).
+void print_plate_table(const dem::BevameterResult& r) {
+  fmt::print("{:>10} {:>10} {:>16} {:>22} {:>8}\n", "plate b", "l [m]", "n (alone)", "k [N/m^(n+2)]", "max I");
+  for (const dem::SinkageCurve& p : r.plates)
+    fmt::print("{:>10} {:>10} {:>7.3f} +- {:<5.3f} {:>11.4g} +- {:<8.2g} {:>8.2g}\n", p.width_m, p.length_m, p.n, p.n_se, p.k,
+               p.k_se, p.max_inertial_number);
+}
+void print_bekker(const dem::BekkerFit& b) {
+  fmt::print("n     = {:.4f} +- {:.4f}\n", b.n, b.n_se);
+  fmt::print("k_c   = {:.5g} +- {:.3g} N/m^(n+1)\n", b.k_c, b.k_c_se);
+  fmt::print("k_phi = {:.5g} +- {:.3g} N/m^(n+2)   (RMS ln residual {:.3f})\n", b.k_phi, b.k_phi_se, b.rms_log_residual);
+}
+
 // --plates-only: the plate curves and the Bekker fit (no soil file: c, phi and K need the shear).
 void print_plates_only(const dem::BevameterResult& r, const BevameterOptions& o, const std::string& bed) {
   const dem::BekkerFit& b = r.bekker;
-  double imax = 0.0;
-  for (const dem::SinkageCurve& p : r.plates) imax = std::max(imax, p.max_inertial_number);
+  const double imax = max_inertial_number(r);
   if (o.json) {
     std::string plates;
     for (std::size_t i = 0; i < r.plates.size(); ++i) plates += (i ? ", " : "") + plate_json(r.plates[i]);
@@ -268,13 +284,8 @@ void print_plates_only(const dem::BevameterResult& r, const BevameterOptions& o,
   }
   fmt::print("# dem bevameter --plates-only, {} scale, seed {}: plates at {} m/s (max inertial number {:.2g}); {:.0f} s\n",
              o.scale, o.seed, r.settings.sinkage_speed, imax, r.wall_seconds);
-  fmt::print("{:>10} {:>10} {:>16} {:>22} {:>8}\n", "plate b", "l [m]", "n (alone)", "k [N/m^(n+2)]", "max I");
-  for (const dem::SinkageCurve& p : r.plates)
-    fmt::print("{:>10} {:>10} {:>7.3f} +- {:<5.3f} {:>11.4g} +- {:<8.2g} {:>8.2g}\n", p.width_m, p.length_m, p.n, p.n_se, p.k,
-               p.k_se, p.max_inertial_number);
-  fmt::print("n     = {:.4f} +- {:.4f}\n", b.n, b.n_se);
-  fmt::print("k_c   = {:.5g} +- {:.3g} N/m^(n+1)\n", b.k_c, b.k_c_se);
-  fmt::print("k_phi = {:.5g} +- {:.3g} N/m^(n+2)   (RMS ln residual {:.3f})\n", b.k_phi, b.k_phi_se, b.rms_log_residual);
+  print_plate_table(r);
+  print_bekker(r.bekker);
   fmt::print("(no soil file: --plates-only runs no direct shear)\n");
   if (!o.plot.empty()) fmt::print("wrote {}\n", o.plot);
 }
@@ -383,19 +394,14 @@ void run_bevameter_cli(const BevameterOptions& o) {
   } else {
     fmt::print("# dem bevameter, {} scale, seed {}: {} spheres of R {} mm, surface {:.4f} m; {:.0f} s\n", o.scale, o.seed,
                r.bed.particles, 1e3 * s.bed.radius, r.bed.surface_z_m, r.wall_seconds);
-    fmt::print("{:>10} {:>10} {:>16} {:>22} {:>8}\n", "plate b", "l [m]", "n (alone)", "k [N/m^(n+2)]", "max I");
-    for (const dem::SinkageCurve& p : r.plates)
-      fmt::print("{:>10} {:>10} {:>7.3f} +- {:<5.3f} {:>11.4g} +- {:<8.2g} {:>8.2g}\n", p.width_m, p.length_m, p.n, p.n_se,
-                 p.k, p.k_se, p.max_inertial_number);
+    print_plate_table(r);
     fmt::print("{:>12} {:>12} {:>20} {:>10} {:>12} {:>10} {:>10}\n", "sigma [Pa]", "measured", "peak tau [Pa]", "at j [mm]",
                "asymptote", "front", "sides");
     for (const dem::ShearCurve& h : r.shears)
       fmt::print("{:>12.4g} {:>12.4g} {:>10.4g} +- {:<6.2g} {:>10.1f} {:>12.4g} {:>10.3f} {:>10.3f}\n", h.target_normal_stress_Pa,
                  h.normal_stress_Pa, h.peak_shear_stress_Pa, h.peak_se_Pa, 1e3 * h.peak_displacement_m, h.tau_max_Pa,
                  h.bulldozing_fraction, h.side_fraction);
-    fmt::print("n     = {:.4f} +- {:.4f}\n", b.n, b.n_se);
-    fmt::print("k_c   = {:.5g} +- {:.3g} N/m^(n+1)\n", b.k_c, b.k_c_se);
-    fmt::print("k_phi = {:.5g} +- {:.3g} N/m^(n+2)   (RMS ln residual {:.3f})\n", b.k_phi, b.k_phi_se, b.rms_log_residual);
+    print_bekker(b);
     if (c.c_on_bound) fmt::print("c     = 0 (held: the free intercept is {:.4g} Pa)\n", c.c_free);
     else fmt::print("c     = {:.4g} +- {:.3g} Pa\n", c.c, c.c_se);
     fmt::print("phi   = {:.2f} +- {:.2f} deg   (through the Janosi asymptotes: c {:.4g} Pa, phi {:.2f} deg)\n", c.phi_deg,

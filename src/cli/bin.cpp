@@ -217,7 +217,7 @@ void write_run_plots(const std::string& dir, const std::string& title, const dem
   rim.colour = 1;
   const double zc = r.reference_z_m - r.sinkage_m;
   const double rr = r.reference_z_m - r.surface_z_m;
-  const double ztop = (fl.nz * fl.cell);  // the field's top (a quarter radius above the surface)
+  const double ztop = fl.nz * fl.cell;  // the field's top (a quarter radius above the surface)
   for (int k = 0; k <= 180; ++k) {
     const double a = std::numbers::pi * (1.0 + k / 180.0);
     if (zc + rr * std::sin(a) > ztop) continue;  // the part of the rim in the field's window
@@ -278,6 +278,9 @@ void write_run_plots(const std::string& dir, const std::string& title, const dem
     up.colour = 1;
     level.colour = 0;
     down.colour = 2;
+    plot::Series start{"start", {}, {}, true};
+    start.colour = 7;
+    start.marker_scale = 0.35;
     const double nan = std::numeric_limits<double>::quiet_NaN();
     double xlo = std::numeric_limits<double>::infinity(), xhi = -xlo;
     for (const dem::Trajectory& p : r.trajectories) {
@@ -288,13 +291,8 @@ void write_run_plots(const std::string& dir, const std::string& title, const dem
         xlo = std::min(xlo, p.x[k]);
         xhi = std::max(xhi, p.x[k]);
       }
-      t.x.push_back(nan);
+      t.x.push_back(nan);  // a break between paths
       t.y.push_back(nan);
-    }
-    plot::Series start{"start", {}, {}, true};
-    start.colour = 7;
-    start.marker_scale = 0.35;
-    for (const dem::Trajectory& p : r.trajectories) {
       start.x.push_back(1e3 * p.x.front());
       start.y.push_back(1e3 * p.z.front());
     }

@@ -922,6 +922,26 @@ auto read_curve(const std::string& text, std::size_t& at, const char* kind, Curv
   return ok;
 }
 
+// A stored run: the key line, `count` curves of `kind`, "end". Throws terra::error(bad_input)
+// naming the file when it is another run's or not a run file.
+template <class Curve>
+void read_run(const std::string& file, const std::string& key, std::size_t count, std::vector<Curve>& curves, const char* kind) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  const std::string key_line = "# key: " + key + "\n";
+  if (!in || text.compare(0, key_line.size(), key_line) != 0)
+    raise_field("bevameter run key", text.substr(0, std::min<std::size_t>(text.find('\n'), 200)),
+                "must name this run's settings, bed and items (delete the file to rerun the run)", file);
+  std::size_t at = key_line.size();
+  std::string why;
+  bool ok = true;
+  for (std::size_t q = 0; q < count && ok; ++q) ok = read_curve(text, at, kind, curves.emplace_back(), why);
+  if (ok && text.compare(at, std::string::npos, "end\n") != 0) ok = false, why = "expected 'end' after the curves";
+  if (!ok) raise_field("bevameter run", why, "must be a run file written by terra (delete it to rerun the run)", file);
+}
+
 // Every setting the runs depend on (not the threads: a run is bit-identical for any count).
 auto settings_key(const BevameterSettings& s, std::uint64_t seed) -> std::string {
   std::string widths, stresses;
@@ -1069,22 +1089,8 @@ auto run_bevameter(const BevameterSettings& s, std::uint64_t seed, const std::st
         std::vector<SinkageCurve> plate_curves;
         bool stored = false;
         if (!file.empty() && std::filesystem::exists(file)) {
-          std::ifstream in(file, std::ios::binary);
-          std::ostringstream ss;
-          ss << in.rdbuf();
-          const std::string text = ss.str();
-          const std::string key_line = "# key: " + key + "\n";
-          if (!in || text.compare(0, key_line.size(), key_line) != 0)
-            raise_field("bevameter run key", text.substr(0, std::min<std::size_t>(text.find('\n'), 200)),
-                        "must name this run's settings, bed and items (delete the file to rerun the run)", file);
-          std::size_t at = key_line.size();
-          std::string why;
-          bool ok = true;
-          for (std::size_t q = 0; q < j.items.size() && ok; ++q)
-            ok = trays ? read_curve(text, at, "shear", shear_curves.emplace_back(), why)
-                       : read_curve(text, at, "plate", plate_curves.emplace_back(), why);
-          if (ok && text.compare(at, std::string::npos, "end\n") != 0) ok = false, why = "expected 'end' after the curves";
-          if (!ok) raise_field("bevameter run", why, "must be a run file written by terra (delete it to rerun the run)", file);
+          if (trays) read_run(file, key, j.items.size(), shear_curves, "shear");
+          else read_run(file, key, j.items.size(), plate_curves, "plate");
           stored = true;
         } else if (trays) {
           std::vector<ShearSpec> specs;

@@ -293,12 +293,10 @@ auto run_bin(const BinSettings& s, const TriangleMesh& tire, const SettledBed& b
     const int level = x.z + p.radius[i] > zs + grain ? 1 : x.z > zs - grain ? 0 : -1;
     res.side.push_back({x.x, x.z, level});
   }
+  follow();  // the last point of each path, and where it ends
   for (std::size_t q = 0; q < followed.size(); ++q) {
     const std::size_t i = e.index_of(followed[q]);
-    const Vec3& x = p.position[i];
-    res.trajectories[q].x.push_back(x.x);
-    res.trajectories[q].z.push_back(x.z);
-    res.trajectories[q].level = x.z + p.radius[i] > zs + grain ? 1 : x.z > zs - grain ? 0 : -1;
+    res.trajectories[q].level = p.position[i].z + p.radius[i] > zs + grain ? 1 : p.position[i].z > zs - grain ? 0 : -1;
   }
   res.final_particles = p;
   res.final_ids.assign(e.ids().begin(), e.ids().end());
