@@ -18,20 +18,32 @@ add_executable(terra_tests
   $<TARGET_OBJECTS:terra_catch_main>)
 target_link_libraries(terra_tests PRIVATE terra_model terra_autodiff terra_reference terra_io terra_diagnose
                                           Catch2::Catch2 fmt::fmt Boost::boost)
-target_compile_definitions(terra_tests PRIVATE TERRA_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
-                                               TERRA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+target_compile_definitions(terra_tests PRIVATE TERRA_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 catch_discover_tests(terra_tests TEST_PREFIX "unit: " PROPERTIES TIMEOUT 600)
 
-# The command line's contract (MODEL.md §10), and the independent reference cases of ../shared.
+# The command line's contract (models/MODEL.md §10), and the independent reference cases
+# (tests/reference: the repository's copy of the cases and its own checker).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 if(TARGET terra_cli)
   add_test(NAME "cli: contract" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py
                                         $<TARGET_FILE:terra_cli> ${PROJECT_SOURCE_DIR}/models)
-  add_test(NAME "cli: reference cases (shared/checks/model_cases.py)"
-           COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/../shared/checks/model_cases.py
-                   --terra $<TARGET_FILE:terra_cli>)
-  set_tests_properties("cli: reference cases (shared/checks/model_cases.py)" PROPERTIES PASS_REGULAR_EXPRESSION
-                                                                                     " 0 failed")
+  # Passes on the checker's exit status alone (0: every one of the >= 80 cases within tolerance).
+  add_test(NAME "reference: model cases" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/reference/test_model_cases.py
+                                                 $<TARGET_FILE:terra_cli> --min-cases 80)
+  # An extra check where the project sits beside a ../shared with its own checker of the same
+  # cases: that checker must pass too, on a CSV equal to the repository's copy. Registered only
+  # where it exists (said at configure time), never counted as passed when it is absent.
+  set(_shared_checker ${PROJECT_SOURCE_DIR}/../shared/checks/model_cases.py)
+  if(EXISTS ${_shared_checker})
+    add_test(NAME "reference: model cases (../shared/checks/model_cases.py)"
+             COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/reference/test_model_cases.py
+                     $<TARGET_FILE:terra_cli> --min-cases 80 --external ${_shared_checker}
+                     --compare-cases ${CMAKE_CURRENT_SOURCE_DIR}/reference/model_cases.csv)
+    message(STATUS "terra: ${_shared_checker} found: ctest also runs it (an extra check)")
+  else()
+    message(STATUS "terra: no ../shared/checks/model_cases.py beside the source: its extra check is not "
+                   "registered (the repository's reference cases still run)")
+  endif()
   add_test(NAME "cli: launch" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_launch.py
                                $<TARGET_FILE:terra_cli>)
   add_test(NAME "cli: compare" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_compare.py

@@ -18,6 +18,7 @@
 #include "plot.hpp"
 #include "terra/bekker/equilibrium.hpp"
 #include "terra/core/error.hpp"
+#include "terra/io/sweep_csv.hpp"
 
 namespace terra::cli {
 namespace {
@@ -35,61 +36,13 @@ struct CompareOptions {
   bool json = false;
 };
 
-// One DEM point of a sweep.csv.
-struct DemPoint {
-  double slip = 0.0;
-  double v[3] = {};   // drawbar pull N, torque N m, sinkage m
-  double sd[3] = {};
-};
+// One DEM point of a sweep.csv (terra/io/sweep_csv.hpp).
+using DemPoint = io::SweepPoint;
 
 auto split_pair(const std::string& s, const char* option) -> std::pair<std::string, std::string> {
   const auto eq = s.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == s.size()) raise_field(option, s, "must be NAME=FILE");
   return {s.substr(0, eq), s.substr(eq + 1)};
-}
-
-auto read_sweep(const std::string& path) -> std::vector<DemPoint> {
-  std::ifstream f(path);
-  if (!f) raise(errc::io, fmt::format("{}: cannot open the DEM sweep (terra dem sweep's sweep.csv)", path));
-  std::string line;
-  std::getline(f, line);
-  std::vector<std::string> cols;
-  {
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
-  }
-  auto col = [&](const std::string& name) -> std::size_t {
-    for (std::size_t k = 0; k < cols.size(); ++k)
-      if (cols[k] == name) return k;
-    raise_field("header", line.substr(0, 120), fmt::format("must have a column '{}' (terra dem sweep's sweep.csv)", name), path);
-  };
-  const std::size_t ci = col("slip");
-  const std::size_t c[3] = {col("drawbar_pull_N"), col("torque_Nm"), col("sinkage_m")};
-  const std::size_t s[3] = {col("drawbar_pull_N_sd"), col("torque_Nm_sd"), col("sinkage_m_sd")};
-  std::vector<DemPoint> out;
-  for (int no = 2; std::getline(f, line); ++no) {
-    if (line.empty()) continue;
-    std::vector<double> v;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) {
-      char* end = nullptr;
-      const double x = std::strtod(cell.c_str(), &end);
-      if (end == cell.c_str() || *end != '\0' || !std::isfinite(x))
-        raise_field(fmt::format("line {}", no), fmt::format("'{}'", cell), "must be a finite number", path);
-      v.push_back(x);
-    }
-    if (v.size() != cols.size())
-      raise_field(fmt::format("line {}", no), fmt::format("{} values", v.size()), fmt::format("must have {}", cols.size()), path);
-    DemPoint p;
-    p.slip = v[ci];
-    for (int q = 0; q < 3; ++q) {
-      p.v[q] = v[c[q]];
-      p.sd[q] = v[s[q]];
-    }
-    out.push_back(p);
-  }
-  if (out.empty()) raise_field("rows", "0", "a DEM sweep needs at least one point", path);
-  return out;
 }
 
 void run_compare(const CompareOptions& o) {
@@ -112,7 +65,7 @@ void run_compare(const CompareOptions& o) {
       const auto [wn, wf] = split_pair(w, "--wheel");
       if (wn == name) wheel = wf;
     }
-    Tire t{name, read_sweep(file), {}, {}, {}};
+    Tire t{name, io::read_sweep_csv(file), {}, {}, {}};
     const io::ModelSpec spec = io::load_model({o.soil, wheel, contact}, o.overrides);
     t.description = describe(spec);
     for (const DemPoint& p : t.dem) {

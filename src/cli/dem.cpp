@@ -497,7 +497,7 @@ void setup_dem(CLI::App& app) {
   auto b = std::make_shared<BenchOptions>();
   CLI::App* bc = dem->add_subcommand(
       "bench", "Run the many-sphere engine on a settled bed (LAMMPS data file) and print particle-steps per second");
-  bc->add_option("--data", b->data, "LAMMPS data file, atom_style sphere (../shared/bench/dem/settled.data)")->required();
+  bc->add_option("--data", b->data, "LAMMPS data file, atom_style sphere (validation/dem/bench/settled.data)")->required();
   bc->add_option("--steps", b->steps, "Time steps")->capture_default_str();
   bc->add_option("--threads", b->threads, "OpenMP threads")->capture_default_str();
   bc->add_option("--dt", b->dt, "Time step, s")->capture_default_str();

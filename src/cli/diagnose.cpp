@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "common/batch_header.hpp"
 #include "common/hash.hpp"
 #include "common/json.hpp"
 #include "common.hpp"
@@ -385,9 +386,7 @@ void run_batch(const DiagnoseCli& o) {
       {"alpha", fmt::format("{}", o.alpha)},
       {"folds", fmt::format("{}", o.folds)},
   };
-  std::string header = "{\"terra_diagnose_batch\": 1";
-  for (const auto& [k, v] : settings) header += fmt::format(",\n {}: {}", json::quote(k), json::quote(v));
-  header += "}\n";
+  const std::string header = batch::header(settings);
   const fs::path dir(o.batch);
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -395,20 +394,7 @@ void run_batch(const DiagnoseCli& o) {
   const fs::path header_path = dir / "batch.json";
   if (fs::exists(header_path)) {
     const std::string there = read_file_text(header_path.string());
-    if (there != header) {
-      std::string what = "the header is not a diagnose batch's";
-      for (const auto& [k, v] : settings) {
-        const std::string line = fmt::format("{}: {}", json::quote(k), json::quote(v));
-        if (there.find(line) == std::string::npos) {
-          const std::string key = json::quote(k) + ": ";
-          const std::size_t at = there.find(key);
-          const std::size_t end = at == std::string::npos ? at : there.find_first_of(",}\n", at + key.size());
-          what = fmt::format("setting '{}' is {} there, {} now", k,
-                             at == std::string::npos ? std::string("(absent)") : there.substr(at + key.size(), end - at - key.size()),
-                             json::quote(v));
-          break;
-        }
-      }
+    if (const std::string what = batch::difference(there, settings); !what.empty()) {
       raise_field("--batch", o.batch,
                   fmt::format("holds the results of another batch ({}; {}): use another directory or remove it", what,
                               header_path.string()));

@@ -897,6 +897,14 @@ auto read_curve(const std::string& text, std::size_t& at, const char* kind, Curv
       char* end = nullptr;
       const double x = std::strtod(p + 1, &end);
       if (end == p + 1) break;
+      // "nan", "inf", 1e999: never a finished run's value, but for the two fractions that the run
+      // writes as NaN when the tray's body carried no load (run_shears)
+      const bool may_be_nan = head == "bulldozing_fraction" || head == "side_fraction";
+      if (!std::isfinite(x) && !(may_be_nan && std::isnan(x))) {
+        why = fmt::format("field '{}': '{}' is not a finite number", name, std::string(p + 1, static_cast<const char*>(end)).substr(0, 40));
+        ok = false;
+        return;
+      }
       values.push_back(x);
       p = end;
     }
@@ -925,13 +933,10 @@ auto read_curve(const std::string& text, std::size_t& at, const char* kind, Curv
 // A stored run: the key line, `count` curves of `kind`, "end". Throws terra::error(bad_input)
 // naming the file when it is another run's or not a run file.
 template <class Curve>
-void read_run(const std::string& file, const std::string& key, std::size_t count, std::vector<Curve>& curves, const char* kind) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+void parse_run(const std::string& text, bool readable, const std::string& file, const std::string& key, std::size_t count,
+               std::vector<Curve>& curves, const char* kind) {
   const std::string key_line = "# key: " + key + "\n";
-  if (!in || text.compare(0, key_line.size(), key_line) != 0)
+  if (!readable || text.compare(0, key_line.size(), key_line) != 0)
     raise_field("bevameter run key", text.substr(0, std::min<std::size_t>(text.find('\n'), 200)),
                 "must name this run's settings, bed and items (delete the file to rerun the run)", file);
   std::size_t at = key_line.size();
@@ -940,6 +945,14 @@ void read_run(const std::string& file, const std::string& key, std::size_t count
   for (std::size_t q = 0; q < count && ok; ++q) ok = read_curve(text, at, kind, curves.emplace_back(), why);
   if (ok && text.compare(at, std::string::npos, "end\n") != 0) ok = false, why = "expected 'end' after the curves";
   if (!ok) raise_field("bevameter run", why, "must be a run file written by terra (delete it to rerun the run)", file);
+}
+
+template <class Curve>
+void read_run(const std::string& file, const std::string& key, std::size_t count, std::vector<Curve>& curves, const char* kind) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  parse_run(ss.str(), static_cast<bool>(in), file, key, count, curves, kind);
 }
 
 // Every setting the runs depend on (not the threads: a run is bit-identical for any count).
@@ -977,6 +990,28 @@ void fit_shear(BevameterResult& r) {
 }
 
 }  // namespace
+
+auto parse_plate_run(const std::string& text, const std::string& file, const std::string& key, std::size_t count)
+    -> std::vector<SinkageCurve> {
+  std::vector<SinkageCurve> curves;
+  parse_run(text, true, file, key, count, curves, "plate");
+  return curves;
+}
+
+auto parse_shear_run(const std::string& text, const std::string& file, const std::string& key, std::size_t count)
+    -> std::vector<ShearCurve> {
+  std::vector<ShearCurve> curves;
+  parse_run(text, true, file, key, count, curves, "shear");
+  return curves;
+}
+
+auto format_run(const std::string& key, const std::vector<ShearCurve>& shears, const std::vector<SinkageCurve>& plates)
+    -> std::string {
+  std::string text = "# key: " + key + "\n";
+  for (const ShearCurve& c : shears) write_curve(text, "shear", c);
+  for (const SinkageCurve& c : plates) write_curve(text, "plate", c);
+  return text + "end\n";
+}
 
 // --- the whole test ------------------------------------------------------------------------------------
 
@@ -1105,10 +1140,7 @@ auto run_bevameter(const BevameterSettings& s, std::uint64_t seed, const std::st
           plate_curves = run_plates(s, r.bed, specs, inner, progress);
         }
         if (!stored && !file.empty()) {
-          std::string text = "# key: " + key + "\n";
-          for (const ShearCurve& c : shear_curves) write_curve(text, "shear", c);
-          for (const SinkageCurve& c : plate_curves) write_curve(text, "plate", c);
-          write_durably(file, text + "end\n");
+          write_durably(file, format_run(key, shear_curves, plate_curves));
         }
         if (stored) {
           ++from_store;

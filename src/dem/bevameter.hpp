@@ -231,6 +231,18 @@ auto run_plates(const BevameterSettings& s, const SettledBed& bed, const std::ve
 auto run_shears(const BevameterSettings& s, const SettledBed& bed, const std::vector<ShearSpec>& shears, int threads,
                 const BevameterProgress& progress = {}) -> std::vector<ShearCurve>;
 
+/// The run store's file of one finished run (run_bevameter's `run_store`): the line `# key: KEY`,
+/// each curve as `curve shear|plate` and one line per field (its name, then its values), then
+/// `end`. format_run writes it; parse_*_run read `count` curves of one kind back, and throw
+/// terra::error(bad_input) naming `file` when the key differs or the text is not such a file (a
+/// field missing or out of order, a value that is not a finite number, a count that is not one).
+auto format_run(const std::string& key, const std::vector<ShearCurve>& shears, const std::vector<SinkageCurve>& plates)
+    -> std::string;
+auto parse_plate_run(const std::string& text, const std::string& file, const std::string& key, std::size_t count)
+    -> std::vector<SinkageCurve>;
+auto parse_shear_run(const std::string& text, const std::string& file, const std::string& key, std::size_t count)
+    -> std::vector<ShearCurve>;
+
 /// Fits (on the curves' bins). fit_bekker also sets each curve's own n and k. Throw
 /// terra::error(no_convergence) when too few bins are in range.
 auto fit_bekker(std::vector<SinkageCurve>& plates, double z_min, double z_max) -> BekkerFit;

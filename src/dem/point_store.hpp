@@ -5,6 +5,7 @@
 // file made with other settings is refused, so no finished point is lost, doubled or mixed.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,20 @@ namespace terra::dem {
 /// Write a whole file durably: a temporary beside it, write(2), fsync(2), then rename(2) over
 /// `path`; a reader sees the old file or the new one, never a part. Throws terra::error(io).
 void write_durably(const std::string& path, const std::string& content);
+
+/// What a point store's text holds: its complete rows, and the length of the text they end at (the
+/// key line, the header and every complete row; a half-written last row is what lies beyond).
+struct PointStoreText {
+  std::vector<std::vector<double>> rows;
+  std::size_t complete = 0;
+};
+
+/// Read a point store's text (what PointStore's constructor reads back): the line `# key: KEY`,
+/// the header `columns` joined by commas, then rows of as many finite numbers; an unterminated last
+/// line (a killed append) is dropped. Throws terra::error(bad_input) naming `path` when the key or
+/// the header differs, or a complete row is not `columns.size()` finite numbers.
+auto parse_point_store(const std::string& text, const std::string& path, const std::string& key,
+                       const std::vector<std::string>& columns) -> PointStoreText;
 
 class PointStore {
  public:

@@ -16,7 +16,8 @@
 namespace terra::reference {
 namespace {
 
-// The model written from MODEL.md, nothing shared with the fast path but the parameter structs.
+// The stresses and integrals written from MODEL.md §2–4, nothing shared with the fast path but the
+// parameter structs (state_at below shares the fast path's at_slip and assemble: reference.hpp).
 struct Point {
   const Model<double>* m;
   double theta1, theta_m, theta2, slip, r, b, n, tan_phi;

@@ -56,7 +56,26 @@ def main():
         ctrl = by_case["controller"]
         half = [q for q in ctrl if q["time_s"] >= 2.0]
         err = sum(abs(q["slip"] - TARGET) for q in half) / len(half)
-        check(err < 0.02, f"controller mean |slip - {TARGET}| over the last half = {err:.3g} < 0.02")
+        # README: mean error 7e-10 (the CSV's 10 digits resolve 1e-10); asserted below 2e-9
+        check(err < 2e-9, f"controller mean |slip - {TARGET}| over the last half = {err:.3g} < 2e-9")
+        # The README's launch table (peak slip, final speed, distance, final wheel speed), to its
+        # last digit: each figure within half a unit of it.
+        table = {"step": (0.943, 12.2, 26.0, 55), "ramp": (0.842, 11.2, 21.4, None), "controller": (0.300, 9.7, 19.3, 44)}
+        summary = {}
+        for line in r.stdout.splitlines():
+            f = line.split()
+            if f[:1] and f[0] in table and len(f) >= 5:
+                summary[f[0]] = [float(x) for x in f[1:5]]
+        for case, (peak_slip, speed, distance, omega) in table.items():
+            got = summary.get(case)
+            check(got is not None, f"summary row of {case}")
+            if got is None:
+                continue
+            check(abs(got[0] - peak_slip) <= 5e-4, f"{case}: peak slip {got[0]} is the README's {peak_slip}")
+            check(abs(got[1] - speed) <= 0.05, f"{case}: final speed {got[1]} m/s is the README's {speed}")
+            check(abs(got[2] - distance) <= 0.05, f"{case}: distance {got[2]} m is the README's {distance}")
+            if omega is not None:
+                check(abs(got[3] - omega) <= 0.5, f"{case}: final wheel speed {got[3]} rad/s is the README's {omega}")
         check(all(0.0 <= q["motor_torque_Nm"] <= 1000.0 for q in ctrl), "controller torque within [0, T_max]")
         step = by_case["step"]
         check(step[-1]["speed_mps"] > step[0]["speed_mps"], "the step case gains speed")

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# DEM speed, side by side, on the settled bed of ../shared/bench/dem (20,825 spheres, 2000 steps
+# DEM speed, side by side, on the settled bed of validation/dem/bench (20,825 spheres, 2000 steps
 # at 5 us, Hertz-Mindlin + constant-torque rolling friction, frictional floor, periodic x and y):
 # terra (`terra dem bench`, 1 and 2 threads), LIGGGHTS (`rolling_friction cdt`, 1 and 2 MPI ranks)
 # and LAMMPS (`pair granular`, in.bench, 1 and 2 ranks). Prints particle-steps per second (the
@@ -14,7 +14,7 @@
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
-bench_dir=$(cd "$root/../shared/bench/dem" 2>/dev/null && pwd || true)
+bench_dir=$root/validation/dem/bench
 terra=""
 steps=2000
 repeats=3
@@ -34,7 +34,7 @@ done
 if [ -z "$terra" ]; then
   for t in "$root/build-dem/terra" "$root/build/terra"; do [ -x "$t" ] && terra=$t && break; done
 fi
-[ -n "$bench_dir" ] && [ -f "$bench_dir/settled.data" ] || { echo "bench.sh: ../shared/bench/dem/settled.data not found" >&2; exit 2; }
+[ -f "$bench_dir/settled.data" ] || { echo "bench.sh: $bench_dir/settled.data not found" >&2; exit 2; }
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/terra_dem_bench.XXXXXX")
 trap 'rm -rf "$work"' EXIT
@@ -131,7 +131,7 @@ if try_install liggghts liggghts; then
     echo "# LIGGGHTS, $np rank(s): $rates" >&2
   done
 else
-  note[liggghts]="LIGGGHTS not installed and could not be installed: skipped (LITERATURE.md: 5.7e6 / 1.09e7)"
+  note[liggghts]="LIGGGHTS not installed and could not be installed: skipped (the README gives the figures measured here)"
 fi
 
 # --- LAMMPS ---------------------------------------------------------------------------------
@@ -160,7 +160,7 @@ if try_install lmp lammps; then
     echo "# LAMMPS, $np rank(s): $rates" >&2
   done
 else
-  note[lammps]="LAMMPS not installed and could not be installed: skipped (LITERATURE.md: 4.9e6 / 9.1e6)"
+  note[lammps]="LAMMPS not installed and could not be installed: skipped (the README gives the figures measured here)"
 fi
 
 # --- report ---------------------------------------------------------------------------------

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""`terra dem bench`: JSON keys, --replicate, --vtk, and bad options (exit 2, the message names the
-option, its value and the rule; a bad data file names file:line).
+"""`terra dem bench`: JSON keys, --replicate, --vtk, the timing bed of validation/dem/bench, and bad
+options (exit 2, the message names the option, its value and the rule; a bad data file names file:line).
 
 usage: test_bench_cli.py TERRA_BINARY      (Python standard library only)
 """
@@ -70,6 +70,17 @@ for args, option, value in ((["--threads", "0"], "--threads", "0"), (["--steps",
 
 r = run("--data", os.path.join(tmp, "missing.data"))
 check("missing data exit 2", r.returncode == 2 and "--data" in r.stderr and "missing.data" in r.stderr, r.stderr)
+
+# The timing bed of validation/dem/bench (tests/dem/bench.sh): as its README states, 20,825 spheres
+# of 4 mm resting with about 4.2 contacts each, some of them on the floor.
+bed = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "validation", "dem", "bench", "settled.data")
+r = run("--data", bed, "--steps", "5", "--threads", "2", "--json")
+d = json.loads(r.stdout) if r.returncode == 0 else {}
+check("bench bed exit 0", r.returncode == 0, r.stderr)
+check("bench bed: 20825 spheres", d.get("particles") == 20825, d.get("particles"))
+check("bench bed: about 4.2 contacts per sphere", 4.15 <= d.get("contacts_per_particle", 0) < 4.25,
+      d.get("contacts_per_particle"))
+check("bench bed: floor contacts", d.get("floor_contacts", 0) > 1000, d.get("floor_contacts"))
 
 bad = os.path.join(tmp, "bad.data")
 with open(bad, "w") as f:

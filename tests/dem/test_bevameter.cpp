@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -85,7 +86,16 @@ TEST_CASE("bevameter: the Bekker, Janosi and Mohr-Coulomb fits recover known par
     const dem::JanosiFit g = dem::fit_janosi(curves, &tmax);  // the plateaus given
     CHECK(g.fixed_tau_max);
     CHECK(g.K == Approx(K).epsilon(0.05));
-    CHECK(g.tau_max == tmax);
+    // The given plateaus are used as they are, not refitted: with the true ones the residual is
+    // the noise's (3 % of each tau_max times the wobble's RMS, about 0.7: ~170 Pa), with plateaus
+    // 10 % low it is several times that.
+    CAPTURE(g.rms_residual_Pa, f.rms_residual_Pa);
+    CHECK(g.rms_residual_Pa < 0.03 * 12000.0);
+    std::vector<double> low;
+    for (double t : tmax) low.push_back(0.9 * t);
+    const dem::JanosiFit h = dem::fit_janosi(curves, &low);
+    CAPTURE(h.rms_residual_Pa, h.K);
+    CHECK(h.rms_residual_Pa > 2.0 * g.rms_residual_Pa);
   }
   SECTION("Mohr-Coulomb: c + sigma tan phi, and c held at 0 when the line cuts below the origin") {
     const double deg = std::numbers::pi / 180.0;
@@ -231,9 +241,78 @@ TEST_CASE("bevameter: the smoke-scale virtual bevameter", "[dem][bevameter]") {
   CAPTURE(r.coulomb.c, r.coulomb.phi_deg, r.janosi.K);
   CHECK(r.coulomb.phi_deg > 20.0);
   CHECK(r.coulomb.phi_deg < 60.0);
-  CHECK(r.coulomb.c >= 0.0);
+  // The Mohr-Coulomb fit is the least-squares line through the three peaks (recomputed here),
+  // with c held at 0 exactly when that line cuts below the origin.
+  {
+    const double n = static_cast<double>(r.shears.size());
+    double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0;
+    for (const dem::ShearCurve& c : r.shears) {
+      sx += c.normal_stress_Pa;
+      sy += c.peak_shear_stress_Pa;
+      sxx += c.normal_stress_Pa * c.normal_stress_Pa;
+      sxy += c.normal_stress_Pa * c.peak_shear_stress_Pa;
+    }
+    const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    const double intercept = (sy - slope * sx) / n;
+    CAPTURE(r.coulomb.c_free, intercept, r.coulomb.phi_free_deg);
+    CHECK(r.coulomb.c_free == Approx(intercept).margin(1e-6 * sy / n));
+    CHECK(r.coulomb.phi_free_deg == Approx(std::atan(slope) * 180.0 / std::numbers::pi).epsilon(1e-9));
+    CHECK(r.coulomb.c_on_bound == (intercept < 0.0));
+    CHECK(r.coulomb.c == (r.coulomb.c_on_bound ? 0.0 : r.coulomb.c_free));
+  }
   CHECK(r.janosi.K > 0.0);
   CHECK(r.janosi.K < s.shear_travel);
   CHECK(r.bulk_density_kg_m3 > 1000.0);
   CHECK(r.bulk_density_kg_m3 < 1900.0);
+}
+
+TEST_CASE("bevameter: a stored run reads back exactly; NaN, another key and a damaged file are refused",
+          "[dem][bevameter]") {
+  std::vector<dem::SinkageCurve> plates(2);
+  for (std::size_t i = 0; i < 2; ++i) {
+    plates[i].width_m = 0.05 * static_cast<double>(i + 1);
+    plates[i].sinkage_m = {0.001, 1.0 / 3.0, 2e-300};
+    plates[i].pressure_Pa = {1.0 / 7.0, -0.0, 1e300};
+    plates[i].steps = 123456789012ULL;
+  }
+  std::vector<dem::ShearCurve> shears(1);
+  shears[0].displacement_m = {0.5};
+  shears[0].bulldozing_fraction = std::nan("");  // as run_shears writes a tray whose body carried nothing
+  const std::string text = dem::format_run("key 1", {}, plates);
+  const std::vector<dem::SinkageCurve> back = dem::parse_plate_run(text, "a.run", "key 1", 2);
+  REQUIRE(back.size() == 2);
+  CHECK(back[1].width_m == plates[1].width_m);
+  CHECK(back[1].sinkage_m == plates[1].sinkage_m);
+  CHECK(back[1].pressure_Pa == plates[1].pressure_Pa);
+  CHECK(back[1].steps == plates[1].steps);
+  CHECK(dem::format_run("key 1", {}, back) == text);
+  const std::vector<dem::ShearCurve> sb = dem::parse_shear_run(dem::format_run("k", shears, {}), "s.run", "k", 1);
+  REQUIRE(sb.size() == 1);
+  CHECK(std::isnan(sb[0].bulldozing_fraction));
+
+  auto refusal = [](const std::function<void()>& f) -> std::string {
+    try {
+      f();
+    } catch (const terra::error& e) {
+      CHECK(e.code() == terra::errc::bad_input);
+      return e.what();
+    }
+    return {};
+  };
+  using Catch::Matchers::Contains;
+  CHECK_THAT(refusal([&] { (void)dem::parse_plate_run(text, "a.run", "key 2", 2); }), Contains("a.run") && Contains("key"));
+  CHECK_THAT(refusal([&] { (void)dem::parse_plate_run(text, "a.run", "key 1", 3); }), Contains("a.run"));
+  CHECK_THAT(refusal([&] { (void)dem::parse_plate_run(text.substr(0, text.size() - 2), "a.run", "key 1", 2); }),
+             Contains("a.run") && Contains("end"));
+  for (const char* bad : {" nan", " inf", " -nan", " 1e999"}) {
+    std::string t = text;
+    const std::size_t at = t.find("pressure_Pa ") + std::string("pressure_Pa").size();
+    t.insert(at, bad);
+    const std::string m = refusal([&] { (void)dem::parse_plate_run(t, "a.run", "key 1", 2); });
+    CAPTURE(bad, m);
+    CHECK_THAT(m, Contains("a.run") && Contains("pressure_Pa") && Contains("not a finite number"));
+  }
+  std::string t = dem::format_run("k", shears, {});
+  t.insert(t.find("rise_m") + 6, " nan");  // a NaN where the run never writes one
+  CHECK_THAT(refusal([&] { (void)dem::parse_shear_run(t, "s.run", "k", 1); }), Contains("rise_m"));
 }

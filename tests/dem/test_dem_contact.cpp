@@ -1,5 +1,5 @@
 // The DEM contact law (seed §3.1, EDEM Hertz–Mindlin no-slip + constant-torque rolling) against the
-// Chung & Ooi (2011) oracles of ../shared/LITERATURE.md "DEM oracles" and closed-form motions.
+// Chung & Ooi (2011, Granular Matter 13:643-656) oracles (models/MODEL.md §11) and closed-form motions.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -104,31 +104,42 @@ auto rayleigh_dt() -> double { return dem::rayleigh_fraction * dem::rayleigh_tim
 }  // namespace
 
 TEST_CASE("Chung & Ooi Test 1: elastic normal impact of two spheres (glass, limestone)") {
-  // R 10 mm, ±10 m/s; answers within 0.5 %.
+  // R 10 mm, ±10 m/s. Measured at dt = t_c/50: 0.012-0.034 % from the table (README), which gives
+  // 4-5 digits; asserted within 0.04 %.
   const dem::CollisionResult glass = normal_impact(0.01, 48e9, 0.20, 2800.0, 20.0, false);
-  CHECK(rel(glass.max_overlap, 274.11e-6) < 5e-3);
-  CHECK(rel(glass.max_force, 10.697e3) < 5e-3);
-  CHECK(rel(glass.contact_time, 40.34e-6) < 5e-3);
+  CHECK(rel(glass.max_overlap, 274.11e-6) < 4e-4);
+  CHECK(rel(glass.max_force, 10.697e3) < 4e-4);
+  CHECK(rel(glass.contact_time, 40.34e-6) < 4e-4);
   CHECK(glass.restitution == Approx(1.0).margin(1e-4));
   const dem::CollisionResult lime = normal_impact(0.01, 20e9, 0.25, 2500.0, 20.0, false);
-  CHECK(rel(lime.max_overlap, 368.30e-6) < 5e-3);
-  CHECK(rel(lime.max_force, 7.108e3) < 5e-3);
-  CHECK(rel(lime.contact_time, 54.20e-6) < 5e-3);
+  CHECK(rel(lime.max_overlap, 368.30e-6) < 4e-4);
+  CHECK(rel(lime.max_force, 7.108e3) < 4e-4);
+  CHECK(rel(lime.contact_time, 54.20e-6) < 4e-4);
 }
 
 TEST_CASE("Chung & Ooi Test 2: elastic normal impact of a sphere on a rigid plane (Al, Mg alloys)") {
-  // R 0.1 m at 0.2 m/s; answers within 0.5 %.
+  // R 0.1 m at 0.2 m/s. Measured: 0.012-0.027 % from the table; asserted within 0.04 %.
   const dem::CollisionResult al = normal_impact(0.1, 70e9, 0.33, 2700.0, 0.2, true);
-  CHECK(rel(al.max_overlap, 49.31e-6) < 5e-3);
-  CHECK(rel(al.max_force, 11.47e3) < 5e-3);
-  CHECK(rel(al.contact_time, 725.6e-6) < 5e-3);
+  CHECK(rel(al.max_overlap, 49.31e-6) < 4e-4);
+  CHECK(rel(al.max_force, 11.47e3) < 4e-4);
+  CHECK(rel(al.contact_time, 725.6e-6) < 4e-4);
   const dem::CollisionResult mg = normal_impact(0.1, 40e9, 0.35, 1800.0, 0.2, true);
-  CHECK(rel(mg.max_overlap, 52.12e-6) < 5e-3);
-  CHECK(rel(mg.max_force, 7.233e3) < 5e-3);
-  CHECK(rel(mg.contact_time, 767.0e-6) < 5e-3);
-  // and the engine's own Hertz closed forms agree with the table
-  CHECK(rel(al.hertz_max_overlap, 49.31e-6) < 1e-3);
-  CHECK(rel(mg.hertz_contact_time, 767.0e-6) < 1e-3);
+  CHECK(rel(mg.max_overlap, 52.12e-6) < 4e-4);
+  CHECK(rel(mg.max_force, 7.233e3) < 4e-4);
+  CHECK(rel(mg.contact_time, 767.0e-6) < 4e-4);
+  // and the engine's own Hertz closed forms agree with the table (measured: to 1.5e-4, the table's
+  // rounding), the integrated impact with them to the time step's 2.0e-4, 3.0e-4 and 1.2e-4
+  for (const dem::CollisionResult* r : {&al, &mg}) {
+    CHECK(rel(r->max_overlap, r->hertz_max_overlap) < 2.5e-4);
+    CHECK(rel(r->max_force, r->hertz_max_force) < 3.5e-4);
+    CHECK(rel(r->contact_time, r->hertz_contact_time) < 1.5e-4);
+  }
+  CHECK(rel(al.hertz_max_overlap, 49.31e-6) < 2e-4);
+  CHECK(rel(al.hertz_max_force, 11.47e3) < 2e-4);
+  CHECK(rel(al.hertz_contact_time, 725.6e-6) < 2e-4);
+  CHECK(rel(mg.hertz_max_overlap, 52.12e-6) < 2e-4);
+  CHECK(rel(mg.hertz_max_force, 7.233e3) < 2e-4);
+  CHECK(rel(mg.hertz_contact_time, 767.0e-6) < 2e-4);
 }
 
 TEST_CASE("Chung & Ooi Test 3: restitution out against in (alumina on a plane, 3.9 m/s)") {
@@ -166,14 +177,15 @@ TEST_CASE("Chung & Ooi Test 3: restitution out against in (alumina on a plane, 3
 }
 
 TEST_CASE("Chung & Ooi Test 4: oblique impact in gross sliding (alumina, e 0.98, mu 0.092)") {
-  // Theory: e_t = 1 − μ(1+e)/tan θ, ω' = 5μ(1+e)V_n/(2R); within 1 %.
+  // Theory: e_t = 1 − μ(1+e)/tan θ, ω' = 5μ(1+e)V_n/(2R). Measured against the table: e_t
+  // 0.0016 % and 0.0025 %, ω' 0.18 % and 0.08 % (45°, 80°), e 0.98007; asserted with a third more.
   const dem::CollisionResult a45 = alumina(0.98, 0.092, 45.0);
-  CHECK(rel(a45.tangential_restitution, 0.8178) < 0.01);
-  CHECK(rel(a45.spin_out, 502.3) < 0.01);
+  CHECK(rel(a45.tangential_restitution, 0.8178) < 5e-5);
+  CHECK(rel(a45.spin_out, 502.3) < 2.5e-3);
   const dem::CollisionResult a80 = alumina(0.98, 0.092, 80.0);
-  CHECK(rel(a80.tangential_restitution, 0.9679) < 0.01);
-  CHECK(rel(a80.spin_out, 123.4) < 0.01);
-  CHECK(a45.restitution == Approx(0.98).epsilon(0.01));
+  CHECK(rel(a80.tangential_restitution, 0.9679) < 5e-5);
+  CHECK(rel(a80.spin_out, 123.4) < 1.1e-3);
+  CHECK(a45.restitution == Approx(0.98).epsilon(1e-4));
 }
 
 TEST_CASE("Chung & Ooi Test 7: spinning spheres in a normal impact (R 0.1 m, +-0.2 m/s, mu 0.4, e 0.5)") {
@@ -215,7 +227,7 @@ TEST_CASE("A sphere rolling on a plane under rolling friction decelerates at (5/
     n += 1;
   }
   const double slope = (n * stv - st * sv) / (n * stt - st * st);
-  CHECK(rel(-slope, 5.0 / 7.0 * mur * g0) < 5e-3);
+  CHECK(rel(-slope, 5.0 / 7.0 * mur * g0) < 2e-4);  // measured 0.013 %
   CHECK(std::abs(p.sys.particles().position[0].z - p.height) < 1e-9);  // still resting on the plane
 }
 
@@ -232,9 +244,9 @@ TEST_CASE("A sphere launched sliding on a plane rolls from t = 2 u0/(7 mu g) at 
     const double slip = s.velocity[0].x - s.angular_velocity[0].y * p.height;
     if (t_stick < 0.0 && slip < 1e-3 * u0) t_stick = p.sys.time();
   }
-  CHECK(rel(t_stick, t_roll) < 0.01);
-  CHECK(rel(p.sys.particles().velocity[0].x, 5.0 / 7.0 * u0) < 2e-3);
-  CHECK(rel(p.sys.particles().angular_velocity[0].y * p.height, 5.0 / 7.0 * u0) < 2e-3);
+  CHECK(rel(t_stick, t_roll) < 3e-4);  // measured 0.022 % (the step is 0.03 % of t_roll)
+  CHECK(rel(p.sys.particles().velocity[0].x, 5.0 / 7.0 * u0) < 2e-4);  // measured 0.013 %
+  CHECK(rel(p.sys.particles().angular_velocity[0].y * p.height, 5.0 / 7.0 * u0) < 2e-4);
 }
 
 TEST_CASE("Material mixing, damping ratio and time scales") {
@@ -252,7 +264,7 @@ TEST_CASE("Material mixing, damping ratio and time scales") {
   CHECK(mt.pair(glass, glass).shear_eff == Approx(48e9 / (4.0 * (2.0 - 0.2) * 1.2)));
   CHECK_THROWS_AS(mt.add({-1.0, 0.2, 2800.0}), terra::error);
   CHECK_THROWS_AS(mt.set_pair(glass, glass, {0.0, 0.1, 0.0}), terra::error);
-  // LITERATURE.md: Rayleigh time 39.8 µs for R 2 mm, E 0.2 GPa, ν 0.3, ρ 2650
+  // Rayleigh time πR√(ρ/G)/(0.1631ν + 0.8766): 39.8 µs for R 2 mm, E 0.2 GPa, ν 0.3, ρ 2650
   CHECK(dem::rayleigh_time(2e-3, 2650.0, 0.2e9, 0.3) == Approx(39.8e-6).epsilon(2e-3));
 }
 

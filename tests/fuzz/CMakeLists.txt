@@ -6,9 +6,9 @@
 # Each target compiles only the reader it fuzzes (its source file), not the whole library.
 
 set(_src ${PROJECT_SOURCE_DIR}/src)
-set(TERRA_FUZZ_TARGETS model_toml diagnose_csv rsm_runs calibrate_store)
+set(TERRA_FUZZ_TARGETS model_toml diagnose_csv diagnose_batch rsm_runs calibrate_store sweep_csv)
 if(TERRA_BUILD_DEM)
-  list(APPEND TERRA_FUZZ_TARGETS dem_lammps dem_checkpoint dem_stl)
+  list(APPEND TERRA_FUZZ_TARGETS dem_lammps dem_checkpoint dem_stl dem_point_store dem_bevameter_run)
 endif()
 
 # The readers, one object library each (built once for both kinds of binary).
@@ -25,7 +25,15 @@ if(TERRA_BUILD_DEM)
   add_library(terra_fuzz_read_lammps OBJECT ${_src}/dem/bed_io.cpp)
   target_link_libraries(terra_fuzz_read_lammps PUBLIC terra_model fmt::fmt PRIVATE terra_warnings)
   target_include_directories(terra_fuzz_read_lammps PUBLIC ${_src})
+  add_library(terra_fuzz_read_points OBJECT ${_src}/dem/point_store.cpp)
+  target_link_libraries(terra_fuzz_read_points PUBLIC terra_model fmt::fmt PRIVATE terra_warnings)
+  target_include_directories(terra_fuzz_read_points PUBLIC ${_src})
 endif()
+add_library(terra_fuzz_read_batch INTERFACE)  # src/common/batch_header.hpp is header-only
+target_link_libraries(terra_fuzz_read_batch INTERFACE fmt::fmt)
+target_include_directories(terra_fuzz_read_batch INTERFACE ${_src})
+add_library(terra_fuzz_read_sweep OBJECT ${_src}/io/sweep_csv.cpp)
+target_link_libraries(terra_fuzz_read_sweep PUBLIC terra_model fmt::fmt PRIVATE terra_warnings)
 
 set(_libs_model_toml terra_io)
 set(_libs_diagnose_csv terra_fuzz_read_diagnose)
@@ -34,6 +42,10 @@ set(_libs_calibrate_store terra_fuzz_read_store)
 set(_libs_dem_lammps terra_fuzz_read_lammps)
 set(_libs_dem_checkpoint terra_dem)
 set(_libs_dem_stl terra_dem)
+set(_libs_diagnose_batch terra_fuzz_read_batch)
+set(_libs_sweep_csv terra_fuzz_read_sweep)
+set(_libs_dem_point_store terra_fuzz_read_points)
+set(_libs_dem_bevameter_run terra_dem)
 
 # One binary (libFuzzer or regression driver) for a target.
 function(terra_fuzz_binary name target)

@@ -1,17 +1,21 @@
 // Writes the seeds no file of the repository provides, as the writers make them: calibration run
 // stores written through RunStore, and (built with TERRA_FUZZ_DEM, as terra_fuzz_seeds_dem, so
 // that the other targets need no DEM build) DEM checkpoints of the engines of fuzz_dem_setup.hpp,
-// a few spheres after some steps, so that contact histories are in the file.
+// a few spheres after some steps, so that contact histories are in the file, and stored runs of
+// the virtual bevameter (dem::format_run, the key "fuzz" of fuzz_dem_bevameter_run.cpp).
 //   terra_fuzz_seeds OUTDIR        -> OUTDIR/calibrate_store/*.jsonl
-//   terra_fuzz_seeds_dem OUTDIR    -> OUTDIR/dem_checkpoint/*.bin
+//   terra_fuzz_seeds_dem OUTDIR    -> OUTDIR/dem_checkpoint/*.bin, OUTDIR/dem_bevameter_run/*.run
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #ifdef TERRA_FUZZ_DEM
+#include "dem/bevameter.hpp"
 #include "fuzz_dem_setup.hpp"
 #else
 #include "terra/calibrate/store.hpp"
@@ -34,6 +38,52 @@ void checkpoint(const fs::path& file, int config, int spheres, int steps) {
   }
   for (int k = 0; k < steps; ++k) e.step(2e-5);  // a fifth of the Rayleigh step of the sand
   e.save_checkpoint(file.string());
+}
+
+// Two plate curves and two shear curves as a finished run stores them (one fraction NaN, as
+// run_shears writes it when the tray's body carried no load).
+void bevameter_runs(const fs::path& dir) {
+  std::vector<terra::dem::SinkageCurve> plates(2);
+  std::vector<terra::dem::ShearCurve> shears(2);
+  for (std::size_t i = 0; i < 2; ++i) {
+    terra::dem::SinkageCurve& p = plates[i];
+    p.width_m = 0.05 * static_cast<double>(i + 1);
+    p.length_m = 4.0 * p.width_m;
+    p.speed_m_s = 0.05;
+    p.x_m = 0.3 + 0.4 * static_cast<double>(i);
+    for (int k = 0; k < 6; ++k) {
+      p.sinkage_m.push_back(0.0025 + 0.005 * k);
+      p.pressure_Pa.push_back(1.0e4 * (1.0 + k) / (1.0 + static_cast<double>(i)));
+    }
+    p.max_inertial_number = 1.0 / 3.0;
+    p.run_particles = 12345;
+    p.simulated_s = 0.8;
+    p.steps = 160000;
+    p.wall_seconds = 12.5;
+    terra::dem::ShearCurve& s = shears[i];
+    s.target_normal_stress_Pa = 5e3 * static_cast<double>(i + 1);
+    s.x_m = 0.4;
+    s.normal_stress_Pa = 0.98 * s.target_normal_stress_Pa;
+    for (int k = 0; k < 5; ++k) {
+      s.displacement_m.push_back(0.001 * (k + 0.5));
+      s.shear_stress_Pa.push_back(s.normal_stress_Pa * 0.7 * (1.0 - 1.0 / (1.0 + k)));
+      s.normal_stress_series_Pa.push_back(s.normal_stress_Pa * (1.0 + 0.01 * k));
+      s.rise_m.push_back(-1e-5 * k);
+    }
+    s.peak_shear_stress_Pa = s.shear_stress_Pa.back();
+    s.peak_se_Pa = 12.0;
+    s.peak_displacement_m = s.displacement_m.back();
+    s.bulldozing_fraction = i == 0 ? 0.125 : std::nan("");
+    s.side_fraction = i == 0 ? 0.0625 : std::nan("");
+    s.embedment_m = 0.004;
+    s.inertial_number = 1e-3;
+    s.run_particles = 23456;
+    s.simulated_s = 1.5;
+    s.steps = 300000;
+    s.wall_seconds = 30.25;
+  }
+  std::ofstream(dir / "plates.run", std::ios::binary) << terra::dem::format_run("fuzz", {}, plates);
+  std::ofstream(dir / "shears.run", std::ios::binary) << terra::dem::format_run("fuzz", shears, {});
 }
 
 #else
@@ -69,6 +119,8 @@ auto main(int argc, char** argv) -> int {
     checkpoint(out / "dem_checkpoint" / "open_box.bin", 0, 12, 200);
     checkpoint(out / "dem_checkpoint" / "tube.bin", 1, 12, 200);
     checkpoint(out / "dem_checkpoint" / "empty.bin", 0, 0, 0);
+    fs::create_directories(out / "dem_bevameter_run");
+    bevameter_runs(out / "dem_bevameter_run");
 #else
     fs::create_directories(out / "calibrate_store");
     store(out / "calibrate_store" / "header_only.jsonl", 0, false);

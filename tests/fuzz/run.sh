@@ -18,9 +18,11 @@ cd "$(dirname "$0")/../.."
 root=$PWD
 seconds=60
 fixed=0
-# inputs per target in a --fixed run: about 60 s each on the 2-core machine here
+# inputs per target in a --fixed run: about 60 s each on the 2-core machine here (the last four
+# about 20-30 s)
 declare -A fixed_runs=([model_toml]=500000 [diagnose_csv]=600000 [rsm_runs]=300000 [calibrate_store]=500000
-                       [dem_lammps]=150000 [dem_checkpoint]=150000 [dem_stl]=800000)
+                       [dem_lammps]=150000 [dem_checkpoint]=150000 [dem_stl]=800000
+                       [diagnose_batch]=300000 [sweep_csv]=200000 [dem_point_store]=300000 [dem_bevameter_run]=100000)
 jobs=$(nproc)
 build=build-fuzz
 targets=()
@@ -37,7 +39,8 @@ done
 if ((${#targets[@]} == 0)); then
   # every target, except one whose known findings still wait for a fix in a file this project's
   # fuzzing does not own (tests/fuzz/pending/TARGET/; named explicitly, it is fuzzed all the same)
-  for t in model_toml diagnose_csv rsm_runs calibrate_store dem_lammps dem_checkpoint dem_stl; do
+  for t in model_toml diagnose_csv diagnose_batch rsm_runs calibrate_store sweep_csv dem_lammps dem_checkpoint dem_stl dem_point_store \
+           dem_bevameter_run; do
     if compgen -G "tests/fuzz/pending/$t/*" >/dev/null; then
       echo "$t: skipped: $(ls tests/fuzz/pending/$t | wc -l) known findings wait for their fix (tests/fuzz/pending/README.md)"
     else
@@ -59,7 +62,7 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_CO
 build_targets=(terra_fuzz_seeds)
 seed_writers=("$build/tests/fuzz/terra_fuzz_seeds")
 for t in "${targets[@]}"; do build_targets+=("terra_fuzz_$t"); done
-if [[ " ${targets[*]} " == *" dem_checkpoint "* ]]; then  # the only target that needs the DEM library
+if [[ " ${targets[*]} " == *" dem_checkpoint "* || " ${targets[*]} " == *" dem_bevameter_run "* ]]; then  # their seeds need the DEM library
   build_targets+=(terra_fuzz_seeds_dem)
   seed_writers+=("$build/tests/fuzz/terra_fuzz_seeds_dem")
 fi

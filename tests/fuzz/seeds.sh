@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
 # The seed corpora of the fuzz targets, built into OUT/<target>/ (never into the repository):
 # copies of models/, validation/ and tests/fuzz/corpus/<target>/, whole models made of one soil,
-# wheel and contact file each, a small LAMMPS bed cut from ../shared/bench/dem/settled.data when it
-# is there, and the run stores and checkpoints terra_fuzz_seeds and terra_fuzz_seeds_dem write.
+# wheel and contact file each, a small LAMMPS bed cut from validation/dem/bench/settled.data (when it
+# is there), the DEM sweeps of validation/dem, and the run stores, checkpoints and bevameter runs
+# that terra_fuzz_seeds and terra_fuzz_seeds_dem write.
 #   bash tests/fuzz/seeds.sh OUT [SEED_WRITER...]
 set -euo pipefail
 out=${1:?usage: seeds.sh OUT [terra_fuzz_seeds terra_fuzz_seeds_dem]}
 shift
 root=$(cd "$(dirname "$0")/../.." && pwd)
-targets=(model_toml diagnose_csv rsm_runs calibrate_store dem_lammps dem_checkpoint dem_stl)
+targets=(model_toml diagnose_csv diagnose_batch rsm_runs calibrate_store sweep_csv dem_lammps dem_checkpoint dem_stl dem_point_store
+         dem_bevameter_run)
 
 rm -rf "$out"
 for t in "${targets[@]}"; do mkdir -p "$out/$t"; done
@@ -28,6 +30,7 @@ for t in "${targets[@]}"; do copy "$t" "$root"/tests/fuzz/corpus/"$t"/*; done
 copy model_toml $(find "$root/models" "$root/validation" -name '*.toml' | sort)
 copy diagnose_csv $(find "$root/validation/diagnose" -name '*.csv' | sort)
 copy rsm_runs $(find "$root/validation/calibrate" -name '*.csv' | sort)
+copy sweep_csv $(find "$root/validation/dem" -name 'sweep.csv' | sort)
 
 # Whole models: every soil with every wheel and contact rule (one TOML text, as parse_model reads it).
 for s in "$root"/models/soils/*.toml; do
@@ -41,7 +44,7 @@ cat "$root"/validation/diagnose/cmu_smooth_wheel_soil.toml "$root"/validation/di
   >"$out/model_toml/whole_cmu_smooth_wheel.toml"
 
 # 16 spheres of the benchmark bed with their velocities (the whole file is 4.7 MB: too big a seed).
-bed="$root/../shared/bench/dem/settled.data"
+bed="$root/validation/dem/bench/settled.data"
 if [ -f "$bed" ]; then
   awk -v n=16 '
     /^Atoms/ { sec = "a"; print; next }

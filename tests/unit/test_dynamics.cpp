@@ -93,12 +93,12 @@ TEST_CASE("launch on dry sand: the step spins the wheel up, the ramp peaks lower
   CHECK(step[50].slip > 0.9);
   for (std::size_t k = 1; k <= 400; ++k) CHECK(ramp[k].slip < 0.5);
 
-  // Measured: mean |i − 0.3| over the last half 7e-10.
-  CHECK(mean_error_last_half(ctrl, target) < 0.02);
+  // Measured: mean |i − 0.3| over the last half 7.4e-10 (the README's 7e-10), the largest 1.4e-8.
+  CHECK(mean_error_last_half(ctrl, target) < 2e-9);
   double worst = 0.0;
   for (const Sample& q : ctrl)
     if (q.t >= 2.0) worst = std::max(worst, std::abs(q.slip - target));
-  CHECK(worst < 0.02);
+  CHECK(worst < 5e-8);
   // The controller never leaves [0, T_max], nor the motor its power.
   for (const Sample& q : ctrl) CHECK((q.motor_torque >= 0.0 && q.motor_torque <= 1000.0));
   for (const Sample& q : step) CHECK(q.motor_torque * q.omega <= 30e3 * (1.0 + 1e-12));

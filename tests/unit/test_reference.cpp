@@ -81,3 +81,54 @@ TEST_CASE("the reference path reports a buried wheel", "[reference]") {
   const Model<double> m = test::default_model();
   REQUIRE_THROWS_AS(reference::solve(m, 1e7, 0.2), terra::error);
 }
+
+TEST_CASE("the reference wheel state follows MODEL.md from its own integrals (the step it shares with the fast path)",
+          "[reference]") {
+  // reference::state_at turns its own integrals into a wheel state through the fast path's
+  // bekker::at_slip and bekker::assemble (reference.hpp). That step is written out here from
+  // MODEL.md §1, §4, §5 and §7, on random models with every effect, in skid and driving.
+  std::mt19937_64 rng(23);
+  int tested = 0;
+  int skid = 0;
+  int bulldozed = 0;
+  while (tested < 300) {
+    test::Case c = test::random_case(rng);
+    if (tested % 3 == 0) c.model.effects.bulldozing = 4e5;  // R_b on a third of the points at least
+    if (check_model(c.model) || check_operating_point(c.model, 1.0, c.slip)) continue;
+    const Model<double>& m = c.model;
+    const double i = c.slip;
+    const double t1 = c.theta1;
+    const double load = 1000.0;
+    const bekker::Resultants<double> q = reference::resultants(m, t1, i);
+    const WheelState<double> s = reference::state_at(m, t1, i, load);
+    ++tested;
+    skid += i < 0.0 ? 1 : 0;
+    bulldozed += m.effects.bulldozing > 0.0 ? 1 : 0;
+    // §5 and §7: the radius the stresses act at; §1: the angles and the sinkage
+    const double r = m.wheel.radius + m.wheel.equivalence_coefficient * m.wheel.lug_height + m.effects.tread_radius;
+    const double z0 = r * (1.0 - std::cos(t1));
+    const double rb = m.effects.bulldozing * m.wheel.width * z0 * z0;  // §7: R_b = k_b b z0²
+    const double dp = q.thrust - q.resistance - rb;                    // §4, §7
+    INFO("soil " << c.soil << " slip " << i << " theta1 " << t1 << " k_b " << m.effects.bulldozing);
+    const double e = 1e-13;
+    CHECK(s.theta1 == t1);
+    CHECK(s.slip == i);
+    CHECK(s.load == load);
+    CHECK(s.theta_m == Approx((m.contact.a + (m.contact.b + m.effects.stress_peak_shift) * i) * t1).epsilon(e));
+    CHECK(s.theta2 == Approx(-(m.contact.c + m.effects.exit_rebound) * t1).epsilon(e).margin(1e-300));
+    CHECK(s.sinkage == Approx(z0).epsilon(e));
+    CHECK(s.load_check == q.load);
+    CHECK(s.thrust == q.thrust);
+    CHECK(s.torque == q.torque);
+    CHECK(s.resistance == Approx(q.resistance + rb).epsilon(e));
+    CHECK(s.drawbar_pull == Approx(dp).epsilon(e).margin(e * (std::abs(q.thrust) + std::abs(q.resistance) + rb)));
+    CHECK(s.dp_over_w == Approx(dp / load).epsilon(e).margin(e * (std::abs(q.thrust) + std::abs(q.resistance) + rb) / load));
+    // §4: η for a driven wheel only
+    const bool driven = i >= 0.0 && q.torque > 0.0;
+    CHECK(s.has_efficiency == driven);
+    const double scale = e * (std::abs(q.thrust) + std::abs(q.resistance) + rb) * (1.0 - i) * r / std::abs(q.torque);
+    if (driven) CHECK(s.efficiency == Approx(dp * (1.0 - i) * r / q.torque).epsilon(e).margin(scale));
+  }
+  CHECK(skid > 50);
+  CHECK(bulldozed >= 100);
+}
