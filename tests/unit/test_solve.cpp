@@ -11,7 +11,7 @@
 
 using namespace terra;
 
-TEST_CASE("the solve meets the load to 1e-9 W and warm starts change nothing", "[solve]") {
+TEST_CASE("the solve meets the load to 5e-10 W (MODEL.md asks 1e-9) and warm starts change nothing", "[solve]") {
   std::mt19937_64 rng(3);
   int tested = 0;
   while (tested < 2000) {
@@ -23,7 +23,7 @@ TEST_CASE("the solve meets the load to 1e-9 W and warm starts change nothing", "
     ++tested;
     const bekker::Solution<double> cold = bekker::solve_status(sp, W);
     REQUIRE(cold.status == bekker::SolveStatus::ok);
-    CHECK(std::abs(cold.state.load_check - W) <= 1e-9 * W);
+    CHECK(std::abs(cold.state.load_check - W) <= 5e-10 * W);  // the README's stopping rule
     CHECK(cold.state.iterations <= 12);
     for (double g : {0.5 * c.theta1, 0.9 * c.theta1, 1.1 * c.theta1, std::min(1.5 * c.theta1, bekker::theta1_max)}) {
       bekker::SolveOptions o;
