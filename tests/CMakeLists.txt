@@ -19,7 +19,9 @@ add_executable(terra_tests
 target_link_libraries(terra_tests PRIVATE terra_model terra_autodiff terra_reference terra_io terra_diagnose
                                           Catch2::Catch2 fmt::fmt Boost::boost)
 target_compile_definitions(terra_tests PRIVATE TERRA_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
-catch_discover_tests(terra_tests TEST_PREFIX "unit: " PROPERTIES TIMEOUT 600)
+# --warn NoTests: a ctest entry whose name matches no test case fails instead of passing empty
+# (a case name holding ';' is split by CMake into names that match nothing).
+catch_discover_tests(terra_tests TEST_PREFIX "unit: " EXTRA_ARGS --warn NoTests PROPERTIES TIMEOUT 600)
 
 # The command line's contract (models/MODEL.md §10), and the independent reference cases
 # (tests/reference: the repository's copy of the cases and its own checker).

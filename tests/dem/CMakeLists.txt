@@ -7,7 +7,9 @@ add_executable(terra_dem_tests test_dem_contact.cpp test_dem_engine.cpp test_dem
                                $<TARGET_OBJECTS:terra_catch_main>)
 target_link_libraries(terra_dem_tests PRIVATE terra_dem Catch2::Catch2 terra_warnings)
 # (each case takes seconds in Release; the timeout leaves room for the sanitizer build, several times slower)
-catch_discover_tests(terra_dem_tests TEST_PREFIX "dem: " PROPERTIES TIMEOUT 600)
+# A test case's name must not hold ';': CMake splits the name there into names that match no case
+# (--warn NoTests makes such an entry fail rather than pass without running).
+catch_discover_tests(terra_dem_tests TEST_PREFIX "dem: " EXTRA_ARGS --warn NoTests PROPERTIES TIMEOUT 600)
 
 if(TARGET terra_cli)
   add_test(NAME "dem: collide cli" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_collide.py

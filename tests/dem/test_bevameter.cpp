@@ -123,7 +123,7 @@ TEST_CASE("bevameter: the Bekker, Janosi and Mohr-Coulomb fits recover known par
   }
 }
 
-TEST_CASE("bevameter: the plate and the shear tray are closed meshes; bad settings are named", "[dem][bevameter]") {
+TEST_CASE("bevameter: the plate and the shear tray are closed meshes, and bad settings are named", "[dem][bevameter]") {
   const dem::BevameterSettings s = dem::BevameterSettings::default_scale();
   const dem::ShearTray tray = dem::make_shear_tray(s, 0.06);
   for (const dem::TriangleMesh* m : {&tray.body, &tray.front, &tray.sides}) {
@@ -266,7 +266,7 @@ TEST_CASE("bevameter: the smoke-scale virtual bevameter", "[dem][bevameter]") {
   CHECK(r.bulk_density_kg_m3 < 1900.0);
 }
 
-TEST_CASE("bevameter: a stored run reads back exactly; NaN, another key and a damaged file are refused",
+TEST_CASE("bevameter: a stored run reads back exactly, and NaN, another key and a damaged file are refused",
           "[dem][bevameter]") {
   std::vector<dem::SinkageCurve> plates(2);
   for (std::size_t i = 0; i < 2; ++i) {

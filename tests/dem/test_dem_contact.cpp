@@ -302,7 +302,7 @@ TEST_CASE("Tangential history is rotated into the new tangent plane with its len
   CHECK(dot(f, h.tangential_overlap) < 0.0);
 }
 
-TEST_CASE("Rolling torque of seed Eq. 26: each body's own spin direction, lever arm R_k; the cdt variant uses the relative spin") {
+TEST_CASE("Rolling torque of seed Eq. 26: each body's own spin direction, lever arm R_k, and the cdt variant uses the relative spin") {
   dem::ContactGeometry g;
   g.normal = {0.0, 0.0, 1.0};
   g.arm_i = 2e-3;

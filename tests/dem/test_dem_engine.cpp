@@ -247,7 +247,7 @@ TEST_CASE("engine: a poured bed of 486 spheres comes to rest on the floor") {
   CHECK(e.size() == 486);
 }
 
-TEST_CASE("engine: 1 and 2 threads give the same forces (gather: bit for bit; buffers: to rounding)") {
+TEST_CASE("engine: 1 and 2 threads give the same forces (gather: bit for bit, buffers: to rounding)") {
   dem::Engine a = bed_engine(1);
   dem::Engine b = bed_engine(2);
   const double dt = bed_dt(a);
