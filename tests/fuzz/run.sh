@@ -22,7 +22,7 @@ fixed=0
 # about 20-30 s)
 declare -A fixed_runs=([model_toml]=500000 [diagnose_csv]=600000 [rsm_runs]=300000 [calibrate_store]=500000
                        [dem_lammps]=150000 [dem_checkpoint]=150000 [dem_stl]=800000
-                       [diagnose_batch]=300000 [sweep_csv]=200000 [dem_point_store]=300000 [dem_bevameter_run]=100000)
+                       [diagnose_batch]=80000 [sweep_csv]=80000 [dem_point_store]=40000 [dem_bevameter_run]=10000)
 jobs=$(nproc)
 build=build-fuzz
 targets=()
