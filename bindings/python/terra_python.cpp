@@ -8,6 +8,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -252,7 +253,8 @@ auto parse_fit(const std::vector<std::string>& names) -> std::vector<diagnose::P
 }
 
 auto run_diagnose(const PyModel& m, const std::optional<std::string>& data, const std::optional<std::string>& data_text,
-                  const std::vector<std::string>& fit, double alpha) -> py::object {
+                  const std::vector<std::string>& fit, double alpha, double min_gain, int max_steps, int folds,
+                  const std::map<std::string, double>& sigma) -> py::object {
   if (data.has_value() == data_text.has_value())
     raise(errc::bad_input, "diagnose: give exactly one of data (a CSV path) and data_text (CSV text)");
   std::string json;
@@ -263,6 +265,20 @@ auto run_diagnose(const PyModel& m, const std::optional<std::string>& data, cons
     diagnose::DiagnoseOptions o;
     o.fit = parse_fit(fit);
     o.alpha = alpha;
+    o.min_gain = min_gain;
+    o.max_steps = max_steps;
+    if (folds < 2) raise_field("folds", std::to_string(folds), "must be >= 2");
+    o.folds = folds;
+    for (const auto& [name, value] : sigma) {
+      std::size_t c = diagnose::channel_count;
+      for (std::size_t k = 0; k < diagnose::channel_count; ++k)
+        if (name == diagnose::channel_columns[k]) c = k;
+      if (c == diagnose::channel_count)
+        raise_field("sigma", name, "is not a channel (one of drawbar_pull_N, torque_Nm, sinkage_m)");
+      if (!(value > 0.0) || !std::isfinite(value))
+        raise_field("sigma", fmt::format("{}={}", name, value), "must be a finite value > 0");
+      o.sigma[c] = value;
+    }
     const diagnose::Diagnosis dg = diagnose::diagnose(m.spec().model, d, o);
     json = diagnose::to_json(dg, d, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
@@ -323,7 +339,8 @@ PYBIND11_MODULE(terra, mod) {
       .def_property_readonly("params", &PyModel::params)
       .def("__repr__", [](const PyModel& m) { return "<terra.Model " + m.describe() + ">"; });
   mod.def("diagnose", &run_diagnose, py::arg("model"), py::arg("data") = py::none(), py::arg("data_text") = py::none(),
-          py::arg("fit") = std::vector<std::string>{}, py::arg("alpha") = 0.01,
+          py::arg("fit") = std::vector<std::string>{}, py::arg("alpha") = 0.01, py::arg("min_gain") = 0.10,
+          py::arg("max_steps") = 3, py::arg("folds") = 5, py::arg("sigma") = std::map<std::string, double>{},
           "Where model and data disagree, the missing effect (or 'none'): the dict of `terra diagnose --json`");
   mod.def("synth", &run_synth, py::arg("model"), py::arg("loads"), py::arg("slips"),
           py::arg("channels") = std::vector<std::string>{"drawbar_pull", "torque", "sinkage"}, py::arg("noise") = 0.02,

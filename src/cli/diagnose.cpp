@@ -5,10 +5,12 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -39,9 +41,37 @@ struct DiagnoseCli {
   std::string out_model;
   std::string plot;
   double alpha = 0.01;
+  double min_gain = 0.10;
+  int max_steps = 3;
   int folds = 5;
+  std::string sigma;
   bool json = false;
 };
+
+// --sigma drawbar_pull_N=1,sinkage_m=0.001: a stated 1-sigma reading uncertainty per channel.
+auto parse_sigma(const std::string& spec) -> std::array<double, channel_count> {
+  std::array<double, channel_count> out{};
+  if (spec.empty()) return out;
+  for (std::size_t pos = 0; pos <= spec.size();) {
+    const std::size_t comma = std::min(spec.find(',', pos), spec.size());
+    const std::string item = spec.substr(pos, comma - pos);
+    pos = comma + 1;
+    const auto eq = item.find('=');
+    std::size_t c = channel_count;
+    for (std::size_t k = 0; k < channel_count && eq != std::string::npos; ++k)
+      if (item.substr(0, eq) == channel_columns[k]) c = k;
+    if (c == channel_count)
+      raise_field("--sigma", item, "must be CHANNEL=VALUE with CHANNEL one of drawbar_pull_N, torque_Nm, sinkage_m");
+    const std::string v = item.substr(eq + 1);
+    char* end = nullptr;
+    const double x = std::strtod(v.c_str(), &end);
+    if (v.empty() || end != v.c_str() + v.size() || !std::isfinite(x) || !(x > 0.0))
+      raise_field("--sigma", item, "the value must be a finite number > 0 (the channel's 1-sigma, in its unit)");
+    if (out[c] > 0.0) raise_field("--sigma", item, "names the channel twice");
+    out[c] = x;
+  }
+  return out;
+}
 
 auto parse_params(const std::string& spec) -> std::vector<Param> {
   std::vector<Param> out;
@@ -101,7 +131,7 @@ void write_plots(const Diagnosis& dg, const Dataset& d, const std::string& title
   const std::string stem = (p.parent_path() / p.stem()).string();
   const Model<double>& before = dg.base.fit.model;
   const Model<double>& after = dg.final_model().fit.model;
-  const Scales s = channel_scales(d);
+  const Scales& s = dg.noise.scales;
   const char* labels[] = {"drawbar pull DP [N]", "torque T [N m]", "sinkage z0 [mm]"};
   double lo = 1.0, hi = -1.0;
   for (const Row& r : d.rows) {
@@ -155,14 +185,14 @@ void write_plots(const Diagnosis& dg, const Dataset& d, const std::string& title
       cb.line_style = 2;
       pf.series.push_back(meas);
       pf.series.push_back(cb);
-      if (dg.chosen) {
+      if (!dg.chosen().empty()) {
         plot::Series ca = curve(after, w, lo, hi, c);
         ca.label = fmt::format("W {:g} N: + {}", w, effect);
         ca.colour = colour;
         pf.series.push_back(ca);
       }
       pr.series.push_back(rb);
-      if (dg.chosen) pr.series.push_back(ra);
+      if (!dg.chosen().empty()) pr.series.push_back(ra);
     }
     fit.panels.push_back(pf);
     res.panels.push_back(pr);
@@ -175,7 +205,7 @@ void write_plots(const Diagnosis& dg, const Dataset& d, const std::string& title
 
   // The gap: normalised RMSE of the base model and of each candidate, in sample and held out.
   plot::Figure gap;
-  gap.title = fmt::format("normalised RMSE: base and each candidate (answer: {})", effect);
+  gap.title = fmt::format("normalised RMSE: base and each first-step candidate (answer: {})", effect);
   gap.xticks.push_back("base");
   plot::Series in{"in sample", {}, {}, false, true, -0.18};
   plot::Series out{"held out", {}, {}, false, true, 0.18};
@@ -183,13 +213,17 @@ void write_plots(const Diagnosis& dg, const Dataset& d, const std::string& title
   in.y.push_back(dg.rmse_before());
   out.x.push_back(0.0);
   out.y.push_back(dg.holdout_before());
-  for (std::size_t k = 0; k < dg.candidates.size(); ++k) {
-    const Candidate& c = dg.candidates[k];
+  const std::vector<Candidate> none;
+  const std::vector<Candidate>& first = dg.steps.empty() ? none : dg.steps.front().candidates;
+  for (std::size_t k = 0; k < first.size(); ++k) {
+    const Candidate& c = first[k];
     gap.xticks.emplace_back(info(c.effect).name);
     in.x.push_back(static_cast<double>(k + 1));
     in.y.push_back(c.scored.fit.misfit.rmse());
     out.x.push_back(static_cast<double>(k + 1));
-    out.y.push_back(std::isfinite(c.scored.holdout_rmse) ? c.scored.holdout_rmse : NAN);
+    // under the final noise model, like the base's bars
+    out.y.push_back(normalised_rmse(c.scored.holdout_cells, d, dg.noise.scales));
+    in.y.back() = normalised_rmse(c.scored.cells, d, dg.noise.scales);
   }
   gap.panels.push_back({"normalised RMSE [-]", {in, out}});
   gap.height_px_per_panel = 420;
@@ -201,6 +235,9 @@ auto diagnose_options(const DiagnoseCli& o) -> DiagnoseOptions {
   DiagnoseOptions opt;
   opt.fit = parse_params(o.fit);
   opt.alpha = o.alpha;
+  opt.min_gain = o.min_gain;
+  opt.max_steps = o.max_steps;
+  opt.sigma = parse_sigma(o.sigma);
   if (o.folds < 2) raise_field("--folds", std::to_string(o.folds), "must be >= 2");
   opt.folds = o.folds;
   return opt;
@@ -258,44 +295,71 @@ void run_diagnose(const DiagnoseCli& o) {
   fmt::print("# {} rows, {} measured cells (drawbar pull {}, torque {}, sinkage {}); refitted: {}\n", data.rows.size(),
              data.cells(), data.count(Channel::drawbar_pull), data.count(Channel::torque), data.count(Channel::sinkage),
              o.fit.empty() ? "nothing" : o.fit);
-  fmt::print("# held out: {}; test: F at alpha {} / {} candidates = {:.3g}\n\n", dg.folds, dg.alpha,
-             opt.candidates.size(), dg.p_threshold);
-  fmt::print("Where the model and the data disagree (model as given: normalised RMSE {:.4g}; after refitting: {:.4g}):\n",
-             dg.given.rmse(), dg.rmse_before());
+  fmt::print("# held out: {}; test: weighted F at alpha {} / candidates of the step, and a held-out gain >= {:.0f} %\n",
+             dg.folds, dg.alpha, 100.0 * dg.min_gain);
+  fmt::print("\nNoise model (1 sigma per channel; every figure below is normalised by it):\n");
+  for (std::size_t c = 0; c < channel_count; ++c) {
+    const NoiseSource src = dg.noise.source[c];
+    if (src == NoiseSource::absent) continue;
+    const char* how = src == NoiseSource::column  ? "the sigma column of each row"
+                      : src == NoiseSource::stated ? "stated (--sigma)"
+                                                   : "estimated from the final model's residuals (profile likelihood)";
+    if (src == NoiseSource::column) fmt::print("  - {}: {}\n", channel_names[c], how);
+    else fmt::print("  - {}: {:.4g} ({})\n", channel_names[c], dg.noise.scales.channel[c], how);
+  }
+  fmt::print("Is the model as given consistent with that noise (chi^2 per channel)?\n");
+  for (const ChannelChi2& x : dg.chi2) {
+    const auto c = static_cast<std::size_t>(x.channel);
+    fmt::print("  - {}: chi^2 = {:.4g} for {} cells (p = {:.2g}: {}); after refitting {:.4g}, final {:.4g}\n",
+               channel_names[c], x.given, x.cells, x.p_given, x.p_given < 0.01 ? "not consistent" : "consistent",
+               x.base, x.final);
+  }
+  for (const Held& h : dg.held) fmt::print("Held for identifiability: {}\n", h.reason);
+  fmt::print("\nWhere the model and the data disagree (model as given: normalised RMSE {:.4g}; after refitting: {:.4g}):\n",
+             dg.rmse_given(), dg.rmse_before());
   for (const ChannelSummary& c : dg.before) fmt::print("  - {}\n", c.text);
-  fmt::print("\nCandidates, ranked by held-out normalised RMSE:\n");
-  fmt::print("  {:<18} {:>26} {:>9} {:>9} {:>9} {:>9} {:>9}\n", "effect", "fitted value", "rmse", "held out", "AICc",
-             "F", "p");
-  for (const Candidate& c : dg.candidates) {
-    const std::size_t e = c.scored.params.size() - 1;
-    fmt::print("  {:<18} {:>26} {:>9.4g} {:>9.4g} {:>9.4g} {:>9.3g} {:>9.2g}{}\n", info(c.effect).name,
-               value_with_se(c.scored.fit.value[e], c.scored.fit.se[e], c.scored.fit.at_bound[e]),
-               c.scored.fit.misfit.rmse(), c.scored.holdout_rmse, c.scored.aicc, c.f_statistic, c.p_value,
-               c.significant && c.improves_holdout ? "" : (c.significant ? "  (not better held out)" : "  (not significant)"));
+  for (std::size_t k = 0; k < dg.steps.size(); ++k) {
+    const Step& st = dg.steps[k];
+    fmt::print("\nStep {}: candidates on top of {}, ranked by held-out gain (p threshold {:.3g}):\n", k + 1,
+               k == 0 ? std::string("the base model") : "the model of step " + std::to_string(k), st.p_threshold);
+    fmt::print("  {:<24} {:>26} {:>9} {:>9} {:>9} {:>9}\n", "candidate", "fitted value", "held out", "gain", "F", "p");
+    for (const Candidate& c : st.candidates) {
+      const char* why = c.significant && c.practical ? ""
+                        : c.significant              ? "  (held-out gain too small)"
+                                                     : "  (not significant)";
+      fmt::print("  {:<24} {:>26} {:>9.4g} {:>8.1f}% {:>9.3g} {:>9.2g}{}\n",
+                 std::string(info(c.effect).name) + (info(c.effect).effect ? "" : " (refit)"),
+                 value_with_se(c.value(), c.se(), c.at_bound()), c.scored.holdout_rmse, 100.0 * c.gain, c.f_statistic,
+                 c.p_value, why);
+    }
+    for (const std::string& sk : st.skipped) fmt::print("  not evaluated: {}\n", sk);
+    if (st.chosen) {
+      const Candidate& c = st.candidates[*st.chosen];
+      fmt::print("  -> taken: {} = {}{} (p = {:.2g}; held-out error {:.1f} % lower)\n", info(c.effect).name,
+                 value_with_se(c.value(), c.se(), c.at_bound()), unit_of(c.effect), c.p_value, 100.0 * c.gain);
+    } else {
+      fmt::print("  -> none taken (no candidate is both significant and {:.0f} % better held out)\n",
+                 100.0 * dg.min_gain);
+    }
   }
-  fmt::print("  {:<18} {:>26} {:>9.4g} {:>9.4g} {:>9.4g}\n", "base (no effect)", "", dg.rmse_before(),
-             dg.holdout_before(), dg.base.aicc);
-  for (const std::string& sk : dg.skipped) fmt::print("  not evaluated: {}\n", sk);
-  if (dg.chosen) {
-    const Candidate& c = dg.candidates[*dg.chosen];
-    const std::size_t e = c.scored.params.size() - 1;
-    fmt::print("\nMissing effect: {} = {}{} (p = {:.2g} < {:.3g}; held-out RMSE {:.4g} < {:.4g})\n", info(c.effect).name,
-               value_with_se(c.scored.fit.value[e], c.scored.fit.se[e], c.scored.fit.at_bound[e]), unit_of(c.effect),
-               c.p_value, dg.p_threshold, c.scored.holdout_rmse, dg.holdout_before());
-  } else {
-    fmt::print("\nMissing effect: none (no candidate both passes the F-test and lowers the held-out error)\n");
-  }
+  const std::vector<Param> effects = dg.effects(), refits = dg.refits();
+  std::string eff, ref, sug;
+  for (Param p : effects) eff += eff.empty() ? std::string(info(p).name) : std::string(", ") + info(p).name;
+  for (Param p : refits) ref += ref.empty() ? std::string(info(p).name) : std::string(", ") + info(p).name;
+  for (Param p : dg.suggested_fit()) sug += sug.empty() ? std::string(info(p).name) : std::string(",") + info(p).name;
+  fmt::print("\nMissing effect: {}\n", eff.empty() ? "none" : eff);
+  if (!refits.empty()) fmt::print("Base parameter off: {} (refit it: --fit {})\n", ref, sug);
   for (std::size_t k = 0; k < fin.params.size(); ++k) {
     const ParamInfo& i = info(fin.params[k].id);
-    if (!i.effect)
-      fmt::print("  refitted {} = {}{}\n", i.key, value_with_se(fin.fit.value[k], fin.fit.se[k], fin.fit.at_bound[k]),
-                 unit_of(i.id));
+    fmt::print("  {} {} = {}{}\n", i.effect ? "fitted" : "refitted", i.key,
+               value_with_se(fin.fit.value[k], fin.fit.se[k], fin.fit.at_bound[k]), unit_of(i.id));
   }
+  for (const std::string& n : fin.notes) fmt::print("  note: {}\n", n);
   fmt::print("\nNormalised RMSE      before     after\n");
   fmt::print("  in sample      {:>10.4g} {:>9.4g}\n", dg.rmse_before(), dg.rmse_after());
   fmt::print("  held out       {:>10.4g} {:>9.4g}\n", dg.holdout_before(), dg.holdout_after());
-  if (dg.chosen) {
-    fmt::print("\nAfter adding {}:\n", dg.effect_name());
+  if (!dg.chosen().empty()) {
+    fmt::print("\nAfter adding {}:\n", eff.empty() ? ref : ref.empty() ? eff : eff + ", " + ref);
     for (const ChannelSummary& c : dg.after) fmt::print("  - {}\n", c.text);
   }
   if (!o.out_model.empty()) fmt::print("wrote {}\n", o.out_model);
@@ -340,11 +404,14 @@ constexpr const char* batch_columns =
 auto batch_row(const std::string& file, const std::string& name, const Dataset& d, const Diagnosis& dg) -> std::string {
   std::string value;
   std::string se;
-  if (dg.chosen) {
-    const Candidate& c = dg.candidates[*dg.chosen];
-    const std::size_t e = c.scored.params.size() - 1;
-    value = fmt::format("{}", c.scored.fit.value[e]);
-    se = std::isfinite(c.scored.fit.se[e]) ? fmt::format("{}", c.scored.fit.se[e]) : std::string();
+  const auto effects = dg.effects();
+  if (!effects.empty()) {
+    const Scored& fin = dg.final_model();
+    for (std::size_t k = 0; k < fin.params.size(); ++k)
+      if (fin.params[k].id == effects.front()) {
+        value = fmt::format("{}", fin.fit.value[k]);
+        se = std::isfinite(fin.fit.se[k]) ? fmt::format("{}", fin.fit.se[k]) : std::string();
+      }
   }
   return fmt::format("{},{},{},{},{},{},{},{},{},{},{}", csv_field(file), d.rows.size(), d.cells(), dg.effect_name(),
                      value, se, dg.rmse_before(), dg.rmse_after(), dg.holdout_before(), dg.holdout_after(),
@@ -383,6 +450,9 @@ void run_batch(const DiagnoseCli& o) {
       {"model_fnv1a", fmt::format("{:016x}", hash::fnv1a(model_toml))},
       {"fit", o.fit},
       {"alpha", fmt::format("{}", o.alpha)},
+      {"min_gain", fmt::format("{}", o.min_gain)},
+      {"max_steps", fmt::format("{}", o.max_steps)},
+      {"sigma", o.sigma},
       {"folds", fmt::format("{}", o.folds)},
   };
   std::string header = "{\"terra_diagnose_batch\": 1";
@@ -539,8 +609,15 @@ void setup_diagnose(CLI::App& app) {
   sub->add_option("--fit", o->fit, "Base parameters to refit, e.g. k_phi,n (soil.*, contact a/b/c, equivalence_coefficient)");
   sub->add_option("--out-model", o->out_model, "Write the model with the effect and its fitted parameter (TOML)");
   sub->add_option("--plot", o->plot, "Write F.png (measured and model), F-residuals.png and F-rmse.png");
-  sub->add_option("--alpha", o->alpha, "Family-wise level of the F-test (Bonferroni over the candidates)")
+  sub->add_option("--alpha", o->alpha, "Family-wise level of the F-test at each step (Bonferroni over its candidates)")
       ->capture_default_str();
+  sub->add_option("--min-gain", o->min_gain, "Least held-out improvement (fraction) for a candidate to be taken")
+      ->capture_default_str();
+  sub->add_option("--max-steps", o->max_steps, "Forward-selection steps at most (candidates taken)")
+      ->capture_default_str();
+  sub->add_option("--sigma", o->sigma,
+                  "Stated 1-sigma noise per channel, e.g. drawbar_pull_N=1,sinkage_m=0.001 (default: the sigma "
+                  "columns, else estimated per channel)");
   sub->add_option("--folds", o->folds, "Slip folds for cross-validation when the data hold fewer than 3 loads")
       ->capture_default_str();
   sub->add_flag("--json", o->json, "Print one JSON object (fields of MODEL.md §10)");

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 #include "terra/core/error.hpp"
 
@@ -100,43 +101,188 @@ auto make_folds(const Dataset& d, int k) -> Folds {
   return f;
 }
 
-// Cross-validated normalised RMSE of fitting `params` from `start`: each fold's rows predicted by
-// the model fitted to the others. A fold that cannot be fitted or predicted counts as infinite.
-auto holdout(const Model<double>& start, const std::vector<FitParam>& params, const Dataset& d, const Scales& s,
-             const Folds& folds, const FitOptions& o) -> double {
-  if (folds.count < 2) return std::nan("");  // no held-out error without two folds
-  double rss = 0.0;
-  std::size_t cells = 0;
+// The noise model before any fit: the sigma columns, the stated sigmas, and the channels to
+// estimate (starting from the channel's RMS).
+auto initial_noise(const Dataset& d, const std::array<double, channel_count>& stated) -> NoiseModel {
+  NoiseModel n;
+  n.scales = channel_scales(d);
+  for (std::size_t c = 0; c < channel_count; ++c) {
+    std::size_t cells = 0, with_sigma = 0;
+    for (const Row& r : d.rows) {
+      if (!r.has[c]) continue;
+      ++cells;
+      with_sigma += r.sigma[c] > 0.0 ? 1 : 0;
+    }
+    if (cells == 0) n.source[c] = NoiseSource::absent;
+    else if (with_sigma == cells) n.source[c] = NoiseSource::column;
+    else if (stated[c] > 0.0) {
+      n.source[c] = NoiseSource::stated;
+      n.scales.channel[c] = stated[c];
+    } else {
+      n.source[c] = NoiseSource::estimated;
+    }
+  }
+  return n;
+}
+
+// The residuals (measured − model) of every measured cell of `rows`; nullopt where a row cannot be solved.
+auto residual_cells(const Model<double>& m, const Dataset& d, const std::vector<std::size_t>& rows)
+    -> std::optional<std::vector<Cell>> {
+  const auto states = predict(m, d, rows);
+  std::vector<Cell> out;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const Row& row = d.rows[rows[k]];
+    for (std::size_t c = 0; c < channel_count; ++c) {
+      if (!row.has[c]) continue;
+      if (!states[k]) return std::nullopt;
+      out.push_back({rows[k], c, row.value[c] - channel_value(*states[k], c)});
+    }
+  }
+  return out;
+}
+
+// The profile-likelihood variance of each estimated channel given a fit's residuals: its residual
+// sum of squares over its share of the residual degrees of freedom, m_c (1 − p / N). Cells with a
+// row sigma keep it. Floored at 1e-3 of the channel's RMS (a channel fitted exactly by chance must
+// not take all the weight).
+auto reestimate(const NoiseModel& n, const std::vector<Cell>& cells, const Dataset& d, std::size_t params,
+                const Scales& rms) -> NoiseModel {
+  NoiseModel out = n;
+  const auto total = static_cast<double>(cells.size());
+  for (std::size_t c = 0; c < channel_count; ++c) {
+    if (n.source[c] != NoiseSource::estimated) continue;
+    double ss = 0.0;
+    std::size_t m = 0;
+    for (const Cell& x : cells) {
+      if (x.channel != c || d.rows[x.row].sigma[c] > 0.0) continue;
+      ss += x.residual * x.residual;
+      ++m;
+    }
+    if (m == 0) continue;
+    const double share = std::max(static_cast<double>(m) * (1.0 - static_cast<double>(params) / total), 1.0);
+    out.scales.channel[c] = std::max(std::sqrt(ss / share), 1e-3 * rms.channel[c]);
+  }
+  return out;
+}
+
+// Fit `params` from `start` with the noise model re-estimated from the fit's own residuals until the
+// weights settle (iterated reweighting: the profile likelihood with one variance per channel).
+// `multistart`: the last parameter is also started from the best point of a small grid over its box.
+struct NoiseFit {
+  FitResult fit;
+  NoiseModel noise;
+  std::vector<Cell> cells;
+};
+
+auto start_grid(const FitParam& p, double at) -> std::vector<double> {
+  std::vector<double> v;
+  const bool base = !info(p.id).effect;
+  const double mult[] = {-2.0, -1.0, -0.5, 0.5, 1.0, 2.0};
+  const double ratio[] = {0.3, 0.5, 0.7, 1.4, 2.0, 3.0};
+  for (int k = 0; k < 6; ++k) {
+    double x = base && at != 0.0 ? at * ratio[k] : at + mult[k] * p.scale;
+    x = std::clamp(x, p.lo, p.hi);
+    if (x != at) v.push_back(x);
+  }
+  return v;
+}
+
+auto fit_noise(const Model<double>& start, const std::vector<FitParam>& params, const Dataset& d, NoiseModel noise,
+               const FitOptions& o, bool multistart) -> NoiseFit {
+  const Scales rms = channel_scales(d);
+  const std::vector<std::size_t> rows = all_rows(d);
+  Model<double> from = start;
+  NoiseFit out;
+  for (int it = 0; it < 6; ++it) {
+    FitResult f = fit(from, params, d, noise.scales, rows, o);
+    if (it == 0 && multistart && !params.empty()) {
+      const FitParam& p = params.back();
+      double best = inf;
+      Model<double> best_start = from;
+      for (double x : start_grid(p, get(from, p.id))) {
+        Model<double> m = from;
+        set(m, p.id, x);
+        const Misfit e = misfit(m, d, noise.scales, rows);
+        if (e.ok && e.rss < best) {
+          best = e.rss;
+          best_start = m;
+        }
+      }
+      if (std::isfinite(best)) {
+        try {
+          FitResult g = fit(best_start, params, d, noise.scales, rows, o);
+          if (g.misfit.rss < f.misfit.rss) f = std::move(g);
+        } catch (const terra::error&) {
+          // that start could not be fitted: the start at the current optimum stands
+        }
+      }
+    }
+    auto cells = residual_cells(f.model, d, rows);
+    if (!cells) raise(errc::bad_input, "the fitted model cannot be solved at every row");
+    out.fit = std::move(f);
+    out.noise = noise;
+    out.cells = std::move(*cells);
+    if (noise.estimated() == 0) break;
+    const NoiseModel next = reestimate(noise, out.cells, d, params.size(), rms);
+    double change = 0.0;
+    for (std::size_t c = 0; c < channel_count; ++c)
+      change = std::max(change, std::abs(next.scales.channel[c] / noise.scales.channel[c] - 1.0));
+    if (change < 0.02) break;
+    noise = next;
+    from = out.fit.model;
+  }
+  return out;
+}
+
+// Held-out residuals of fitting `params` from `full` (the fit to all data): each fold's rows
+// predicted by the model fitted to the others, every trial of that fit kept valid and solvable at
+// the held-out rows too. A fold that cannot be refitted is said in `notes` and its rows are
+// predicted by the fit to all data.
+auto holdout(const Model<double>& full, const std::vector<FitParam>& params, const Dataset& d, const Scales& s,
+             const Folds& folds, const FitOptions& o, std::vector<std::string>& notes) -> std::vector<Cell> {
+  std::vector<Cell> out;
+  if (folds.count < 2) return out;
   for (std::size_t f = 0; f < folds.count; ++f) {
     std::vector<std::size_t> train, test;
     for (std::size_t r = 0; r < d.rows.size(); ++r) (folds.of[r] == f ? test : train).push_back(r);
     if (test.empty()) continue;
-    Model<double> m = start;
+    Model<double> m = full;
     if (!params.empty()) {
       try {
-        m = fit(start, params, d, s, train, o).model;
-      } catch (const terra::error&) {
-        return inf;
+        m = fit(full, params, d, s, train, o, test).model;
+      } catch (const terra::error& e) {
+        notes.push_back(fmt::format("fold {} could not be refitted ({}); its rows are predicted by the fit to all data",
+                                    f + 1, e.what()));
       }
     }
-    const Misfit e = misfit(m, d, s, test);
-    if (!e.ok) return inf;
-    rss += e.rss;
-    cells += e.cells;
+    auto cells = residual_cells(m, d, test);
+    if (!cells) {
+      notes.push_back(fmt::format("fold {}: the fold's fit cannot be solved at its held-out rows; they are predicted "
+                                  "by the fit to all data",
+                                  f + 1));
+      cells = residual_cells(full, d, test);
+    }
+    if (cells) out.insert(out.end(), cells->begin(), cells->end());
   }
-  return cells ? std::sqrt(rss / static_cast<double>(cells)) : 0.0;
+  return out;
 }
 
-auto score(const Model<double>& start, std::vector<FitParam> params, const Dataset& d, const Scales& s,
-           const Folds& folds, const FitOptions& o) -> Scored {
+auto score(const Model<double>& start, std::vector<FitParam> params, const Dataset& d, const NoiseModel& noise,
+           const Folds& folds, const FitOptions& o, bool multistart) -> Scored {
   Scored out;
   out.params = std::move(params);
-  out.fit = fit(start, out.params, d, s, all_rows(d), o);
-  // the folds start from the full-data fit: a warm start, same answer
-  out.holdout_rmse = holdout(out.fit.model, out.params, d, s, folds, o);
+  NoiseFit nf = fit_noise(start, out.params, d, noise, o, multistart);
+  out.fit = std::move(nf.fit);
+  out.noise = nf.noise;
+  out.cells = std::move(nf.cells);
+  // the folds start from the full-data fit (a warm start) under its noise model
+  out.holdout_cells = holdout(out.fit.model, out.params, d, out.noise.scales, folds, o, out.notes);
+  out.holdout_rmse = folds.count < 2 ? std::nan("") : normalised_rmse(out.holdout_cells, d, out.noise.scales);
   out.aicc = aicc(out.fit.misfit.rss, out.fit.misfit.cells, out.params.size());
   return out;
 }
+
+auto contains(const std::vector<Param>& v, Param p) -> bool { return std::find(v.begin(), v.end(), p) != v.end(); }
 
 auto describe_channel(const ChannelSummary& c) -> std::string {
   const char* name = channel_names[static_cast<std::size_t>(c.channel)];
@@ -186,11 +332,74 @@ auto fit_param(Param p, const Model<double>& m, const Dataset& d) -> FitParam {
   return f;
 }
 
-auto Diagnosis::effect_name() const -> std::string {
-  return chosen ? info(candidates[*chosen].effect).name : "none";
+auto default_candidates() -> std::vector<Param> {
+  std::vector<Param> v(candidates.begin(), candidates.end());
+  v.insert(v.end(), base_candidates.begin(), base_candidates.end());
+  return v;
 }
 
-auto Diagnosis::final_model() const -> const Scored& { return chosen ? candidates[*chosen].scored : base; }
+auto to_string(NoiseSource s) -> const char* {
+  switch (s) {
+    case NoiseSource::absent: return "absent";
+    case NoiseSource::column: return "column";
+    case NoiseSource::stated: return "stated";
+    case NoiseSource::estimated: return "estimated";
+  }
+  return "absent";
+}
+
+auto NoiseModel::estimated() const -> std::size_t {
+  return static_cast<std::size_t>(std::count(source.begin(), source.end(), NoiseSource::estimated));
+}
+
+auto normalised_rmse(const std::vector<Cell>& cells, const Dataset& d, const Scales& s) -> double {
+  if (cells.empty()) return std::nan("");
+  double ss = 0.0;
+  for (const Cell& c : cells) {
+    const double e = c.residual / s.of(d.rows[c.row], c.channel);
+    ss += e * e;
+  }
+  return std::sqrt(ss / static_cast<double>(cells.size()));
+}
+
+auto Diagnosis::chosen() const -> std::vector<const Candidate*> {
+  std::vector<const Candidate*> v;
+  for (const Step& s : steps)
+    if (s.chosen) v.push_back(&s.candidates[*s.chosen]);
+  return v;
+}
+
+auto Diagnosis::effects() const -> std::vector<Param> {
+  std::vector<Param> v;
+  for (const Candidate* c : chosen())
+    if (info(c->effect).effect) v.push_back(c->effect);
+  return v;
+}
+
+auto Diagnosis::refits() const -> std::vector<Param> {
+  std::vector<Param> v;
+  for (const Candidate* c : chosen())
+    if (!info(c->effect).effect) v.push_back(c->effect);
+  return v;
+}
+
+auto Diagnosis::suggested_fit() const -> std::vector<Param> {
+  std::vector<Param> v;
+  for (const FitParam& p : base.params) v.push_back(p.id);
+  for (Param p : refits()) v.push_back(p);
+  return v;
+}
+
+auto Diagnosis::effect_name() const -> std::string {
+  const std::vector<Param> e = effects();
+  return e.empty() ? "none" : info(e.front()).name;
+}
+
+auto Diagnosis::final_model() const -> const Scored& {
+  const auto c = chosen();
+  return c.empty() ? base : c.back()->scored;
+}
+
 
 auto summarise(const Model<double>& m, const Dataset& d, const Scales& s) -> std::vector<ChannelSummary> {
   std::vector<ChannelSummary> out;
@@ -232,60 +441,164 @@ auto summarise(const Model<double>& m, const Dataset& d, const Scales& s) -> std
 auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o) -> Diagnosis {
   if (!(o.alpha > 0.0 && o.alpha < 1.0))
     raise_field("alpha", fmt::format("{}", o.alpha), "must satisfy 0 < alpha < 1");
+  if (!(o.min_gain >= 0.0 && o.min_gain < 1.0))
+    raise_field("min_gain", fmt::format("{}", o.min_gain), "must satisfy 0 <= min_gain < 1");
+  if (o.max_steps < 1) raise_field("max_steps", fmt::format("{}", o.max_steps), "must be >= 1");
+  for (std::size_t c = 0; c < channel_count; ++c)
+    if (!(o.sigma[c] >= 0.0 && std::isfinite(o.sigma[c])))
+      raise_field("sigma", fmt::format("{}={}", channel_columns[c], o.sigma[c]), "must be a finite value > 0");
   for (Param p : o.fit)
     if (info(p).effect)
       raise_field("fit", info(p).name, "is an effect of MODEL.md §7: diagnose tries it as a candidate, not in --fit");
-  if (o.fit.size() + 1 > static_cast<std::size_t>(max_fit_parameters))
+  if (o.fit.size() + static_cast<std::size_t>(o.max_steps) > static_cast<std::size_t>(max_fit_parameters))
     raise_field("fit", fmt::format("{} parameters", o.fit.size()),
-                fmt::format("at most {} base parameters can be refitted", max_fit_parameters - 1));
+                fmt::format("at most {} base parameters can be refitted with {} selection steps",
+                            max_fit_parameters - o.max_steps, o.max_steps));
   Diagnosis out;
   out.alpha = o.alpha;
-  out.p_threshold = o.alpha / static_cast<double>(std::max<std::size_t>(o.candidates.size(), 1));
-  const Scales s = channel_scales(d);
+  out.min_gain = o.min_gain;
   const Folds folds = make_folds(d, o.folds);
   out.folds = folds.text;
   out.fold_count = folds.count;
-  out.given = misfit(m, d, s, all_rows(d));
+  const NoiseModel noise0 = initial_noise(d, o.sigma);
+  // the model as given must be evaluable at every row (the error names the row)
+  (void)fit(m, {}, d, noise0.scales, all_rows(d), o.fit_options);
 
-  std::vector<FitParam> base_params;
-  for (Param p : o.fit) base_params.push_back(fit_param(p, m, d));
-  out.base = score(m, base_params, d, s, folds, o.fit_options);
-  const Model<double>& mb = out.base.fit.model;
-  const double rss0 = out.base.fit.misfit.rss;
-  const std::size_t cells = out.base.fit.misfit.cells;
-
-  for (Param e : o.candidates) {
-    std::vector<FitParam> params = out.base.params;
-    params.push_back(fit_param(e, mb, d));
-    Candidate c;
-    c.effect = e;
-    try {
-      c.scored = score(mb, params, d, s, folds, o.fit_options);
-    } catch (const terra::error& err) {
-      // the base model is evaluable (checked above); a candidate that is not is reported, not ranked
-      out.skipped.push_back(fmt::format("{}: {}", info(e).name, err.what()));
-      continue;
+  // The base: the --fit set, less any parameter the data cannot determine (held at its given value).
+  std::vector<Param> fitset = o.fit;
+  while (true) {
+    std::vector<FitParam> params;
+    for (Param p : fitset) params.push_back(fit_param(p, m, d));
+    const NoiseFit nf = fit_noise(m, params, d, noise0, o.fit_options, false);
+    std::optional<std::size_t> worst;
+    double badness = 0.0;
+    std::string reason;
+    for (std::size_t k = 0; k < params.size(); ++k) {
+      const double v = nf.fit.value[k], se = nf.fit.se[k];
+      double b = 0.0;
+      std::string why;
+      if (nf.fit.at_bound[k]) {
+        b = inf;
+        why = fmt::format("the fit ends on its bound ({:.4g})", v);
+      } else if (!(se <= std::abs(v))) {
+        b = std::isfinite(se) ? se / std::max(std::abs(v), 1e-300) : inf;
+        why = std::isfinite(se) ? fmt::format("its standard error {:.2g} exceeds its value {:.4g}", se, v)
+                                : fmt::format("it is not identifiable (singular Jacobian) at {:.4g}", v);
+      }
+      if (b > badness) {
+        badness = b;
+        worst = k;
+        reason = why;
+      }
     }
-    const double rss1 = c.scored.fit.misfit.rss;
-    const double dof = static_cast<double>(cells) - static_cast<double>(params.size());
-    if (dof > 0.0 && rss1 > 0.0) {
-      c.f_statistic = std::max(rss0 - rss1, 0.0) / (rss1 / dof);
-      c.p_value = gsl_cdf_fdist_Q(c.f_statistic, 1.0, dof);
-    } else if (dof > 0.0 && rss1 == 0.0 && rss0 > 0.0) {
-      c.f_statistic = inf;
-      c.p_value = 0.0;
-    }
-    c.significant = c.p_value < out.p_threshold;
-    c.improves_holdout = c.scored.holdout_rmse < out.base.holdout_rmse;
-    out.candidates.push_back(std::move(c));
+    if (!worst) break;
+    const Param p = params[*worst].id;
+    out.held.push_back({p, nf.fit.value[*worst], nf.fit.se[*worst],
+                        fmt::format("{} held at its given value {:.5g}{}: {}", info(p).name, get(m, p),
+                                    info(p).unit == std::string("-") ? "" : std::string(" ") + info(p).unit, reason)});
+    fitset.erase(std::find(fitset.begin(), fitset.end(), p));
   }
-  std::stable_sort(out.candidates.begin(), out.candidates.end(), [](const Candidate& a, const Candidate& b) {
-    return a.scored.holdout_rmse < b.scored.holdout_rmse;
-  });
-  if (!out.candidates.empty() && out.candidates.front().significant && out.candidates.front().improves_holdout)
-    out.chosen = 0;
-  out.before = summarise(mb, d, s);
-  out.after = summarise(out.final_model().fit.model, d, s);
+  {
+    std::vector<FitParam> params;
+    for (Param p : fitset) params.push_back(fit_param(p, m, d));
+    out.base = score(m, params, d, noise0, folds, o.fit_options, false);
+  }
+
+  // Forward selection.
+  std::vector<Param> pool;
+  for (Param p : o.candidates) {
+    if (contains(o.fit, p) || contains(pool, p)) continue;
+    pool.push_back(p);
+  }
+  const Scored* current = &out.base;
+  for (int step = 0; step < o.max_steps && !pool.empty(); ++step) {
+    Step st;
+    st.p_threshold = o.alpha / static_cast<double>(pool.size());
+    const Model<double>& mc = current->fit.model;
+    for (Param e : pool) {
+      std::vector<FitParam> params = current->params;
+      params.push_back(fit_param(e, mc, d));
+      Candidate c;
+      c.effect = e;
+      try {
+        c.scored = score(mc, params, d, noise0, folds, o.fit_options, true);
+      } catch (const terra::error& err) {
+        st.skipped.push_back(fmt::format("{}: {}", info(e).name, err.what()));
+        continue;
+      }
+      const Scales& w = c.scored.noise.scales;
+      // the current model refitted under the candidate's weights: the weighted F-test's null
+      double rss0 = misfit(mc, d, w, all_rows(d)).rss;
+      if (!current->params.empty()) {
+        try {
+          rss0 = std::min(rss0, fit(mc, current->params, d, w, all_rows(d), o.fit_options).misfit.rss);
+        } catch (const terra::error&) {
+          // the current model stands as its own refit
+        }
+      }
+      const double rss1 = c.scored.fit.misfit.rss;
+      const double dof = static_cast<double>(c.scored.fit.misfit.cells) - static_cast<double>(params.size()) -
+                         static_cast<double>(c.scored.noise.estimated());
+      if (dof > 0.0 && rss1 > 0.0) {
+        c.f_statistic = std::max(rss0 - rss1, 0.0) / (rss1 / dof);
+        c.p_value = gsl_cdf_fdist_Q(c.f_statistic, 1.0, dof);
+      } else if (dof > 0.0 && rss1 == 0.0 && rss0 > 0.0) {
+        c.f_statistic = inf;
+        c.p_value = 0.0;
+      }
+      c.holdout_current = normalised_rmse(current->holdout_cells, d, w);
+      c.scored.holdout_rmse = normalised_rmse(c.scored.holdout_cells, d, w);
+      c.gain = 1.0 - c.scored.holdout_rmse / c.holdout_current;
+      c.significant = c.p_value < st.p_threshold;
+      c.practical = c.gain >= o.min_gain;
+      st.candidates.push_back(std::move(c));
+    }
+    std::stable_sort(st.candidates.begin(), st.candidates.end(), [](const Candidate& a, const Candidate& b) {
+      const double ga = std::isfinite(a.gain) ? a.gain : -inf, gb = std::isfinite(b.gain) ? b.gain : -inf;
+      return ga > gb;
+    });
+    for (std::size_t k = 0; k < st.candidates.size(); ++k)
+      if (st.candidates[k].significant && st.candidates[k].practical) {
+        st.chosen = k;
+        break;
+      }
+    out.steps.push_back(std::move(st));
+    const Step& done = out.steps.back();
+    if (!done.chosen) break;
+    current = &done.candidates[*done.chosen].scored;
+    pool.erase(std::find(pool.begin(), pool.end(), done.candidates[*done.chosen].effect));
+  }
+
+  // Every figure under the final model's noise model.
+  const Scored& fin = out.final_model();
+  out.noise = fin.noise;
+  const Scales& s = out.noise.scales;
+  out.given = misfit(m, d, s, all_rows(d));
+  out.figures.given = out.given.rmse();
+  out.figures.before = normalised_rmse(out.base.cells, d, s);
+  out.figures.after = normalised_rmse(fin.cells, d, s);
+  out.figures.holdout_before = normalised_rmse(out.base.holdout_cells, d, s);
+  out.figures.holdout_after = normalised_rmse(fin.holdout_cells, d, s);
+  const auto given_cells = residual_cells(m, d, all_rows(d));
+  for (std::size_t c = 0; c < channel_count; ++c) {
+    if (out.noise.source[c] == NoiseSource::absent) continue;
+    ChannelChi2 x;
+    x.channel = static_cast<Channel>(c);
+    auto chi2 = [&](const std::vector<Cell>& cells) {
+      double v = 0.0;
+      for (const Cell& e : cells)
+        if (e.channel == c) v += std::pow(e.residual / s.of(d.rows[e.row], c), 2);
+      return v;
+    };
+    x.cells = d.count(x.channel);
+    x.given = given_cells ? chi2(*given_cells) : inf;
+    x.base = chi2(out.base.cells);
+    x.final = chi2(fin.cells);
+    x.p_given = std::isfinite(x.given) ? gsl_cdf_chisq_Q(x.given, static_cast<double>(x.cells)) : 0.0;
+    out.chi2.push_back(x);
+  }
+  out.before = summarise(out.base.fit.model, d, s);
+  out.after = summarise(fin.fit.model, d, s);
   return out;
 }
 

@@ -69,8 +69,9 @@ auto solve_row(const Model<double>& m, const Row& r, double& guess) -> std::opti
 class Problem {
  public:
   Problem(const Model<double>& start, const std::vector<FitParam>& params, const Dataset& d, const Scales& s,
-          const std::vector<std::size_t>& rows)
-      : start_(start), params_(params), data_(d), scales_(s), rows_(rows), guess_(rows.size(), 0.0) {
+          const std::vector<std::size_t>& rows, const std::vector<std::size_t>& also_valid)
+      : start_(start), params_(params), data_(d), scales_(s), rows_(rows), also_(also_valid), guess_(rows.size(), 0.0),
+        also_guess_(also_valid.size(), 0.0) {
     for (std::size_t k : rows)
       for (std::size_t c = 0; c < channel_count; ++c) cells_ += d.rows[k].has[c] ? 1 : 0;
   }
@@ -89,7 +90,9 @@ class Problem {
   // `guess` receives the theta1 of each row (warm starts for the next evaluation once accepted).
   auto residuals(const Eigen::VectorXd& u, Eigen::VectorXd& r, std::vector<double>& guess) const -> bool {
     const Model<double> m = model_at(u);
-    if (!valid_at(m, data_, rows_)) return false;
+    if (!valid_at(m, data_, rows_) || !valid_at(m, data_, also_)) return false;
+    for (std::size_t k = 0; k < also_.size(); ++k)
+      if (!solve_row(m, data_.rows[also_[k]], also_guess_[k])) return false;
     r.resize(static_cast<Eigen::Index>(cells_));
     guess = guess_;
     Eigen::Index i = 0;
@@ -181,7 +184,9 @@ class Problem {
   const Dataset& data_;
   Scales scales_;
   std::vector<std::size_t> rows_;
+  std::vector<std::size_t> also_;  // rows that must stay valid and solvable (not fitted)
   std::vector<double> guess_;  // theta1 warm starts of the last accepted point
+  mutable std::vector<double> also_guess_;
   std::size_t cells_ = 0;
 };
 
@@ -218,11 +223,12 @@ auto misfit(const Model<double>& m, const Dataset& d, const Scales& s, const std
 }
 
 auto fit(const Model<double>& start, const std::vector<FitParam>& params, const Dataset& d, const Scales& s,
-         const std::vector<std::size_t>& rows, const FitOptions& o) -> FitResult {
+         const std::vector<std::size_t>& rows, const FitOptions& o, const std::vector<std::size_t>& also_valid)
+    -> FitResult {
   if (params.size() > static_cast<std::size_t>(max_fit_parameters))
     raise(errc::bad_input, fmt::format("fit: {} parameters asked for, at most {} can be fitted at once", params.size(),
                                        max_fit_parameters));
-  Problem pb(start, params, d, s, rows);
+  Problem pb(start, params, d, s, rows, also_valid);
   const auto np = static_cast<Eigen::Index>(params.size());
   Eigen::VectorXd u(np), lo(np), hi(np);
   for (Eigen::Index k = 0; k < np; ++k) {

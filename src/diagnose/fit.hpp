@@ -76,9 +76,12 @@ struct FitResult {
 };
 
 /// Fit `params` of `start` to `rows` of the data. With no parameters, evaluates the misfit.
+/// `also_valid`: further rows (a fold's held-out rows) where every trial model must be valid and
+/// solvable too, so that the fit stays inside the domain where it will be used.
 /// Throws terra::error(bad_input) when the starting model cannot be evaluated at some row.
 auto fit(const Model<double>& start, const std::vector<FitParam>& params, const Dataset& d, const Scales& s,
-         const std::vector<std::size_t>& rows, const FitOptions& o = {}) -> FitResult;
+         const std::vector<std::size_t>& rows, const FitOptions& o = {},
+         const std::vector<std::size_t>& also_valid = {}) -> FitResult;
 
 /// Every row index of a dataset.
 auto all_rows(const Dataset& d) -> std::vector<std::size_t>;

@@ -162,12 +162,12 @@ TEST_CASE("diagnose: noiseless data name each effect and recover its parameter",
     // a tiny noise keeps the F statistic finite
     const Dataset d = synth(truth, 1e-6, 3);
     const Diagnosis dg = diagnose::diagnose(base, d);
-    REQUIRE(dg.chosen);
+    REQUIRE(dg.chosen().size() == 1);
     CHECK(dg.effect_name() == info(h.p).name);
     const Scored& f = dg.final_model();
     CHECK(f.fit.value.back() == Approx(h.value).epsilon(1e-3));
     CHECK(dg.holdout_after() < 0.01 * dg.holdout_before());
-    CHECK(dg.candidates.front().p_value < dg.p_threshold);
+    CHECK(dg.steps.front().candidates.front().p_value < dg.steps.front().p_threshold);
   }
 }
 
