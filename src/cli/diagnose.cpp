@@ -320,17 +320,19 @@ void run_diagnose(const DiagnoseCli& o) {
   for (const ChannelSummary& c : dg.before) fmt::print("  - {}\n", c.text);
   for (std::size_t k = 0; k < dg.steps.size(); ++k) {
     const Step& st = dg.steps[k];
-    fmt::print("\nStep {}: candidates on top of {}, ranked by held-out gain (p threshold {:.3g}):\n", k + 1,
+    fmt::print("\nStep {}: candidates on top of {}, significant ones ranked by held-out gain, then by p "
+               "(p threshold {:.3g}; held out: only significant candidates are cross-validated):\n", k + 1,
                k == 0 ? std::string("the base model") : "the model of step " + std::to_string(k), st.p_threshold);
     fmt::print("  {:<24} {:>26} {:>9} {:>9} {:>9} {:>9}\n", "candidate", "fitted value", "held out", "gain", "F", "p");
     for (const Candidate& c : st.candidates) {
       const char* why = c.significant && c.practical ? ""
                         : c.significant              ? "  (held-out gain too small)"
                                                      : "  (not significant)";
-      fmt::print("  {:<24} {:>26} {:>9.4g} {:>8.1f}% {:>9.3g} {:>9.2g}{}\n",
+      const std::string ho = std::isfinite(c.scored.holdout_rmse) ? fmt::format("{:.4g}", c.scored.holdout_rmse) : "-";
+      const std::string gain = std::isfinite(c.gain) ? fmt::format("{:.1f}%", 100.0 * c.gain) : "-";
+      fmt::print("  {:<24} {:>26} {:>9} {:>9} {:>9.3g} {:>9.2g}{}\n",
                  std::string(info(c.effect).name) + (info(c.effect).effect ? "" : " (refit)"),
-                 value_with_se(c.value(), c.se(), c.at_bound()), c.scored.holdout_rmse, 100.0 * c.gain, c.f_statistic,
-                 c.p_value, why);
+                 value_with_se(c.value(), c.se(), c.at_bound()), ho, gain, c.f_statistic, c.p_value, why);
     }
     for (const std::string& sk : st.skipped) fmt::print("  not evaluated: {}\n", sk);
     if (st.chosen) {

@@ -5,4 +5,5 @@ add_library(terra::diagnose ALIAS terra_diagnose)
 target_include_directories(terra_diagnose PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 # src/common: header-only helpers shared inside the project (common/json.hpp)
 target_include_directories(terra_diagnose PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(terra_diagnose PUBLIC terra_model terra_autodiff PRIVATE GSL::gsl fmt::fmt terra_warnings)
+find_package(Threads REQUIRED)  # a step's candidates on worker threads
+target_link_libraries(terra_diagnose PUBLIC terra_model terra_autodiff Threads::Threads PRIVATE GSL::gsl fmt::fmt terra_warnings)

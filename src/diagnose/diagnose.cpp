@@ -4,6 +4,9 @@
 #include <gsl/gsl_cdf.h>
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
 #include <cmath>
 #include <numeric>
 #include <optional>
@@ -193,12 +196,14 @@ auto fit_noise(const Model<double>& start, const std::vector<FitParam>& params, 
   const std::vector<std::size_t> rows = all_rows(d);
   Model<double> from = start;
   NoiseFit out;
-  for (int it = 0; it < 6; ++it) {
+  for (int it = 0; it < 5; ++it) {
     FitResult f = fit(from, params, d, noise.scales, rows, o);
     if (it == 0 && multistart && !params.empty()) {
+      // a second start from the best point of a grid over the last parameter's box, when that
+      // point alone (the others at the current optimum) already fits better than the first fit
       const FitParam& p = params.back();
-      double best = inf;
-      Model<double> best_start = from;
+      double best = f.misfit.rss;
+      std::optional<Model<double>> best_start;
       for (double x : start_grid(p, get(from, p.id))) {
         Model<double> m = from;
         set(m, p.id, x);
@@ -208,9 +213,9 @@ auto fit_noise(const Model<double>& start, const std::vector<FitParam>& params, 
           best_start = m;
         }
       }
-      if (std::isfinite(best)) {
+      if (best_start) {
         try {
-          FitResult g = fit(best_start, params, d, noise.scales, rows, o);
+          FitResult g = fit(*best_start, params, d, noise.scales, rows, o);
           if (g.misfit.rss < f.misfit.rss) f = std::move(g);
         } catch (const terra::error&) {
           // that start could not be fitted: the start at the current optimum stands
@@ -227,7 +232,7 @@ auto fit_noise(const Model<double>& start, const std::vector<FitParam>& params, 
     double change = 0.0;
     for (std::size_t c = 0; c < channel_count; ++c)
       change = std::max(change, std::abs(next.scales.channel[c] / noise.scales.channel[c] - 1.0));
-    if (change < 0.02) break;
+    if (change < 0.05) break;  // the weights settled to 5 %: the fit under them stands
     noise = next;
     from = out.fit.model;
   }
@@ -267,18 +272,24 @@ auto holdout(const Model<double>& full, const std::vector<FitParam>& params, con
   return out;
 }
 
+// The held-out residuals of a scored fit (the folds start from the full-data fit, a warm start,
+// under its noise model).
+void cross_validate_scored(Scored& out, const Dataset& d, const Folds& folds, const FitOptions& o) {
+  out.holdout_cells = holdout(out.fit.model, out.params, d, out.noise.scales, folds, o, out.notes);
+  out.holdout_rmse = folds.count < 2 ? std::nan("") : normalised_rmse(out.holdout_cells, d, out.noise.scales);
+}
+
 auto score(const Model<double>& start, std::vector<FitParam> params, const Dataset& d, const NoiseModel& noise,
-           const Folds& folds, const FitOptions& o, bool multistart) -> Scored {
+           const Folds& folds, const FitOptions& o, bool multistart, bool cross_validate = true) -> Scored {
   Scored out;
   out.params = std::move(params);
   NoiseFit nf = fit_noise(start, out.params, d, noise, o, multistart);
   out.fit = std::move(nf.fit);
   out.noise = nf.noise;
   out.cells = std::move(nf.cells);
-  // the folds start from the full-data fit (a warm start) under its noise model
-  out.holdout_cells = holdout(out.fit.model, out.params, d, out.noise.scales, folds, o, out.notes);
-  out.holdout_rmse = folds.count < 2 ? std::nan("") : normalised_rmse(out.holdout_cells, d, out.noise.scales);
   out.aicc = aicc(out.fit.misfit.rss, out.fit.misfit.cells, out.params.size());
+  out.holdout_rmse = std::nan("");
+  if (cross_validate) cross_validate_scored(out, d, folds, o);
   return out;
 }
 
@@ -515,21 +526,31 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
     Step st;
     st.p_threshold = o.alpha / static_cast<double>(pool.size());
     const Model<double>& mc = current->fit.model;
-    for (Param e : pool) {
+    // every candidate of the step is independent: evaluated on worker threads, kept in pool order
+    std::vector<std::optional<Candidate>> found(pool.size());
+    std::vector<std::string> why(pool.size());
+    std::vector<std::exception_ptr> failed(pool.size());
+    auto evaluate = [&](std::size_t i) {
+      const Param e = pool[i];
       std::vector<FitParam> params = current->params;
       params.push_back(fit_param(e, mc, d));
       Candidate c;
       c.effect = e;
       try {
-        c.scored = score(mc, params, d, noise0, folds, o.fit_options, true);
+        // reweighting starts from the data's noise model, not the current model's: a channel the
+        // current model gave up on (a large estimated variance) must get its weight back to be fitted
+        c.scored = score(mc, params, d, noise0, folds, o.fit_options, true, false);
       } catch (const terra::error& err) {
-        st.skipped.push_back(fmt::format("{}: {}", info(e).name, err.what()));
-        continue;
+        why[i] = fmt::format("{}: {}", info(e).name, err.what());
+        return;
       }
       const Scales& w = c.scored.noise.scales;
       // the current model refitted under the candidate's weights: the weighted F-test's null
       double rss0 = misfit(mc, d, w, all_rows(d)).rss;
-      if (!current->params.empty()) {
+      bool same_weights = true;
+      for (std::size_t ch = 0; ch < channel_count; ++ch)
+        same_weights = same_weights && w.channel[ch] == current->noise.scales.channel[ch];
+      if (!current->params.empty() && !same_weights) {
         try {
           rss0 = std::min(rss0, fit(mc, current->params, d, w, all_rows(d), o.fit_options).misfit.rss);
         } catch (const terra::error&) {
@@ -546,16 +567,50 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
         c.f_statistic = inf;
         c.p_value = 0.0;
       }
-      c.holdout_current = normalised_rmse(current->holdout_cells, d, w);
-      c.scored.holdout_rmse = normalised_rmse(c.scored.holdout_cells, d, w);
-      c.gain = 1.0 - c.scored.holdout_rmse / c.holdout_current;
       c.significant = c.p_value < st.p_threshold;
+      c.holdout_current = normalised_rmse(current->holdout_cells, d, w);
+      c.gain = std::nan("");
+      // only a significant candidate can be taken: the others are not cross-validated (time)
+      if (c.significant) {
+        cross_validate_scored(c.scored, d, folds, o.fit_options);
+        c.scored.holdout_rmse = normalised_rmse(c.scored.holdout_cells, d, w);
+        c.gain = 1.0 - c.scored.holdout_rmse / c.holdout_current;
+      }
       c.practical = c.gain >= o.min_gain;
-      st.candidates.push_back(std::move(c));
+      found[i] = std::move(c);
+    };
+    const unsigned hw = o.threads > 0 ? static_cast<unsigned>(o.threads) : std::max(1u, std::thread::hardware_concurrency());
+    const std::size_t workers = std::min<std::size_t>(hw, pool.size());
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+      for (std::size_t i = next++; i < pool.size(); i = next++) {
+        try {
+          evaluate(i);
+        } catch (...) {
+          failed[i] = std::current_exception();
+        }
+      }
+    };
+    if (workers <= 1) {
+      work();
+    } else {
+      std::vector<std::thread> threads;
+      for (std::size_t t = 0; t < workers; ++t) threads.emplace_back(work);
+      for (std::thread& t : threads) t.join();
     }
+    for (std::size_t i = 0; i < pool.size(); ++i) {
+      if (failed[i]) std::rethrow_exception(failed[i]);
+      if (found[i]) st.candidates.push_back(std::move(*found[i]));
+      else st.skipped.push_back(why[i]);
+    }
+    // significant candidates by held-out gain, then the others by p
     std::stable_sort(st.candidates.begin(), st.candidates.end(), [](const Candidate& a, const Candidate& b) {
-      const double ga = std::isfinite(a.gain) ? a.gain : -inf, gb = std::isfinite(b.gain) ? b.gain : -inf;
-      return ga > gb;
+      if (a.significant != b.significant) return a.significant;
+      if (a.significant) {
+        const double ga = std::isfinite(a.gain) ? a.gain : -inf, gb = std::isfinite(b.gain) ? b.gain : -inf;
+        return ga > gb;
+      }
+      return a.p_value < b.p_value;
     });
     for (std::size_t k = 0; k < st.candidates.size(); ++k)
       if (st.candidates[k].significant && st.candidates[k].practical) {

@@ -48,6 +48,7 @@ struct DiagnoseOptions {
   int max_steps = 3;                               ///< forward-selection steps at most
   int folds = 5;                                   ///< slip folds when < 3 loads
   std::array<double, channel_count> sigma{};       ///< stated 1-sigma noise per channel (0: not stated)
+  int threads = 0;                                 ///< worker threads for a step's candidates (0: one per core)
   FitOptions fit_options{};
 };
 

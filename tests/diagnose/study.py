@@ -11,9 +11,10 @@ The time of each diagnosis is reported, not asserted (speed is shown by the benc
 tests/bench/terra_bench.cpp, BM_diagnose_20_points).
 With --power FILE.png it also measures how the rate of naming each effect falls as its size
 shrinks (all channels, two loads, the same noise), writes the curve and adds its table to the report.
-Usage: study.py TERRA [--seeds N] [--report FILE.md] [--csv FILE.csv] [--power FILE.png]
+Usage: study.py TERRA [--seeds N] [--jobs N] [--cases K,...] [--report FILE.md] [--csv FILE.csv] [--power FILE.png]
 """
 import argparse
+import concurrent.futures
 import csv
 import json
 import os
@@ -21,11 +22,14 @@ import subprocess
 import sys
 import tempfile
 
-# name, hidden effect (or None), extra synth args, diagnose --fit, extra --set for the diagnosed model
+# name, hidden effect(s) (or None), extra synth args, diagnose --fit, extra --set for the diagnosed model
 LOADS = "3000,5000"
 SLIPS = "0.02:0.74:0.08"          # 10 slips x 2 loads = 20 points, 60 cells
 NOISE = "0.03"                    # 1 sigma = 3 % of each channel's RMS
 THREE_LOADS = ["--load", "2000,3500,5000", "--slip", "0.02:0.74:0.12"]   # 21 points: leave one load out
+SIX = ["--load", "3000", "--slip", "0:0.6:0.12"]                          # 6 points at one load (a typical paper)
+SIX_NS = SIX + ["--no-sigma"]                                             # ... and no sigma columns
+K_OFF = ["soil.shear_modulus=0.05"]                                       # K 2x off, not refitted
 CASES = [
     ("slip_sinkage",      "slip_sinkage=0.08",       [], "", []),
     ("stress_peak_shift", "stress_peak_shift=0.05",  [], "", []),
@@ -44,12 +48,27 @@ CASES = [
     # three loads: folds leave one load out
     ("bulldozing",        "bulldozing=6e4",          THREE_LOADS, "", []),
     ("stress_peak_shift", "stress_peak_shift=0.08",  THREE_LOADS, "k_phi", []),
-    # no effect: the answer must be none
+    # no sigma columns: the noise of each channel estimated
+    ("slip_sinkage",      "slip_sinkage=0.08",       ["--no-sigma"], "k_phi", []),
+    # 6 points at one load, 3 % noise, with and without sigma columns
+    ("slip_sinkage",      "slip_sinkage=0.2",        SIX, "k_phi", []),
+    ("slip_sinkage",      "slip_sinkage=0.2",        SIX_NS, "k_phi", []),
+    ("stress_peak_shift", "stress_peak_shift=0.12",  SIX_NS, "k_phi", []),
+    ("bulldozing",        "bulldozing=1.5e5",        SIX_NS, "", []),
+    # a base parameter off and NOT refitted (K 2x): the hidden effect must be among those named
+    ("slip_sinkage",      "slip_sinkage=0.12",       [], "k_phi", K_OFF),
+    ("stress_peak_shift", "stress_peak_shift=0.08",  [], "k_phi", K_OFF),
+    ("slip_sinkage",      "slip_sinkage=0.2",        SIX_NS, "k_phi", K_OFF),
+    # two effects at once
+    ("slip_sinkage+bulldozing", "slip_sinkage=0.08,bulldozing=6e4", [], "k_phi", []),
+    # no effect: no effect may be named (a base-parameter refit may)
     ("none", None, [], "", []),
     ("none", None, [], "k_phi", ["soil.k_phi=1987000"]),
     ("none", None, ["--channels", "drawbar_pull,sinkage"], "", []),
     ("none", None, ["--noise", "0.08", "--no-sigma"], "", []),
     ("none", None, THREE_LOADS, "k_phi", []),
+    ("none", None, SIX_NS, "k_phi", []),
+    ("none", None, SIX, "k_phi", K_OFF),
 ]
 
 
@@ -67,52 +86,66 @@ def main():
     ap.add_argument("--report")
     ap.add_argument("--csv")
     ap.add_argument("--power")
+    ap.add_argument("--jobs", type=int, default=min(4, os.cpu_count() or 1), help="diagnoses run at once")
+    ap.add_argument("--cases", help="comma-separated case numbers to run (default: all)")
     a = ap.parse_args()
+    if a.cases:
+        global CASES
+        CASES = [CASES[int(k)] for k in a.cases.split(",")]
 
-    rows = []
-    slowest = 0.0
+    def one(tmp, k, seed):
+        truth, effect, synth_extra, fit, sets = CASES[k]
+        data = os.path.join(tmp, f"c{k}_s{seed}.csv")
+        cmd = [a.terra, "synth", "--seed", str(1000 * k + seed), "--out", data]
+        for flag, default in (("--load", LOADS), ("--slip", SLIPS), ("--noise", NOISE)):
+            if flag not in synth_extra:
+                cmd += [flag, default]
+        for e in (effect.split(",") if effect else []):
+            cmd += ["--effect", e]
+        run(cmd + synth_extra)
+        dcmd = [a.terra, "diagnose", "--data", data, "--json"]
+        if fit:
+            dcmd += ["--fit", fit]
+        for s in sets:
+            dcmd += ["--set", s]
+        j = json.loads(run(dcmd))
+        return dict(case=k, truth=truth, effect=effect or "none", fit=fit,
+                    extra=" ".join(synth_extra + [f"--set {s}" for s in sets]), seed=seed,
+                    named=j["effect"], effects=j["effects"], refits=j["refits"],
+                    hb=j["holdout_rmse_before"], ha=j["holdout_rmse_after"],
+                    rb=j["rmse_before"], ra=j["rmse_after"], seconds=j["seconds"])
+
     with tempfile.TemporaryDirectory() as tmp:
-        for k, (truth, effect, synth_extra, fit, sets) in enumerate(CASES):
-            for seed in range(1, a.seeds + 1):
-                data = os.path.join(tmp, f"c{k}_s{seed}.csv")
-                cmd = [a.terra, "synth", "--seed", str(1000 * k + seed), "--out", data]
-                for flag, default in (("--load", LOADS), ("--slip", SLIPS), ("--noise", NOISE)):
-                    if flag not in synth_extra:
-                        cmd += [flag, default]
-                if effect:
-                    cmd += ["--effect", effect]
-                run(cmd + synth_extra)
-                dcmd = [a.terra, "diagnose", "--data", data, "--json"]
-                if fit:
-                    dcmd += ["--fit", fit]
-                for s in sets:
-                    dcmd += ["--set", s]
-                j = json.loads(run(dcmd))
-                slowest = max(slowest, j["seconds"])
-                rows.append(dict(case=k, truth=truth, effect=effect or "none", fit=fit,
-                                 extra=" ".join(synth_extra + [f"--set {s}" for s in sets]), seed=seed,
-                                 named=j["effect"], hb=j["holdout_rmse_before"], ha=j["holdout_rmse_after"],
-                                 rb=j["rmse_before"], ra=j["rmse_after"], seconds=j["seconds"]))
+        with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
+            rows = list(pool.map(lambda ks: one(tmp, *ks),
+                                 [(k, seed) for k in range(len(CASES)) for seed in range(1, a.seeds + 1)]))
+    slowest = max(r["seconds"] for r in rows)
 
     eff = [r for r in rows if r["truth"] != "none"]
     clean = [r for r in rows if r["truth"] == "none"]
-    named = sum(r["named"] == r["truth"] for r in eff) / len(eff)
-    false_alarm = sum(r["named"] != "none" for r in clean) / len(clean)
-    shrink = [r["ha"] / r["hb"] for r in eff if r["named"] == r["truth"]]
+    for r in rows:
+        r["hit"] = r["truth"] != "none" and set(r["truth"].split("+")) <= set(r["effects"])
+    named = sum(r["hit"] for r in eff) / len(eff)
+    false_alarm = sum(bool(r["effects"]) for r in clean) / len(clean)
+    shrink = [r["ha"] / r["hb"] for r in eff if r["hit"]]
     worst_shrink = max(shrink) if shrink else float("inf")
 
-    lines = ["| case | hidden effect | --fit | data | named correctly | mean held-out RMSE before → after |",
-             "|---|---|---|---|---|---|"]
+    lines = ["| case | hidden effect | --fit | data | named correctly | base refits taken | "
+             "mean held-out RMSE before → after |",
+             "|---|---|---|---|---|---|---|"]
     for k, (truth, effect, synth_extra, fit, sets) in enumerate(CASES):
         rs = [r for r in rows if r["case"] == k]
-        ok = sum(r["named"] == r["truth"] for r in rs)
+        ok = sum(r["hit"] if truth != "none" else not r["effects"] for r in rs)
         hb = sum(r["hb"] for r in rs) / len(rs)
         ha = sum(r["ha"] for r in rs) / len(rs)
-        wrong = sorted({r["named"] for r in rs if r["named"] != r["truth"]})
+        wrong = sorted({"+".join(r["effects"]) or "none" for r in rs
+                        if (not r["hit"] if truth != "none" else r["effects"])})
+        refits = sorted({"+".join(r["refits"]) for r in rs if r["refits"]})
         lines.append(f"| {k} | {effect or 'none'} | {fit or '-'} | {rs[0]['extra'] or 'all channels'} | "
-                     f"{ok}/{len(rs)}{' (else ' + ', '.join(wrong) + ')' if wrong else ''} | {hb:.3g} → {ha:.3g} |")
-    summary = (f"effect named correctly: {100 * named:.1f} % of {len(eff)} (goal >= 90 %); "
-               f"false alarms: {100 * false_alarm:.1f} % of {len(clean)} (goal <= 5 %); "
+                     f"{ok}/{len(rs)}{' (else ' + ', '.join(wrong) + ')' if wrong else ''} | {', '.join(refits) or '-'} | "
+                     f"{hb:.3g} → {ha:.3g} |")
+    summary = (f"effect named correctly: {100 * named:.1f} % of {len(eff)} (goal >= 95 %); "
+               f"false alarms: {100 * false_alarm:.1f} % of {len(clean)} (goal <= 2 %); "
                f"worst held-out RMSE after/before where named: {worst_shrink:.3f} (goal <= 0.5); "
                f"slowest diagnosis {slowest:.2f} s")
     print("\n".join(lines))
@@ -127,10 +160,10 @@ def main():
             w.writeheader()
             w.writerows(rows)
     failed = []
-    if named < 0.90:
-        failed.append("named < 90 %")
-    if false_alarm > 0.05:
-        failed.append("false alarms > 5 %")
+    if named < 0.95:
+        failed.append("named < 95 %")
+    if false_alarm > 0.02:
+        failed.append("false alarms > 2 %")
     if worst_shrink > 0.5:
         failed.append("held-out RMSE not halved")
     if a.power:

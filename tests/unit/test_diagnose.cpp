@@ -215,3 +215,116 @@ TEST_CASE("fit: AutoDiff and central-difference Jacobians reach the same fit", "
   }
   CHECK(a.misfit.rss == Approx(b.misfit.rss).epsilon(1e-9));
 }
+
+namespace {
+
+// A paper-like single-wheel test: a small wheel on LETE sand, 6 points at one load, slip 0-0.6, no
+// sigma columns; the sinkage grows with slip (a hidden slip_sinkage) and the drawbar pull carries a
+// hump no candidate is (the channel misfits in shape).
+auto paper_like(std::uint64_t seed) -> std::pair<Model<double>, Dataset> {
+  const std::string dir = test::models_dir();
+  const Model<double> m = io::load_model({dir + "/soils/lete_sand.toml", dir + "/wheels/ishigami2007.toml"}).model;
+  Model<double> truth = m;
+  truth.effects.slip_sinkage = 0.5;
+  SynthOptions o;
+  o.loads = {100.0};
+  o.slips = {0.0, 0.1, 0.2, 0.3, 0.45, 0.6};
+  o.noise = 0.03;
+  o.seed = seed;
+  o.write_sigma = false;
+  Dataset d = synthesize(truth, o);
+  for (Row& r : d.rows) {
+    r.value[0] += 0.1 * r.load * 4.0 * (r.slip / 0.6) * (1.0 - r.slip / 0.6);
+    r.sigma = {0.0, 0.0, 0.0};
+  }
+  return {m, d};
+}
+
+auto sinkage_at(const Model<double>& m, double load, double slip) -> double {
+  Dataset g;
+  Row r;
+  r.slip = slip;
+  r.load = load;
+  g.rows.push_back(r);
+  const auto s = predict(m, g, all_rows(g));
+  REQUIRE(s.front());
+  return s.front()->sinkage;
+}
+
+}  // namespace
+
+TEST_CASE("diagnose: per-channel noise lets a clear sinkage signal through a pull that misfits in shape",
+          "[diagnose]") {
+  const auto [m, d] = paper_like(3);
+  DiagnoseOptions o;
+  o.fit = {Param::k_phi};
+  const Diagnosis dg = diagnose::diagnose(m, d, o);
+  for (std::size_t c = 0; c < channel_count; ++c) CHECK(dg.noise.source[c] == NoiseSource::estimated);
+  // the pull's shape misfit is its noise: its sigma, relative to the channel's RMS, is the largest
+  const Scales rms = channel_scales(d);
+  CHECK(dg.noise.scales.channel[0] / rms.channel[0] > dg.noise.scales.channel[2] / rms.channel[2]);
+  const std::vector<Param> e = dg.effects();
+  REQUIRE(!e.empty());
+  CHECK(e.front() == Param::slip_sinkage);
+  const Model<double>& fin = dg.final_model().fit.model;
+  CHECK(sinkage_at(fin, 100.0, 0.6) >= 2.0 * sinkage_at(fin, 100.0, 0.0));
+  CHECK(dg.holdout_after() <= 0.8 * dg.holdout_before());
+  // no candidate's held-out error is infinite: every fold's fit stays in the valid domain
+  for (const Step& st : dg.steps)
+    for (const Candidate& c : st.candidates) CHECK((!c.significant || std::isfinite(c.scored.holdout_rmse)));
+  // --min-gain: asking for a 99.9 % better held-out error names nothing
+  o.min_gain = 0.999;
+  o.max_steps = 1;
+  CHECK(diagnose::diagnose(m, d, o).effect_name() == "none");
+}
+
+TEST_CASE("diagnose: a --fit parameter the data cannot determine is held at its given value", "[diagnose]") {
+  // one wheel width: k_c / b + k_phi is all the data see, so k_c and k_phi cannot both be fitted
+  const Model<double> m = test::default_model();
+  Model<double> truth = m;
+  truth.soil.k_phi *= 1.2;
+  const Dataset d = synth(truth, 0.02, 8, {true, false, true});
+  DiagnoseOptions o;
+  o.fit = {Param::k_c, Param::k_phi};
+  o.max_steps = 1;
+  o.candidates = {Param::slip_sinkage};
+  const Diagnosis dg = diagnose::diagnose(m, d, o);
+  REQUIRE(dg.held.size() == 1);
+  CHECK_THAT(dg.held.front().reason, Catch::Matchers::Contains("held at its given value"));
+  REQUIRE(dg.base.params.size() == 1);
+  CHECK(get(dg.base.fit.model, dg.held.front().param) == get(m, dg.held.front().param));
+}
+
+TEST_CASE("diagnose: a base parameter that is off is named beside the missing effect", "[diagnose]") {
+  const Model<double> m = test::default_model();
+  Model<double> truth = m;
+  truth.effects.slip_sinkage = 0.12;
+  const Dataset d = synth(truth, 0.03, 5);
+  Model<double> off = m;
+  off.soil.shear_modulus *= 2.0;  // K 2x off in the model, and not in --fit
+  DiagnoseOptions o;
+  o.fit = {Param::k_phi};
+  const Diagnosis dg = diagnose::diagnose(off, d, o);
+  CHECK(dg.effects() == std::vector<Param>{Param::slip_sinkage});
+  CHECK(dg.refits() == std::vector<Param>{Param::shear_modulus});
+  CHECK(dg.suggested_fit() == std::vector<Param>{Param::k_phi, Param::shear_modulus});
+  CHECK(dg.steps.size() >= 2);
+  CHECK(dg.holdout_after() <= 0.5 * dg.holdout_before());
+}
+
+TEST_CASE("diagnose: a stated sigma is the channel's noise", "[diagnose]") {
+  const auto [m, d] = paper_like(4);
+  DiagnoseOptions o;
+  o.fit = {Param::k_phi};
+  o.max_steps = 1;
+  o.candidates = {Param::slip_sinkage};
+  o.sigma[2] = 2e-4;
+  const Diagnosis dg = diagnose::diagnose(m, d, o);
+  CHECK(dg.noise.source[2] == NoiseSource::stated);
+  CHECK(dg.noise.scales.channel[2] == 2e-4);
+  CHECK(dg.noise.source[0] == NoiseSource::estimated);
+  REQUIRE(dg.chi2.size() == 3);
+  CHECK(dg.chi2[2].p_given < 0.01);  // the flat sinkage of the model as given is far off 0.2 mm noise
+  o.sigma[2] = -1.0;
+  CHECK_THROWS_AS(diagnose::diagnose(m, d, o), terra::error);
+}
