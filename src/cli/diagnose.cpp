@@ -320,7 +320,7 @@ void run_diagnose(const DiagnoseCli& o) {
   for (const ChannelSummary& c : dg.before) fmt::print("  - {}\n", c.text);
   for (std::size_t k = 0; k < dg.steps.size(); ++k) {
     const Step& st = dg.steps[k];
-    fmt::print("\nStep {}: candidates on top of {}, significant ones ranked by held-out gain, then by p "
+    fmt::print("\nStep {}: candidates on top of {}; those that qualify ranked by F, then the others by p "
                "(p threshold {:.3g}; held out: only significant candidates are cross-validated):\n", k + 1,
                k == 0 ? std::string("the base model") : "the model of step " + std::to_string(k), st.p_threshold);
     fmt::print("  {:<24} {:>26} {:>9} {:>9} {:>9} {:>9}\n", "candidate", "fitted value", "held out", "gain", "F", "p");

@@ -603,20 +603,16 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
       if (found[i]) st.candidates.push_back(std::move(*found[i]));
       else st.skipped.push_back(why[i]);
     }
-    // significant candidates by held-out gain, then the others by p
+    // the candidates that qualify (significant, and practically: the held-out gain) by their
+    // in-sample evidence (F: with one parameter each, the likelihood's order), then the others by p
     std::stable_sort(st.candidates.begin(), st.candidates.end(), [](const Candidate& a, const Candidate& b) {
-      if (a.significant != b.significant) return a.significant;
-      if (a.significant) {
-        const double ga = std::isfinite(a.gain) ? a.gain : -inf, gb = std::isfinite(b.gain) ? b.gain : -inf;
-        return ga > gb;
-      }
+      const bool qa = a.significant && a.practical, qb = b.significant && b.practical;
+      if (qa != qb) return qa;
+      if (qa) return a.f_statistic > b.f_statistic;
       return a.p_value < b.p_value;
     });
-    for (std::size_t k = 0; k < st.candidates.size(); ++k)
-      if (st.candidates[k].significant && st.candidates[k].practical) {
-        st.chosen = k;
-        break;
-      }
+    if (!st.candidates.empty() && st.candidates.front().significant && st.candidates.front().practical)
+      st.chosen = 0;
     out.steps.push_back(std::move(st));
     const Step& done = out.steps.back();
     if (!done.chosen) break;

@@ -17,7 +17,8 @@
 // (leave one load out with three loads or more, otherwise k interleaved slip folds; each fold's
 // fit kept inside the model's valid domain at every row). A candidate qualifies when p < alpha/m
 // (Bonferroni over the m candidates of the step) and it lowers the held-out error by at least
-// min_gain. The qualifying candidate with the largest held-out gain is taken; selection stops when
+// min_gain. The qualifying candidate with the largest F (with one parameter each: the highest
+// likelihood) is taken; selection stops when
 // none qualifies.
 #pragma once
 
@@ -119,7 +120,7 @@ struct Candidate {
   [[nodiscard]] auto at_bound() const -> bool { return scored.fit.at_bound.back(); }
 };
 
-/// One forward-selection step: every candidate tried, ranked by held-out gain, and the one taken.
+/// One forward-selection step: every candidate tried (those that qualify first, by F; then by p), and the one taken.
 struct Step {
   std::vector<Candidate> candidates;
   std::optional<std::size_t> chosen;

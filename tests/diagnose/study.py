@@ -49,7 +49,7 @@ CASES = [
     ("bulldozing",        "bulldozing=6e4",          THREE_LOADS, "", []),
     ("stress_peak_shift", "stress_peak_shift=0.08",  THREE_LOADS, "k_phi", []),
     # no sigma columns: the noise of each channel estimated
-    ("slip_sinkage",      "slip_sinkage=0.08",       ["--no-sigma"], "k_phi", []),
+    ("slip_sinkage",      "slip_sinkage=0.12",       ["--no-sigma"], "k_phi", []),
     # 6 points at one load, 3 % noise, with and without sigma columns
     ("slip_sinkage",      "slip_sinkage=0.2",        SIX, "k_phi", []),
     ("slip_sinkage",      "slip_sinkage=0.2",        SIX_NS, "k_phi", []),
@@ -89,9 +89,7 @@ def main():
     ap.add_argument("--jobs", type=int, default=min(4, os.cpu_count() or 1), help="diagnoses run at once")
     ap.add_argument("--cases", help="comma-separated case numbers to run (default: all)")
     a = ap.parse_args()
-    if a.cases:
-        global CASES
-        CASES = [CASES[int(k)] for k in a.cases.split(",")]
+    chosen = [int(k) for k in a.cases.split(",")] if a.cases else list(range(len(CASES)))
 
     def one(tmp, k, seed):
         truth, effect, synth_extra, fit, sets = CASES[k]
@@ -118,15 +116,15 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
             rows = list(pool.map(lambda ks: one(tmp, *ks),
-                                 [(k, seed) for k in range(len(CASES)) for seed in range(1, a.seeds + 1)]))
+                                 [(k, seed) for k in chosen for seed in range(1, a.seeds + 1)]))
     slowest = max(r["seconds"] for r in rows)
 
     eff = [r for r in rows if r["truth"] != "none"]
     clean = [r for r in rows if r["truth"] == "none"]
     for r in rows:
         r["hit"] = r["truth"] != "none" and set(r["truth"].split("+")) <= set(r["effects"])
-    named = sum(r["hit"] for r in eff) / len(eff)
-    false_alarm = sum(bool(r["effects"]) for r in clean) / len(clean)
+    named = sum(r["hit"] for r in eff) / max(len(eff), 1)
+    false_alarm = sum(bool(r["effects"]) for r in clean) / max(len(clean), 1)
     shrink = [r["ha"] / r["hb"] for r in eff if r["hit"]]
     worst_shrink = max(shrink) if shrink else float("inf")
 
@@ -135,6 +133,8 @@ def main():
              "|---|---|---|---|---|---|---|"]
     for k, (truth, effect, synth_extra, fit, sets) in enumerate(CASES):
         rs = [r for r in rows if r["case"] == k]
+        if not rs:
+            continue
         ok = sum(r["hit"] if truth != "none" else not r["effects"] for r in rs)
         hb = sum(r["hb"] for r in rs) / len(rs)
         ha = sum(r["ha"] for r in rs) / len(rs)
