@@ -73,6 +73,8 @@ inline auto check_model(const Model<double>& m) noexcept -> std::optional<Violat
     return Violation{"effects.bulldozing", e.bulldozing, "must be >= 0 (N/m^3)"};
   if (!(finite(e.tread_radius) && w.equivalent_radius() + e.tread_radius > 0.0))
     return Violation{"effects.tread_radius", e.tread_radius, "must keep the radius r + tread_radius > 0 (m)"};
+  if (!finite(e.slip_shear_modulus))
+    return Violation{"effects.slip_shear_modulus", e.slip_shear_modulus, "must be finite"};
   return std::nullopt;
 }
 
@@ -89,6 +91,9 @@ inline auto check_operating_point(const Model<double>& m, double load, double sl
   const double n = m.soil.n + m.effects.slip_sinkage * slip;
   if (!(n > 0.0 && n <= 3.0))
     return Violation{"soil.n + effects.slip_sinkage * slip", n, "must satisfy 0 < n(i) <= 3"};
+  const double k = 1.0 + m.effects.slip_shear_modulus * slip;
+  if (!(k > 0.0))
+    return Violation{"1 + effects.slip_shear_modulus * slip", k, "must be > 0 (the shear modulus K(i) > 0)"};
   return std::nullopt;
 }
 

@@ -562,7 +562,7 @@ void run_synth(const SynthCli& o) {
     const auto p = find_parameter(name);
     if (eq == std::string::npos || !p || !info(*p).effect)
       raise_field("--effect", e, "must be NAME=VALUE with NAME one of slip_sinkage, stress_peak_shift, exit_rebound, "
-                                 "bulldozing, tread_radius");
+                                 "bulldozing, tread_radius, slip_shear_modulus");
     mo.overrides.push_back(fmt::format("effects.{}", e));
   }
   const io::ModelSpec spec = load(mo);

@@ -31,6 +31,7 @@ auto typical_scale(Param p, const Model<double>& m, const Dataset& d) -> double 
     case Param::stress_peak_shift: return 0.2;
     case Param::exit_rebound: return 0.1;
     case Param::tread_radius: return 0.05 * m.wheel.equivalent_radius();
+    case Param::slip_shear_modulus: return 1.0;
     case Param::bulldozing: {
       // k_b such that R_b = k_b b z0^2 is a tenth of the load at the model's mean sinkage
       const auto states = predict(m, d, all_rows(d));

@@ -36,7 +36,7 @@ struct Point {
   }
   [[nodiscard]] double tau(double t) const {  // MODEL.md §3
     const double j = r * ((theta1 - t) - (1.0 - slip) * (std::sin(theta1) - std::sin(t)));
-    const double mag = (m->soil.cohesion + sigma(t) * tan_phi) * (1.0 - std::exp(-std::abs(j) / m->soil.shear_modulus));
+    const double mag = (m->soil.cohesion + sigma(t) * tan_phi) * (1.0 - std::exp(-std::abs(j) / (m->soil.shear_modulus * (1.0 + m->effects.slip_shear_modulus * slip))));
     return j < 0.0 ? -mag : mag;
   }
 };

@@ -8,10 +8,15 @@
 //   BM_solve_cold       the same slips, cold start (Bekker's closed-form sinkage as the guess)
 //   BM_solve_reference  terra::reference::solve (QAGS + Brent) at the same slips (default Options)
 //   BM_sweep            61 slips x 3 loads (500, 1000, 2000 N), warm along slip; time per sweep
-//   BM_diagnose_20_points      the whole diagnose workflow (base fit of k_phi, five candidates,
-//                              5-fold cross-validation) on 20 synthetic points x 3 channels with a
-//                              hidden stress_peak_shift, Jacobians by AutoDiff (the fast path)
+//   BM_diagnose_20_points      the diagnose workflow with the five MODEL.md §7 effects and one step
+//                              (base fit of k_phi, 5-fold cross-validation) on 20 synthetic points x 3
+//                              channels with a hidden stress_peak_shift, Jacobians by AutoDiff (the fast path)
 //   BM_diagnose_20_points_fd   the same with central-difference Jacobians (the reference path)
+//   BM_diagnose_20_points_catalogue           the whole catalogue (five effects and five base-parameter
+//                              refits) with forward selection (default options: up to 3 steps, the
+//                              candidates of a step on one thread per core), the data's sigma columns
+//   BM_diagnose_20_points_catalogue_no_sigma  the same data without sigma columns: each channel's
+//                              noise estimated by iterated reweighting (the profile likelihood)
 //   BM_vehicle_4_wheels_1kHz   embedding: 4 quarter-vehicle wheels (LETE sand, 205/55 R16, slip
 //                              controller at 0.3, 30 kW motor, from 5 m/s) stepped by fixed RK4 at 1 ms for one
 //                              simulated second per iteration; counter "real_time_factor"
@@ -160,12 +165,26 @@ auto diagnose_data() -> const terra::diagnose::Dataset& {
   return d;
 }
 
-void run_diagnose(benchmark::State& state, terra::diagnose::Jacobian j) {
+auto diagnose_data_no_sigma() -> const terra::diagnose::Dataset& {
+  static const terra::diagnose::Dataset d = [] {
+    terra::diagnose::Dataset out = diagnose_data();
+    for (auto& r : out.rows) r.sigma = {0.0, 0.0, 0.0};
+    return out;
+  }();
+  return d;
+}
+
+void run_diagnose(benchmark::State& state, terra::diagnose::Jacobian j, bool catalogue = false, bool sigma = true) {
   terra::diagnose::DiagnoseOptions o;
   o.fit = {terra::diagnose::Param::k_phi};
   o.fit_options.jacobian = j;
+  if (!catalogue) {
+    o.candidates.assign(terra::diagnose::candidates.begin(), terra::diagnose::candidates.end());
+    o.max_steps = 1;
+    o.threads = 1;
+  }
   for (auto _ : state) {
-    const auto dg = terra::diagnose::diagnose(bench_model(), diagnose_data(), o);
+    const auto dg = terra::diagnose::diagnose(bench_model(), sigma ? diagnose_data() : diagnose_data_no_sigma(), o);
     if (dg.effect_name() != "stress_peak_shift") {
       state.SkipWithError("diagnose named the wrong effect");
       break;
@@ -176,6 +195,12 @@ void run_diagnose(benchmark::State& state, terra::diagnose::Jacobian j) {
 void BM_diagnose_20_points(benchmark::State& state) { run_diagnose(state, terra::diagnose::Jacobian::autodiff); }
 void BM_diagnose_20_points_fd(benchmark::State& state) {
   run_diagnose(state, terra::diagnose::Jacobian::central_difference);
+}
+void BM_diagnose_20_points_catalogue(benchmark::State& state) {
+  run_diagnose(state, terra::diagnose::Jacobian::autodiff, true);
+}
+void BM_diagnose_20_points_catalogue_no_sigma(benchmark::State& state) {
+  run_diagnose(state, terra::diagnose::Jacobian::autodiff, true, false);
 }
 
 auto vehicle_model() -> const terra::Model<double>& {
@@ -235,6 +260,8 @@ BENCHMARK(BM_solve_reference)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_sweep)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_diagnose_20_points)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_diagnose_20_points_fd)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_diagnose_20_points_catalogue)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_diagnose_20_points_catalogue_no_sigma)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_vehicle_4_wheels_1kHz)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_vehicle_adaptive)->Unit(benchmark::kMillisecond);
 
@@ -387,7 +414,14 @@ auto main(int argc, char** argv) -> int {
   }
   const double dg = reporter.seconds_per_iteration("BM_diagnose_20_points");
   const double dg_fd = reporter.seconds_per_iteration("BM_diagnose_20_points_fd");
-  if (std::isfinite(dg)) std::fprintf(notes, "diagnose, 20 points: %.1f ms (goal < 10 s)\n", dg * 1e3);
+  if (std::isfinite(dg)) std::fprintf(notes, "diagnose, 20 points, five effects: %.1f ms (goal < 10 s)\n", dg * 1e3);
+  const double dg_cat = reporter.seconds_per_iteration("BM_diagnose_20_points_catalogue");
+  const double dg_ns = reporter.seconds_per_iteration("BM_diagnose_20_points_catalogue_no_sigma");
+  if (std::isfinite(dg_cat))
+    std::fprintf(notes, "diagnose, 20 points, whole catalogue and forward selection: %.1f ms (goal < 2 s)\n",
+                 dg_cat * 1e3);
+  if (std::isfinite(dg_ns))
+    std::fprintf(notes, "diagnose, 20 points, whole catalogue, noise estimated: %.1f ms (goal < 2 s)\n", dg_ns * 1e3);
   if (std::isfinite(dg) && std::isfinite(dg_fd))
     std::fprintf(notes, "ratio diagnose central-difference/AutoDiff = %.2fx\n", dg_fd / dg);
   const double veh = reporter.seconds_per_iteration("BM_vehicle_4_wheels_1kHz");

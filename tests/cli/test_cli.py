@@ -132,16 +132,21 @@ plot = os.path.join(tmp, "diag.png")
 p = run("diagnose", "--model", *DRY, "--data", data, "--json", "--out-model", out_model, "--plot", plot)
 check("diagnose exit", p.returncode == 0, p.stderr)
 j = json.loads(p.stdout)
-for key in ("effect", "parameters", "rmse_before", "rmse_after", "holdout_rmse_before", "holdout_rmse_after",
-            "candidates"):
+for key in ("effect", "effects", "refits", "suggested_fit", "held", "noise", "chi2", "steps", "parameters",
+            "rmse_before", "rmse_after", "holdout_rmse_before", "holdout_rmse_after", "candidates"):
     check("diagnose json has " + key, key in j, list(j))
 check("diagnose names bulldozing", j["effect"] == "bulldozing", j["effect"])
 check("diagnose parameter", abs(j["parameters"]["bulldozing"] - 8e4) < 4 * j["standard_errors"]["bulldozing"],
       (j["parameters"], j["standard_errors"]))
-check("diagnose candidates", len(j["candidates"]) == 5 and all("name" in c and "holdout_rmse" in c
-                                                              for c in j["candidates"]), j["candidates"])
-check("candidates ranked", [c["holdout_rmse"] for c in j["candidates"]] ==
-      sorted(c["holdout_rmse"] for c in j["candidates"]))
+check("diagnose candidates", len(j["candidates"]) == 11 and all("name" in c and "holdout_rmse" in c
+                                                               for c in j["candidates"]), j["candidates"])
+qual = [c["significant"] and c["practical"] for c in j["candidates"]]
+check("candidates ranked: those that qualify first, by F", qual == sorted(qual, reverse=True) and
+      [c["f_statistic"] for c in j["candidates"] if c["significant"] and c["practical"]] ==
+      sorted((c["f_statistic"] for c in j["candidates"] if c["significant"] and c["practical"]), reverse=True))
+check("effects lists the set", j["effects"][:1] == [j["effect"]] and j["steps"][0]["chosen"] == "bulldozing",
+      (j["effects"], j["steps"][0]["chosen"]))
+check("noise from the sigma columns", all(v["source"] == "column" for v in j["noise"].values()), j["noise"])
 check("gap shrinks", j["holdout_rmse_after"] <= 0.5 * j["holdout_rmse_before"], (j["holdout_rmse_before"],
                                                                                  j["holdout_rmse_after"]))
 for f in (plot, os.path.join(tmp, "diag-residuals.png"), os.path.join(tmp, "diag-rmse.png")):
@@ -182,6 +187,22 @@ bad("data missing", ["diagnose", "--model", *DRY, "--data", "/nonexistent.csv"],
 bad("fit name", ["diagnose", "--model", *DRY, "--data", data, "--fit", "k_phy"], "--fit", "k_phy", "base parameter")
 bad("fit effect", ["diagnose", "--model", *DRY, "--data", data, "--fit", "bulldozing"], "bulldozing", "candidate")
 bad("alpha", ["diagnose", "--model", *DRY, "--data", data, "--alpha", "2"], "alpha", "0 < alpha < 1")
+bad("sigma channel", ["diagnose", "--model", *DRY, "--data", data, "--sigma", "pull=1"], "--sigma", "pull=1",
+    "drawbar_pull_N")
+bad("sigma value", ["diagnose", "--model", *DRY, "--data", data, "--sigma", "sinkage_m=-1"], "--sigma",
+    "sinkage_m=-1", "> 0")
+bad("min gain", ["diagnose", "--model", *DRY, "--data", data, "--min-gain", "1.5"], "min_gain", "1.5",
+    "0 <= min_gain < 1")
+nosig = os.path.join(tmp, "nosig.csv")
+run("synth", "--model", *DRY, "--load", "3000", "--slip", "0:0.6:0.12", "--noise", "0.03", "--seed", "9",
+    "--no-sigma", "--out", nosig)
+p = run("diagnose", "--model", *DRY, "--data", nosig, "--json", "--fit", "k_phi", "--sigma", "sinkage_m=0.002")
+check("stated sigma", p.returncode == 0 and json.loads(p.stdout)["noise"]["sinkage_m"] == {"source": "stated",
+                                                                                          "sigma": 0.002}
+      and json.loads(p.stdout)["noise"]["drawbar_pull_N"]["source"] == "estimated", p.stdout[:300] + p.stderr)
+p = run("diagnose", "--model", *DRY, "--data", nosig, "--fit", "k_phi")
+check("text: noise model and chi^2", p.returncode == 0 and "Noise model" in p.stdout and "chi^2" in p.stdout
+      and "estimated" in p.stdout, p.stdout[:600])
 open(bad_data, "w").write("slip,load_N,sinkage_m\n0.1,1e7,0.02\n")
 bad("data buried", ["diagnose", "--model", *DRY, "--data", bad_data], "bad.csv:2", "buried")
 bad("synth effect", ["synth", "--model", *DRY, "--effect", "bulldozer=1"], "--effect", "bulldozer=1")

@@ -36,6 +36,7 @@ CASES = [
     ("exit_rebound",      "exit_rebound=0.03",       [], "", []),
     ("bulldozing",        "bulldozing=6e4",          [], "", []),
     ("tread_radius",      "tread_radius=0.01",       [], "", []),
+    ("slip_shear_modulus", "slip_shear_modulus=1.0", [], "", []),
     # a base parameter that is off (k_phi 30 % high in the diagnosed model) and refitted
     ("slip_sinkage",      "slip_sinkage=0.12",       [], "k_phi", ["soil.k_phi=1987000"]),
     ("bulldozing",        "bulldozing=6e4",          [], "k_phi", ["soil.k_phi=1987000"]),

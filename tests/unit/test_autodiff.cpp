@@ -71,19 +71,20 @@ TEST_CASE("the forward model differentiates through every effect", "[autodiff]")
   const Model<double> m = load_soil("dry_sand");
   const double theta1 = 0.5;
   const double slip = 0.3;
-  const char* names[] = {"slip_sinkage", "stress_peak_shift", "exit_rebound", "bulldozing", "tread_radius"};
-  for (int e = 0; e < 5; ++e) {
+  const char* names[] = {"slip_sinkage", "stress_peak_shift", "exit_rebound", "bulldozing", "tread_radius",
+                         "slip_shear_modulus"};
+  for (int e = 0; e < 6; ++e) {
     Model<Gradient<1>> ma = to_gradient<1>(m);
     Gradient<1>* fields[] = {&ma.effects.slip_sinkage, &ma.effects.stress_peak_shift, &ma.effects.exit_rebound,
-                             &ma.effects.bulldozing, &ma.effects.tread_radius};
-    const double x0[] = {0.1, 0.1, 0.1, 1e5, 0.005};
+                             &ma.effects.bulldozing,   &ma.effects.tread_radius,      &ma.effects.slip_shear_modulus};
+    const double x0[] = {0.1, 0.1, 0.1, 1e5, 0.005, 0.5};
     *fields[e] = seed<1>(x0[e], 0);
     const WheelState<Gradient<1>> s =
         bekker::state_at(bekker::at_slip(ma, constant<1>(slip)), constant<1>(theta1), constant<1>(1000.0));
     auto fdp = [&](double x) {
       Model<double> mm = m;
       double* f[] = {&mm.effects.slip_sinkage, &mm.effects.stress_peak_shift, &mm.effects.exit_rebound,
-                     &mm.effects.bulldozing, &mm.effects.tread_radius};
+                     &mm.effects.bulldozing,   &mm.effects.tread_radius,      &mm.effects.slip_shear_modulus};
       *f[e] = x;
       return bekker::state_at(bekker::at_slip(mm, slip), theta1, 1000.0).drawbar_pull;
     };

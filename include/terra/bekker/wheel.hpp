@@ -38,7 +38,7 @@ struct SlipPoint {
   S k_r{};           ///< k_p r^n, so sigma = k_r (cos theta − cos theta1)^n
   S cohesion{};      ///< c, Pa
   S tan_phi{};       ///< tan φ
-  S inv_K{};         ///< 1 / K, 1/m
+  S inv_K{};         ///< 1 / K(i), 1/m
   S peak{};          ///< a + (b + Δb) i: theta_m / theta1
   S exit{};          ///< c + Δc: −theta2 / theta1
   S bulldozing{};    ///< k_b b, N/m²: R_b = k_b b z0²
@@ -60,7 +60,7 @@ auto at_slip(const Model<S>& m, const S& slip) -> SlipPoint<S> {
   p.k_r = p.k_p * exp(p.n * log(p.radius));
   p.cohesion = m.soil.cohesion;
   p.tan_phi = tan(m.soil.friction_angle);
-  p.inv_K = 1.0 / m.soil.shear_modulus;
+  p.inv_K = 1.0 / (m.soil.shear_modulus * (1.0 + m.effects.slip_shear_modulus * slip));  // K(i) = K (1 + k_K i)
   p.peak = m.contact.a + (m.contact.b + m.effects.stress_peak_shift) * slip;
   p.exit = m.contact.c + m.effects.exit_rebound;
   p.bulldozing = m.effects.bulldozing * p.width;

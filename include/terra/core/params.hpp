@@ -55,11 +55,12 @@ struct Effects {
   T exit_rebound = T(0.0);       ///< Δc: theta2 = −(c + Δc) theta1
   T bulldozing = T(0.0);         ///< k_b, N/m³: R_b = k_b b z0², subtracted from DP
   T tread_radius = T(0.0);       ///< Δr, m: stresses act at r + Δr
+  T slip_shear_modulus = T(0.0); ///< k_K: Janosi's K(i) = K (1 + k_K i)
 };
 
 /// Names of the effects, in the order of MODEL.md §7 (the diagnose workflow prints these).
 inline constexpr const char* effect_names[] = {"slip_sinkage", "stress_peak_shift", "exit_rebound", "bulldozing",
-                                               "tread_radius"};
+                                               "tread_radius", "slip_shear_modulus"};
 
 /// Soil, wheel, contact rule and effects: everything but the operating point.
 template <class T = double>
@@ -115,6 +116,7 @@ constexpr auto cast_model(const Model<U>& m) -> Model<T> {
   r.effects.exit_rebound = T(value_of(m.effects.exit_rebound));
   r.effects.bulldozing = T(value_of(m.effects.bulldozing));
   r.effects.tread_radius = T(value_of(m.effects.tread_radius));
+  r.effects.slip_shear_modulus = T(value_of(m.effects.slip_shear_modulus));
   return r;
 }
 
