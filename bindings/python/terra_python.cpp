@@ -276,7 +276,7 @@ auto run_diagnose(const PyModel& m, const std::optional<std::string>& data, cons
       if (c == diagnose::channel_count)
         raise_field("sigma", name, "is not a channel (one of drawbar_pull_N, torque_Nm, sinkage_m)");
       if (!(value > 0.0) || !std::isfinite(value))
-        raise_field("sigma", fmt::format("{}={}", name, value), "must be a finite value > 0");
+        raise_field("sigma", name + "=" + std::to_string(value), "must be a finite value > 0");
       o.sigma[c] = value;
     }
     const diagnose::Diagnosis dg = diagnose::diagnose(m.spec().model, d, o);

@@ -321,12 +321,15 @@ void run_diagnose(const DiagnoseCli& o) {
   for (std::size_t k = 0; k < dg.steps.size(); ++k) {
     const Step& st = dg.steps[k];
     fmt::print("\nStep {}: candidates on top of {}; those that qualify ranked by F, then the others by p "
-               "(p threshold {:.3g}; held out: only significant candidates are cross-validated):\n", k + 1,
-               k == 0 ? std::string("the base model") : "the model of step " + std::to_string(k), st.p_threshold);
+               "(p threshold {} / {} identifiable = {:.3g}; held out: only significant candidates are "
+               "cross-validated):\n",
+               k + 1, k == 0 ? std::string("the base model") : "the model of step " + std::to_string(k), dg.alpha,
+               st.family, st.p_threshold);
     fmt::print("  {:<24} {:>26} {:>9} {:>9} {:>9} {:>9}\n", "candidate", "fitted value", "held out", "gain", "F", "p");
     for (const Candidate& c : st.candidates) {
       const char* why = c.significant && c.practical ? ""
                         : c.significant              ? "  (held-out gain too small)"
+                        : !c.identifiable            ? "  (not identifiable: outside the family)"
                                                      : "  (not significant)";
       const std::string ho = std::isfinite(c.scored.holdout_rmse) ? fmt::format("{:.4g}", c.scored.holdout_rmse) : "-";
       const std::string gain = std::isfinite(c.gain) ? fmt::format("{:.1f}%", 100.0 * c.gain) : "-";

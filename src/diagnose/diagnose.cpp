@@ -525,7 +525,6 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
   const Scored* current = &out.base;
   for (int step = 0; step < o.max_steps && !pool.empty(); ++step) {
     Step st;
-    st.p_threshold = o.alpha / static_cast<double>(pool.size());
     const Model<double>& mc = current->fit.model;
     // every candidate of the step is independent: evaluated on worker threads, kept in pool order
     std::vector<std::optional<Candidate>> found(pool.size());
@@ -559,8 +558,10 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
         }
       }
       const double rss1 = c.scored.fit.misfit.rss;
-      const double dof = static_cast<double>(c.scored.fit.misfit.cells) - static_cast<double>(params.size()) -
-                         static_cast<double>(c.scored.noise.estimated());
+      // the F ratio's denominator estimates one scale itself: each further estimated variance costs a dof
+      const double extra = static_cast<double>(std::max<std::size_t>(c.scored.noise.estimated(), 1) - 1);
+      const double dof =
+          static_cast<double>(c.scored.fit.misfit.cells) - static_cast<double>(params.size()) - extra;
       if (dof > 0.0 && rss1 > 0.0) {
         c.f_statistic = std::max(rss0 - rss1, 0.0) / (rss1 / dof);
         c.p_value = gsl_cdf_fdist_Q(c.f_statistic, 1.0, dof);
@@ -568,16 +569,9 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
         c.f_statistic = inf;
         c.p_value = 0.0;
       }
-      c.significant = c.p_value < st.p_threshold;
+      c.identifiable = !c.at_bound() && std::isfinite(c.se());
       c.holdout_current = normalised_rmse(current->holdout_cells, d, w);
       c.gain = std::nan("");
-      // only a significant candidate can be taken: the others are not cross-validated (time)
-      if (c.significant) {
-        cross_validate_scored(c.scored, d, folds, o.fit_options);
-        c.scored.holdout_rmse = normalised_rmse(c.scored.holdout_cells, d, w);
-        c.gain = 1.0 - c.scored.holdout_rmse / c.holdout_current;
-      }
-      c.practical = c.gain >= o.min_gain;
       found[i] = std::move(c);
     };
     const unsigned hw = o.threads > 0 ? static_cast<unsigned>(o.threads) : std::max(1u, std::thread::hardware_concurrency());
@@ -604,6 +598,46 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
       if (found[i]) st.candidates.push_back(std::move(*found[i]));
       else st.skipped.push_back(why[i]);
     }
+    // The family of the Bonferroni correction: the candidates the data can determine (fit inside
+    // its box, finite standard error). One on a bound is the null model itself (F = 0 at a bound
+    // the null lies on) or a fit outside the physical range, and cannot be named anyway.
+    const auto family = static_cast<std::size_t>(std::count_if(
+        st.candidates.begin(), st.candidates.end(), [](const Candidate& c) { return c.identifiable; }));
+    st.family = std::max<std::size_t>(family, 1);
+    st.p_threshold = o.alpha / static_cast<double>(st.family);
+    // only a significant candidate can be taken: the others are not cross-validated (time)
+    std::vector<std::size_t> to_check;
+    for (std::size_t i = 0; i < st.candidates.size(); ++i) {
+      Candidate& c = st.candidates[i];
+      c.significant = c.identifiable && c.p_value < st.p_threshold;
+      if (c.significant) to_check.push_back(i);
+    }
+    next = 0;
+    std::vector<std::exception_ptr> cv_failed(to_check.size());
+    auto cross = [&] {
+      for (std::size_t k = next++; k < to_check.size(); k = next++) {
+        try {
+          Candidate& c = st.candidates[to_check[k]];
+          const Scales& w = c.scored.noise.scales;
+          cross_validate_scored(c.scored, d, folds, o.fit_options);
+          c.scored.holdout_rmse = normalised_rmse(c.scored.holdout_cells, d, w);
+          c.gain = 1.0 - c.scored.holdout_rmse / c.holdout_current;
+        } catch (...) {
+          cv_failed[k] = std::current_exception();
+        }
+      }
+    };
+    const std::size_t cv_workers = std::min<std::size_t>(hw, to_check.size());
+    if (cv_workers <= 1) {
+      cross();
+    } else {
+      std::vector<std::thread> threads;
+      for (std::size_t t = 0; t < cv_workers; ++t) threads.emplace_back(cross);
+      for (std::thread& t : threads) t.join();
+    }
+    for (const std::exception_ptr& e : cv_failed)
+      if (e) std::rethrow_exception(e);
+    for (Candidate& c : st.candidates) c.practical = c.gain >= o.min_gain;
     // the candidates that qualify (significant, and practically: the held-out gain) by their
     // in-sample evidence (F: with one parameter each, the likelihood's order), then the others by p
     std::stable_sort(st.candidates.begin(), st.candidates.end(), [](const Candidate& a, const Candidate& b) {

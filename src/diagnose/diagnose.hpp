@@ -13,10 +13,12 @@
 // top of the current model, multi-started (a small grid over its box plus the current optimum),
 // with its own noise model. It is compared with the current model under its noise model by a
 // weighted F-test (the current model refitted under the same weights; one extra parameter; the
-// residual degrees of freedom less one per estimated variance) and by its cross-validated error
+// residual degrees of freedom less one per estimated variance beyond the first) and by its
+// cross-validated error
 // (leave one load out with three loads or more, otherwise k interleaved slip folds; each fold's
 // fit kept inside the model's valid domain at every row). A candidate qualifies when p < alpha/m
-// (Bonferroni over the m candidates of the step) and it lowers the held-out error by at least
+// (Bonferroni over the m identifiable candidates of the step: fitted inside the box with a finite
+// standard error) and it lowers the held-out error by at least
 // min_gain. The qualifying candidate with the largest F (with one parameter each: the highest
 // likelihood) is taken; selection stops when
 // none qualifies.
@@ -113,7 +115,8 @@ struct Candidate {
   double p_value = 1.0;
   double holdout_current = 0.0;  ///< the current model's held-out error under this candidate's noise model
   double gain = 0.0;             ///< 1 − holdout / holdout_current
-  bool significant = false;      ///< p < alpha / candidates
+  bool identifiable = false;     ///< fitted inside its box with a finite standard error
+  bool significant = false;      ///< identifiable and p < alpha / (identifiable candidates of the step)
   bool practical = false;        ///< gain >= min_gain
   [[nodiscard]] auto value() const -> double { return scored.fit.value.back(); }
   [[nodiscard]] auto se() const -> double { return scored.fit.se.back(); }
@@ -124,7 +127,8 @@ struct Candidate {
 struct Step {
   std::vector<Candidate> candidates;
   std::optional<std::size_t> chosen;
-  double p_threshold = 0.01;
+  std::size_t family = 1;            ///< identifiable candidates: the Bonferroni family
+  double p_threshold = 0.01;         ///< alpha / family
   std::vector<std::string> skipped;  ///< candidates that could not be evaluated, with the reason
 };
 

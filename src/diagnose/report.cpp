@@ -29,12 +29,13 @@ auto json_candidates(const std::vector<Candidate>& v) -> std::string {
     const Candidate& c = v[k];
     cands += fmt::format(
         "{}{{\"name\": {}, \"kind\": {}, \"holdout_rmse\": {}, \"holdout_current\": {}, \"gain\": {}, \"rmse\": {}, "
-        "\"aicc\": {}, \"f_statistic\": {}, \"p_value\": {}, \"significant\": {}, \"practical\": {}, "
+        "\"aicc\": {}, \"f_statistic\": {}, \"p_value\": {}, \"identifiable\": {}, \"significant\": {}, \"practical\": {}, "
         "\"improves_holdout\": {}, \"value\": {}, \"se\": {}, \"at_bound\": {}}}",
         k ? ", " : "", jstr(info(c.effect).name), jstr(info(c.effect).effect ? "effect" : "base parameter"),
         jnum(c.scored.holdout_rmse), jnum(c.holdout_current), jnum(c.gain),
         jnum(std::sqrt(c.scored.fit.misfit.rss / static_cast<double>(std::max<std::size_t>(c.scored.fit.misfit.cells, 1)))),
-        jnum(c.scored.aicc), jnum(c.f_statistic), jnum(c.p_value), c.significant, c.practical, c.gain > 0.0,
+        jnum(c.scored.aicc), jnum(c.f_statistic), jnum(c.p_value), c.identifiable, c.significant, c.practical,
+        c.gain > 0.0,
         jnum(c.value()), jnum(c.se()), c.at_bound());
   }
   return cands + "]";
@@ -92,9 +93,9 @@ auto to_json(const Diagnosis& dg, const Dataset& data, double seconds) -> std::s
   for (std::size_t k = 0; k < dg.steps.size(); ++k) {
     const Step& st = dg.steps[k];
     const Candidate* c = st.chosen ? &st.candidates[*st.chosen] : nullptr;
-    steps += fmt::format("{}{{\"step\": {}, \"p_threshold\": {}, \"chosen\": {}, \"gain\": {}, \"p_value\": {}, "
-                         "\"candidates\": {}}}",
-                         k ? ", " : "", k + 1, jnum(st.p_threshold), c ? jstr(info(c->effect).name) : "null",
+    steps += fmt::format("{}{{\"step\": {}, \"family\": {}, \"p_threshold\": {}, \"chosen\": {}, \"gain\": {}, "
+                         "\"p_value\": {}, \"candidates\": {}}}",
+                         k ? ", " : "", k + 1, st.family, jnum(st.p_threshold), c ? jstr(info(c->effect).name) : "null",
                          c ? jnum(c->gain) : "null", c ? jnum(c->p_value) : "null", json_candidates(st.candidates));
     skipped.insert(skipped.end(), st.skipped.begin(), st.skipped.end());
   }
@@ -108,8 +109,9 @@ auto to_json(const Diagnosis& dg, const Dataset& data, double seconds) -> std::s
       "{{\"effect\": {}, \"effects\": {}, \"refits\": {}, \"suggested_fit\": {}, \"held\": {}, \"parameters\": {}, "
       "\"standard_errors\": {}, \"rmse_before\": {}, \"rmse_after\": {}, \"holdout_rmse_before\": {}, "
       "\"holdout_rmse_after\": {}, \"rmse_given\": {}, \"noise\": {}, \"chi2\": {}, \"steps\": {}, \"candidates\": {}, "
-      "\"ranking\": \"held-out gain\", \"test\": \"weighted F (1 extra parameter; residual dof less one per estimated "
-      "variance), Bonferroni over the step's candidates, and held-out gain >= min_gain\", "
+      "\"ranking\": \"F among the candidates that qualify\", \"test\": \"weighted F (1 extra parameter; residual dof "
+      "less one per estimated variance beyond the first), Bonferroni over the step's identifiable candidates, and "
+      "held-out gain >= min_gain\", "
       "\"alpha\": {}, \"min_gain\": {}, \"p_threshold\": {}, \"folds\": {}, \"fold_count\": {}, \"cells\": {}, "
       "\"notes\": {}, \"summary_before\": {}, \"summary_after\": {}, \"skipped\": {}, \"seconds\": {}}}",
       jstr(dg.effect_name()), json_names(dg.effects()), json_names(dg.refits()), jstr(suggested), held, params, ses,

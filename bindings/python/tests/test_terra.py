@@ -151,3 +151,28 @@ def test_synth_and_diagnose(dry, tmp_path):
     assert c["effect"] == j["effect"] and c["parameters"] == pytest.approx(j["parameters"], rel=1e-9)
     with pytest.raises(ValueError, match="exactly one"):
         terra.diagnose(dry)
+
+
+def test_diagnose_options(dry, tmp_path):
+    """The CLI's --sigma, --min-gain, --max-steps and --folds; the noise model, steps and sets in the dict."""
+    truth = terra.Model.from_files(DRY, set=["effects.slip_sinkage=0.2"])
+    text = terra.synth(truth, loads=[3000], slips=[0.0, 0.12, 0.24, 0.36, 0.48, 0.6], noise=0.03, seed=5,
+                       write_sigma=False)
+    j = terra.diagnose(dry, data_text=text, fit=["k_phi"])
+    assert j["effect"] == "slip_sinkage" and j["effects"][0] == "slip_sinkage"
+    assert all(v["source"] == "estimated" for v in j["noise"].values())
+    assert j["steps"][0]["chosen"] == "slip_sinkage" and j["steps"][0]["gain"] >= 0.10
+    assert {"refits", "suggested_fit", "held", "chi2"} <= set(j)
+    s = terra.diagnose(dry, data_text=text, fit=["k_phi"], sigma={"sinkage_m": 0.001}, max_steps=1, folds=3)
+    assert s["noise"]["sinkage_m"] == {"source": "stated", "sigma": 0.001} and len(s["steps"]) == 1
+    assert s["fold_count"] == 3
+    assert terra.diagnose(dry, data_text=text, fit=["k_phi"], min_gain=0.999)["effect"] == "none"
+    path = tmp_path / "six.csv"
+    path.write_text(text)
+    c = cli_json("diagnose", "--model", *DRY, "--data", str(path), "--fit", "k_phi", "--sigma", "sinkage_m=0.001",
+                 "--max-steps", "1", "--folds", "3", "--json")
+    assert c["effects"] == s["effects"] and c["parameters"] == pytest.approx(s["parameters"], rel=1e-9)
+    with pytest.raises(ValueError, match="sigma"):
+        terra.diagnose(dry, data_text=text, sigma={"pull": 1.0})
+    with pytest.raises(ValueError, match="min_gain"):
+        terra.diagnose(dry, data_text=text, min_gain=2.0)
