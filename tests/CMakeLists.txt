@@ -44,6 +44,10 @@ if(TARGET terra_cli)
   add_test(NAME "diagnose: synthetic study" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/study.py
                                                     $<TARGET_FILE:terra_cli>)
   set_tests_properties("diagnose: synthetic study" PROPERTIES TIMEOUT 1800)
+  # Single-wheel tests of the common published kind: 6 points, one load, no sigma (issue 14).
+  add_test(NAME "diagnose: real-like sets" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/real_like.py
+                                                  $<TARGET_FILE:terra_cli>)
+  set_tests_properties("diagnose: real-like sets" PROPERTIES TIMEOUT 900)
   # diagnose --batch over many files killed (SIGKILL) at random moments and resumed.
   add_test(NAME "diagnose: batch kill" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/test_diagnose_kill.py
                                                $<TARGET_FILE:terra_cli>)

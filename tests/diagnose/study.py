@@ -1,14 +1,17 @@
 #!/usr/bin/env python3
-"""The diagnose workflow against data with a hidden effect (issue acceptance).
+"""The diagnose workflow against data with hidden effects (issues 3 and 14, acceptance).
 
 For every case below and every seed, `terra synth` writes measured-format data from the bundled
-model with the case's hidden effect (or none), noise and channels; `terra diagnose --json` must name
-the effect. Asserts, over all seeds:
-  - hidden effect named correctly in >= 90 % of the effect cases,
-  - `none` answered in >= 95 % of the effect-free cases (false alarms <= 5 %),
-  - where an effect is present, held-out normalised RMSE after <= half of before (every case),
+model with the case's hidden effect(s) (or none), noise and channels; `terra diagnose --json` must
+name them. Asserts, over all seeds:
+  - the hidden effect (both, where two) among the named `effects` in >= 95 % of the effect cases,
+  - no §7 effect named in >= 98 % of the effect-free cases (false alarms <= 2 %; a base-parameter
+    refit, e.g. of a K put off on purpose, is not a false alarm),
+  - where an effect is named, held-out normalised RMSE after <= half of before (every case).
+The cases include 6-point single-load sets at 3 % noise with and without sigma columns, a base
+parameter off and not refitted (K 2x), and two effects at once.
 The time of each diagnosis is reported, not asserted (speed is shown by the benchmark
-tests/bench/terra_bench.cpp, BM_diagnose_20_points).
+tests/bench/terra_bench.cpp, BM_diagnose_20_points_catalogue).
 With --power FILE.png it also measures how the rate of naming each effect falls as its size
 shrinks (all channels, two loads, the same noise), writes the curve and adds its table to the report.
 Usage: study.py TERRA [--seeds N] [--jobs N] [--cases K,...] [--report FILE.md] [--csv FILE.csv] [--power FILE.png]

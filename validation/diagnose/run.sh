@@ -10,6 +10,8 @@ model=(cmu_smooth_wheel_soil.toml cmu_smooth_wheel_wheel.toml ../../models/conta
   --plot cmu_smooth_wheel.png --out-model cmu_smooth_wheel_fitted.toml | tee cmu_smooth_wheel_report.txt
 "$terra" diagnose --model "${model[@]}" --data cmu_smooth_wheel.csv --fit k_phi --json > cmu_smooth_wheel_report.json
 "${PYTHON:-/usr/bin/python3}" ../../tests/diagnose/study.py "$terra" --seeds 20 --report study.md --power detection.png
+# Single-wheel tests of the common published kind (6 points, one load, no sigma; issue 14)
+"${PYTHON:-/usr/bin/python3}" ../../tests/diagnose/real_like.py "$terra" --report real_like.md
 # The load is assumed (PROVENANCE.md): with k_phi refitted, the answer should not hang on it.
 for w in 13.5 17.5 21.5; do
   sed "s/,17.5,/,$w,/" cmu_smooth_wheel.csv > "/tmp/cmu_load_$w.csv"
