@@ -19,3 +19,10 @@ for w in 13.5 17.5 21.5; do
   "$terra" diagnose --model "${model[@]}" --data "/tmp/cmu_load_$w.csv" --fit k_phi --json |
     python3 -c 'import json,sys; j=json.load(sys.stdin); print(j["effect"], j["parameters"], j["standard_errors"], "holdout %.3g -> %.3g" % (j["holdout_rmse_before"], j["holdout_rmse_after"]))'
 done | tee cmu_smooth_wheel_load_sensitivity.txt
+# The DEM soil-bin sweeps (validation/dem/bin/default) against the bevameter's soil, as the bin's own run.sh does
+bin=../dem/bin/default
+for t in slick treaded; do
+  "$terra" diagnose --data "$bin/${t}_data.csv" --model ../dem/bevameter/default_seed1.toml \
+    "../../models/wheels/205_55_R16_$t.toml" ../../models/contact/seed_paper.toml --fit k_phi --folds 3 \
+    | sed "s|against .*|against validation/dem/bin/default/${t}_data.csv|" > "dem_bin_${t}_report.txt"
+done
