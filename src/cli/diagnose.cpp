@@ -314,6 +314,7 @@ void run_diagnose(const DiagnoseCli& o) {
                channel_names[c], x.given, x.cells, x.p_given, x.p_given < 0.01 ? "not consistent" : "consistent",
                x.base, x.final);
   }
+  for (const std::string& r : dg.remarks) fmt::print("Note: {}\n", r);
   for (const Held& h : dg.held) fmt::print("Held for identifiability: {}\n", h.reason);
   fmt::print("\nWhere the model and the data disagree (model as given: normalised RMSE {:.4g}; after refitting: {:.4g}):\n",
              dg.rmse_given(), dg.rmse_before());

@@ -477,7 +477,22 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
   (void)fit(m, {}, d, noise0.scales, all_rows(d), o.fit_options);
 
   // The base: the --fit set, less any parameter the data cannot determine (held at its given value).
-  std::vector<Param> fitset = o.fit;
+  // A pressure-sinkage modulus of the other law than the soil's means this law's own (MODEL.md §2:
+  // Bekker's k_c, k_phi are Reece's k'_c, k'_phi), said in the report.
+  std::vector<Param> fitset;
+  for (Param p : o.fit) {
+    Param q = p;
+    const bool reece = m.soil.pressure_law == PressureLaw::reece;
+    if (reece && p == Param::k_phi) q = Param::k_phi_prime;
+    if (reece && p == Param::k_c) q = Param::k_c_prime;
+    if (!reece && p == Param::k_phi_prime) q = Param::k_phi;
+    if (!reece && p == Param::k_c_prime) q = Param::k_c;
+    if (q != p)
+      out.remarks.push_back(fmt::format("{} is not a parameter of the soil's {} law: {} (its counterpart) is refitted "
+                                        "instead",
+                                        info(p).name, reece ? "Reece" : "Bekker", info(q).name));
+    if (!contains(fitset, q)) fitset.push_back(q);
+  }
   while (true) {
     std::vector<FitParam> params;
     for (Param p : fitset) params.push_back(fit_param(p, m, d));
@@ -519,7 +534,7 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
   // Forward selection.
   std::vector<Param> pool;
   for (Param p : o.candidates) {
-    if (contains(o.fit, p) || contains(pool, p)) continue;
+    if (contains(o.fit, p) || contains(fitset, p) || contains(pool, p)) continue;
     pool.push_back(p);
   }
   const Scored* current = &out.base;

@@ -143,6 +143,7 @@ struct Diagnosis {
   Misfit given;                          ///< the model as given, no fit (under the final noise model)
   Scored base;                           ///< the identifiable --fit set refitted, no candidate
   std::vector<Held> held;                ///< --fit parameters held for identifiability
+  std::vector<std::string> remarks;      ///< what was changed in the request, in words
   std::vector<Step> steps;               ///< forward selection, in order
   std::string folds;                     ///< how the data were split, in words
   std::size_t fold_count = 0;

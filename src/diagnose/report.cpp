@@ -102,7 +102,8 @@ auto to_json(const Diagnosis& dg, const Dataset& data, double seconds) -> std::s
   steps += "]";
   std::string suggested;
   for (Param p : dg.suggested_fit()) suggested += suggested.empty() ? std::string(info(p).name) : std::string(",") + info(p).name;
-  std::vector<std::string> notes = dg.base.notes;
+  std::vector<std::string> notes = dg.remarks;
+  notes.insert(notes.end(), dg.base.notes.begin(), dg.base.notes.end());
   if (&fin != &dg.base) notes.insert(notes.end(), fin.notes.begin(), fin.notes.end());
   const std::string first = dg.steps.empty() ? "[]" : json_candidates(dg.steps.front().candidates);
   return fmt::format(

@@ -56,6 +56,11 @@ HAND = [
     ("hand_wong_like", "lete_sand", 120,
      [(-8.0, None, 0.0040), (12.0, None, 0.0056), (22.0, None, 0.0075), (27.0, None, 0.0094), (30.0, None, 0.0120),
       (31.0, None, 0.0150)]),
+    # Ishigami-like on Toyoura sand (a Reece-law soil: --fit k_phi means its k_phi_prime): sinkage
+    # 8 -> 31 mm, the model's level 35 mm (a synth set there cannot grow 3x within n(i) <= 3)
+    ("hand_toyoura_like", "toyoura_sand", 60,
+     [(-6.0, 0.9, 0.008), (3.0, 1.6, 0.011), (9.0, 2.1, 0.014), (13.0, 2.5, 0.018), (17.0, 2.9, 0.024),
+      (19.0, 3.2, 0.031)]),
     # dry sand, a heavier wheel: sinkage 5 -> 25 mm (5x)
     ("hand_dry_like", "dry_sand", 150,
      [(-15.0, 2.0, 0.0050), (10.0, 3.4, 0.0080), (25.0, 4.6, 0.0115), (34.0, 5.5, 0.0150), (41.0, 6.5, 0.0200),
