@@ -180,7 +180,7 @@ def main():
 
 
 POWER = [("slip_sinkage", 0.08), ("stress_peak_shift", 0.05), ("exit_rebound", 0.03), ("bulldozing", 6e4),
-         ("tread_radius", 0.01)]
+         ("tread_radius", 0.01), ("slip_shear_modulus", 1.0)]
 FRACTIONS = [0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1.0]
 
 
