@@ -328,3 +328,26 @@ TEST_CASE("diagnose: a stated sigma is the channel's noise", "[diagnose]") {
   o.sigma[2] = -1.0;
   CHECK_THROWS_AS(diagnose::diagnose(m, d, o), terra::error);
 }
+
+TEST_CASE("diagnose: --fit k_phi on a Reece-law soil refits its k_phi_prime, and says so", "[diagnose]") {
+  const std::string dir = test::models_dir();
+  const Model<double> m = io::load_model({dir + "/soils/toyoura_sand.toml", dir + "/wheels/ishigami2007.toml"}).model;
+  Model<double> truth = m;
+  truth.soil.k_phi_prime *= 1.5;
+  SynthOptions so;
+  so.loads = {60.0};
+  so.slips = {0.0, 0.1, 0.2, 0.3, 0.45, 0.6};
+  so.noise = 0.02;
+  so.seed = 2;
+  const Dataset d = synthesize(truth, so);
+  DiagnoseOptions o;
+  o.fit = {Param::k_phi};
+  o.max_steps = 1;
+  o.candidates = {Param::slip_sinkage};
+  const Diagnosis dg = diagnose::diagnose(m, d, o);
+  REQUIRE(dg.remarks.size() == 1);
+  CHECK_THAT(dg.remarks.front(), Catch::Matchers::Contains("k_phi_prime"));
+  REQUIRE(dg.base.params.size() == 1);
+  CHECK(dg.base.params.front().id == Param::k_phi_prime);
+  CHECK(dg.base.fit.value.front() == Approx(1.5 * m.soil.k_phi_prime).epsilon(0.05));
+}
