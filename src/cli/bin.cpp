@@ -84,6 +84,12 @@ struct BinOptions {
   double speed = std::numeric_limits<double>::quiet_NaN();  // NaN: the scale's
   double load = 1000.0;
   double tire_mass = 20.0;
+  // NaN: the scale's (sand_bed.hpp, bin.hpp)
+  double rubber_restitution = std::numeric_limits<double>::quiet_NaN();
+  double rubber_friction = std::numeric_limits<double>::quiet_NaN();
+  double rubber_rolling_friction = std::numeric_limits<double>::quiet_NaN();
+  double ramp_time = std::numeric_limits<double>::quiet_NaN();
+  double bin_length = std::numeric_limits<double>::quiet_NaN();
   int threads = 1;
   std::string out = "bin";
   std::string work;  // the settled beds; default OUT/beds
@@ -100,6 +106,22 @@ auto settings_of(const BinOptions& o) -> dem::BinSettings {
   else if (o.scale == "seed") s = dem::BinSettings::seed_scale();
   else raise_field("--scale", o.scale, "must be smoke, default or seed");
   if (!std::isnan(o.speed)) s.speed = o.speed;
+  // the CLI's names for the library's checks (sand_bed.cpp, bin.cpp name the fields)
+  if (!std::isnan(o.rubber_restitution) && !(o.rubber_restitution > 0.0 && o.rubber_restitution <= 1.0))
+    raise_field("--rubber-restitution", num(o.rubber_restitution), "must satisfy 0 < e <= 1");
+  for (const auto& [name, v] : {std::pair{"--rubber-friction", o.rubber_friction}, std::pair{"--rubber-rolling-friction", o.rubber_rolling_friction},
+                                std::pair{"--ramp-time", o.ramp_time}})
+    if (!std::isnan(v) && !(v >= 0.0 && std::isfinite(v))) raise_field(name, num(v), "must be >= 0 and finite");
+  if (!std::isnan(o.rubber_restitution)) s.sand.rubber_restitution = o.rubber_restitution;
+  if (!std::isnan(o.rubber_friction)) s.sand.rubber_static_friction = o.rubber_friction;
+  if (!std::isnan(o.rubber_rolling_friction)) s.sand.rubber_rolling_friction = o.rubber_rolling_friction;
+  if (!std::isnan(o.ramp_time)) s.drive_ramp_time = o.ramp_time;
+  if (!std::isnan(o.bin_length)) {
+    // the drive ends as far from the far wall as the scale's does
+    if (!(o.bin_length > 0.0 && std::isfinite(o.bin_length))) raise_field("--bin-length", num(o.bin_length), "must be > 0 (m)");
+    s.end_x += o.bin_length - s.sand.length;
+    s.sand.length = o.bin_length;
+  }
   s.load = o.load;
   s.tire_mass = o.tire_mass;
   return s;
@@ -129,25 +151,34 @@ void check(const BinOptions& o, const std::vector<double>& slips) {
 const std::vector<std::string> point_columns{
     "slip",           "seed",        "drawbar_pull_N", "drawbar_pull_sd_N", "vertical_force_N", "vertical_force_sd_N",
     "torque_Nm",      "torque_sd_Nm", "sinkage_m",     "sinkage_sd_m",      "steady_samples",   "lowered_sinkage_m",
-    "omega_rad_s",    "particles",   "steps",          "wall_seconds"};
+    "omega_rad_s",    "particles",   "steps",          "wall_seconds",
+    "sinkage_touch_m", "touch_z_m", "drawbar_pull_drift_N", "drawbar_pull_drift_ci_N", "sinkage_drift_m", "sinkage_drift_ci_m",
+    "steady"};
 
 auto point_row(double slip, std::uint64_t seed, const dem::BinResult& r) -> std::vector<double> {
   return {slip,          static_cast<double>(seed), r.drawbar_pull_N,        r.drawbar_pull_sd_N, r.vertical_force_N,
           r.vertical_force_sd_N, r.torque_Nm,  r.torque_sd_Nm, r.sinkage_m, r.sinkage_sd_m,
           static_cast<double>(r.steady_samples), r.lowered_sinkage_m, r.omega_rad_s, static_cast<double>(r.particles),
-          static_cast<double>(r.steps), r.wall_seconds};
+          static_cast<double>(r.steps), r.wall_seconds, r.sinkage_touch_m, r.touch_z_m, r.pull_drift.drift,
+          r.pull_drift.drift_ci, r.sinkage_drift.drift, r.sinkage_drift.drift_ci, r.steady ? 1.0 : 0.0};
 }
 
 auto slip_tag(double slip) -> std::string { return fmt::format("{:.3f}", slip); }
 
-// What identifies a sweep's points: the scale, the overrides and the tire.
+// What identifies a sweep's points: the scale, the overrides and the tire. v2 (the sand–rubber
+// contact, the drive's ramp, the start above the touch height, the steady test's columns): a
+// store of v1 is refused, naming its file and key (its points were driven from an instant start).
 auto sweep_key(const BinOptions& o, const dem::BinSettings& s, const dem::TriangleMesh& tire) -> std::string {
   double r = 0.0;
   for (const dem::Vec3& v : tire.vertices) r = std::max(r, std::hypot(v.x, v.z));
-  return fmt::format("terra dem sweep v1; {}; tire {} ({} triangles, R {:.6f} m, volume {:.9f} m3); speed {}; load {}; "
-                     "mass {}; steady from {}",
-                     dem::bed_key(s.sand, 0), o.tire, tire.triangles.size(), r, dem::mesh_volume(tire), s.speed, s.load,
-                     s.tire_mass, s.steady_from);
+  return fmt::format("terra dem sweep v2; {}; rubber e {} mus {} mur {} E {} nu {} rho {}; tire {} ({} triangles, R {:.6f} m, "
+                     "volume {:.9f} m3); speed {}; load {}; mass {}; x {} to {}; lower {} m/s tau {} rest {}; drive tau {} ramp {} s; "
+                     "monitor {} s; steady from {}",
+                     dem::bed_key(s.sand, 0), s.sand.rubber_restitution, s.sand.rubber_static_friction,
+                     s.sand.rubber_rolling_friction, s.sand.rubber_youngs_modulus, s.sand.rubber_poisson, s.sand.rubber_density,
+                     o.tire, tire.triangles.size(), r, dem::mesh_volume(tire), s.speed, s.load, s.tire_mass, s.start_x, s.end_x,
+                     s.lower_speed, s.lower_time_constant, s.rest_velocity, s.drive_time_constant, s.drive_ramp_time,
+                     s.monitor_interval, s.steady_from);
 }
 
 // Figures of one run.
@@ -176,7 +207,8 @@ void write_run_plots(const std::string& dir, const std::string& title, const dem
   load.colour = 7;
   load.line_style = 3;
   plot::Figure f;
-  f.title = title + fmt::format(": steady from t = {:.3f} s (dashed)", r.t_steady_s);
+  f.title = title + fmt::format(": steady from t = {:.3f} s (dashed); pull drift {:+.0f} +- {:.0f} N: {}", r.t_steady_s,
+                                r.pull_drift.drift, r.pull_drift.drift_ci, r.steady ? "steady" : "NOT STEADY");
   f.xlabel = "t [s] (from the start of the lowering)";
   double lo = 0.0, hi = 0.0;
   for (double v : dp.y) lo = std::min(lo, v), hi = std::max(hi, v);
@@ -187,11 +219,17 @@ void write_run_plots(const std::string& dir, const std::string& title, const dem
   f.legend_width = 0.3;
   plot::write_png(f, (fs::path(dir) / "force.png").string());
   plot::Figure g;
-  g.title = title + fmt::format(": sinkage {:.1f} +- {:.1f} mm (steady)", 1e3 * r.sinkage_m, 1e3 * r.sinkage_sd_m);
+  g.title = title + fmt::format(": sinkage {:.1f} (touch {:.1f}) +- {:.1f} mm, drift {:+.1f} +- {:.1f} mm: {}", 1e3 * r.sinkage_m,
+                                1e3 * r.sinkage_touch_m, 1e3 * r.sinkage_sd_m, 1e3 * r.sinkage_drift.drift,
+                                1e3 * r.sinkage_drift.drift_ci, r.steady ? "steady" : "NOT STEADY");
   g.xlabel = f.xlabel;
   double smax = 0.0;
   for (double v : sk.y) smax = std::max(smax, v);
-  g.panels.push_back({"sinkage [mm]", {sk, marker("steady phase", r.t_steady_s, 0.0, smax)}});
+  plot::Series skt{"from the touch height", {}, {}};
+  skt.colour = 3;
+  for (const dem::BinSample& b : r.series) skt.x.push_back(b.t), skt.y.push_back(1e3 * (b.sinkage - (r.reference_z_m - r.touch_z_m)));
+  for (double v : skt.y) smax = std::max(smax, v);
+  g.panels.push_back({"sinkage [mm]", {sk, skt, marker("steady phase", r.t_steady_s, 0.0, smax)}});
   plot::write_png(g, (fs::path(dir) / "sinkage.png").string());
 
   // The flow field: arrows along the mean velocity, 1.5 cells long for the fastest cell and
@@ -440,26 +478,31 @@ void run_bin_cli(const BinOptions& o) {
   struct Point {
     double slip;
     int n;
-    double v[4];   // DP, Fz, T, sinkage: means over seeds
-    double sd[4];  // sd over seeds (one seed: the steady samples' sd)
+    double v[5];   // DP, Fz, T, sinkage, sinkage from the touch height: means over seeds
+    double sd[5];  // sd over seeds (one seed: the steady samples' sd)
+    bool steady;   // every seed's run steady
   };
+  constexpr std::size_t value_col[5] = {2, 4, 6, 8, 16};  // point_columns
+  constexpr std::size_t sd_col[5] = {3, 5, 7, 9, 9};      // the touch sinkage's samples spread as the sinkage's
+  constexpr std::size_t steady_col = 22;
   std::vector<Point> points;
   for (double i : slips) {
-    Point p{i, 0, {}, {}};
+    Point p{i, 0, {}, {}, true};
     std::vector<std::vector<double>> mine;
     for (const auto& row : rows)
       if (same_slip(row[0], i) && row[1] >= static_cast<double>(o.first_seed) && row[1] < static_cast<double>(o.first_seed + o.seeds))
         mine.push_back(row);
     p.n = static_cast<int>(mine.size());
-    for (int q = 0; q < 4; ++q) {
-      const std::size_t col = 2 + 2 * static_cast<std::size_t>(q);
+    for (const auto& row : mine) p.steady = p.steady && row[steady_col] > 0.5;
+    for (std::size_t q = 0; q < 5; ++q) {
+      const std::size_t col = value_col[q];
       double m = 0.0;
       for (const auto& row : mine) m += row[col];
       m /= static_cast<double>(std::max<std::size_t>(mine.size(), 1));
       double ss = 0.0;
       for (const auto& row : mine) ss += (row[col] - m) * (row[col] - m);
       p.v[q] = m;
-      p.sd[q] = mine.size() > 1 ? std::sqrt(ss / static_cast<double>(mine.size() - 1)) : (mine.empty() ? 0.0 : mine[0][col + 1]);
+      p.sd[q] = mine.size() > 1 ? std::sqrt(ss / static_cast<double>(mine.size() - 1)) : (mine.empty() ? 0.0 : mine[0][sd_col[q]]);
     }
     points.push_back(p);
   }
@@ -471,10 +514,10 @@ void run_bin_cli(const BinOptions& o) {
   }
   if (o.sweep) {
     std::string csv = "slip,seeds,drawbar_pull_N,drawbar_pull_N_sd,vertical_force_N,vertical_force_N_sd,torque_Nm,torque_Nm_sd,"
-                      "sinkage_m,sinkage_m_sd\n";
+                      "sinkage_m,sinkage_m_sd,sinkage_touch_m,sinkage_touch_m_sd,steady\n";
     for (const Point& p : points)
-      csv += fmt::format("{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", p.slip, p.n, p.v[0], p.sd[0], p.v[1],
-                         p.sd[1], p.v[2], p.sd[2], p.v[3], p.sd[3]);
+      csv += fmt::format("{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", p.slip, p.n, p.v[0],
+                         p.sd[0], p.v[1], p.sd[1], p.v[2], p.sd[2], p.v[3], p.sd[3], p.v[4], p.sd[4], p.steady ? 1 : 0);
     write_atomically((fs::path(o.out) / "sweep.csv").string(), csv);
     if (!o.no_plot) {
       plot::Series dp{"drawbar pull", {}, {}}, t{"drive torque", {}, {}}, z{"sinkage", {}, {}};
@@ -490,12 +533,27 @@ void run_bin_cli(const BinOptions& o) {
         }
       }
       for (plot::Series* e : {&dpe, &te, &ze}) e->colour = 0, e->marker_scale = 0.6;
+      plot::Series dpn{"not steady", {}, {}, true}, tn{"not steady", {}, {}, true}, zn{"not steady", {}, {}, true};
+      for (const Point& p : points)
+        if (!p.steady) {
+          dpn.x.push_back(p.slip), dpn.y.push_back(p.v[0]);
+          tn.x.push_back(p.slip), tn.y.push_back(p.v[2]);
+          zn.x.push_back(p.slip), zn.y.push_back(1e3 * p.v[3]);
+        }
+      for (plot::Series* e : {&dpn, &tn, &zn}) e->colour = 1, e->marker_scale = 1.4;
+      plot::Series zt{"sinkage from the touch height", {}, {}};
+      zt.colour = 3;
+      for (const Point& p : points) zt.x.push_back(p.slip), zt.y.push_back(1e3 * p.v[4]);
       plot::Figure f;
       f.title = title + fmt::format(" ({} seed{})", o.seeds, o.seeds > 1 ? "s" : "");
       f.xlabel = "slip";
-      f.panels.push_back({"drawbar pull [N]", {dp, dpe}});
-      f.panels.push_back({"drive torque [N m]", {t, te}});
-      f.panels.push_back({"sinkage [mm]", {z, ze}});
+      auto with = [](std::vector<plot::Series> v, const plot::Series& n) {
+        if (!n.x.empty()) v.push_back(n);
+        return v;
+      };
+      f.panels.push_back({"drawbar pull [N]", with({dp, dpe}, dpn)});
+      f.panels.push_back({"drive torque [N m]", with({t, te}, tn)});
+      f.panels.push_back({"sinkage [mm]", with({z, ze, zt}, zn)});
       plot::write_png(f, (fs::path(o.out) / "sweep.png").string());
     }
   }
@@ -504,26 +562,34 @@ void run_bin_cli(const BinOptions& o) {
   if (o.json) {
     auto point_json = [&](const Point& p) {
       return fmt::format("\"slip\": {}, \"seeds\": {}, \"drawbar_pull_N\": {}, \"drawbar_pull_N_sd\": {}, \"vertical_force_N\": {}, "
-                         "\"vertical_force_N_sd\": {}, \"torque_Nm\": {}, \"torque_Nm_sd\": {}, \"sinkage_m\": {}, \"sinkage_m_sd\": {}",
+                         "\"vertical_force_N_sd\": {}, \"torque_Nm\": {}, \"torque_Nm_sd\": {}, \"sinkage_m\": {}, \"sinkage_m_sd\": {}, "
+                         "\"sinkage_touch_m\": {}, \"sinkage_touch_m_sd\": {}, \"steady\": {}",
                          jnum(p.slip), p.n, jnum(p.v[0]), jnum(p.sd[0]), jnum(p.v[1]), jnum(p.sd[1]), jnum(p.v[2]), jnum(p.sd[2]),
-                         jnum(p.v[3]), jnum(p.sd[3]));
+                         jnum(p.v[3]), jnum(p.sd[3]), jnum(p.v[4]), jnum(p.sd[4]), p.steady ? "true" : "false");
     };
     std::string runs;
     for (std::size_t k = 0; k < jobs.size(); ++k) {
       const dem::BinResult& r = results[k];
       runs += fmt::format("{}{{\"slip\": {}, \"seed\": {}, \"drawbar_pull_N\": {}, \"vertical_force_N\": {}, \"torque_Nm\": {}, "
-                          "\"sinkage_m\": {}, \"steady_samples\": {}, \"lowered_sinkage_m\": {}, \"surface_z_m\": {}, "
+                          "\"sinkage_m\": {}, \"sinkage_touch_m\": {}, \"steady\": {}, \"drawbar_pull_drift_N\": {}, "
+                          "\"drawbar_pull_drift_ci_N\": {}, \"sinkage_drift_m\": {}, \"sinkage_drift_ci_m\": {}, \"steady_samples\": {}, "
+                          "\"lowered_sinkage_m\": {}, \"lowered_sinkage_touch_m\": {}, \"surface_z_m\": {}, \"touch_z_m\": {}, "
                           "\"omega_rad_s\": {}, \"time_step_s\": {}, \"particles\": {}, \"steps\": {}, \"wall_seconds\": {}}}",
                           k ? ", " : "", jnum(jobs[k].slip), jobs[k].seed, jnum(r.drawbar_pull_N), jnum(r.vertical_force_N),
-                          jnum(r.torque_Nm), jnum(r.sinkage_m), r.steady_samples, jnum(r.lowered_sinkage_m), jnum(r.surface_z_m),
-                          jnum(r.omega_rad_s), jnum(r.time_step_s), r.particles, r.steps, jnum(r.wall_seconds));
+                          jnum(r.torque_Nm), jnum(r.sinkage_m), jnum(r.sinkage_touch_m), r.steady ? "true" : "false",
+                          jnum(r.pull_drift.drift), jnum(r.pull_drift.drift_ci), jnum(r.sinkage_drift.drift),
+                          jnum(r.sinkage_drift.drift_ci), r.steady_samples, jnum(r.lowered_sinkage_m),
+                          jnum(r.lowered_sinkage_touch_m), jnum(r.surface_z_m), jnum(r.touch_z_m), jnum(r.omega_rad_s),
+                          jnum(r.time_step_s), r.particles, r.steps, jnum(r.wall_seconds));
     }
     const std::string common = fmt::format(
         "\"tire\": {}, \"scale\": {}, \"load_N\": {}, \"speed_m_s\": {}, \"tire_mass_kg\": {}, \"particles\": {}, "
-        "\"grain_radius_m\": {}, \"bin_m\": [{}, {}, {}], \"steady_from\": {}, \"seconds\": {}, \"runs\": [{}]",
+        "\"grain_radius_m\": {}, \"bin_m\": [{}, {}, {}], \"steady_from\": {}, \"drive_ramp_time_s\": {}, "
+        "\"rubber\": {{\"restitution\": {}, \"static_friction\": {}, \"rolling_friction\": {}}}, \"seconds\": {}, \"runs\": [{}]",
         json::quote(o.tire), json::quote(o.scale), jnum(base.load), jnum(base.speed), jnum(base.tire_mass),
         beds.empty() ? 0 : beds[0].particles, jnum(base.sand.radius), jnum(base.sand.length), jnum(base.sand.width),
-        jnum(base.sand.depth), jnum(base.steady_from), jnum(seconds), runs);
+        jnum(base.sand.depth), jnum(base.steady_from), jnum(base.drive_ramp_time), jnum(base.sand.rubber_restitution),
+        jnum(base.sand.rubber_static_friction), jnum(base.sand.rubber_rolling_friction), jnum(seconds), runs);
     if (o.sweep) {
       std::string list;
       for (std::size_t k = 0; k < points.size(); ++k) list += fmt::format("{}{{{}}}", k ? ", " : "", point_json(points[k]));
@@ -535,10 +601,24 @@ void run_bin_cli(const BinOptions& o) {
   }
   fmt::print("# dem {} (seed 5.1): {}; {} spheres of R {} mm; {} seed{}; {:.0f} s\n", o.sweep ? "sweep" : "bin", title,
              beds.empty() ? 0 : beds[0].particles, 1e3 * base.sand.radius, o.seeds, o.seeds > 1 ? "s" : "", seconds);
-  fmt::print("{:>6} {:>18} {:>18} {:>16} {:>14}\n", "slip", "drawbar pull [N]", "vertical [N]", "torque [N m]", "sinkage [mm]");
+  fmt::print("# sand-rubber e {} mus {} mur {}; drive ramp {} s; sinkage from the mean surface + r and (touch) from the "
+             "centre height of first contact\n",
+             base.sand.rubber_restitution, base.sand.rubber_static_friction, base.sand.rubber_rolling_friction,
+             base.drive_ramp_time);
+  fmt::print("{:>6} {:>18} {:>18} {:>16} {:>14} {:>13} {}\n", "slip", "drawbar pull [N]", "vertical [N]", "torque [N m]",
+             "sinkage [mm]", "touch [mm]", "steady");
   for (const Point& p : points)
-    fmt::print("{:>6.3f} {:>10.1f} +- {:<5.1f} {:>10.1f} +- {:<5.1f} {:>8.1f} +- {:<5.1f} {:>6.1f} +- {:<5.1f}\n", p.slip, p.v[0],
-               p.sd[0], p.v[1], p.sd[1], p.v[2], p.sd[2], 1e3 * p.v[3], 1e3 * p.sd[3]);
+    fmt::print("{:>6.3f} {:>10.1f} +- {:<5.1f} {:>10.1f} +- {:<5.1f} {:>8.1f} +- {:<5.1f} {:>6.1f} +- {:<5.1f} {:>13.1f} {}\n", p.slip,
+               p.v[0], p.sd[0], p.v[1], p.sd[1], p.v[2], p.sd[2], 1e3 * p.v[3], 1e3 * p.sd[3], 1e3 * p.v[4],
+               p.steady ? "yes" : "NOT STEADY");
+  if (o.seeds == 1)
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+      const dem::BinResult& r = results[k];
+      fmt::print("# slip {} seed {}: drift over the steady window: pull {:+.1f} N (95 % +- {:.1f}), sinkage {:+.2f} mm "
+                 "(95 % +- {:.2f}): {}\n",
+                 jobs[k].slip, jobs[k].seed, r.pull_drift.drift, r.pull_drift.drift_ci, 1e3 * r.sinkage_drift.drift,
+                 1e3 * r.sinkage_drift.drift_ci, r.steady ? "steady" : "NOT STEADY");
+    }
   if (store && rows.size() > jobs.size()) fmt::print("({} points from {})\n", rows.size() - jobs.size(), store->path());
   fmt::print("wrote {}\n", o.out);
 }
@@ -554,6 +634,15 @@ void add_bin_options(CLI::App* c, const std::shared_ptr<BinOptions>& b) {
   c->add_option("--speed", b->speed, "Forward speed v, m/s (default: the scale's; the seed used 5)");
   c->add_option("--load", b->load, "Vertical load W on the sand, N (the seed: 1000)")->capture_default_str();
   c->add_option("--tire-mass", b->tire_mass, "Tire mass, kg (W - m g is applied at the axle)")->capture_default_str();
+  const dem::SandBedSettings d;
+  c->add_option("--rubber-friction", b->rubber_friction,
+                fmt::format("Sand-rubber static friction (default {}: calibrated, validation/dem/bin)", d.rubber_static_friction));
+  c->add_option("--rubber-restitution", b->rubber_restitution, fmt::format("Sand-rubber restitution (default {})", d.rubber_restitution));
+  c->add_option("--rubber-rolling-friction", b->rubber_rolling_friction,
+                fmt::format("Sand-rubber rolling friction (default {})", d.rubber_rolling_friction));
+  c->add_option("--ramp-time", b->ramp_time,
+                fmt::format("Time over which speed and spin rise from rest, s (default {}; 0: at once)", dem::BinSettings{}.drive_ramp_time));
+  c->add_option("--bin-length", b->bin_length, "Bin length, m (default: the scale's; the drive ends as far from the far wall)");
   c->add_option("--threads", b->threads, "Threads: points (and beds) run in parallel, the rest inside each run")->capture_default_str();
   c->add_option("--out", b->out, "Output directory (CSV series, PNGs, VTK; a sweep's point store)")->capture_default_str();
   c->add_option("--work", b->work, "Directory of the settled beds (default OUT/beds); beds are reused across runs");

@@ -33,6 +33,50 @@ auto mean_sd(const std::vector<double>& v) -> std::pair<double, double> {
 
 }  // namespace
 
+auto t_quantile_975(double dof) -> double {
+  // t(0.975, k), k = 1..30 (exact to the digits shown)
+  static constexpr double table[30] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+                                       2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
+                                       2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
+  if (!(dof >= 1.0)) raise_field("t quantile dof", num(dof), "must be >= 1");
+  if (dof < 31.0) return table[static_cast<int>(std::floor(dof)) - 1];  // floor: the conservative side
+  // Cornish–Fisher: t ≈ z + (z³ + z)/(4k) + (5z⁵ + 16z³ + 3z)/(96k²) (Abramowitz & Stegun 26.7.5)
+  const double z = 1.959964;
+  return z + (z * z * z + z) / (4.0 * dof) + (5.0 * std::pow(z, 5) + 16.0 * z * z * z + 3.0 * z) / (96.0 * dof * dof);
+}
+
+auto drift_test(const std::vector<double>& x, const std::vector<double>& y) -> DriftTest {
+  DriftTest d;
+  d.samples = std::min(x.size(), y.size());
+  const std::size_t n = d.samples;
+  if (n < 3) return d;
+  double mx = 0.0, my = 0.0;
+  for (std::size_t i = 0; i < n; ++i) mx += x[i], my += y[i];
+  mx /= static_cast<double>(n);
+  my /= static_cast<double>(n);
+  double sxx = 0.0, sxy = 0.0;
+  for (std::size_t i = 0; i < n; ++i) sxx += (x[i] - mx) * (x[i] - mx), sxy += (x[i] - mx) * (y[i] - my);
+  if (!(sxx > 0.0)) return d;
+  d.slope = sxy / sxx;
+  std::vector<double> e(n);
+  double see = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    e[i] = y[i] - my - d.slope * (x[i] - mx);
+    see += e[i] * e[i];
+  }
+  double lag = 0.0;
+  for (std::size_t i = 1; i < n; ++i) lag += e[i] * e[i - 1];
+  const double rho = see > 0.0 ? std::max(0.0, lag / see) : 0.0;
+  // Santer et al. (2000) Eq. 6: n_eff = n (1 − ρ₁)/(1 + ρ₁); the slope's variance s²/Sxx with s² = SSE/(n_eff − 2)
+  d.n_eff = std::max(3.0, static_cast<double>(n) * (1.0 - rho) / (1.0 + rho));
+  const double se = std::sqrt(see / (d.n_eff - 2.0) / sxx);
+  const double window = x[n - 1] - x[0];
+  d.drift = d.slope * window;
+  d.drift_ci = t_quantile_975(d.n_eff - 2.0) * se * std::abs(window);
+  d.steady = std::abs(d.drift) <= d.drift_ci;
+  return d;
+}
+
 auto BinSettings::smoke() -> BinSettings {
   BinSettings s;
   s.sand = SandBedSettings::smoke();
@@ -76,6 +120,13 @@ void validate(const BinSettings& s) {
   positive("rest velocity", s.rest_velocity, "m/s");
   if (!(s.drive_time_constant >= 0.0 && std::isfinite(s.drive_time_constant)))
     raise_field("drive time constant", num(s.drive_time_constant), "must be >= 0 (s; 0: undamped)");
+  if (!(s.drive_ramp_time >= 0.0 && std::isfinite(s.drive_ramp_time)))
+    raise_field("drive ramp time", num(s.drive_ramp_time), "must be >= 0 (s; 0: at once)");
+  if (!(0.5 * s.speed * s.drive_ramp_time <= s.steady_from * (s.end_x - s.start_x)))
+    raise_field("drive ramp time", num(s.drive_ramp_time),
+                fmt::format("must end before the steady phase: its distance v t / 2 = {:.4g} m must be <= steady from x drive "
+                            "distance = {:.4g} m",
+                            0.5 * s.speed * s.drive_ramp_time, s.steady_from * (s.end_x - s.start_x)));
   positive("max lower time", s.max_lower_time, "s");
   positive("monitor interval", s.monitor_interval, "s");
   if (!(s.steady_from >= 0.0 && s.steady_from < 0.95)) raise_field("steady from", num(s.steady_from), "must satisfy 0 <= fraction < 0.95");
@@ -104,8 +155,22 @@ auto run_bin(const BinSettings& s, const TriangleMesh& tire, const SettledBed& b
   const double W = s.load;
   const double m = s.tire_mass;
 
-  // The tire, 1 mm above the surface.
-  Vec3 centre{s.start_x, 0.0, res.reference_z_m + 0.001};
+  // The tire 2 mm above the highest centre height at which a cylinder of radius r over its width
+  // could touch a sphere (so that the lowering finds z_touch from above).
+  double half_width = 0.0;
+  for (const Vec3& v : tire.vertices) half_width = std::max(half_width, std::abs(v.y));
+  double z_start = res.reference_z_m;
+  {
+    const ParticleStore& p = e.particles();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec3& x = p.position[i];
+      const double reach = r + p.radius[i];
+      const double dx = x.x - s.start_x;
+      if (std::abs(x.y) > half_width + p.radius[i] || std::abs(dx) >= reach) continue;
+      z_start = std::max(z_start, x.z + std::sqrt(reach * reach - dx * dx));
+    }
+  }
+  Vec3 centre{s.start_x, 0.0, z_start + 0.002};
   TriangleMesh placed = tire;
   for (Vec3& v : placed.vertices) v += centre;
   const std::size_t tm = e.add_mesh(placed, centre, rubber_material, true, "tire");
@@ -141,6 +206,7 @@ auto run_bin(const BinSettings& s, const TriangleMesh& tire, const SettledBed& b
   e.set_mesh_motion(tm, {0.0, 0.0, vz}, {});
   e.prepare();
   bool carried = false;
+  bool touched = false;
   double free_since = -1.0;
   double fz_sum = 0.0, vz_sum = 0.0;
   std::size_t window = 0;
@@ -148,6 +214,10 @@ auto run_bin(const BinSettings& s, const TriangleMesh& tire, const SettledBed& b
     e.step(dt);
     const double fz = e.mesh_load(tm).force.z;
     const double t = e.time() - t0;
+    if (!touched && fz > 0.0) {
+      touched = true;
+      res.touch_z_m = e.mesh(tm).point.z;  // the forces are those at the moved pose
+    }
     if (!carried) {
       if (fz >= W) {
         carried = true;
@@ -175,6 +245,7 @@ auto run_bin(const BinSettings& s, const TriangleMesh& tire, const SettledBed& b
                         W, s.max_lower_time, fz, vz));
   }
   res.lowered_sinkage_m = res.reference_z_m - e.mesh(tm).point.z;
+  res.lowered_sinkage_touch_m = res.touch_z_m - e.mesh(tm).point.z;
 
   // Stage 3: drive.
   res.t_drive_s = e.time() - t0;
@@ -224,12 +295,24 @@ auto run_bin(const BinSettings& s, const TriangleMesh& tire, const SettledBed& b
     }
   };
   follow();
-  e.set_mesh_motion(tm, {s.speed, 0.0, vz}, {0.0, omega, 0.0});
+  // v and ω from rest as 3 s² − 2 s³ over the ramp time (the slip is i throughout).
+  auto ramp = [&](double t) {
+    if (!(s.drive_ramp_time > 0.0)) return 1.0;
+    const double q = std::clamp((t - res.t_drive_s) / s.drive_ramp_time, 0.0, 1.0);
+    return q * q * (3.0 - 2.0 * q);
+  };
+  double rf = ramp(e.time() - t0 + 0.5 * dt);  // the speed over the coming step (its midpoint)
+  e.set_mesh_motion(tm, {rf * s.speed, 0.0, vz}, {0.0, rf * omega, 0.0});
+  // The means of each monitor interval of the steady phase, for the steady-state test.
+  std::vector<double> block_x, block_dp, block_z;
+  double b_x = 0.0, b_dp = 0.0, b_z = 0.0, b_end = 0.0;
+  std::size_t b_n = 0;
   while (e.mesh(tm).point.x < s.end_x) {
     e.step(dt);
     const WallLoad& l = e.mesh_load(tm);
     vz += dt * (l.force.z - W - cd * vz) / m;
-    e.set_mesh_motion(tm, {s.speed, 0.0, vz}, {0.0, omega, 0.0});
+    rf = ramp(e.time() - t0 + 0.5 * dt);
+    e.set_mesh_motion(tm, {rf * s.speed, 0.0, vz}, {0.0, rf * omega, 0.0});
     const MeshWall& w = e.mesh(tm);
     if (e.steps() % flow_every == 0) follow();
     const bool steady = w.point.x >= x_steady;
@@ -239,7 +322,20 @@ auto run_bin(const BinSettings& s, const TriangleMesh& tire, const SettledBed& b
       sum_fz += l.force.z;
       sum_t += -l.torque.y;
       sum_z += res.reference_z_m - w.point.z;
+      if (steady_steps == 0) b_end = res.t_steady_s + s.monitor_interval;
       ++steady_steps;
+      b_x += w.point.x;
+      b_dp += l.force.x;
+      b_z += res.reference_z_m - w.point.z;
+      ++b_n;
+      if (e.time() - t0 + 1e-12 >= b_end) {  // a whole interval: its means
+        block_x.push_back(b_x / static_cast<double>(b_n));
+        block_dp.push_back(b_dp / static_cast<double>(b_n));
+        block_z.push_back(b_z / static_cast<double>(b_n));
+        b_x = b_dp = b_z = 0.0;
+        b_n = 0;
+        b_end += s.monitor_interval;
+      }
       if (k++ % flow_every == 0) {
         const ParticleStore& p = e.particles();
         for (std::size_t i = 0; i < p.size(); ++i) {
@@ -278,6 +374,10 @@ auto run_bin(const BinSettings& s, const TriangleMesh& tire, const SettledBed& b
   res.torque_sd_Nm = mean_sd(st).second;
   res.sinkage_sd_m = mean_sd(ss).second;
   res.steady_samples = sx.size();
+  res.sinkage_touch_m = res.sinkage_m - (res.reference_z_m - res.touch_z_m);
+  res.pull_drift = drift_test(block_x, block_dp);
+  res.sinkage_drift = drift_test(block_x, block_z);
+  res.steady = res.pull_drift.steady && res.sinkage_drift.steady;
   for (std::size_t c = 0; c < f.vx.size(); ++c)
     if (f.hits[c] > 0) {
       f.vx[c] /= f.hits[c];

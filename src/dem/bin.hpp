@@ -3,22 +3,29 @@
 //
 // Stages of one run (bin.cpp):
 //  1. The settled bed (sand_bed.hpp) is restored from its checkpoint.
-//  2. The tire (a one-sided mesh, axle along y) is placed with its lowest point 1 mm above the
-//     sand surface, centre at start_x, and lowered at lower_speed until the sand carries the
-//     load; then it is free in z under the load (m z'' = F_z − W − c ż, c = m / lower_time_constant)
-//     for at least 0.05 s and until, over a monitor interval, |F_z − W| < 5 % W and |ż| <
+//  2. The tire (a one-sided mesh, axle along y) is placed, centre at start_x, 2 mm above the
+//     highest centre height at which it could touch a grain under it (a cylinder of its outer
+//     radius over every sphere in its width), and lowered at lower_speed until the sand carries
+//     the load; the centre height at the first step with a vertical force is the touch height
+//     z_touch (the seed's sinkage reference, §5.3); then it is free in z under the load
+//     (m z'' = F_z − W − c ż, c = m / lower_time_constant) for at least 0.05 s and until, over a monitor interval, |F_z − W| < 5 % W and |ż| <
 //     rest_velocity (the sand creeps under the tire: it never stops sinking altogether).
 //  3. It is driven: translation `speed` along +x and spin ω = v / ((1 − i) r) about +y (slip
-//     i = 1 − v/(ω r), r the tire's outer radius), free in z (m z'' = F_z − W − c_d ż, c_d =
-//     m / drive_time_constant; 0: undamped as the seed's free tire), until its centre reaches
-//     end_x. The damper stands in for the seed's longer bin: the tire's bounce on the sand
+//     i = 1 − v/(ω r), r the tire's outer radius), both raised together from rest as
+//     3 s² − 2 s³, s = t / drive_ramp_time (the slip is i throughout; 0: at once),
+//     free in z (m z'' = F_z − W − c_d ż, c_d = m / drive_time_constant; 0: undamped as the
+//     seed's free tire), until its centre reaches end_x. The damper stands in for the seed's longer bin: the tire's bounce on the sand
 //     (~10–15 Hz) decays within our shorter drive instead of biasing the steady means.
 // Monitors every monitor_interval (the seed's 0.01 s): the sand's force on the tire (x: the
 // drawbar pull, z: the vertical force), the torque the drive needs (−M_y of the sand on the tire
-// about the axle), the sinkage z_ref − z, z_ref = surface + r the centre height at which the tire
-// just touches the bed (seed §5.3). The steady phase (the transition excluded) is stated:
-// travelled distance from steady_from × the drive distance to the end; its means are time
-// averages over every step in it, the sd that of the monitor samples in it.
+// about the axle), the sinkage z_ref − z, z_ref = surface + r the centre height at which the
+// tire's lowest point lies on the mean surface, and beside it the seed's z_touch − z. The steady
+// phase (the transition excluded) is stated: travelled distance from steady_from × the drive
+// distance to the end; its means are time averages over every step in it, the sd that of the
+// monitor samples in it. The steady-state test (drift_test): the slope of the pull and of the
+// sinkage against the distance travelled, fitted to the means of each monitor interval of the
+// steady phase; the point is steady when, for both, the drift over the window (slope × window)
+// lies within its 95 % confidence half-width.
 #pragma once
 
 #include <cstdint>
@@ -44,6 +51,7 @@ struct BinSettings {
   double lower_time_constant = 0.05;  ///< s (c = m / τ: 400 N s/m for 20 kg; the creeping sand reaches W within 1–2 %)
   double rest_velocity = 0.05;   ///< m/s (the sand creeps under the load)
   double drive_time_constant = 0.05;  ///< s; the vertical damper while driving (0: none)
+  double drive_ramp_time = 0.1;  ///< s; v and ω rise together from rest over this time (0: at once)
   double max_lower_time = 1.5;  ///< s of lowering and rest before the run fails
   double monitor_interval = 0.01;  ///< s
   double steady_from = 0.4;     ///< fraction of the drive distance where the steady phase starts
@@ -97,17 +105,43 @@ struct Trajectory {
   int level = 0;
 };
 
+/// The steady-state test of one quantity y sampled at travelled distances x (bin.hpp header): the
+/// least-squares slope, the drift over the window (slope × (x_last − x_first)) and its 95 %
+/// confidence half-width, t(0.975, n_eff − 2) × se(slope) × window, with the effective sample
+/// size n_eff = n (1 − ρ₁) / (1 + ρ₁) for the residuals' lag-1 autocorrelation ρ₁ > 0 (Santer et
+/// al. 2000, J. Geophys. Res. 105(D6)); steady when |drift| <= the half-width. Fewer than 3
+/// samples: not steady.
+struct DriftTest {
+  double slope = 0.0;     ///< per metre travelled
+  double drift = 0.0;     ///< over the window
+  double drift_ci = 0.0;  ///< 95 % half-width of the drift
+  double n_eff = 0.0;
+  std::size_t samples = 0;
+  bool steady = false;
+};
+
+auto drift_test(const std::vector<double>& x, const std::vector<double>& y) -> DriftTest;
+
+/// Two-sided 95 % Student t quantile t(0.975, dof) for dof >= 1 (table to 30, then the
+/// Cornish–Fisher series in 1/dof, within 1e-3).
+auto t_quantile_975(double dof) -> double;
+
 struct BinResult {
   double drawbar_pull_N = 0.0, drawbar_pull_sd_N = 0.0;
   double vertical_force_N = 0.0, vertical_force_sd_N = 0.0;
   double torque_Nm = 0.0, torque_sd_Nm = 0.0;
   double sinkage_m = 0.0, sinkage_sd_m = 0.0;
+  double sinkage_touch_m = 0.0;  ///< z_touch − z, the seed's reference (its sd is sinkage_sd_m)
   std::size_t steady_samples = 0;
+  DriftTest pull_drift, sinkage_drift;  ///< on the means of the monitor intervals of the steady phase
+  bool steady = false;                  ///< both drifts within their noise
+  double touch_z_m = 0.0;          ///< z_touch: the centre height at the first vertical force of the lowering
   double surface_z_m = 0.0;    ///< the settled bed's surface
   double reference_z_m = 0.0;  ///< z_ref = surface + r
   double omega_rad_s = 0.0;
   double time_step_s = 0.0;
-  double lowered_sinkage_m = 0.0;  ///< static sinkage under W at the end of stage 2
+  double lowered_sinkage_m = 0.0;  ///< static sinkage under W at the end of stage 2 (from z_ref)
+  double lowered_sinkage_touch_m = 0.0;  ///< the same from z_touch
   double t_drive_s = 0.0;          ///< when the drive started
   double t_steady_s = 0.0;         ///< when the steady phase started
   double t_end_s = 0.0;

@@ -7,8 +7,11 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <random>
 #include <string>
+#include <vector>
 
+#include "dem/bin.hpp"
 #include "dem/sand_bed.hpp"
 #include "dem/tire.hpp"
 #include "terra/core/error.hpp"
@@ -96,4 +99,81 @@ TEST_CASE("bin: the 205/55 R16 slick and treaded meshes are closed, outward, of 
   dem::TireGeometry bad = gt;
   bad.groove_width = 0.05;
   CHECK_THROWS_WITH(dem::make_tire(bad), Catch::Contains("tire groove width"));
+}
+
+TEST_CASE("bin: the 95 % t quantile matches its table and the large-dof series", "[dem][bin]") {
+  CHECK(dem::t_quantile_975(1.0) == Approx(12.706).margin(1e-3));
+  CHECK(dem::t_quantile_975(10.0) == Approx(2.228).margin(1e-3));
+  CHECK(dem::t_quantile_975(10.7) == Approx(2.228).margin(1e-3));  // floor: the conservative side
+  CHECK(dem::t_quantile_975(40.0) == Approx(2.021).margin(1e-3));
+  CHECK(dem::t_quantile_975(120.0) == Approx(1.980).margin(1e-3));
+  CHECK_THROWS_AS(dem::t_quantile_975(0.5), terra::error);
+}
+
+TEST_CASE("bin: the steady-state test passes a level noisy series and fails a drifting one", "[dem][bin]") {
+  // 12 interval means over a 0.57 m window (the default scale's steady phase), noise sd 20 N.
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0.0, 20.0);
+  std::vector<double> x(12);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = 0.63 + 0.57 * static_cast<double>(i) / 11.0;
+  int level_steady = 0, drift_steady = 0, small_drift_steady = 0;
+  const int trials = 200;
+  for (int k = 0; k < trials; ++k) {
+    std::vector<double> flat(x.size()), drift(x.size()), small(x.size());
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double n = noise(rng);
+      flat[i] = 300.0 + n;
+      drift[i] = 300.0 - 200.0 * (x[i] - 0.63) + n;  // 114 N over the window: > 5 sd
+      small[i] = 300.0 - 5.0 * (x[i] - 0.63) + n;     // 3 N over the window: inside the noise
+    }
+    const dem::DriftTest a = dem::drift_test(x, flat);
+    level_steady += a.steady ? 1 : 0;
+    drift_steady += dem::drift_test(x, drift).steady ? 1 : 0;
+    small_drift_steady += dem::drift_test(x, small).steady ? 1 : 0;
+    CHECK(a.samples == 12);
+    CHECK(a.drift_ci > 0.0);
+  }
+  // The test's false-alarm rate is at most 5 % for white noise (95 % interval; less where a
+  // chance lag-1 correlation widens it): allow up to 10 % of 200.
+  CHECK(level_steady >= 180);
+  // power against a drift of 5.7 noise sd: at least 98 % (a chance lag-1 correlation of 12
+  // samples can widen the interval)
+  CHECK(drift_steady <= 4);
+  CHECK(small_drift_steady >= 170);
+  // The drift and slope are exact on a noiseless line.
+  const std::vector<double> y{1.0, 2.0, 3.0, 4.0};
+  const std::vector<double> xs{0.0, 0.5, 1.0, 1.5};
+  const dem::DriftTest l = dem::drift_test(xs, y);
+  CHECK(l.slope == Approx(2.0));
+  CHECK(l.drift == Approx(3.0));
+  CHECK_FALSE(l.steady);  // a drift with no noise is never within it
+  CHECK_FALSE(dem::drift_test({0.0, 1.0}, {1.0, 1.0}).steady);  // under 3 samples: not steady
+}
+
+TEST_CASE("bin: autocorrelated noise widens the steady-state test's interval", "[dem][bin]") {
+  // AR(1) residuals with rho 0.8 (the tire's bounce sampled every 0.01 s) against white noise of
+  // the same marginal sd: n_eff and so the interval must account for the correlation.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const std::size_t n = 40;
+  std::vector<double> x(n);
+  for (std::size_t i = 0; i < n; ++i) x[i] = static_cast<double>(i);
+  double ci_white = 0.0, ci_red = 0.0, neff_red = 0.0;
+  const int trials = 100;
+  for (int k = 0; k < trials; ++k) {
+    std::vector<double> w(n), r(n);
+    double prev = noise(rng);
+    for (std::size_t i = 0; i < n; ++i) {
+      w[i] = noise(rng);
+      prev = 0.8 * prev + std::sqrt(1.0 - 0.64) * noise(rng);
+      r[i] = prev;
+    }
+    ci_white += dem::drift_test(x, w).drift_ci / trials;
+    const dem::DriftTest t = dem::drift_test(x, r);
+    ci_red += t.drift_ci / trials;
+    neff_red += t.n_eff / trials;
+  }
+  CAPTURE(ci_white, ci_red, neff_red);
+  CHECK(neff_red < 0.35 * static_cast<double>(n));
+  CHECK(ci_red > 1.5 * ci_white);
 }

@@ -44,8 +44,22 @@ d = json.loads(r.stdout) if r.returncode == 0 else {}
 pts = d.get("points", [])
 check("two points", len(pts) == 2, pts)
 for key in ("drawbar_pull_N", "drawbar_pull_N_sd", "vertical_force_N", "vertical_force_N_sd", "torque_Nm", "torque_Nm_sd",
-            "sinkage_m", "sinkage_m_sd"):
+            "sinkage_m", "sinkage_m_sd", "sinkage_touch_m", "sinkage_touch_m_sd", "steady"):
     check("key " + key, all(key in p for p in pts), pts)
+check("steady is true or false", all(isinstance(p.get("steady"), bool) for p in pts), pts)
+for run_ in d.get("runs", []):
+    for key in ("steady", "drawbar_pull_drift_N", "drawbar_pull_drift_ci_N", "sinkage_drift_m", "sinkage_drift_ci_m",
+                "touch_z_m", "lowered_sinkage_touch_m"):
+        check("run key " + key, key in run_, sorted(run_))
+    # the touch height is where the highest grain under the tire is met: above the mean surface + r
+    check("touch sinkage >= sinkage from the mean surface at slip %g" % run_["slip"],
+          run_["sinkage_touch_m"] >= run_["sinkage_m"], run_)
+    check("the drift's interval is positive at slip %g" % run_["slip"], run_["drawbar_pull_drift_ci_N"] > 0, run_)
+    check("steady iff both drifts within their interval at slip %g" % run_["slip"],
+          run_["steady"] == (abs(run_["drawbar_pull_drift_N"]) <= run_["drawbar_pull_drift_ci_N"]
+                             and abs(run_["sinkage_drift_m"]) <= run_["sinkage_drift_ci_m"]), run_)
+check("the rubber's contact in the JSON", set(d.get("rubber", {})) == {"restitution", "static_friction", "rolling_friction"},
+      d.get("rubber"))
 if len(pts) == 2:
     p0, p3 = pts
     print("slip 0: DP %.1f N, Fz %.1f N, T %.1f N m, z %.1f mm" % (p0["drawbar_pull_N"], p0["vertical_force_N"],
@@ -78,6 +92,27 @@ r = run("sweep", "--scale", "smoke", "--slips", "0:0.3:0.3", "--out", out, "--wo
 check("other settings refused (exit 2)", r.returncode == 2 and "other settings" in r.stderr and "points.csv" in r.stderr,
       (r.returncode, r.stderr))
 
+# The sand-rubber friction is in the store's key (a store of another friction is refused), and it
+# is the slick tire's lever: at 30 % slip a lower friction gives less pull.
+r = run("sweep", "--scale", "smoke", "--slips", "0:0.3:0.3", "--out", out, "--work", beds, "--rubber-friction", "0.1")
+check("other rubber friction refused (exit 2)", r.returncode == 2 and "points.csv" in r.stderr, (r.returncode, r.stderr))
+low = os.path.join(tmp, "low")
+r = run("bin", "--scale", "smoke", "--slip", "0.3", "--out", low, "--work", beds, "--json", "--no-plot", "--rubber-friction", "0.1")
+check("bin at rubber friction 0.1 exit 0", r.returncode == 0, r.stderr)
+dl = json.loads(r.stdout) if r.returncode == 0 else {}
+if len(pts) == 2 and dl:
+    print("slip 0.3, rubber friction 0.1: DP %.1f N (default %.1f N)" % (dl["drawbar_pull_N"], pts[1]["drawbar_pull_N"]))
+    check("lower rubber friction, less pull", dl["drawbar_pull_N"] < pts[1]["drawbar_pull_N"] - 20.0, (dl, pts[1]))
+    check("the friction reported", dl["rubber"]["static_friction"] == 0.1, dl.get("rubber"))
+
+# A store of the first version (instant start, no rubber settings in its key) is refused, naming it.
+old = os.path.join(tmp, "old")
+os.makedirs(old)
+with open(os.path.join(old, "points.csv"), "w") as f:
+    f.write("# key: terra dem sweep v1; terra sand bed v1; seed 0; ...\n")
+r = run("sweep", "--scale", "smoke", "--slips", "0.3", "--out", old, "--work", beds)
+check("v1 store refused (exit 2)", r.returncode == 2 and "points.csv" in r.stderr and "v1" in r.stderr, (r.returncode, r.stderr))
+
 # One run with the STL tire: the summary, series, PNGs, VTK.
 one = os.path.join(tmp, "bin")
 r = run("bin", "--scale", "smoke", "--tire", stl, "--slip", "0.3", "--out", one, "--work", beds, "--json")
@@ -97,7 +132,12 @@ check("series has both stages", {row["stage"] for row in rows} == {2.0, 3.0}, se
 
 for args, option, value in ((["bin", "--slip", "1.2"], "--slip", "1.2"), (["bin", "--scale", "huge"], "--scale", "huge"),
                             (["bin", "--tire", "wooden"], "--tire", "wooden"), (["sweep", "--seeds", "0"], "--seeds", "0"),
-                            (["tire", "--tread", "treaded", "--groove-width", "0.5"], "tire groove width", "0.5")):
+                            (["tire", "--tread", "treaded", "--groove-width", "0.5"], "tire groove width", "0.5"),
+                            (["bin", "--rubber-friction", "-0.2"], "--rubber-friction", "-0.2"),
+                            (["bin", "--rubber-restitution", "0"], "--rubber-restitution", "0"),
+                            (["bin", "--ramp-time", "-1"], "--ramp-time", "-1"),
+                            (["bin", "--bin-length", "-1"], "--bin-length", "-1"),
+                            (["bin", "--scale", "smoke", "--ramp-time", "5"], "drive ramp time", "5")):
     r = run(*args, "--out", os.path.join(tmp, "bad"))
     check("bad %s exit 2" % option, r.returncode == 2, (r.returncode, r.stderr))
     check("bad %s message" % option, option in r.stderr and value in r.stderr and "must" in r.stderr, r.stderr)
