@@ -151,16 +151,16 @@ void check(const BinOptions& o, const std::vector<double>& slips) {
 const std::vector<std::string> point_columns{
     "slip",           "seed",        "drawbar_pull_N", "drawbar_pull_sd_N", "vertical_force_N", "vertical_force_sd_N",
     "torque_Nm",      "torque_sd_Nm", "sinkage_m",     "sinkage_sd_m",      "steady_samples",   "lowered_sinkage_m",
-    "omega_rad_s",    "particles",   "steps",          "wall_seconds",
+    "omega_rad_s",    "particles",   "steps",
     "sinkage_touch_m", "touch_z_m", "drawbar_pull_drift_N", "drawbar_pull_drift_ci_N", "sinkage_drift_m", "sinkage_drift_ci_m",
-    "steady"};
+    "steady",         "wall_seconds"};  // the wall time last (the only column a rerun changes)
 
 auto point_row(double slip, std::uint64_t seed, const dem::BinResult& r) -> std::vector<double> {
   return {slip,          static_cast<double>(seed), r.drawbar_pull_N,        r.drawbar_pull_sd_N, r.vertical_force_N,
           r.vertical_force_sd_N, r.torque_Nm,  r.torque_sd_Nm, r.sinkage_m, r.sinkage_sd_m,
           static_cast<double>(r.steady_samples), r.lowered_sinkage_m, r.omega_rad_s, static_cast<double>(r.particles),
-          static_cast<double>(r.steps), r.wall_seconds, r.sinkage_touch_m, r.touch_z_m, r.pull_drift.drift,
-          r.pull_drift.drift_ci, r.sinkage_drift.drift, r.sinkage_drift.drift_ci, r.steady ? 1.0 : 0.0};
+          static_cast<double>(r.steps), r.sinkage_touch_m, r.touch_z_m, r.pull_drift.drift,
+          r.pull_drift.drift_ci, r.sinkage_drift.drift, r.sinkage_drift.drift_ci, r.steady ? 1.0 : 0.0, r.wall_seconds};
 }
 
 auto slip_tag(double slip) -> std::string { return fmt::format("{:.3f}", slip); }
@@ -482,9 +482,9 @@ void run_bin_cli(const BinOptions& o) {
     double sd[5];  // sd over seeds (one seed: the steady samples' sd)
     bool steady;   // every seed's run steady
   };
-  constexpr std::size_t value_col[5] = {2, 4, 6, 8, 16};  // point_columns
+  constexpr std::size_t value_col[5] = {2, 4, 6, 8, 15};  // point_columns
   constexpr std::size_t sd_col[5] = {3, 5, 7, 9, 9};      // the touch sinkage's samples spread as the sinkage's
-  constexpr std::size_t steady_col = 22;
+  constexpr std::size_t steady_col = 21;
   std::vector<Point> points;
   for (double i : slips) {
     Point p{i, 0, {}, {}, true};

@@ -8,14 +8,16 @@
 //     radius over every sphere in its width), and lowered at lower_speed until the sand carries
 //     the load; the centre height at the first step with a vertical force is the touch height
 //     z_touch (the seed's sinkage reference, §5.3); then it is free in z under the load
-//     (m z'' = F_z − W − c ż, c = m / lower_time_constant) for at least 0.05 s and until, over a monitor interval, |F_z − W| < 5 % W and |ż| <
-//     rest_velocity (the sand creeps under the tire: it never stops sinking altogether).
+//     (m z'' = F_z − W − c ż, c = m / lower_time_constant) for at least 0.05 s and until, over a
+//     monitor interval, |F_z − W| < 5 % W and |ż| < rest_velocity (the sand creeps under the
+//     tire: it never stops sinking altogether).
 //  3. It is driven: translation `speed` along +x and spin ω = v / ((1 − i) r) about +y (slip
 //     i = 1 − v/(ω r), r the tire's outer radius), both raised together from rest as
 //     3 s² − 2 s³, s = t / drive_ramp_time (the slip is i throughout; 0: at once),
 //     free in z (m z'' = F_z − W − c_d ż, c_d = m / drive_time_constant; 0: undamped as the
-//     seed's free tire), until its centre reaches end_x. The damper stands in for the seed's longer bin: the tire's bounce on the sand
-//     (~10–15 Hz) decays within our shorter drive instead of biasing the steady means.
+//     seed's free tire), until its centre reaches end_x. The damper stands in for the seed's
+//     longer bin: the tire's bounce on the sand (~10–15 Hz) decays within our shorter drive
+//     instead of biasing the steady means.
 // Monitors every monitor_interval (the seed's 0.01 s): the sand's force on the tire (x: the
 // drawbar pull, z: the vertical force), the torque the drive needs (−M_y of the sand on the tire
 // about the axle), the sinkage z_ref − z, z_ref = surface + r the centre height at which the

@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """The two unknowns of the soil bin, calibrated at the default scale (issue 15; README "DEM soil bin").
 
-usage: calibrate.py TERRA WORK [friction|tread|all]
+usage: calibrate.py TERRA WORK [--stage friction|all] [--scale default|smoke]
+(--scale smoke: the same procedure on the CI's coarse bin, seconds a point: a check of the
+procedure itself, not of the seed's numbers.)
 
 1. The sand-rubber static friction mu, on the slick tire at 30 % slip, W 1000 N, bed seed 1, to the
    seed's drawbar pull of 73 N (acceptance 73 +- 15 N): the bracket mu = 0.20 and 0.25 (two points
@@ -20,6 +22,7 @@ Every point is a `terra dem sweep --slips 0.3` with its own point store in WORK/
 reads it back: nothing finished runs again); WORK/beds holds the settled bed. Writes
 WORK/calibration.csv (every point) and prints the choice.
 """
+import argparse
 import csv
 import json
 import os
@@ -27,9 +30,15 @@ import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 
-TERRA = os.path.abspath(sys.argv[1])
-WORK = os.path.abspath(sys.argv[2])
-STAGE = sys.argv[3] if len(sys.argv) > 3 else "all"
+ap = argparse.ArgumentParser()
+ap.add_argument("terra")
+ap.add_argument("work")
+ap.add_argument("--stage", choices=("friction", "all"), default="all")
+ap.add_argument("--scale", choices=("default", "smoke"), default="default")
+args = ap.parse_args()
+TERRA = os.path.abspath(args.terra)
+WORK = os.path.abspath(args.work)
+STAGE, SCALE = args.stage, args.scale
 TARGET_SLICK, TOL_SLICK = 73.0, 15.0
 TARGET_TREAD, TOL_TREAD, RATIO = 116.0, 25.0, 1.3
 FAMILY = {"T60x8": (60, 0.008), "T30x8": (30, 0.008), "T60x4": (60, 0.004), "T30x4": (30, 0.004)}
@@ -38,7 +47,7 @@ rows = []
 
 def point(name, tire, mu):
     out = os.path.join(WORK, name)
-    cmd = [TERRA, "dem", "sweep", "--scale", "default", "--tire", tire, "--slips", "0.3", "--rubber-friction", "%g" % mu,
+    cmd = [TERRA, "dem", "sweep", "--scale", SCALE, "--tire", tire, "--slips", "0.3", "--rubber-friction", "%g" % mu,
            "--out", out, "--work", os.path.join(WORK, "beds"), "--threads", "1", "--json"]
     r = subprocess.run(["nice", "-n", "19", *cmd], capture_output=True, text=True)
     if r.returncode != 0:
@@ -103,8 +112,8 @@ def choose_tread(best):
 
 
 os.makedirs(WORK, exist_ok=True)
-best = calibrate_friction() if STAGE in ("friction", "all", "tread") else None
-if STAGE in ("tread", "all"):
+best = calibrate_friction()
+if STAGE == "all":
     choose_tread(best)
 with open(os.path.join(WORK, "calibration.csv"), "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=list(rows[0]))
