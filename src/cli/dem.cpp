@@ -401,9 +401,10 @@ void run_repose_cli(const ReposeOptions& o) {
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
 
-  std::vector<double> angles;
-  for (const dem::ReposeResult& r : results) angles.push_back(r.angle_deg);
+  std::vector<double> angles, silhouettes;
+  for (const dem::ReposeResult& r : results) angles.push_back(r.angle_deg), silhouettes.push_back(r.silhouette_angle_deg);
   const auto [mean, sd] = mean_sd(angles);
+  const auto [sil_mean, sil_sd] = mean_sd(silhouettes);
   const double seconds = std::chrono::duration<double>(clock::now() - t0).count();
   if (!o.no_plot) write_side_view(o.plot, results[0], o, mean, sd, n);
   if (!o.vtk.empty()) {
@@ -425,19 +426,22 @@ void run_repose_cli(const ReposeOptions& o) {
       list += fmt::format("{}{}", k ? ", " : "", json_number(r.angle_deg));
       runs += fmt::format(
           "{}{{\"seed\": {}, \"angle_deg\": {}, \"fit_r2\": {}, \"fit_points\": {}, \"heap_height_m\": {}, "
-          "\"heap_radius_m\": {}, \"fill_height_m\": {}, \"simulated_time_s\": {}, \"steps\": {}, \"wall_seconds\": {}}}",
+          "\"heap_radius_m\": {}, \"fill_height_m\": {}, \"silhouette_angle_deg\": {}, \"silhouette_angle_sd_deg\": {}, "
+          "\"simulated_time_s\": {}, \"steps\": {}, \"wall_seconds\": {}}}",
           k ? ", " : "", static_cast<std::uint64_t>(o.first_seed) + k, json_number(r.angle_deg), json_number(r.fit_r2),
           r.fit_points, json_number(r.heap_height_m), json_number(r.heap_radius_m), json_number(r.fill_height_m),
+          json_number(r.silhouette_angle_deg), json_number(r.silhouette_angle_sd_deg),
           json_number(r.simulated_time_s), r.steps, json_number(r.wall_seconds));
     }
     fmt::print(
-        "{{\"angle_mean_deg\": {}, \"angle_sd_deg\": {}, \"angles_deg\": [{}], \"seeds\": {}, \"first_seed\": {}, "
+        "{{\"angle_mean_deg\": {}, \"angle_sd_deg\": {}, \"angles_deg\": [{}], \"silhouette_angle_mean_deg\": {}, "
+        "\"silhouette_angle_sd_deg\": {}, \"seeds\": {}, \"first_seed\": {}, "
         "\"settings\": {{\"coarse\": {}, \"restitution\": {}, \"static_friction\": {}, \"rolling_friction\": {}, "
         "\"radius_m\": {}, \"youngs_modulus_Pa\": {}, \"poisson\": {}, \"density_kg_m3\": {}, \"cylinder_diameter_m\": {}, "
         "\"fill_height_m\": {}, \"lift_speed_m_s\": {}, \"bulk_fraction\": {}, \"rayleigh_fraction\": {}, "
         "\"settle_energy_ratio\": {}, \"fit_inner\": {}, \"fit_outer\": {}, \"time_step_s\": {}}}, \"particles\": {}, "
         "\"threads\": {}, \"seconds\": {}, \"runs\": [{}]}}\n",
-        json_number(mean), json_number(sd), list, n, o.first_seed, o.coarse ? "true" : "false", json_number(st.restitution),
+        json_number(mean), json_number(sd), list, json_number(sil_mean), json_number(sil_sd), n, o.first_seed, o.coarse ? "true" : "false", json_number(st.restitution),
         json_number(st.static_friction), json_number(st.rolling_friction), json_number(st.radius),
         json_number(st.youngs_modulus), json_number(st.poisson), json_number(st.density), json_number(st.cylinder_diameter),
         json_number(st.fill_height), json_number(st.lift_speed), json_number(st.bulk_fraction),
@@ -450,16 +454,18 @@ void run_repose_cli(const ReposeOptions& o) {
              "cylinder {} mm filled to {} mm, lifted at {:.3g} m/s; dt {:.3g} s\n",
              o.coarse ? ", coarse" : "", st.restitution, st.static_friction, st.rolling_friction, results[0].particles,
              1e3 * st.radius, 1e3 * st.cylinder_diameter, 1e3 * st.fill_height, st.lift_speed, results[0].time_step_s);
-  fmt::print("{:>6} {:>10} {:>7} {:>10} {:>10} {:>10} {:>8} {:>8}\n", "seed", "angle_deg", "fit_r2", "height_mm",
-             "foot_mm", "fill_mm", "sim_s", "wall_s");
+  fmt::print("{:>6} {:>10} {:>7} {:>11} {:>10} {:>10} {:>10} {:>8} {:>8}\n", "seed", "angle_deg", "fit_r2", "silhouette",
+             "height_mm", "foot_mm", "fill_mm", "sim_s", "wall_s");
   for (std::size_t k = 0; k < n; ++k) {
     const dem::ReposeResult& r = results[k];
-    fmt::print("{:>6} {:>10.3f} {:>7.3f} {:>10.2f} {:>10.2f} {:>10.2f} {:>8.3f} {:>8.2f}\n",
-               static_cast<std::uint64_t>(o.first_seed) + k, r.angle_deg, r.fit_r2, 1e3 * r.heap_height_m,
+    fmt::print("{:>6} {:>10.3f} {:>7.3f} {:>11.3f} {:>10.2f} {:>10.2f} {:>10.2f} {:>8.3f} {:>8.2f}\n",
+               static_cast<std::uint64_t>(o.first_seed) + k, r.angle_deg, r.fit_r2, r.silhouette_angle_deg, 1e3 * r.heap_height_m,
                1e3 * r.heap_radius_m, 1e3 * r.fill_height_m, r.simulated_time_s, r.wall_seconds);
   }
   if (std::isfinite(sd)) fmt::print("angle of repose: {:.3f} +- {:.3f} deg (mean +- sd of {} runs, {:.1f} s)\n", mean, sd, n, seconds);
   else fmt::print("angle of repose: {:.3f} deg (1 run, {:.1f} s)\n", mean, seconds);
+  fmt::print("side silhouette (the seed's picture; 4 views, 8 flanks a run): {:.3f}{} deg\n", sil_mean,
+             std::isfinite(sil_sd) ? fmt::format(" +- {:.3f}", sil_sd) : std::string{});
   if (!o.no_plot) fmt::print("wrote {}\n", o.plot);
   if (!o.vtk.empty()) fmt::print("wrote {}\n", o.vtk);
 }

@@ -185,6 +185,68 @@ auto measure_heap(const ParticleStore& p, const ReposeSettings& s) -> HeapFit {
   return h;
 }
 
+}  // namespace
+
+auto silhouette_angle(const std::vector<double>& positions, const std::vector<double>& radii, double d, double fit_inner,
+                      double fit_outer, int views) -> SilhouetteAngle {
+  SilhouetteAngle out;
+  const std::size_t n = radii.size();
+  if (n == 0 || positions.size() != 3 * n || !(d > 0.0) || views < 1) return out;
+  double reach = 0.0;
+  for (std::size_t i = 0; i < n; ++i) reach = std::max(reach, std::hypot(positions[3 * i], positions[3 * i + 1]) + radii[i]);
+  const int half = static_cast<int>(std::ceil(reach / d)) + 1;
+  const int bins = 2 * half + 1;  // bin j centred at s = (j − half) d
+  std::vector<double> angles;
+  for (int v = 0; v < views; ++v) {
+    const double psi = std::numbers::pi * v / views;
+    const double c = std::cos(psi), sn = std::sin(psi);
+    std::vector<double> top(static_cast<std::size_t>(bins), 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double si = positions[3 * i] * c + positions[3 * i + 1] * sn;
+      const double zi = positions[3 * i + 2], ri = radii[i];
+      const int j0 = std::max(0, static_cast<int>(std::ceil((si - ri) / d)) + half);
+      const int j1 = std::min(bins - 1, static_cast<int>(std::floor((si + ri) / d)) + half);
+      for (int j = j0; j <= j1; ++j) {
+        const double ds = (j - half) * d - si;
+        double& t = top[static_cast<std::size_t>(j)];
+        t = std::max(t, zi + std::sqrt(std::max(0.0, ri * ri - ds * ds)));  // the disc's outline at the bin centre
+      }
+    }
+    const auto peak = static_cast<int>(std::max_element(top.begin(), top.end()) - top.begin());
+    if (top[static_cast<std::size_t>(peak)] < d) continue;  // spread flat: no flank
+    for (const int dir : {-1, 1}) {
+      int foot = peak;
+      while (foot + dir >= 0 && foot + dir < bins && top[static_cast<std::size_t>(foot)] >= d) foot += dir;
+      const double foot_s = std::abs((foot - half) * d);
+      double ms = 0.0, mz = 0.0;
+      std::vector<std::pair<double, double>> pts;
+      for (int j = peak; j != foot; j += dir) {
+        const double a = std::abs((j - half) * d);
+        if (a < fit_inner * foot_s || a > fit_outer * foot_s) continue;
+        pts.emplace_back(a, top[static_cast<std::size_t>(j)]);
+        ms += a;
+        mz += top[static_cast<std::size_t>(j)];
+      }
+      if (pts.size() < 3) continue;
+      ms /= static_cast<double>(pts.size());
+      mz /= static_cast<double>(pts.size());
+      double sss = 0.0, ssz = 0.0;
+      for (const auto& [a, z] : pts) sss += (a - ms) * (a - ms), ssz += (a - ms) * (z - mz);
+      angles.push_back(std::atan(-ssz / sss) * 180.0 / std::numbers::pi);
+    }
+  }
+  out.flanks = static_cast<int>(angles.size());
+  if (angles.empty()) return out;
+  for (double a : angles) out.mean_deg += a;
+  out.mean_deg /= static_cast<double>(angles.size());
+  double q = 0.0;
+  for (double a : angles) q += (a - out.mean_deg) * (a - out.mean_deg);
+  out.sd_deg = angles.size() > 1 ? std::sqrt(q / static_cast<double>(angles.size() - 1)) : 0.0;
+  return out;
+}
+
+namespace {
+
 // Mean surface height inside the cylinder (cells whose centre is within r − d of the axis).
 auto fill_level(const ParticleStore& p, const ReposeSettings& s) -> double {
   const double d = 2.0 * s.radius;
@@ -387,6 +449,9 @@ auto run_repose(const ReposeSettings& s, std::uint64_t seed, const ReposeProgres
     res.positions[3 * id + 2] = p.position[i].z;
     res.radii[id] = p.radius[i];
   }
+  const SilhouetteAngle sil = silhouette_angle(res.positions, res.radii, 2.0 * s.radius, s.fit_inner, s.fit_outer);
+  res.silhouette_angle_deg = sil.mean_deg;
+  res.silhouette_angle_sd_deg = sil.sd_deg;
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_t0).count();
   return res;
 }

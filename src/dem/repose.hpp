@@ -81,6 +81,10 @@ struct ReposeResult {
   double simulated_time_s = 0.0;
   double wall_seconds = 0.0;
   std::uint64_t steps = 0;
+  /// The seed's measure (§3.3.1 steps 3–4: a side picture of the heap, the angle read off it):
+  /// silhouette_angle below, over 4 views (8 flanks): the mean and the sd over the flanks.
+  double silhouette_angle_deg = 0.0;
+  double silhouette_angle_sd_deg = 0.0;
   /// The free-surface profile used by the fit: (r, z) pairs, m (for the side-view plot).
   std::vector<double> surface_r;
   std::vector<double> surface_z;
@@ -88,6 +92,22 @@ struct ReposeResult {
   std::vector<double> positions;
   std::vector<double> radii;
 };
+
+/// The angle of a heap's side silhouette, as a picture from the side gives it: for each of `views`
+/// horizontal view directions ψ_k = k π / views, every sphere (centres x, y, z interleaved, the
+/// heap's axis at x = y = 0) is projected onto the plane across the view, s = x cos ψ + y sin ψ;
+/// the silhouette over bins of width d (one grain diameter) is the highest point of the projected
+/// discs at the bin's centre; on each side of the highest bin the foot is the first bin below d;
+/// z = a − b |s| is fitted over |s| in [fit_inner, fit_outer] × that side's foot, angle atan b.
+/// Returns the mean and the sample sd over the 2 × views flanks (flanks of fewer than 3 bins are
+/// left out; none: 0, 0).
+struct SilhouetteAngle {
+  double mean_deg = 0.0;
+  double sd_deg = 0.0;
+  int flanks = 0;
+};
+auto silhouette_angle(const std::vector<double>& positions, const std::vector<double>& radii, double d, double fit_inner,
+                      double fit_outer, int views = 4) -> SilhouetteAngle;
 
 /// The seed's particle count N = π r² h ρ_bulk / m = π r² h φ / V̄, V̄ the mean sphere volume
 /// (4/3) π R³ (1 + s²) for radii uniform in R (1 ± s). Throws like run_repose for bad settings.

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "dem/fill.hpp"
 #include "dem/repose.hpp"
@@ -121,4 +122,32 @@ TEST_CASE("repose: bad settings name their field", "[dem][repose]") {
     CHECK(e.code() == terra::errc::no_convergence);
     CHECK(std::string(e.what()).find("max_time") != std::string::npos);
   }
+}
+
+TEST_CASE("repose: the side silhouette of a packed cone gives its angle", "[dem][repose]") {
+  // Spheres of radius R on a square lattice (spacing 2R) filling a cone of half-base a and height
+  // a tan(alpha) (every lattice point below the surface), for 25 and 35 degrees: the silhouette
+  // angle over 4 views must be the cone's within 0.75 degrees at a = 30 diameters (the lattice's
+  // steps are one diameter: at a = 15 diameters the 25-degree cone reads 27.0).
+  const double R = 0.002, d = 2.0 * R, a = 0.12;
+  for (const double alpha : {25.0, 35.0}) {
+    const double t = std::tan(alpha * std::numbers::pi / 180.0);
+    std::vector<double> pos, rad;
+    const int m = static_cast<int>(a / d) + 1;
+    for (int i = -m; i <= m; ++i)
+      for (int j = -m; j <= m; ++j)
+        for (int k = 0; k * d < a * t; ++k) {
+          const double x = i * d, y = j * d, z = R + k * d;
+          if (z + R > t * (a - std::hypot(x, y))) continue;
+          pos.insert(pos.end(), {x, y, z});
+          rad.push_back(R);
+        }
+    const dem::SilhouetteAngle s = dem::silhouette_angle(pos, rad, d, 0.3, 0.85);
+    CAPTURE(alpha, s.mean_deg, s.sd_deg, s.flanks, rad.size());
+    CHECK(s.flanks == 8);
+    CHECK(std::abs(s.mean_deg - alpha) < 0.75);
+  }
+  // Nothing, or a single layer: no flank.
+  CHECK(dem::silhouette_angle({}, {}, d, 0.3, 0.85).flanks == 0);
+  CHECK(dem::silhouette_angle({0.0, 0.0, 0.5 * R}, {0.5 * R}, d, 0.3, 0.85).flanks == 0);
 }
