@@ -63,9 +63,11 @@ void run_tire(const TireOptions& o) {
   const double v = dem::mesh_volume(m);
   if (o.json) {
     fmt::print("{{\"tread\": {}, \"out\": {}, \"triangles\": {}, \"vertices\": {}, \"volume_m3\": {}, \"outer_radius_m\": {}, "
-               "\"width_m\": {}, \"grooves\": {}, \"groove_depth_m\": {}, \"groove_width_m\": {}}}\n",
+               "\"width_m\": {}, \"grooves\": {}, \"groove_depth_m\": {}, \"groove_width_m\": {}, \"circ_grooves\": {}, "
+               "\"circ_groove_width_m\": {}, \"circ_groove_depth_m\": {}}}\n",
                json::quote(o.tread), json::quote(o.out), m.triangles.size(), m.vertices.size(), jnum(v), jnum(g.outer_radius),
-               jnum(g.width), g.grooves, jnum(g.groove_depth), jnum(g.groove_width));
+               jnum(g.width), g.grooves, jnum(g.groove_depth), jnum(g.groove_width), g.circ_grooves, jnum(g.circ_groove_width),
+               jnum(g.circ_groove_depth));
   } else {
     fmt::print("205/55 R16 {}: {} triangles, {} vertices, volume {:.5f} m^3 -> {}\n", o.tread, m.triangles.size(),
                m.vertices.size(), v, o.out);
@@ -661,6 +663,10 @@ void setup_dem_bin(CLI::App& dem) {
   tc->add_option("--groove-depth", t->g.groove_depth, "Groove depth, m")->capture_default_str();
   tc->add_option("--groove-width", t->g.groove_width, "Groove width at the tread surface, m")->capture_default_str();
   tc->add_option("--draft", t->g.draft_deg, "Groove wall lean from the radial, degrees")->capture_default_str();
+  tc->add_option("--circ-grooves", t->g.circ_grooves, "Circumferential grooves across the crown (a passenger pattern with --grooves)")
+      ->capture_default_str();
+  tc->add_option("--circ-groove-width", t->g.circ_groove_width, "Circumferential groove width at the surface, m")->capture_default_str();
+  tc->add_option("--circ-groove-depth", t->g.circ_groove_depth, "Circumferential groove depth, m")->capture_default_str();
   tc->add_option("--outer-radius", t->g.outer_radius, "Outer radius, m")->capture_default_str();
   tc->add_option("--width", t->g.width, "Width, m")->capture_default_str();
   tc->add_option("--shoulder-radius", t->g.shoulder_radius, "Shoulder rounding radius, m")->capture_default_str();

@@ -40,6 +40,19 @@ void validate(const TireGeometry& g) {
       raise_field("tire groove width", num(g.groove_width),
                   fmt::format("must satisfy 2 depth tan(draft) = {:.4g} m < width < pitch = {:.4g} m", 2.0 * lean, pitch));
   }
+  if (g.circ_grooves < 0 || g.circ_grooves > 20)
+    raise_field("tire circumferential grooves", fmt::format("{}", g.circ_grooves), "must satisfy 0 <= count <= 20");
+  if (g.circ_grooves > 0) {
+    const double crown = g.width - 2.0 * g.shoulder_radius;
+    if (!(g.circ_groove_depth > 0.0 && g.circ_groove_depth < g.outer_radius - g.shoulder_radius - 0.1 * g.outer_radius))
+      raise_field("tire circumferential groove depth", num(g.circ_groove_depth), "must be > 0 and leave the carcass (R - r_s - depth > R/10)");
+    if (!(g.draft_deg >= 0.0 && g.draft_deg < 45.0)) raise_field("tire groove draft", num(g.draft_deg), "must satisfy 0 <= draft < 45 deg");
+    const double lean = g.circ_groove_depth * std::tan(g.draft_deg * std::numbers::pi / 180.0);
+    const double pitch = crown / g.circ_grooves;
+    if (!(g.circ_groove_width > 2.0 * lean + 1e-4 && g.circ_groove_width < pitch - 1e-4))
+      raise_field("tire circumferential groove width", num(g.circ_groove_width),
+                  fmt::format("must satisfy 2 depth tan(draft) = {:.4g} m < width < crown / count = {:.4g} m", 2.0 * lean, pitch));
+  }
 }
 
 namespace {
@@ -78,22 +91,53 @@ auto columns(const TireGeometry& g) -> std::vector<Column> {
   return out;
 }
 
-// Across the width: (y, radius loss) pairs, the shoulders as quarter circles.
-auto profile(const TireGeometry& g) -> std::vector<std::pair<double, double>> {
-  std::vector<std::pair<double, double>> p;
+// Across the width: (y, radius loss, circumferential groove depth) triples, the shoulders as
+// quarter circles, the crown cut by the circumferential grooves.
+struct ProfilePoint {
+  double y;
+  double loss;
+  double depth;
+};
+
+auto profile(const TireGeometry& g) -> std::vector<ProfilePoint> {
+  std::vector<ProfilePoint> p;
   const double h = 0.5 * g.width;
   const double rs = g.shoulder_radius;
   const int arc = rs > 0.0 ? std::max(3, static_cast<int>(std::ceil(0.5 * std::numbers::pi * rs / g.max_facet))) : 0;
   for (int k = 0; k < arc; ++k) {  // left shoulder: φ from 0 at the side (y = −h) to π/2 at the crown
     const double a = 0.5 * std::numbers::pi * static_cast<double>(k) / arc;
-    p.push_back({-h + rs - rs * std::cos(a), rs - rs * std::sin(a)});
+    p.push_back({-h + rs - rs * std::cos(a), rs - rs * std::sin(a), 0.0});
   }
   const double crown = 2.0 * (h - rs);
   const int n = std::max(1, static_cast<int>(std::ceil(crown / (3.0 * g.max_facet))));
-  for (int k = 0; k <= n; ++k) p.push_back({-(h - rs) + crown * k / n, 0.0});
+  std::vector<ProfilePoint> c;
+  for (int k = 0; k <= n; ++k) c.push_back({-(h - rs) + crown * k / n, 0.0, 0.0});
+  if (g.circ_grooves > 0) {
+    const double w = g.circ_groove_width, d = g.circ_groove_depth;
+    const double lean = d * std::tan(g.draft_deg * std::numbers::pi / 180.0);
+    std::vector<ProfilePoint> kept;
+    for (const ProfilePoint& q : c) {  // drop the crown points inside a groove: the groove's own points replace them
+      bool inside = false;
+      for (int k = 0; k < g.circ_grooves; ++k) {
+        const double yc = -(h - rs) + crown * (k + 0.5) / g.circ_grooves;
+        inside = inside || std::abs(q.y - yc) <= 0.5 * w + 1e-9;
+      }
+      if (!inside) kept.push_back(q);
+    }
+    for (int k = 0; k < g.circ_grooves; ++k) {
+      const double yc = -(h - rs) + crown * (k + 0.5) / g.circ_grooves;
+      kept.push_back({yc - 0.5 * w, 0.0, 0.0});         // groove edge
+      kept.push_back({yc - 0.5 * w + lean, 0.0, d});    // wall foot
+      kept.push_back({yc + 0.5 * w - lean, 0.0, d});
+      kept.push_back({yc + 0.5 * w, 0.0, 0.0});
+    }
+    std::sort(kept.begin(), kept.end(), [](const ProfilePoint& a, const ProfilePoint& b) { return a.y < b.y; });
+    c = std::move(kept);
+  }
+  p.insert(p.end(), c.begin(), c.end());
   for (int k = arc - 1; k >= 0; --k) {  // right shoulder, mirrored
-    const auto [y, loss] = p[static_cast<std::size_t>(k)];
-    p.push_back({-y, loss});
+    const ProfilePoint q = p[static_cast<std::size_t>(k)];
+    p.push_back({-q.y, q.loss, 0.0});
   }
   return p;
 }
@@ -115,14 +159,14 @@ auto make_tire(const TireGeometry& g) -> TriangleMesh {
   TriangleMesh m;
   m.vertices.reserve(static_cast<std::size_t>(nc) * np + 2);
   for (const Column& c : cols)
-    for (const auto& [y, loss] : prof) {
-      const double rho = g.outer_radius - loss - c.depth;
-      m.vertices.push_back({rho * std::cos(c.theta), y, rho * std::sin(c.theta)});
+    for (const ProfilePoint& q : prof) {
+      const double rho = g.outer_radius - q.loss - std::max(c.depth, q.depth);
+      m.vertices.push_back({rho * std::cos(c.theta), q.y, rho * std::sin(c.theta)});
     }
   const std::uint32_t left = nc * np;
   const std::uint32_t right = left + 1;
-  m.vertices.push_back({0.0, prof.front().first, 0.0});
-  m.vertices.push_back({0.0, prof.back().first, 0.0});
+  m.vertices.push_back({0.0, prof.front().y, 0.0});
+  m.vertices.push_back({0.0, prof.back().y, 0.0});
   auto v = [np](std::uint32_t c, std::uint32_t j) { return c * np + j; };
   for (std::uint32_t c = 0; c < nc; ++c) {
     const std::uint32_t d = (c + 1) % nc;

@@ -8,7 +8,9 @@
 // around, a slick has `segments` equal columns; a treaded tire repeats per pitch 2π/grooves a
 // lug top (radius R) and a groove bottom (R − depth) of width groove_width at the top, joined by
 // walls leaning by `draft` (real groove walls do; it also keeps every facet non-degenerate). The
-// two sides are flat discs (fans to the axle point).
+// two sides are flat discs (fans to the axle point). Circumferential grooves cut the crown's
+// profile across the width the same way; the tread is the radial height field R − loss(y) −
+// max(transverse depth(θ), circumferential depth(y)), so the mesh stays closed.
 #pragma once
 
 #include <string>
@@ -26,6 +28,12 @@ struct TireGeometry {
   double groove_width = 0.0165;   ///< at the tread surface, m (half the pitch of 60 grooves)
   double draft_deg = 10.0;        ///< lean of the groove walls from the radial, degrees
   double max_facet = 0.006;       ///< the largest facet edge along the tread, m
+  // Circumferential grooves (a passenger-tire pattern with the transverse ones): count, evenly
+  // spaced across the crown (centres at (k + ½)/count of it), width at the surface, depth; their
+  // walls lean by the same draft. Where they cross a transverse groove the deeper one holds.
+  int circ_grooves = 0;
+  double circ_groove_width = 0.010;  ///< m
+  double circ_groove_depth = 0.008;  ///< m
   /// The seed's slick 205/55 R16; treaded(): the same with 60 grooves 8 mm deep (the model
   /// file models/wheels/205_55_R16_treaded.toml: lug_count 60, lug_height 0.008, chosen).
   static auto slick() -> TireGeometry;

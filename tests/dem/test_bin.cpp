@@ -101,6 +101,36 @@ TEST_CASE("bin: the 205/55 R16 slick and treaded meshes are closed, outward, of 
   CHECK_THROWS_WITH(dem::make_tire(bad), Catch::Contains("tire groove width"));
 }
 
+TEST_CASE("bin: a passenger pattern (circumferential and lateral grooves) is closed, outward, of the stated volume",
+          "[dem][bin][tire]") {
+  dem::TireGeometry g = dem::TireGeometry::slick();
+  g.circ_grooves = 4;
+  g.circ_groove_width = 0.010;
+  g.circ_groove_depth = 0.008;
+  const dem::TriangleMesh ribbed = dem::make_tire(g);  // circumferential grooves alone
+  g.grooves = 66;
+  g.groove_width = 0.006;
+  g.groove_depth = 0.008;
+  const dem::TriangleMesh passenger = dem::make_tire(g);
+  for (const dem::TriangleMesh* m : {&ribbed, &passenger}) {
+    const dem::MeshTopology t = dem::build_topology(*m, "tire");
+    for (const auto& tri : t.triangles) CHECK(tri.has_neighbour == 7);
+    CHECK(t.non_manifold_edges == 0);
+    CHECK(dem::mesh_volume(*m) > 0.0);
+  }
+  const double lean = 0.008 * std::tan(g.draft_deg * std::numbers::pi / 180.0);
+  const double vs = dem::mesh_volume(dem::make_tire(dem::TireGeometry::slick()));
+  // 4 rings of trapezoid cross-section at radius ~R − depth / 2
+  const double rings = 4.0 * 0.008 * (0.010 - lean) * 2.0 * std::numbers::pi * (0.316 - 0.004);
+  CHECK(vs - dem::mesh_volume(ribbed) == Approx(rings).epsilon(0.05));
+  // the lateral grooves take out their trapezoids over the width less the crossings already cut
+  const double lateral = 66.0 * 0.008 * (0.006 - lean) * (g.width - 4.0 * (0.010 - lean));
+  CHECK(dem::mesh_volume(ribbed) - dem::mesh_volume(passenger) == Approx(lateral).epsilon(0.12));
+  dem::TireGeometry bad = g;
+  bad.circ_groove_width = 0.05;  // 4 × 50 mm does not fit the 155 mm crown
+  CHECK_THROWS_WITH(dem::make_tire(bad), Catch::Contains("tire circumferential groove width"));
+}
+
 TEST_CASE("bin: the 95 % t quantile matches its table and the large-dof series", "[dem][bin]") {
   CHECK(dem::t_quantile_975(1.0) == Approx(12.706).margin(1e-3));
   CHECK(dem::t_quantile_975(10.0) == Approx(2.228).margin(1e-3));

@@ -12,11 +12,13 @@ procedure itself, not of the seed's numbers.)
 2. With mu fixed, the tread, chosen from a family stated before any tread ran: transverse grooves
    16.5 mm wide at the surface, walls drafted 10 deg, (count x depth) in
        T60x8 (the earlier default), T30x8, T60x4, T30x4,
+   and a passenger pattern P4x66: 4 circumferential grooves 10 mm wide, 8 mm deep, and 66 lateral
+   grooves (pitch 30 mm) 6 mm wide, 8 mm deep, as a 205/55 R16 summer tire has,
    by the treaded tire's pull at 30 % alone (seed 116 N; acceptance 116 +- 25 N and
    treaded/slick >= 1.3). Rule: the chosen tread is the candidate whose pull is nearest 116 N among
-   those with treaded/slick >= 1.3 (none: the one with the largest ratio). T60x8 and T30x4 (the
-   family's ends) run first, side by side; when neither meets 116 +- 25 N, T30x8 and T60x4 (between
-   them) run too, side by side. Sinkage and torque are predictions and play no part.
+   those with treaded/slick >= 1.3 (none: the one with the largest ratio). T60x8, T30x4 (the
+   transverse family's ends) and P4x66 run first; when none meets 116 +- 25 N, T30x8 and T60x4
+   (between the ends) run too. Sinkage and torque are predictions and play no part.
 
 Every point is a `terra dem sweep --slips 0.3` with its own point store in WORK/<name>/ (a rerun
 reads it back: nothing finished runs again); WORK/beds holds the settled bed. Writes
@@ -41,7 +43,11 @@ WORK = os.path.abspath(args.work)
 STAGE, SCALE = args.stage, args.scale
 TARGET_SLICK, TOL_SLICK = 73.0, 15.0
 TARGET_TREAD, TOL_TREAD, RATIO = 116.0, 25.0, 1.3
-FAMILY = {"T60x8": (60, 0.008), "T30x8": (30, 0.008), "T60x4": (60, 0.004), "T30x4": (30, 0.004)}
+# name: terra dem tire options
+FAMILY = {n: ["--grooves", str(c), "--groove-depth", str(d)]
+          for n, c, d in (("T60x8", 60, 0.008), ("T30x8", 30, 0.008), ("T60x4", 60, 0.004), ("T30x4", 30, 0.004))}
+FAMILY["P4x66"] = ["--grooves", "66", "--groove-width", "0.006", "--groove-depth", "0.008", "--circ-grooves", "4",
+                   "--circ-groove-width", "0.010", "--circ-groove-depth", "0.008"]
 rows = []
 
 
@@ -85,17 +91,16 @@ def calibrate_friction():
 
 
 def tread(name, mu):
-    count, depth = FAMILY[name]
     stl = os.path.join(WORK, name + ".stl")
-    subprocess.run([TERRA, "dem", "tire", "--tread", "treaded", "--grooves", str(count), "--groove-depth", str(depth),
-                    "--out", stl], check=True, capture_output=True)
+    subprocess.run([TERRA, "dem", "tire", "--tread", "treaded", *FAMILY[name], "--out", stl], check=True, capture_output=True)
     return point("%s_mu%.3f" % (name, mu), stl, mu)
 
 
 def choose_tread(best):
     mu, dp_slick = best["rubber_friction"], best["drawbar_pull_N"]
+    first = ("T60x8", "T30x4", "P4x66")
     with ThreadPoolExecutor(2) as ex:
-        done = dict(zip(("T60x8", "T30x4"), ex.map(lambda n: tread(n, mu), ("T60x8", "T30x4"))))
+        done = dict(zip(first, ex.map(lambda n: tread(n, mu), first)))
 
     def pick():
         ok = {n: r for n, r in done.items() if r["drawbar_pull_N"] >= RATIO * dp_slick}
