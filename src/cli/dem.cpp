@@ -270,6 +270,7 @@ struct ReposeOptions {
   int seeds = 4;
   long long first_seed = 1;
   bool coarse = false;
+  bool fill_settled = false;
   int threads = 1;
   bool json = false;
   std::string plot = "repose.png";
@@ -353,6 +354,7 @@ void run_repose_cli(const ReposeOptions& o) {
   st.restitution = o.restitution;
   st.static_friction = o.static_friction;
   st.rolling_friction = o.rolling_friction;
+  st.fill_from_settled = o.fill_settled;
   if (o.max_time > 0.0) st.max_time = o.max_time;
   // Seeds in parallel, one run per worker; threads left over go inside the runs. The angles do
   // not depend on either (the engine's gather scheme is bit-identical for any thread count).
@@ -426,22 +428,24 @@ void run_repose_cli(const ReposeOptions& o) {
       list += fmt::format("{}{}", k ? ", " : "", json_number(r.angle_deg));
       runs += fmt::format(
           "{}{{\"seed\": {}, \"angle_deg\": {}, \"fit_r2\": {}, \"fit_points\": {}, \"heap_height_m\": {}, "
-          "\"heap_radius_m\": {}, \"fill_height_m\": {}, \"silhouette_angle_deg\": {}, \"silhouette_angle_sd_deg\": {}, "
-          "\"simulated_time_s\": {}, \"steps\": {}, \"wall_seconds\": {}}}",
+          "\"heap_radius_m\": {}, \"fill_height_m\": {}, \"first_fill_height_m\": {}, \"particles\": {}, "
+          "\"silhouette_angle_deg\": {}, \"silhouette_angle_sd_deg\": {}, \"simulated_time_s\": {}, \"steps\": {}, "
+          "\"wall_seconds\": {}}}",
           k ? ", " : "", static_cast<std::uint64_t>(o.first_seed) + k, json_number(r.angle_deg), json_number(r.fit_r2),
           r.fit_points, json_number(r.heap_height_m), json_number(r.heap_radius_m), json_number(r.fill_height_m),
-          json_number(r.silhouette_angle_deg), json_number(r.silhouette_angle_sd_deg),
+          json_number(r.first_fill_height_m), r.particles, json_number(r.silhouette_angle_deg), json_number(r.silhouette_angle_sd_deg),
           json_number(r.simulated_time_s), r.steps, json_number(r.wall_seconds));
     }
     fmt::print(
         "{{\"angle_mean_deg\": {}, \"angle_sd_deg\": {}, \"angles_deg\": [{}], \"silhouette_angle_mean_deg\": {}, "
         "\"silhouette_angle_sd_deg\": {}, \"seeds\": {}, \"first_seed\": {}, "
-        "\"settings\": {{\"coarse\": {}, \"restitution\": {}, \"static_friction\": {}, \"rolling_friction\": {}, "
+        "\"settings\": {{\"coarse\": {}, \"fill_from_settled\": {}, \"restitution\": {}, \"static_friction\": {}, \"rolling_friction\": {}, "
         "\"radius_m\": {}, \"youngs_modulus_Pa\": {}, \"poisson\": {}, \"density_kg_m3\": {}, \"cylinder_diameter_m\": {}, "
         "\"fill_height_m\": {}, \"lift_speed_m_s\": {}, \"bulk_fraction\": {}, \"rayleigh_fraction\": {}, "
         "\"settle_energy_ratio\": {}, \"fit_inner\": {}, \"fit_outer\": {}, \"time_step_s\": {}}}, \"particles\": {}, "
         "\"threads\": {}, \"seconds\": {}, \"runs\": [{}]}}\n",
-        json_number(mean), json_number(sd), list, json_number(sil_mean), json_number(sil_sd), n, o.first_seed, o.coarse ? "true" : "false", json_number(st.restitution),
+        json_number(mean), json_number(sd), list, json_number(sil_mean), json_number(sil_sd), n, o.first_seed, o.coarse ? "true" : "false",
+        st.fill_from_settled ? "true" : "false", json_number(st.restitution),
         json_number(st.static_friction), json_number(st.rolling_friction), json_number(st.radius),
         json_number(st.youngs_modulus), json_number(st.poisson), json_number(st.density), json_number(st.cylinder_diameter),
         json_number(st.fill_height), json_number(st.lift_speed), json_number(st.bulk_fraction),
@@ -532,6 +536,8 @@ void setup_dem(CLI::App& app) {
   rc->add_option("--seeds", r->seeds, "Runs, seeds first-seed, first-seed + 1, ...")->capture_default_str();
   rc->add_option("--first-seed", r->first_seed, "Seed of the first run")->capture_default_str();
   rc->add_flag("--coarse", r->coarse, "The CI-sized test (larger spheres, smaller cylinder, softer E; README)");
+  rc->add_flag("--fill-settled", r->fill_settled,
+               "Count the spheres from the settled height (a first fill measures it; the seed's 150 mm of settled sand)");
   rc->add_option("--threads", r->threads, "Threads: seeds run in parallel, the rest inside each run")->capture_default_str();
   rc->add_flag("--json", r->json, "Print one JSON object");
   rc->add_option("--plot", r->plot, "PNG side view of the first seed's heap with the fitted flank")->capture_default_str();

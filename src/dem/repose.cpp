@@ -329,13 +329,13 @@ auto repose_particle_count(const ReposeSettings& s) -> std::size_t {
   return static_cast<std::size_t>(std::llround(n));
 }
 
-auto run_repose(const ReposeSettings& s, std::uint64_t seed, const ReposeProgress& progress,
-                const std::string& monitor_csv, double monitor_interval_s) -> ReposeResult {
+namespace {
+
+// One run with `count` spheres; settle_only: stop after the settling (the fill height alone).
+auto run_repose_count(const ReposeSettings& s, std::uint64_t seed, const ReposeProgress& progress,
+                      const std::string& monitor_csv, double monitor_interval_s, std::size_t count, bool settle_only)
+    -> ReposeResult {
   const auto wall_t0 = std::chrono::steady_clock::now();
-  validate(s);
-  if (!monitor_csv.empty() && !(monitor_interval_s > 0.0 && std::isfinite(monitor_interval_s)))
-    raise_field("monitor interval", num(monitor_interval_s), "must be > 0 (s)");
-  const std::size_t count = repose_particle_count(s);
   const double rc = 0.5 * s.cylinder_diameter;
   const double rmax = s.radius * (1.0 + s.radius_spread);
 
@@ -407,6 +407,7 @@ auto run_repose(const ReposeSettings& s, std::uint64_t seed, const ReposeProgres
   run_until("settle", [&] { return eng.time() >= t_fall && eng.kinetic_energy() < ke_limit; });
   ReposeResult res;
   res.fill_height_m = fill_level(eng.particles(), s);
+  if (settle_only) return res;
 
   // 3. Lift until the rim is above every sphere's top, then rest.
   eng.set_cylinder_velocity(cyl, {0.0, 0.0, s.lift_speed});
@@ -452,6 +453,27 @@ auto run_repose(const ReposeSettings& s, std::uint64_t seed, const ReposeProgres
   const SilhouetteAngle sil = silhouette_angle(res.positions, res.radii, 2.0 * s.radius, s.fit_inner, s.fit_outer);
   res.silhouette_angle_deg = sil.mean_deg;
   res.silhouette_angle_sd_deg = sil.sd_deg;
+  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_t0).count();
+  return res;
+}
+
+}  // namespace
+
+auto run_repose(const ReposeSettings& s, std::uint64_t seed, const ReposeProgress& progress,
+                const std::string& monitor_csv, double monitor_interval_s) -> ReposeResult {
+  const auto wall_t0 = std::chrono::steady_clock::now();
+  validate(s);
+  if (!monitor_csv.empty() && !(monitor_interval_s > 0.0 && std::isfinite(monitor_interval_s)))
+    raise_field("monitor interval", num(monitor_interval_s), "must be > 0 (s)");
+  std::size_t count = repose_particle_count(s);
+  double first = 0.0;
+  if (s.fill_from_settled) {
+    first = run_repose_count(s, seed, progress, {}, monitor_interval_s, count, true).fill_height_m;
+    if (!(first > 0.0)) raise(errc::no_convergence, "repose: the first fill has no height to count from");
+    count = static_cast<std::size_t>(std::llround(static_cast<double>(count) * s.fill_height / first));
+  }
+  ReposeResult res = run_repose_count(s, seed, progress, monitor_csv, monitor_interval_s, count, false);
+  res.first_fill_height_m = first;
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_t0).count();
   return res;
 }

@@ -49,6 +49,10 @@ struct ReposeSettings {
   // take, in a column above the floor; they settle into the cylinder under gravity.
   double bulk_fraction = 0.58;       ///< φ: solid fraction of the poured sand (ρ_bulk = φ ρ)
   double insert_fraction = 0.32;     ///< solid fraction of the random insertion (< 0.38, the RSA jamming limit)
+  /// Count from the settled height instead (the seed fills the tube "up to a height of 150 mm"):
+  /// a first fill of N spheres settles to h₁; the run is then made with N · fill_height / h₁
+  /// spheres (their settled height is reported as fill_height_m; one settle more of CPU).
+  bool fill_from_settled = false;
 
   // Angle measurement (repose.cpp): the line z(r) is fitted over r in [fit_inner, fit_outer] ×
   // the heap's foot radius.
@@ -77,7 +81,8 @@ struct ReposeResult {
   double time_step_s = 0.0;
   double heap_height_m = 0.0;       ///< highest surface point above the floor
   double heap_radius_m = 0.0;       ///< radius of the heap's foot
-  std::size_t particles = 0;        ///< spheres inserted (the seed's N = π r² h ρ_bulk / m)
+  std::size_t particles = 0;        ///< spheres inserted (the seed's N = π r² h ρ_bulk / m, or the settled count)
+  double first_fill_height_m = 0.0;  ///< with fill_from_settled: h₁ of the first fill of N spheres
   double simulated_time_s = 0.0;
   double wall_seconds = 0.0;
   std::uint64_t steps = 0;

@@ -151,3 +151,17 @@ TEST_CASE("repose: the side silhouette of a packed cone gives its angle", "[dem]
   CHECK(dem::silhouette_angle({}, {}, d, 0.3, 0.85).flanks == 0);
   CHECK(dem::silhouette_angle({0.0, 0.0, 0.5 * R}, {0.5 * R}, d, 0.3, 0.85).flanks == 0);
 }
+
+TEST_CASE("repose: counted from the settled height, the coarse fill settles to its target", "[dem][repose]") {
+  // The coarse fill of N = pi r^2 h phi / m settles ~11 mm above its 50 mm (looser than phi); counted
+  // from that settled height, the second fill must settle within one grain diameter of 50 mm.
+  dem::ReposeSettings s = dem::ReposeSettings::coarse();
+  s.fill_from_settled = true;
+  const dem::ReposeResult r = dem::run_repose(s, 1);
+  CAPTURE(r.particles, r.first_fill_height_m, r.fill_height_m);
+  CHECK(r.first_fill_height_m > s.fill_height + 2.0 * s.radius);  // the seed's count overfills
+  CHECK(r.particles < dem::repose_particle_count(s));
+  CHECK(std::abs(r.fill_height_m - s.fill_height) < 2.0 * s.radius);
+  CHECK(r.angle_deg > 15.0);
+  CHECK(r.angle_deg < 45.0);
+}
