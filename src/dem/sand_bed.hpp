@@ -41,7 +41,9 @@ struct SandBedSettings {
   double wall_static_friction = 0.5;
   double wall_rolling_friction = 0.05;
   // Rubber tire, seed Table 6 (caoutchouc). The seed gives no sand–rubber contact parameters:
-  // the sand–steel ones are used (chosen; a user with measured values sets them here).
+  // the sand–steel ones are the defaults (chosen); `terra dem bin/sweep --rubber-friction`,
+  // `--rubber-restitution`, `--rubber-rolling-friction` set them (validation/dem/bin calibrates
+  // the friction to the seed's slick-tire pull). The bed does not depend on them (no rubber in it).
   double rubber_youngs_modulus = 2e6;
   double rubber_poisson = 0.49;
   double rubber_density = 1800.0;
