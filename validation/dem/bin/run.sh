@@ -8,6 +8,9 @@
 # WORK (default /tmp/terra_bin_default) keeps the settled beds and the sweeps' point stores: a rerun,
 # or a run after an interruption, computes only what is missing. About 10 min a point on one core
 # of this 2-core machine: 14 sweep points + 4 repeats + 2 runs + 2 beds, about 2 h on 2 threads.
+# default/ was made before issue 15 (instant start, sand-rubber 0.5, sinkage from the mean surface
+# only); a rerun now drives with the 0.1 s ramp and new (v2) point stores: it is the sweep to make once
+# calibrate.py has fixed the friction and the tread (pass them as defaults, README "DEM soil bin").
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 terra=$(realpath "${1:-build/terra}")
