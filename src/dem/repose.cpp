@@ -185,6 +185,68 @@ auto measure_heap(const ParticleStore& p, const ReposeSettings& s) -> HeapFit {
   return h;
 }
 
+}  // namespace
+
+auto silhouette_angle(const std::vector<double>& positions, const std::vector<double>& radii, double d, double fit_inner,
+                      double fit_outer, int views) -> SilhouetteAngle {
+  SilhouetteAngle out;
+  const std::size_t n = radii.size();
+  if (n == 0 || positions.size() != 3 * n || !(d > 0.0) || views < 1) return out;
+  double reach = 0.0;
+  for (std::size_t i = 0; i < n; ++i) reach = std::max(reach, std::hypot(positions[3 * i], positions[3 * i + 1]) + radii[i]);
+  const int half = static_cast<int>(std::ceil(reach / d)) + 1;
+  const int bins = 2 * half + 1;  // bin j centred at s = (j − half) d
+  std::vector<double> angles;
+  for (int v = 0; v < views; ++v) {
+    const double psi = std::numbers::pi * v / views;
+    const double c = std::cos(psi), sn = std::sin(psi);
+    std::vector<double> top(static_cast<std::size_t>(bins), 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double si = positions[3 * i] * c + positions[3 * i + 1] * sn;
+      const double zi = positions[3 * i + 2], ri = radii[i];
+      const int j0 = std::max(0, static_cast<int>(std::ceil((si - ri) / d)) + half);
+      const int j1 = std::min(bins - 1, static_cast<int>(std::floor((si + ri) / d)) + half);
+      for (int j = j0; j <= j1; ++j) {
+        const double ds = (j - half) * d - si;
+        double& t = top[static_cast<std::size_t>(j)];
+        t = std::max(t, zi + std::sqrt(std::max(0.0, ri * ri - ds * ds)));  // the disc's outline at the bin centre
+      }
+    }
+    const auto peak = static_cast<int>(std::max_element(top.begin(), top.end()) - top.begin());
+    if (top[static_cast<std::size_t>(peak)] < d) continue;  // spread flat: no flank
+    for (const int dir : {-1, 1}) {
+      int foot = peak;
+      while (foot + dir >= 0 && foot + dir < bins && top[static_cast<std::size_t>(foot)] >= d) foot += dir;
+      const double foot_s = std::abs((foot - half) * d);
+      double ms = 0.0, mz = 0.0;
+      std::vector<std::pair<double, double>> pts;
+      for (int j = peak; j != foot; j += dir) {
+        const double a = std::abs((j - half) * d);
+        if (a < fit_inner * foot_s || a > fit_outer * foot_s) continue;
+        pts.emplace_back(a, top[static_cast<std::size_t>(j)]);
+        ms += a;
+        mz += top[static_cast<std::size_t>(j)];
+      }
+      if (pts.size() < 3) continue;
+      ms /= static_cast<double>(pts.size());
+      mz /= static_cast<double>(pts.size());
+      double sss = 0.0, ssz = 0.0;
+      for (const auto& [a, z] : pts) sss += (a - ms) * (a - ms), ssz += (a - ms) * (z - mz);
+      angles.push_back(std::atan(-ssz / sss) * 180.0 / std::numbers::pi);
+    }
+  }
+  out.flanks = static_cast<int>(angles.size());
+  if (angles.empty()) return out;
+  for (double a : angles) out.mean_deg += a;
+  out.mean_deg /= static_cast<double>(angles.size());
+  double q = 0.0;
+  for (double a : angles) q += (a - out.mean_deg) * (a - out.mean_deg);
+  out.sd_deg = angles.size() > 1 ? std::sqrt(q / static_cast<double>(angles.size() - 1)) : 0.0;
+  return out;
+}
+
+namespace {
+
 // Mean surface height inside the cylinder (cells whose centre is within r − d of the axis).
 auto fill_level(const ParticleStore& p, const ReposeSettings& s) -> double {
   const double d = 2.0 * s.radius;
@@ -267,13 +329,13 @@ auto repose_particle_count(const ReposeSettings& s) -> std::size_t {
   return static_cast<std::size_t>(std::llround(n));
 }
 
-auto run_repose(const ReposeSettings& s, std::uint64_t seed, const ReposeProgress& progress,
-                const std::string& monitor_csv, double monitor_interval_s) -> ReposeResult {
+namespace {
+
+// One run with `count` spheres; settle_only: stop after the settling (the fill height alone).
+auto run_repose_count(const ReposeSettings& s, std::uint64_t seed, const ReposeProgress& progress,
+                      const std::string& monitor_csv, double monitor_interval_s, std::size_t count, bool settle_only)
+    -> ReposeResult {
   const auto wall_t0 = std::chrono::steady_clock::now();
-  validate(s);
-  if (!monitor_csv.empty() && !(monitor_interval_s > 0.0 && std::isfinite(monitor_interval_s)))
-    raise_field("monitor interval", num(monitor_interval_s), "must be > 0 (s)");
-  const std::size_t count = repose_particle_count(s);
   const double rc = 0.5 * s.cylinder_diameter;
   const double rmax = s.radius * (1.0 + s.radius_spread);
 
@@ -345,6 +407,7 @@ auto run_repose(const ReposeSettings& s, std::uint64_t seed, const ReposeProgres
   run_until("settle", [&] { return eng.time() >= t_fall && eng.kinetic_energy() < ke_limit; });
   ReposeResult res;
   res.fill_height_m = fill_level(eng.particles(), s);
+  if (settle_only) return res;
 
   // 3. Lift until the rim is above every sphere's top, then rest.
   eng.set_cylinder_velocity(cyl, {0.0, 0.0, s.lift_speed});
@@ -387,6 +450,30 @@ auto run_repose(const ReposeSettings& s, std::uint64_t seed, const ReposeProgres
     res.positions[3 * id + 2] = p.position[i].z;
     res.radii[id] = p.radius[i];
   }
+  const SilhouetteAngle sil = silhouette_angle(res.positions, res.radii, 2.0 * s.radius, s.fit_inner, s.fit_outer);
+  res.silhouette_angle_deg = sil.mean_deg;
+  res.silhouette_angle_sd_deg = sil.sd_deg;
+  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_t0).count();
+  return res;
+}
+
+}  // namespace
+
+auto run_repose(const ReposeSettings& s, std::uint64_t seed, const ReposeProgress& progress,
+                const std::string& monitor_csv, double monitor_interval_s) -> ReposeResult {
+  const auto wall_t0 = std::chrono::steady_clock::now();
+  validate(s);
+  if (!monitor_csv.empty() && !(monitor_interval_s > 0.0 && std::isfinite(monitor_interval_s)))
+    raise_field("monitor interval", num(monitor_interval_s), "must be > 0 (s)");
+  std::size_t count = repose_particle_count(s);
+  double first = 0.0;
+  if (s.fill_from_settled) {
+    first = run_repose_count(s, seed, progress, {}, monitor_interval_s, count, true).fill_height_m;
+    if (!(first > 0.0)) raise(errc::no_convergence, "repose: the first fill has no height to count from");
+    count = static_cast<std::size_t>(std::llround(static_cast<double>(count) * s.fill_height / first));
+  }
+  ReposeResult res = run_repose_count(s, seed, progress, monitor_csv, monitor_interval_s, count, false);
+  res.first_fill_height_m = first;
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_t0).count();
   return res;
 }

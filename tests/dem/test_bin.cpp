@@ -9,9 +9,12 @@
 #include <fstream>
 #include <sstream>
 #include <numbers>
+#include <random>
 #include <string>
+#include <vector>
 
 #include "dem/point_store.hpp"
+#include "dem/bin.hpp"
 #include "dem/sand_bed.hpp"
 #include "dem/tire.hpp"
 #include "terra/core/error.hpp"
@@ -154,4 +157,109 @@ TEST_CASE("point store: rows read back exactly, a torn last row dropped, NaN, ot
     CHECK_THAT(message_of("k1"), Catch::Matchers::Contains(path) && Catch::Matchers::Contains("must hold 2 numbers"));
   }
   std::filesystem::remove(path);
+TEST_CASE("bin: a passenger pattern (circumferential and lateral grooves) is closed, outward, of the stated volume",
+          "[dem][bin][tire]") {
+  dem::TireGeometry g = dem::TireGeometry::slick();
+  g.circ_grooves = 4;
+  g.circ_groove_width = 0.010;
+  g.circ_groove_depth = 0.008;
+  const dem::TriangleMesh ribbed = dem::make_tire(g);  // circumferential grooves alone
+  g.grooves = 66;
+  g.groove_width = 0.006;
+  g.groove_depth = 0.008;
+  const dem::TriangleMesh passenger = dem::make_tire(g);
+  for (const dem::TriangleMesh* m : {&ribbed, &passenger}) {
+    const dem::MeshTopology t = dem::build_topology(*m, "tire");
+    for (const auto& tri : t.triangles) CHECK(tri.has_neighbour == 7);
+    CHECK(t.non_manifold_edges == 0);
+    CHECK(dem::mesh_volume(*m) > 0.0);
+  }
+  const double lean = 0.008 * std::tan(g.draft_deg * std::numbers::pi / 180.0);
+  const double vs = dem::mesh_volume(dem::make_tire(dem::TireGeometry::slick()));
+  // 4 rings of trapezoid cross-section at radius ~R − depth / 2
+  const double rings = 4.0 * 0.008 * (0.010 - lean) * 2.0 * std::numbers::pi * (0.316 - 0.004);
+  CHECK(vs - dem::mesh_volume(ribbed) == Approx(rings).epsilon(0.05));
+  // the lateral grooves take out their trapezoids over the width less the crossings already cut
+  const double lateral = 66.0 * 0.008 * (0.006 - lean) * (g.width - 4.0 * (0.010 - lean));
+  CHECK(dem::mesh_volume(ribbed) - dem::mesh_volume(passenger) == Approx(lateral).epsilon(0.12));
+  dem::TireGeometry bad = g;
+  bad.circ_groove_width = 0.05;  // 4 × 50 mm does not fit the 155 mm crown
+  CHECK_THROWS_WITH(dem::make_tire(bad), Catch::Contains("tire circumferential groove width"));
+}
+
+TEST_CASE("bin: the 95 % t quantile matches its table and the large-dof series", "[dem][bin]") {
+  CHECK(dem::t_quantile_975(1.0) == Approx(12.706).margin(1e-3));
+  CHECK(dem::t_quantile_975(10.0) == Approx(2.228).margin(1e-3));
+  CHECK(dem::t_quantile_975(10.7) == Approx(2.228).margin(1e-3));  // floor: the conservative side
+  CHECK(dem::t_quantile_975(40.0) == Approx(2.021).margin(1e-3));
+  CHECK(dem::t_quantile_975(120.0) == Approx(1.980).margin(1e-3));
+  CHECK_THROWS_AS(dem::t_quantile_975(0.5), terra::error);
+}
+
+TEST_CASE("bin: the steady-state test passes a level noisy series and fails a drifting one", "[dem][bin]") {
+  // 12 interval means over a 0.57 m window (the default scale's steady phase), noise sd 20 N.
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0.0, 20.0);
+  std::vector<double> x(12);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = 0.63 + 0.57 * static_cast<double>(i) / 11.0;
+  int level_steady = 0, drift_steady = 0, small_drift_steady = 0;
+  const int trials = 200;
+  for (int k = 0; k < trials; ++k) {
+    std::vector<double> flat(x.size()), drift(x.size()), small(x.size());
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double n = noise(rng);
+      flat[i] = 300.0 + n;
+      drift[i] = 300.0 - 200.0 * (x[i] - 0.63) + n;  // 114 N over the window: > 5 sd
+      small[i] = 300.0 - 5.0 * (x[i] - 0.63) + n;     // 3 N over the window: inside the noise
+    }
+    const dem::DriftTest a = dem::drift_test(x, flat);
+    level_steady += a.steady ? 1 : 0;
+    drift_steady += dem::drift_test(x, drift).steady ? 1 : 0;
+    small_drift_steady += dem::drift_test(x, small).steady ? 1 : 0;
+    CHECK(a.samples == 12);
+    CHECK(a.drift_ci > 0.0);
+  }
+  // The test's false-alarm rate is at most 5 % for white noise (95 % interval; less where a
+  // chance lag-1 correlation widens it): allow up to 10 % of 200.
+  CHECK(level_steady >= 180);
+  // power against a drift of 5.7 noise sd: at least 98 % (a chance lag-1 correlation of 12
+  // samples can widen the interval)
+  CHECK(drift_steady <= 4);
+  CHECK(small_drift_steady >= 170);
+  // The drift and slope are exact on a noiseless line.
+  const std::vector<double> y{1.0, 2.0, 3.0, 4.0};
+  const std::vector<double> xs{0.0, 0.5, 1.0, 1.5};
+  const dem::DriftTest l = dem::drift_test(xs, y);
+  CHECK(l.slope == Approx(2.0));
+  CHECK(l.drift == Approx(3.0));
+  CHECK_FALSE(l.steady);  // a drift with no noise is never within it
+  CHECK_FALSE(dem::drift_test({0.0, 1.0}, {1.0, 1.0}).steady);  // under 3 samples: not steady
+}
+
+TEST_CASE("bin: autocorrelated noise widens the steady-state test's interval", "[dem][bin]") {
+  // AR(1) residuals with rho 0.8 (the tire's bounce sampled every 0.01 s) against white noise of
+  // the same marginal sd: n_eff and so the interval must account for the correlation.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const std::size_t n = 40;
+  std::vector<double> x(n);
+  for (std::size_t i = 0; i < n; ++i) x[i] = static_cast<double>(i);
+  double ci_white = 0.0, ci_red = 0.0, neff_red = 0.0;
+  const int trials = 100;
+  for (int k = 0; k < trials; ++k) {
+    std::vector<double> w(n), r(n);
+    double prev = noise(rng);
+    for (std::size_t i = 0; i < n; ++i) {
+      w[i] = noise(rng);
+      prev = 0.8 * prev + std::sqrt(1.0 - 0.64) * noise(rng);
+      r[i] = prev;
+    }
+    ci_white += dem::drift_test(x, w).drift_ci / trials;
+    const dem::DriftTest t = dem::drift_test(x, r);
+    ci_red += t.drift_ci / trials;
+    neff_red += t.n_eff / trials;
+  }
+  CAPTURE(ci_white, ci_red, neff_red);
+  CHECK(neff_red < 0.35 * static_cast<double>(n));
+  CHECK(ci_red > 1.5 * ci_white);
 }
