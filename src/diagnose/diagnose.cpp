@@ -462,10 +462,11 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
   for (Param p : o.fit)
     if (info(p).effect)
       raise_field("fit", info(p).name, "is an effect of MODEL.md §7: diagnose tries it as a candidate, not in --fit");
-  if (o.fit.size() + static_cast<std::size_t>(o.max_steps) > static_cast<std::size_t>(max_fit_parameters))
+  if (o.fit.size() + 1 > static_cast<std::size_t>(max_fit_parameters))
     raise_field("fit", fmt::format("{} parameters", o.fit.size()),
-                fmt::format("at most {} base parameters can be refitted with {} selection steps",
-                            max_fit_parameters - o.max_steps, o.max_steps));
+                fmt::format("at most {} base parameters can be refitted", max_fit_parameters - 1));
+  // each step adds a parameter: no more steps than the fit can carry
+  const int steps = std::min(o.max_steps, max_fit_parameters - static_cast<int>(o.fit.size()));
   Diagnosis out;
   out.alpha = o.alpha;
   out.min_gain = o.min_gain;
@@ -538,7 +539,7 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
     pool.push_back(p);
   }
   const Scored* current = &out.base;
-  for (int step = 0; step < o.max_steps && !pool.empty(); ++step) {
+  for (int step = 0; step < steps && !pool.empty(); ++step) {
     Step st;
     const Model<double>& mc = current->fit.model;
     // every candidate of the step is independent: evaluated on worker threads, kept in pool order
