@@ -47,6 +47,11 @@ set_target_properties(terra_model PROPERTIES EXPORT_NAME model)
 target_include_directories(terra_model INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(terra_model INTERFACE cxx_std_20)
+# The fast path's exp/log/sin/cos over four rim points come from glibc's libmvec (AVX2 variants,
+# chosen at run time by include/terra/numerics/simd.hpp; part of libc6, nothing to install).
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_link_libraries(terra_model INTERFACE mvec)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)

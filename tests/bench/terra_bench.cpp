@@ -7,6 +7,8 @@
 //                       from the previous solve's theta1 (at the wrap 0.6 -> 0 that is slip 0.6's)
 //   BM_solve_cold       the same slips, cold start (Bekker's closed-form sinkage as the guess)
 //   BM_solve_reference  terra::reference::solve (QAGS + Brent) at the same slips (default Options)
+//   BM_solve_skid_warm, BM_solve_skid_cold, BM_solve_skid_reference
+//                       the same three on the braked wheel: the 60 slips -0.6:0.01:-0.01
 //   BM_sweep            61 slips x 3 loads (500, 1000, 2000 N), warm along slip; time per sweep
 //   BM_diagnose_20_points      the whole diagnose workflow (base fit of k_phi, five candidates,
 //                              5-fold cross-validation) on 20 synthetic points x 3 channels with a
@@ -16,6 +18,8 @@
 //                              controller at 0.3, 30 kW motor, from 5 m/s) stepped by fixed RK4 at 1 ms for one
 //                              simulated second per iteration; counter "real_time_factor"
 //   BM_vehicle_adaptive        the same second by the adaptive Dopri5 integration (the reference path)
+//   BM_vehicle_4_wheels_1kHz_braking  the same 4 wheels braked from 10 m/s by a PI slip controller
+//                              (target slip -0.2, brake torque up to 1000 N m), RK4 at 1 ms, 1 s
 // Counter "iters": mean W evaluations per solve (WheelState::iterations).
 //
 // At startup the binary compares fast and reference solves at the 61 slips and prints the largest
@@ -34,6 +38,8 @@
 #include <exception>
 #include <map>
 #include <memory>
+#include <optional>
+#include <utility>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -49,10 +55,12 @@
 namespace {
 
 constexpr int slip_count = 61;  // 0:0.6:0.01
+constexpr int skid_count = 60;  // -0.6:0.01:-0.01
 constexpr double load_N = 1000.0;
 constexpr std::array<double, 3> sweep_loads{500.0, 1000.0, 2000.0};
 
 auto slip_at(int k) -> double { return 0.01 * k; }
+auto skid_at(int k) -> double { return -0.01 * (skid_count - k); }
 
 auto bench_model() -> const terra::Model<double>& {
   static const terra::Model<double> m = [] {
@@ -71,13 +79,15 @@ auto fast_solve(const terra::Model<double>& m, double load, double slip, double 
                                      terra::bekker::SolveOptions{guess});
 }
 
-void BM_solve_warm(benchmark::State& state) {
+// One solve per iteration over `count` slips in order, warm-started from the previous theta1 (at the
+// wrap from the last one's) when `warm`, else cold.
+void run_solves(benchmark::State& state, bool warm, int count, double (*slip)(int)) {
   const auto& m = bench_model();
-  double theta1 = fast_solve(m, load_N, slip_at(slip_count - 1), 0.0).state.theta1;  // as if after a cycle
+  double theta1 = warm ? fast_solve(m, load_N, slip(count - 1), 0.0).state.theta1 : 0.0;  // as if after a cycle
   int k = 0;
   long long evaluations = 0;
   for (auto _ : state) {
-    const auto sol = fast_solve(m, load_N, slip_at(k), theta1);
+    const auto sol = fast_solve(m, load_N, slip(k), warm ? theta1 : 0.0);
     benchmark::DoNotOptimize(sol);
     if (sol.status != terra::bekker::SolveStatus::ok) {
       state.SkipWithError("solve failed");
@@ -85,46 +95,35 @@ void BM_solve_warm(benchmark::State& state) {
     }
     theta1 = sol.state.theta1;
     evaluations += sol.state.iterations;
-    k = (k + 1 == slip_count) ? 0 : k + 1;
+    k = (k + 1 == count) ? 0 : k + 1;
   }
   state.SetItemsProcessed(state.iterations());
   state.counters["iters"] = benchmark::Counter(static_cast<double>(evaluations), benchmark::Counter::kAvgIterations);
 }
 
-void BM_solve_cold(benchmark::State& state) {
-  const auto& m = bench_model();
-  int k = 0;
-  long long evaluations = 0;
-  for (auto _ : state) {
-    const auto sol = fast_solve(m, load_N, slip_at(k), 0.0);
-    benchmark::DoNotOptimize(sol);
-    if (sol.status != terra::bekker::SolveStatus::ok) {
-      state.SkipWithError("solve failed");
-      break;
-    }
-    evaluations += sol.state.iterations;
-    k = (k + 1 == slip_count) ? 0 : k + 1;
-  }
-  state.SetItemsProcessed(state.iterations());
-  state.counters["iters"] = benchmark::Counter(static_cast<double>(evaluations), benchmark::Counter::kAvgIterations);
-}
-
-void BM_solve_reference(benchmark::State& state) {
+void run_reference(benchmark::State& state, int count, double (*slip)(int)) {
   const auto& m = bench_model();
   int k = 0;
   for (auto _ : state) {
     try {
-      const auto s = terra::reference::solve(m, load_N, slip_at(k));
+      const auto s = terra::reference::solve(m, load_N, slip(k));
       benchmark::DoNotOptimize(s);
     } catch (const std::exception& e) {
       state.SkipWithError(e.what());
       break;
     }
-    k = (k + 1 == slip_count) ? 0 : k + 1;
+    k = (k + 1 == count) ? 0 : k + 1;
   }
   state.SetItemsProcessed(state.iterations());
   // No "iters": reference::solve does not report its Brent iterations (WheelState::iterations = 0).
 }
+
+void BM_solve_warm(benchmark::State& state) { run_solves(state, true, slip_count, slip_at); }
+void BM_solve_cold(benchmark::State& state) { run_solves(state, false, slip_count, slip_at); }
+void BM_solve_reference(benchmark::State& state) { run_reference(state, slip_count, slip_at); }
+void BM_solve_skid_warm(benchmark::State& state) { run_solves(state, true, skid_count, skid_at); }
+void BM_solve_skid_cold(benchmark::State& state) { run_solves(state, false, skid_count, skid_at); }
+void BM_solve_skid_reference(benchmark::State& state) { run_reference(state, skid_count, skid_at); }
 
 void BM_sweep(benchmark::State& state) {
   const auto& m = bench_model();
@@ -195,9 +194,34 @@ auto vehicle_wheel() -> terra::dynamics::Launch<terra::dynamics::SlipController>
   return {vehicle_model(), vp, terra::dynamics::SlipController{0.3, 1000.0, 2000.0, 20000.0}};
 }
 
-void BM_vehicle_4_wheels_1kHz(benchmark::State& state) {
-  const std::array<terra::dynamics::Launch<terra::dynamics::SlipController>, 4> wheels{
-      vehicle_wheel(), vehicle_wheel(), vehicle_wheel(), vehicle_wheel()};
+// Braking: PI control of the slip towards a negative target, the torque limited to [-T_max, 0]
+// (the same anti-windup as terra::dynamics::SlipController, mirrored).
+struct BrakeController {
+  double target_slip = -0.2;
+  double t_max = 1000.0;
+  double kp = 2000.0;
+  double ki = 20000.0;
+  [[nodiscard]] auto unlimited(double slip, double z) const noexcept -> double { return kp * (target_slip - slip) + ki * z; }
+  [[nodiscard]] auto torque(double /*t*/, double slip, double z) const noexcept -> double {
+    return std::clamp(unlimited(slip, z), -t_max, 0.0);
+  }
+  [[nodiscard]] auto integral_rate(double /*t*/, double slip, double z) const noexcept -> double {
+    const double e = target_slip - slip;
+    const double u = unlimited(slip, z);
+    if ((u <= -t_max && e < 0.0) || (u >= 0.0 && e > 0.0)) return 0.0;
+    return e;
+  }
+  [[nodiscard]] auto check() const noexcept -> std::optional<terra::Violation> { return std::nullopt; }
+};
+
+auto braking_wheel() -> terra::dynamics::Launch<BrakeController> {
+  terra::dynamics::VehicleParams vp;
+  vp.v0 = 10.0;  // about 4 m/s lost in the simulated second; below ~2 m/s the slip's time constant nears 1 ms
+  return {vehicle_model(), vp, BrakeController{}};
+}
+
+template <class Wheel>
+void run_vehicle(benchmark::State& state, const std::array<Wheel, 4>& wheels) {
   for (auto _ : state) {
     std::array<terra::dynamics::State, 4> s{};
     for (std::size_t w = 0; w < 4; ++w) s[w] = wheels[w].initial_state();
@@ -213,6 +237,15 @@ void BM_vehicle_4_wheels_1kHz(benchmark::State& state) {
   // one iteration simulates 1 s: the real-time factor is 1 s over the time per iteration
   state.counters["real_time_factor"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_vehicle_4_wheels_1kHz(benchmark::State& state) {
+  run_vehicle(state, std::array<terra::dynamics::Launch<terra::dynamics::SlipController>, 4>{
+                         vehicle_wheel(), vehicle_wheel(), vehicle_wheel(), vehicle_wheel()});
+}
+void BM_vehicle_4_wheels_1kHz_braking(benchmark::State& state) {
+  run_vehicle(state, std::array<terra::dynamics::Launch<BrakeController>, 4>{braking_wheel(), braking_wheel(),
+                                                                              braking_wheel(), braking_wheel()});
 }
 
 void BM_vehicle_adaptive(benchmark::State& state) {
@@ -232,10 +265,14 @@ void BM_vehicle_adaptive(benchmark::State& state) {
 BENCHMARK(BM_solve_warm)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_solve_cold)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_solve_reference)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_solve_skid_warm)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_solve_skid_cold)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_solve_skid_reference)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_sweep)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_diagnose_20_points)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_diagnose_20_points_fd)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_vehicle_4_wheels_1kHz)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_vehicle_4_wheels_1kHz_braking)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_vehicle_adaptive)->Unit(benchmark::kMillisecond);
 
 // Delegates to the reporter the format flag asks for, and records each benchmark's real time per
@@ -322,13 +359,13 @@ struct Accuracy {
   double load_rel = 0.0;     // max |W_check − W| / W of the fast solve
 };
 
-// Fast (warm along slip, as in a sweep) against reference at the 61 slips.
-auto check_accuracy() -> Accuracy {
+// Fast (warm along slip, as in a sweep) against reference at the slips.
+auto check_accuracy(int count, double (*slip_of)(int)) -> Accuracy {
   const auto& m = bench_model();
   Accuracy a;
   double theta1 = 0.0;
-  for (int k = 0; k < slip_count; ++k) {
-    const double slip = slip_at(k);
+  for (int k = 0; k < count; ++k) {
+    const double slip = slip_of(k);
     const auto fast = fast_solve(m, load_N, slip, theta1);
     if (fast.status != terra::bekker::SolveStatus::ok) {
       std::fprintf(stderr, "terra_bench: fast solve failed at slip %.2f\n", slip);
@@ -354,15 +391,23 @@ auto main(int argc, char** argv) -> int {
   const std::string fmt = display_format(argc, argv);
   std::FILE* const notes = (fmt == "console") ? stdout : stderr;  // keep JSON/CSV on stdout clean
 
-  const Accuracy acc = check_accuracy();
+  const Accuracy acc = check_accuracy(slip_count, slip_at);
+  const Accuracy acc_skid = check_accuracy(skid_count, skid_at);
   char line[256];
   std::snprintf(line, sizeof line, "%.3e", acc.theta1_rel);
   benchmark::AddCustomContext("accuracy_max_rel_theta1", line);
+  std::snprintf(line, sizeof line, "%.3e", acc_skid.theta1_rel);
+  benchmark::AddCustomContext("accuracy_skid_max_rel_theta1", line);
   std::fprintf(notes,
-               "case: 205/55 R16 slick, dry sand (LLL), seed contact, W = %.0f N, slips 0:0.6:0.01 (%d)\n"
-               "accuracy fast vs reference: max |dtheta1|/theta1 = %.3e (at slip %.2f), "
-               "max |dT|/T = %.3e, max |dDP|/W = %.3e, max |W(theta1)-W|/W = %.1e\n",
-               load_N, slip_count, acc.theta1_rel, acc.theta1_slip, acc.torque_rel, acc.dp_over_w, acc.load_rel);
+               "case: 205/55 R16 slick, dry sand (LLL), seed contact, W = %.0f N, slips 0:0.6:0.01 (%d), "
+               "skid -0.6:0.01:-0.01 (%d)\n",
+               load_N, slip_count, skid_count);
+  for (const auto& [label, a] : {std::pair{"driving", acc}, std::pair{"skid", acc_skid}}) {
+    std::fprintf(notes,
+                 "accuracy fast vs reference (%s): max |dtheta1|/theta1 = %.3e (at slip %.2f), "
+                 "max |dT|/T = %.3e, max |dDP|/W = %.3e, max |W(theta1)-W|/W = %.1e\n",
+                 label, a.theta1_rel, a.theta1_slip, a.torque_rel, a.dp_over_w, a.load_rel);
+  }
   std::fflush(notes);
 
   benchmark::Initialize(&argc, argv);
@@ -385,6 +430,15 @@ auto main(int argc, char** argv) -> int {
   if (std::isfinite(ref) && std::isfinite(warm)) {
     std::fprintf(notes, "ratio reference/warm = %.1fx\n", ref / warm);
   }
+  const double skid_warm = reporter.seconds_per_iteration("BM_solve_skid_warm");
+  const double skid_cold = reporter.seconds_per_iteration("BM_solve_skid_cold");
+  const double skid_ref = reporter.seconds_per_iteration("BM_solve_skid_reference");
+  std::fprintf(notes, "per skid solve: warm %.1f ns, cold %.1f ns, reference %.1f us\n", skid_warm * 1e9,
+               skid_cold * 1e9, skid_ref * 1e6);
+  if (std::isfinite(skid_ref) && std::isfinite(skid_warm)) {
+    std::fprintf(notes, "ratio skid reference/cold = %.1fx, reference/warm = %.1fx\n", skid_ref / skid_cold,
+                 skid_ref / skid_warm);
+  }
   const double dg = reporter.seconds_per_iteration("BM_diagnose_20_points");
   const double dg_fd = reporter.seconds_per_iteration("BM_diagnose_20_points_fd");
   if (std::isfinite(dg)) std::fprintf(notes, "diagnose, 20 points: %.1f ms (goal < 10 s)\n", dg * 1e3);
@@ -395,6 +449,10 @@ auto main(int argc, char** argv) -> int {
   if (std::isfinite(veh))
     std::fprintf(notes, "4 wheels at 1 kHz (RK4): %.1f ms per simulated second, real-time factor %.0f, %.2f %% of a core\n",
                  veh * 1e3, 1.0 / veh, 100.0 * veh);
+  const double veh_brake = reporter.seconds_per_iteration("BM_vehicle_4_wheels_1kHz_braking");
+  if (std::isfinite(veh_brake))
+    std::fprintf(notes, "4 wheels at 1 kHz braking (RK4): %.1f ms per simulated second, %.2f %% of a core\n",
+                 veh_brake * 1e3, 100.0 * veh_brake);
   if (std::isfinite(veh) && std::isfinite(veh_ad))
     std::fprintf(notes, "ratio adaptive Dopri5 / fixed RK4 = %.2fx\n", veh_ad / veh);
   return 0;

@@ -118,8 +118,13 @@ TEST_CASE("over the whole valid domain a solve is finite and meets the load, or 
       REQUIRE(std::isfinite(sol.max_load));
       CHECK(sol.max_load < d.load);
       // no entry angle carries the load (a grid finer than the solver's scan)
-      for (int q = 0; q < 4 * bekker::skid_scan_points; ++q)
-        CHECK(bekker::resultants(sp, bekker::theta1_max * (q + 0.5) / (4 * bekker::skid_scan_points)).load < d.load);
+      const bekker::LoadBound bound(sp, bekker::theta1_max);
+      for (int q = 0; q < 4 * bekker::skid_scan_points; ++q) {
+        const double t = bekker::theta1_max * (q + 0.5) / (4 * bekker::skid_scan_points);
+        const double wb = bekker::resultants(sp, t).load;
+        CHECK(wb < d.load);
+        CHECK(wb <= bound.at(t));
+      }
       try {
         (void)bekker::solve(m, d.load, d.slip);
         FAIL("no exception for a buried wheel");
@@ -132,17 +137,24 @@ TEST_CASE("over the whole valid domain a solve is finite and meets the load, or 
     const WheelState<double>& s = sol.state;
     REQUIRE(finite_state(s));
     CHECK(std::abs(s.load_check - d.load) <= 1e-9 * d.load);
+    // the same by an independent evaluation (the generic path, not the solver's fast one: the two
+    // agree to 1e-12 of |W| + |H|, test_quadrature.cpp, which matters where the shear cancels)
+    const bekker::Resultants<double> gen = bekker::resultants(sp, s.theta1);
+    CHECK(std::abs(gen.load - d.load) <= 1e-9 * d.load + 1e-12 * (std::abs(gen.load) + std::abs(gen.thrust)));
     CHECK(s.theta1 > 0.0);
     CHECK(s.theta1 <= bekker::theta1_max);
     CHECK(s.sinkage >= 0.0);
     // the first crossing: W below the load everywhere before theta1, on an independent grid
     // (uniform and geometric towards 0) finer than the solver's scan
     constexpr int grid = 4 * bekker::skid_scan_points;
+    const bekker::LoadBound bound(sp, s.theta1);
     for (int q = 0; q < grid; ++q) {
       for (const double frac : {(q + 0.5) / grid, std::ldexp(1.0, -q / 4 - 1) * (1.0 - 0.1 * (q % 4))}) {
         const double wb = bekker::resultants(sp, s.theta1 * frac).load;
         REQUIRE(std::isfinite(wb));
         CHECK(wb < d.load * (1.0 + 1e-9));
+        // the first-crossing certificate's bound holds wherever it is used
+        CHECK(wb <= bound.at(s.theta1 * frac));
       }
     }
     CHECK(sol.dload_dtheta1 >= 0.0);

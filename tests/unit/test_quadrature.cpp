@@ -8,7 +8,9 @@
 #include <random>
 
 #include "support.hpp"
+#include "terra/bekker/fast.hpp"
 #include "terra/bekker/wheel.hpp"
+#include "terra/numerics/simd.hpp"
 #include "terra/numerics/gauss_legendre.hpp"
 #include "terra/reference.hpp"
 #include "terra/validate.hpp"
@@ -129,4 +131,37 @@ TEST_CASE("convergence of the rim quadrature picks the default order", "[quadrat
   REQUIRE(bekker::default_order == 14);
   REQUIRE(bekker::default_power == 2);
   CHECK(e14 < 5e-8);
+}
+
+TEST_CASE("the fast path of the resultants agrees with the generic one", "[quadrature][fast]") {
+  // bekker::fast_resultants(_dual) (four rim points at a time, libmvec) against resultants<N, P>()
+  // with double and Dual: the same sums in another order and libmvec's last bits, so to round-off
+  // (1e-12 of |W| + |H|, the derivatives of |dW| + |dH|: cancellation in the sums costs up to a few
+  // hundred ulp), on the panel and at 24 entry angles over (0, pi/2] each.
+  INFO("AVX2 fast path on this CPU: " << numerics::simd::available());
+  const Panel& q = panel();
+  double worst = 0.0;
+  double worst_d = 0.0;
+  for (std::size_t k = 0; k < q.points.size(); ++k) {
+    const bekker::SlipPoint<double>& p = q.points[k];
+    for (int a = 0; a <= 24; ++a) {
+      const double t = a == 24 ? q.theta1[k] : 1.5707963267948966 * (a + 0.5) / 24.0;
+      const auto g = bekker::resultants(p, Dual(t, 1.0));
+      const auto f = bekker::fast_resultants_dual(p, t);
+      const auto v = bekker::fast_resultants(p, t);
+      const double scale = std::abs(g.load.v) + std::abs(g.thrust.v);
+      const double scale_d = std::abs(g.load.d) + std::abs(g.thrust.d);
+      for (const auto& [x, y] : {std::pair{g.load, f.load}, std::pair{g.thrust, f.thrust},
+                                 std::pair{g.resistance, f.resistance}, std::pair{g.torque / p.radius, f.torque / p.radius}}) {
+        worst = std::max(worst, std::abs(x.v - y.v) / scale);
+        worst_d = std::max(worst_d, std::abs(x.d - y.d) / scale_d);
+      }
+      worst = std::max({worst, std::abs(v.load - f.load.v) / scale, std::abs(v.thrust - f.thrust.v) / scale,
+                        std::abs(v.resistance - f.resistance.v) / scale,
+                        std::abs(v.torque - f.torque.v) / (scale * p.radius)});
+    }
+  }
+  std::printf("fast vs generic resultants: max difference %.2e (values), %.2e (dtheta1)\n", worst, worst_d);
+  CHECK(worst < 1e-12);
+  CHECK(worst_d < 1e-12);
 }

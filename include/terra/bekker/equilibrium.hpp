@@ -5,10 +5,13 @@
 // derivatives with respect to the load, the slip or any soil parameter are those of the root.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <type_traits>
 
+#include "terra/bekker/fast.hpp"
 #include "terra/bekker/wheel.hpp"
 #include "terra/core/error.hpp"
 #include "terra/core/params.hpp"
@@ -66,15 +69,117 @@ auto closed_form_sinkage(const SlipPoint<S>& p, const S& load) -> S {
 /// tests/unit/test_domain.cpp checks over the whole valid domain on an independent, finer grid.
 inline constexpr int skid_scan_points = 20;
 
+/// An upper bound of W(theta1), increasing in theta1 on (0, upto], for the certificate of the first
+/// crossing: where it is below the load, W is too, on the whole of (0, theta1] (no evaluation of W).
+/// With theta = s theta1 (the front is s in [a, 1], a = theta_m/theta1 the peak factor), A the
+/// largest |theta|/theta1 on the rim and L the rim's length:
+///   sigma cos theta + tau sin theta <= sigma (cos theta + tan phi |sin theta|) + c min(A theta1, 1)
+///   (|tau| <= c + sigma tan phi);
+///   cos theta − cos theta1 <= theta1² (1 − s²) / 2 for |theta| <= theta1 <= pi (sin x <= x), so on
+///   the front ∫ sigma <= k_r (theta1²/2)^n theta1 J and ∫ sigma |sin theta| <= k_r (theta1²/2)^n
+///   theta1² K, with J >= ∫_a^1 (1 − s²)^n ds, K >= ∫_a^1 |s| (1 − s²)^n ds = (1 − a²)^(n+1) / (2(n+1))
+///   for a >= 0 (1/(n+1) for a < 0); for a >= 0, J bounds (1 + s)^n by its value at the end of each
+///   half of [a, 1] (m = (1 + a)/2): J = [(1 + m)^n (1 − 2^−(n+1)) + 2^n 2^−(n+1)] (1 − a)^(n+1) / (n+1);
+///   for −1 <= a < 0, J = beta_n + |a|, beta_n = sqrt(pi) Γ(n+1) / (2 Γ(n+3/2)); on the front cos theta
+///   <= cos(a theta1) <= C(a theta1) = 1 − x²/2 + x⁴/24 when a >= 0; the rear (Wong–Reece) is the
+///   front's stress compressed by rear/front (there cos theta <= 1, |sin theta| <= A theta1).
+/// Increasing: theta1^(2n+1) C(a theta1) is wherever x² <= 2 (2n+1)/(2n+3) (x = a theta1; then
+/// (2n+1) C + theta1 C' >= (2n+1)(1 − x²/2) − x² >= 0), checked at upto (else C = 1); the other
+/// terms are products of increasing factors. `usable` is false where the bound does not apply (a
+/// outside [−1, 1), non-positive n or k_r, negative c or tan phi): the caller then evaluates W. The
+/// computed W is a positive-weight sum of the same integrand, within 1e-6 of the integral; the
+/// factor 1 + 1e-5 covers that.
+struct LoadBound {
+  double front_coefficient = 0.0;  ///< front: times theta1^(2n+1) C(a theta1)
+  double sine_coefficient = 0.0;   ///< front: times theta1^(2n+2) (the tan phi |sin theta| part)
+  double rear_coefficient = 0.0;   ///< rear: times theta1^(2n+1) (1 + tan phi A theta1)
+  double exponent = 0.0;           ///< 2n + 1
+  double cohesion = 0.0;           ///< r b c L / theta1
+  double angle = 0.0;              ///< A
+  double peak = 0.0;               ///< a where C(a theta1) is used, else 0 (C = 1)
+  double tan_phi = 0.0;
+  bool usable = false;
+
+  LoadBound(const SlipPoint<double>& p, double upto) {
+    const double front = 1.0 - p.peak;  // per unit theta1
+    const double rear = std::max(p.peak + p.exit, 0.0);
+    if (!(front > 0.0 && front <= 2.0 && p.n > 0.0 && p.k_r > 0.0 && p.cohesion >= 0.0 && p.tan_phi >= 0.0)) {
+      return;
+    }
+    const double n1 = p.n + 1.0;
+    double J = 0.0;
+    double K = 0.0;
+    if (p.peak >= 0.0) {
+      const double half = std::exp2(-n1);
+      J = (std::pow(1.0 + 0.5 * (1.0 + p.peak), p.n) * (1.0 - half) + std::exp2(p.n) * half) * std::pow(front, n1) / n1;
+      K = std::pow(1.0 - p.peak * p.peak, n1) / (2.0 * n1);
+    } else {
+      J = std::sqrt(pi) * std::tgamma(n1) / (2.0 * std::tgamma(p.n + 1.5)) - p.peak;
+      K = 1.0 / n1;
+    }
+    const double rb = p.radius * p.width * (1.0 + 1e-5);
+    const double base = rb * p.k_r * std::exp2(-p.n);
+    front_coefficient = base * J;
+    sine_coefficient = base * K * p.tan_phi;
+    rear_coefficient = front_coefficient * rear / front;
+    exponent = 2.0 * p.n + 1.0;
+    cohesion = rb * p.cohesion * (front + rear);
+    angle = std::max({1.0, p.exit, std::abs(p.peak)});
+    const double x = p.peak * upto;
+    peak = (p.peak >= 0.0 && x * x <= 2.0 * exponent / (exponent + 2.0)) ? p.peak : 0.0;
+    tan_phi = p.tan_phi;
+    usable = std::isfinite(front_coefficient) && std::isfinite(sine_coefficient) && std::isfinite(rear_coefficient) &&
+             std::isfinite(cohesion);
+  }
+
+  /// The bound at theta1 = t in (0, upto]; +inf when not usable.
+  [[nodiscard]] auto at(double t) const -> double {
+    if (!usable) {
+      return std::numeric_limits<double>::infinity();
+    }
+    const double at = angle * t;
+    const double x2 = (peak * t) * (peak * t);
+    const double c = 1.0 - 0.5 * x2 + x2 * x2 / 24.0;
+    const double tp = std::exp(exponent * std::log(t));
+    return tp * (front_coefficient * c + sine_coefficient * t + rear_coefficient * (1.0 + tan_phi * at)) +
+           cohesion * t * std::min(at, 1.0);
+  }
+};
+
 namespace detail {
 /// The first grid interval [lo, hi] of (0, upto) with W(lo) < load <= W(hi); false when none.
+/// Grid points below one where LoadBound is below the load are certified without evaluating W
+/// (the bound increases with theta1): searching down from the top (then bisecting), W is evaluated
+/// only above the last certified point, and the answer is that of the plain scan.
 template <std::size_t N, int P>
 auto first_crossing(const SlipPoint<double>& p, double load, double upto, double& lo, double& hi) -> bool {
-  double prev = 0.0;
-  for (int k = 1; k < skid_scan_points; ++k) {
+  auto grid = [&](int k) {
     const double u = static_cast<double>(k) / skid_scan_points;
-    const double t = upto * 0.5 * u * (1.0 + u);
-    if (resultants<N, P>(p, t).load >= load) {
+    return upto * 0.5 * u * (1.0 + u);
+  };
+  const LoadBound bound(p, upto);
+  int first = 1;  // the first grid point not certified
+  if (bound.usable) {
+    int k = skid_scan_points - 1;  // down from the top a few points (the usual case), then bisect
+    for (; k >= skid_scan_points - 4 && first == 1; --k) {
+      if (bound.at(grid(k)) < load) {
+        first = k + 1;
+      }
+    }
+    if (first == 1) {
+      int a = 0;      // certified (0 stands for theta1 = 0)
+      int b = k + 1;  // not
+      while (b - a > 1) {
+        const int mid = (a + b) / 2;
+        (bound.at(grid(mid)) < load ? a : b) = mid;
+      }
+      first = a + 1;
+    }
+  }
+  double prev = first > 1 ? grid(first - 1) : 0.0;
+  for (int k = first; k < skid_scan_points; ++k) {
+    const double t = grid(k);
+    if (fast_resultants<N, P>(p, t).load >= load) {
       lo = prev;
       hi = t;
       return true;
@@ -101,7 +206,7 @@ auto solve_status(const SlipPoint<double>& p, double load, const SolveOptions& o
   Resultants<Dual> last{};
   // The iteration's last evaluation is at the root it returns: its H, R, T are the outputs.
   auto fdf = [&](double x, double& f, double& df) {
-    last = resultants<N, P>(p, Dual(x, 1.0));
+    last = fast_resultants_dual<N, P>(p, x);
     f = last.load.v - load;
     df = last.load.d;
   };

@@ -163,10 +163,16 @@ inline void rear_piece(Sums<T>& acc, const SlipPoint<S>& p, const Angles<T>& g, 
 }
 
 // u of a split point at distance s from the singular end of a region of length S: B(u) = s/S,
-// B increasing on [0, 1], solved by bisection to round-off (skid only, at most twice per call).
+// B increasing on [0, 1]: u = (s/S)^(1/P) for B = u^P, P = 1 or 2, else bisection to round-off
+// (skid only, at most twice per call).
 template <int P>
 inline auto split_u(double s, double S) -> double {
   const double target = s / S;
+  if constexpr (P == 1) {
+    return target;
+  } else if constexpr (P == 2) {
+    return std::sqrt(target);
+  }
   double lo = 0.0;
   double hi = 1.0;
   for (int it = 0; it < 60 && hi - lo > 1e-16; ++it) {

@@ -1,0 +1,229 @@
+// The fast path of the resultants for double parameters: the same rim points, the same integrand
+// and the same sums as resultants<N, P>() in wheel.hpp, four rim points at a time (AVX2 + FMA,
+// exp, log, sin and cos from glibc's libmvec), chosen at run time; on a CPU without AVX2 (or a
+// compiler other than GCC on x86-64 Linux) it is resultants<N, P>() itself. Only the order of the
+// additions and the last bits of the elementary functions differ (libmvec: at most 4 ulp), so
+// both agree to about 1e-15 of W (tests/unit/test_quadrature.cpp checks it).
+//
+// Every angle of the rim scales with theta1 (front = (1 − a) theta1, rear = (a + c) theta1, the
+// split points' u fixed as in the Dual pass of resultants()), so each node's derivative with
+// respect to theta1 is its value over theta1: dW/dtheta1 comes from the same pass, as a Dual would.
+#pragma once
+
+#include <array>
+#include <cstddef>
+
+#include "terra/bekker/wheel.hpp"
+#include "terra/numerics/dual.hpp"
+#include "terra/numerics/simd.hpp"
+
+namespace terra::bekker {
+
+namespace detail {
+
+/// The rim points of one evaluation: front nodes first (psi = phi), then the rear's, each region
+/// padded to a multiple of four with zero-weight points. phi = theta1 − theta, h = phi / 2,
+/// g = psi / 2 (the Wong–Reece front-equivalent half angle), w the weight.
+template <std::size_t N>
+struct RimNodes {
+  static constexpr std::size_t region = (3 * N + 3) / 4 * 4;  // at most three pieces per region
+  static constexpr std::size_t capacity = 2 * region;
+  alignas(32) std::array<double, capacity> phi{};
+  alignas(32) std::array<double, capacity> h{};
+  alignas(32) std::array<double, capacity> g{};
+  alignas(32) std::array<double, capacity> w{};
+  std::size_t front_end = 0;  ///< [0, front_end): front nodes
+  std::size_t end = 0;        ///< [front_end, end): rear nodes
+
+  void push(double phi_k, double h_k, double g_k, double w_k) {
+    phi[end] = phi_k;
+    h[end] = h_k;
+    g[end] = g_k;
+    w[end] = w_k;
+    ++end;
+  }
+  void pad() {
+    while (end % 4 != 0) {
+      push(0.0, 0.0, 0.0, 0.0);
+    }
+  }
+};
+
+/// The nodes of resultants<N, P>(p, theta1), piece by piece as there.
+template <std::size_t N, int P>
+void rim_nodes(const SlipPoint<double>& p, double theta1, RimNodes<N>& out) {
+  const double theta_m = p.peak * theta1;
+  const double theta2 = -(p.exit * theta1);
+  const ShearRoots roots = shear_roots(theta1, theta2, p.slip);
+  const double front = theta1 - theta_m;
+  auto front_piece = [&](double u_lo, double u_hi) {
+    for_each_node<N, P>(front, u_lo, u_hi, [&](double phi, double weight) {
+      const double h = 0.5 * phi;
+      out.push(phi, h, h, weight);
+    });
+  };
+  if (front > 0.0) {
+    double u = 0.0;
+    for (int k = 0; k < roots.count; ++k) {
+      const double tr = roots.theta[static_cast<std::size_t>(k)];
+      if (tr > theta_m && tr < theta1) {
+        const double u_r = split_u<P>(theta1 - tr, front);
+        front_piece(u, u_r);
+        u = u_r;
+      }
+    }
+    front_piece(u, 1.0);
+  }
+  out.pad();
+  out.front_end = out.end;
+  const double rear = theta_m - theta2;
+  if (rear > 0.0) {
+    const double span = theta1 - theta2;
+    const double ratio = front / rear;
+    auto rear_piece = [&](double u_lo, double u_hi) {
+      for_each_node<N, P>(rear, u_lo, u_hi, [&](double d, double weight) {
+        const double phi = span - d;
+        out.push(phi, 0.5 * phi, 0.5 * d * ratio, weight);
+      });
+    };
+    double u = 0.0;
+    for (int k = roots.count - 1; k >= 0; --k) {
+      const double tr = roots.theta[static_cast<std::size_t>(k)];
+      if (tr > theta2 && tr < theta_m) {
+        const double u_r = split_u<P>(tr - theta2, rear);
+        rear_piece(u, u_r);
+        u = u_r;
+      }
+    }
+    rear_piece(u, 1.0);
+  }
+  out.pad();
+}
+
+}  // namespace detail
+
+}  // namespace terra::bekker
+
+#if TERRA_HAVE_SIMD
+#pragma GCC push_options
+#pragma GCC target("avx2,fma")
+
+namespace terra::bekker::detail {
+
+namespace vs = numerics::simd;
+
+// A constant of the lane type: value only, or value and derivative.
+inline auto lanes(double v, double /*d*/, vs::v4d* /*tag*/) -> vs::v4d { return vs::splat(v); }
+inline auto lanes(double v, double d, vs::D4* /*tag*/) -> vs::D4 { return {vs::splat(v), vs::splat(d)}; }
+// A node quantity x (its derivative: x / theta1).
+inline auto node(vs::v4d x, vs::v4d /*inv_t*/, vs::v4d* /*tag*/) -> vs::v4d { return x; }
+inline auto node(vs::v4d x, vs::v4d inv_t, vs::D4* /*tag*/) -> vs::D4 { return {x, x * inv_t}; }
+
+template <class X>
+struct Acc4 {
+  X w, h, r, t;
+};
+
+// Four rim points: add_point() of wheel.hpp, lane by lane.
+template <bool Front, class X>
+__attribute__((always_inline)) inline void add_points(Acc4<X>& acc, const SlipPoint<double>& p, X sin1, X cos1, X phi, X h, X g, X w) {
+  X sh, ch;
+  vs::vsincos(h, sh, ch);
+  X s_psi = sh;
+  X c_psi = ch;
+  if constexpr (!Front) {
+    vs::vsincos(g, s_psi, c_psi);
+  }
+  const X sin_phi = 2.0 * (sh * ch);
+  const X omc = 2.0 * (sh * sh);
+  const X cos_t = cos1 - cos1 * omc + sin1 * sin_phi;
+  const X sin_t = sin1 - sin1 * omc - cos1 * sin_phi;
+  const X dsin = 2.0 * (sh * (cos1 * ch + sin1 * sh));
+  const X dcos = 2.0 * (s_psi * (sin1 * c_psi - cos1 * s_psi));
+  const vs::v4d zero = vs::splat(0.0);
+  const auto carries = vs::value(dcos) > zero;
+  const X one = lanes(1.0, 0.0, static_cast<X*>(nullptr));
+  const X none = lanes(0.0, 0.0, static_cast<X*>(nullptr));
+  const X sigma = vs::select(carries, p.k_r * vs::vexp(p.n * vs::vlog(vs::select(carries, dcos, one))), none);
+  const X j = p.radius * (phi - p.q * dsin);
+  const auto back = vs::value(j) < zero;
+  const X aj = vs::select(back, -j, j);
+  const X tau_abs = (p.cohesion + sigma * p.tan_phi) * (1.0 - vs::vexp(-(aj * p.inv_K)));
+  const X tau = vs::select(back, -tau_abs, tau_abs);
+  acc.w = acc.w + w * (sigma * cos_t + tau * sin_t);
+  acc.h = acc.h + w * (tau * cos_t);
+  acc.r = acc.r + w * (sigma * sin_t);
+  acc.t = acc.t + w * tau;
+}
+
+template <std::size_t N, class X>
+inline auto sum_nodes(const SlipPoint<double>& p, double theta1, const RimNodes<N>& nd) -> Acc4<X> {
+  X* const tag = nullptr;
+  double s1 = 0.0;
+  double c1 = 0.0;
+  sin_cos(theta1, s1, c1);
+  const X sin1 = lanes(s1, c1, tag);
+  const X cos1 = lanes(c1, -s1, tag);
+  const vs::v4d inv_t = vs::splat(1.0 / theta1);
+  Acc4<X> acc{lanes(0.0, 0.0, tag), lanes(0.0, 0.0, tag), lanes(0.0, 0.0, tag), lanes(0.0, 0.0, tag)};
+  for (std::size_t k = 0; k < nd.front_end; k += 4) {
+    const X h = node(vs::load(&nd.h[k]), inv_t, tag);
+    add_points<true>(acc, p, sin1, cos1, node(vs::load(&nd.phi[k]), inv_t, tag), h, h,
+                     node(vs::load(&nd.w[k]), inv_t, tag));
+  }
+  for (std::size_t k = nd.front_end; k < nd.end; k += 4) {
+    add_points<false>(acc, p, sin1, cos1, node(vs::load(&nd.phi[k]), inv_t, tag), node(vs::load(&nd.h[k]), inv_t, tag),
+                      node(vs::load(&nd.g[k]), inv_t, tag), node(vs::load(&nd.w[k]), inv_t, tag));
+  }
+  return acc;
+}
+
+template <std::size_t N, int P>
+auto resultants_avx2(const SlipPoint<double>& p, double theta1) -> Resultants<double> {
+  RimNodes<N> nd;
+  rim_nodes<N, P>(p, theta1, nd);
+  const Acc4<vs::v4d> a = sum_nodes<N, vs::v4d>(p, theta1, nd);
+  const double rb = p.radius * p.width;
+  return {rb * vs::hsum(a.w), rb * vs::hsum(a.h), rb * vs::hsum(a.r), rb * p.radius * vs::hsum(a.t)};
+}
+
+template <std::size_t N, int P>
+auto resultants_avx2_dual(const SlipPoint<double>& p, double theta1) -> Resultants<Dual> {
+  RimNodes<N> nd;
+  rim_nodes<N, P>(p, theta1, nd);
+  const Acc4<vs::D4> a = sum_nodes<N, vs::D4>(p, theta1, nd);
+  const double rb = p.radius * p.width;
+  auto sum = [](const vs::D4& x, double s) { return Dual(s * vs::hsum(x.v), s * vs::hsum(x.d)); };
+  return {sum(a.w, rb), sum(a.h, rb), sum(a.r, rb), sum(a.t, rb * p.radius)};
+}
+
+}  // namespace terra::bekker::detail
+
+#pragma GCC pop_options
+#endif
+
+namespace terra::bekker {
+
+/// resultants<N, P>(p, theta1) for double parameters, on the fast path where the CPU has it.
+template <std::size_t N = default_order, int P = default_power>
+auto fast_resultants(const SlipPoint<double>& p, double theta1) -> Resultants<double> {
+#if TERRA_HAVE_SIMD
+  if (numerics::simd::available()) {
+    return detail::resultants_avx2<N, P>(p, theta1);
+  }
+#endif
+  return resultants<N, P>(p, theta1);
+}
+
+/// The same with dW/dtheta1 (and dH, dR, dT): resultants<N, P>(p, Dual(theta1, 1)).
+template <std::size_t N = default_order, int P = default_power>
+auto fast_resultants_dual(const SlipPoint<double>& p, double theta1) -> Resultants<Dual> {
+#if TERRA_HAVE_SIMD
+  if (numerics::simd::available()) {
+    return detail::resultants_avx2_dual<N, P>(p, theta1);
+  }
+#endif
+  return resultants<N, P>(p, Dual(theta1, 1.0));
+}
+
+}  // namespace terra::bekker
