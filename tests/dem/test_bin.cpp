@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "dem/point_store.hpp"
 #include "dem/bin.hpp"
+#include "dem/point_store.hpp"
 #include "dem/sand_bed.hpp"
 #include "dem/tire.hpp"
 #include "terra/core/error.hpp"
@@ -104,59 +104,6 @@ TEST_CASE("bin: the 205/55 R16 slick and treaded meshes are closed, outward, of 
   CHECK_THROWS_WITH(dem::make_tire(bad), Catch::Contains("tire groove width"));
 }
 
-TEST_CASE("point store: rows read back exactly, a torn last row dropped, NaN, other settings and bad rows refused",
-          "[dem][bin]") {
-  const std::string path = temp_path("points.csv");
-  std::filesystem::remove(path);
-  const std::vector<std::string> cols{"slip", "drawbar_pull_N"};
-  {
-    dem::PointStore s(path, "k1", cols);
-    CHECK(s.rows().empty());
-    s.append({0.1, 123.456789012345678});
-    s.append({0.3, -1e-300});
-  }
-  auto text_of = [&] {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
-  auto write = [&](const std::string& t) {
-    std::ofstream(path, std::ios::binary | std::ios::trunc) << t;
-  };
-  auto message_of = [&](const std::string& key) -> std::string {
-    try {
-      dem::PointStore s(path, key, cols);
-    } catch (const terra::error& e) {
-      CHECK(e.code() == terra::errc::bad_input);
-      return e.what();
-    }
-    return {};
-  };
-  const std::string whole = text_of();
-  {
-    write(whole + "0.5,7");  // a killed append: no newline
-    dem::PointStore s(path, "k1", cols);
-    REQUIRE(s.rows().size() == 2);
-    CHECK(s.rows()[0] == std::vector<double>{0.1, 123.456789012345678});
-    CHECK(s.rows()[1] == std::vector<double>{0.3, -1e-300});
-    CHECK(text_of() == whole);  // rewritten without the torn row
-  }
-  CHECK_THAT(message_of("k2"), Catch::Matchers::Contains(path) && Catch::Matchers::Contains("other settings"));
-  for (const char* bad : {"0.5,nan\n", "0.5,inf\n", "-nan,1\n", "0.5,1e999\n"}) {
-    write(whole + bad);
-    const std::string m = message_of("k1");
-    CAPTURE(bad, m);
-    CHECK_THAT(m, Catch::Matchers::Contains(path) && Catch::Matchers::Contains("row 3") &&
-                      Catch::Matchers::Contains("must be a finite number"));
-  }
-  write(whole + "0.5,nan\n");
-  CHECK_THAT(message_of("k1"), Catch::Matchers::Contains("column 'drawbar_pull_N'") && Catch::Matchers::Contains("= nan"));
-  for (const std::string& bad : std::vector<std::string>{"0.5\n", "0.5,1,2\n", "0.5,1x\n", std::string("0.5,1\0z\n", 8)}) {
-    write(whole + bad);
-    CHECK_THAT(message_of("k1"), Catch::Matchers::Contains(path) && Catch::Matchers::Contains("must hold 2 numbers"));
-  }
-  std::filesystem::remove(path);
 TEST_CASE("bin: a passenger pattern (circumferential and lateral grooves) is closed, outward, of the stated volume",
           "[dem][bin][tire]") {
   dem::TireGeometry g = dem::TireGeometry::slick();
@@ -262,4 +209,59 @@ TEST_CASE("bin: autocorrelated noise widens the steady-state test's interval", "
   CAPTURE(ci_white, ci_red, neff_red);
   CHECK(neff_red < 0.35 * static_cast<double>(n));
   CHECK(ci_red > 1.5 * ci_white);
+}
+
+TEST_CASE("point store: rows read back exactly, a torn last row dropped, NaN, other settings and bad rows refused",
+          "[dem][bin]") {
+  const std::string path = temp_path("points.csv");
+  std::filesystem::remove(path);
+  const std::vector<std::string> cols{"slip", "drawbar_pull_N"};
+  {
+    dem::PointStore s(path, "k1", cols);
+    CHECK(s.rows().empty());
+    s.append({0.1, 123.456789012345678});
+    s.append({0.3, -1e-300});
+  }
+  auto text_of = [&] {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  auto write = [&](const std::string& t) {
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << t;
+  };
+  auto message_of = [&](const std::string& key) -> std::string {
+    try {
+      dem::PointStore s(path, key, cols);
+    } catch (const terra::error& e) {
+      CHECK(e.code() == terra::errc::bad_input);
+      return e.what();
+    }
+    return {};
+  };
+  const std::string whole = text_of();
+  {
+    write(whole + "0.5,7");  // a killed append: no newline
+    dem::PointStore s(path, "k1", cols);
+    REQUIRE(s.rows().size() == 2);
+    CHECK(s.rows()[0] == std::vector<double>{0.1, 123.456789012345678});
+    CHECK(s.rows()[1] == std::vector<double>{0.3, -1e-300});
+    CHECK(text_of() == whole);  // rewritten without the torn row
+  }
+  CHECK_THAT(message_of("k2"), Catch::Matchers::Contains(path) && Catch::Matchers::Contains("other settings"));
+  for (const char* bad : {"0.5,nan\n", "0.5,inf\n", "-nan,1\n", "0.5,1e999\n"}) {
+    write(whole + bad);
+    const std::string m = message_of("k1");
+    CAPTURE(bad, m);
+    CHECK_THAT(m, Catch::Matchers::Contains(path) && Catch::Matchers::Contains("row 3") &&
+                      Catch::Matchers::Contains("must be a finite number"));
+  }
+  write(whole + "0.5,nan\n");
+  CHECK_THAT(message_of("k1"), Catch::Matchers::Contains("column 'drawbar_pull_N'") && Catch::Matchers::Contains("= nan"));
+  for (const std::string& bad : std::vector<std::string>{"0.5\n", "0.5,1,2\n", "0.5,1x\n", std::string("0.5,1\0z\n", 8)}) {
+    write(whole + bad);
+    CHECK_THAT(message_of("k1"), Catch::Matchers::Contains(path) && Catch::Matchers::Contains("must hold 2 numbers"));
+  }
+  std::filesystem::remove(path);
 }
