@@ -254,14 +254,15 @@ auto parse_fit(const std::vector<std::string>& names) -> std::vector<diagnose::P
 
 auto run_diagnose(const PyModel& m, const std::optional<std::string>& data, const std::optional<std::string>& data_text,
                   const std::vector<std::string>& fit, double alpha, double min_gain, int max_steps, int folds,
-                  const std::map<std::string, double>& sigma) -> py::object {
+                  const std::map<std::string, double>& sigma, const std::optional<double>& speed) -> py::object {
   if (data.has_value() == data_text.has_value())
     raise(errc::bad_input, "diagnose: give exactly one of data (a CSV path) and data_text (CSV text)");
   std::string json;
   {
     py::gil_scoped_release release;
     const auto t0 = std::chrono::steady_clock::now();
-    const diagnose::Dataset d = data ? diagnose::read_dataset(*data) : diagnose::parse_dataset(*data_text, "<data_text>");
+    diagnose::Dataset d = data ? diagnose::read_dataset(*data) : diagnose::parse_dataset(*data_text, "<data_text>");
+    if (speed) d = diagnose::with_speed(std::move(d), *speed, "speed");
     diagnose::DiagnoseOptions o;
     o.fit = parse_fit(fit);
     o.alpha = alpha;
@@ -287,7 +288,7 @@ auto run_diagnose(const PyModel& m, const std::optional<std::string>& data, cons
 
 auto run_synth(const PyModel& m, const std::vector<double>& loads, const std::vector<double>& slips,
                const std::vector<std::string>& channels, double noise, std::uint64_t seed, double missing,
-               bool write_sigma) -> std::string {
+               bool write_sigma, const std::vector<double>& speeds) -> std::string {
   diagnose::SynthOptions o;
   o.loads = loads;
   o.slips = slips;
@@ -295,6 +296,7 @@ auto run_synth(const PyModel& m, const std::vector<double>& loads, const std::ve
   o.seed = seed;
   o.missing = missing;
   o.write_sigma = write_sigma;
+  o.speeds = speeds;
   o.channels = diagnose::parse_channels(channels, "channels");
   return diagnose::to_csv(diagnose::synthesize(m.spec().model, o));
 }
@@ -341,9 +343,11 @@ PYBIND11_MODULE(terra, mod) {
   mod.def("diagnose", &run_diagnose, py::arg("model"), py::arg("data") = py::none(), py::arg("data_text") = py::none(),
           py::arg("fit") = std::vector<std::string>{}, py::arg("alpha") = 0.01, py::arg("min_gain") = 0.10,
           py::arg("max_steps") = 3, py::arg("folds") = 5, py::arg("sigma") = std::map<std::string, double>{},
+          py::arg("speed") = py::none(),
           "Where model and data disagree, the missing effect (or 'none'): the dict of `terra diagnose --json`");
   mod.def("synth", &run_synth, py::arg("model"), py::arg("loads"), py::arg("slips"),
           py::arg("channels") = std::vector<std::string>{"drawbar_pull", "torque", "sinkage"}, py::arg("noise") = 0.02,
           py::arg("seed") = 1, py::arg("missing") = 0.0, py::arg("write_sigma") = true,
+          py::arg("speeds") = std::vector<double>{},
           "Measured-format CSV text (MODEL.md §8) from the model");
 }

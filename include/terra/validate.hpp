@@ -75,6 +75,11 @@ inline auto check_model(const Model<double>& m) noexcept -> std::optional<Violat
     return Violation{"effects.tread_radius", e.tread_radius, "must keep the radius r + tread_radius > 0 (m)"};
   if (!finite(e.slip_shear_modulus))
     return Violation{"effects.slip_shear_modulus", e.slip_shear_modulus, "must be finite"};
+  if (!finite(e.rate)) return Violation{"effects.rate", e.rate, "must be finite"};
+  if (!(finite(m.speed) && m.speed >= 0.0)) return Violation{"speed_m_s", m.speed, "must be >= 0 (m/s)"};
+  if (!(1.0 + e.rate * m.speed / rate_reference_speed > 0.0))
+    return Violation{"1 + effects.rate * speed_m_s", 1.0 + e.rate * m.speed / rate_reference_speed,
+                     "must be > 0 (the rate factor keeps the moduli > 0)"};
   return std::nullopt;
 }
 

@@ -46,8 +46,17 @@ struct DiagnoseCli {
   int max_steps = 3;
   int folds = 5;
   std::string sigma;
+  std::string speed;  ///< --speed V, m/s: every row's forward speed (data without a speed_m_s column)
   bool json = false;
 };
+
+// The data at --speed when it is given.
+auto apply_speed(Dataset d, const std::string& speed) -> Dataset {
+  if (speed.empty()) return d;
+  const std::vector<double> v = parse_list(speed, "--speed");
+  if (v.size() != 1) raise_field("--speed", speed, "must be one speed, m/s (a file with several has a speed_m_s column)");
+  return with_speed(std::move(d), v.front(), "--speed");
+}
 
 // --sigma drawbar_pull_N=1,sinkage_m=0.001: a stated 1-sigma reading uncertainty per channel.
 auto parse_sigma(const std::string& spec) -> std::array<double, channel_count> {
@@ -273,7 +282,7 @@ void run_diagnose(const DiagnoseCli& o) {
   const std::string& data_path = o.data.front();
   const auto t0 = std::chrono::steady_clock::now();
   const io::ModelSpec spec = load(o.model);
-  const Dataset data = read_dataset(data_path);
+  const Dataset data = apply_speed(read_dataset(data_path), o.speed);
   const DiagnoseOptions opt = diagnose_options(o);
   const Diagnosis dg = diagnose::diagnose(spec.model, data, opt);
   const Scored& fin = dg.final_model();
@@ -444,7 +453,8 @@ void run_batch(const DiagnoseCli& o) {
   std::set<std::string> names;
   for (const std::string& path : o.data) {
     const std::string text = read_file_text(path);
-    Item it{path, fmt::format("{}-{:016x}", fs::path(path).stem().string(), hash::fnv1a(text)), parse_dataset(text, path)};
+    Item it{path, fmt::format("{}-{:016x}", fs::path(path).stem().string(), hash::fnv1a(text)),
+            apply_speed(parse_dataset(text, path), o.speed)};
     if (!names.insert(it.name).second)
       raise_field("--data", path, "is given twice (the same file name and bytes as an earlier --data)");
     items.push_back(std::move(it));
@@ -460,6 +470,7 @@ void run_batch(const DiagnoseCli& o) {
       {"min_gain", fmt::format("{}", o.min_gain)},
       {"max_steps", fmt::format("{}", o.max_steps)},
       {"sigma", o.sigma},
+      {"speed", o.speed},
       {"folds", fmt::format("{}", o.folds)},
   };
   const std::string header = batch::header(settings);
@@ -540,6 +551,7 @@ struct SynthCli {
   double noise = 0.02;
   std::uint64_t seed = 1;
   double missing = 0.0;
+  std::string speeds;
   bool no_sigma = false;
   std::string out;
 };
@@ -552,7 +564,7 @@ void run_synth(const SynthCli& o) {
     const auto p = find_parameter(name);
     if (eq == std::string::npos || !p || !info(*p).effect)
       raise_field("--effect", e, "must be NAME=VALUE with NAME one of slip_sinkage, stress_peak_shift, exit_rebound, "
-                                 "bulldozing, tread_radius, slip_shear_modulus");
+                                 "bulldozing, tread_radius, slip_shear_modulus, rate");
     mo.overrides.push_back(fmt::format("effects.{}", e));
   }
   const io::ModelSpec spec = load(mo);
@@ -562,6 +574,7 @@ void run_synth(const SynthCli& o) {
   so.noise = o.noise;
   so.seed = o.seed;
   so.missing = o.missing;
+  if (!o.speeds.empty()) so.speeds = parse_list(o.speeds, "--speed");
   so.write_sigma = !o.no_sigma;
   std::vector<std::string> names;
   for (std::size_t pos = 0; pos <= o.channels.size();) {
@@ -610,6 +623,8 @@ void setup_diagnose(CLI::App& app) {
   sub->add_option("--sigma", o->sigma,
                   "Stated 1-sigma noise per channel, e.g. drawbar_pull_N=1,sinkage_m=0.001 (default: the sigma "
                   "columns, else estimated per channel)");
+  sub->add_option("--speed", o->speed,
+                  "Forward speed V, m/s, of every row (data without a speed_m_s column; the rate effect's v)");
   sub->add_option("--folds", o->folds, "Slip folds for cross-validation when the data hold fewer than 3 loads")
       ->capture_default_str();
   sub->add_flag("--json", o->json, "Print one JSON object (fields of MODEL.md §10)");
@@ -628,6 +643,7 @@ void setup_synth(CLI::App& app) {
   sub->add_option("--noise", o->noise, "1-sigma noise as a fraction of each channel's RMS")->capture_default_str();
   sub->add_option("--seed", o->seed, "Random seed (GSL mt19937)")->capture_default_str();
   sub->add_option("--missing", o->missing, "Probability that a cell is left empty")->capture_default_str();
+  sub->add_option("--speed", o->speeds, "Forward speed(s), m/s: V or V,V,... (writes a speed_m_s column)");
   sub->add_flag("--no-sigma", o->no_sigma, "Do not write the sigma_* columns");
   sub->add_option("--out", o->out, "Write the CSV here (default: standard output)");
   sub->callback([o] { run_synth(*o); });

@@ -96,6 +96,10 @@ auto Dataset::cells() const -> std::size_t {
   return n;
 }
 
+auto Dataset::has_speed() const -> bool {
+  return std::any_of(rows.begin(), rows.end(), [](const Row& r) { return r.speed > 0.0; });
+}
+
 auto Dataset::loads() const -> std::vector<double> {
   std::vector<double> l;
   for (const Row& r : rows) l.push_back(r.load);
@@ -107,9 +111,9 @@ auto Dataset::loads() const -> std::vector<double> {
 auto parse_dataset(std::string_view text, std::string_view name) -> Dataset {
   Dataset d;
   d.file = std::string(name);
-  enum Col : int { slip = 0, load = 1, value0 = 2, sigma0 = 2 + 3, source = 8, ignored = 9 };
+  enum Col : int { slip = 0, load = 1, value0 = 2, sigma0 = 2 + 3, source = 8, ignored = 9, speed = 10 };
   std::vector<int> cols;
-  std::array<bool, 9> seen{};
+  std::array<bool, 11> seen{};
   int header_line = 0;
   int lineno = 0;
   std::size_t pos = 0;
@@ -132,6 +136,7 @@ auto parse_dataset(std::string_view text, std::string_view name) -> Dataset {
         if (h == "slip") c = slip;
         if (h == "load_N") c = load;
         if (h == "source") c = source;
+        if (h == "speed_m_s") c = speed;
         for (std::size_t k = 0; k < channel_count; ++k) {
           if (h == channel_columns[k]) c = value0 + static_cast<int>(k);
           if (h == sigma_columns[k]) c = sigma0 + static_cast<int>(k);
@@ -140,13 +145,14 @@ auto parse_dataset(std::string_view text, std::string_view name) -> Dataset {
         if (c < 0)
           fail(name, lineno, "column", h,
                "is not a column of MODEL.md §8 (slip, load_N, drawbar_pull_N, torque_Nm, sinkage_m, their sigma_*, "
-               "source)");
+               "speed_m_s, source)");
         if (c != ignored) {
           if (seen[static_cast<std::size_t>(c)]) fail(name, lineno, "column", h, "appears twice in the header");
           seen[static_cast<std::size_t>(c)] = true;
         }
         cols.push_back(c);
       }
+      d.speed_column = seen[speed];
       if (!seen[slip]) fail(name, lineno, "column", "slip", "is required in the header");
       if (!seen[load]) fail(name, lineno, "column", "load_N", "is required in the header");
       if (!seen[value0] && !seen[value0 + 1] && !seen[value0 + 2])
@@ -160,6 +166,7 @@ auto parse_dataset(std::string_view text, std::string_view name) -> Dataset {
     r.line = lineno;
     bool have_slip = false;
     bool have_load = false;
+    bool have_speed = false;
     for (std::size_t k = 0; k < f.size(); ++k) {
       const int c = cols[k];
       const std::string& v = f[k];
@@ -170,8 +177,9 @@ auto parse_dataset(std::string_view text, std::string_view name) -> Dataset {
       }
       if (v.empty()) continue;
       const std::optional<double> x = number(v);
-      const char* column = c == slip   ? "slip"
-                           : c == load ? "load_N"
+      const char* column = c == slip    ? "slip"
+                           : c == load  ? "load_N"
+                           : c == speed ? "speed_m_s"
                            : c < sigma0 ? channel_columns[static_cast<std::size_t>(c - value0)]
                                         : sigma_columns[static_cast<std::size_t>(c - sigma0)];
       if (!x) fail(name, lineno, column, v, "must be a finite number");
@@ -183,6 +191,10 @@ auto parse_dataset(std::string_view text, std::string_view name) -> Dataset {
         if (!(*x > 0.0)) fail(name, lineno, column, v, "must be > 0 (N)");
         r.load = *x;
         have_load = true;
+      } else if (c == speed) {
+        if (!(*x >= 0.0)) fail(name, lineno, column, v, "must be >= 0 (m/s, the wheel's forward speed)");
+        r.speed = *x;
+        have_speed = true;
       } else if (c < sigma0) {
         const auto ch = static_cast<std::size_t>(c - value0);
         if (ch == static_cast<std::size_t>(Channel::sinkage) && !(*x >= 0.0))
@@ -197,12 +209,22 @@ auto parse_dataset(std::string_view text, std::string_view name) -> Dataset {
     }
     if (!have_slip) fail(name, lineno, "slip", "", "must be given on every row");
     if (!have_load) fail(name, lineno, "load_N", "", "must be given on every row");
+    if (seen[speed] && !have_speed) fail(name, lineno, "speed_m_s", "", "must be given on every row when the column is");
     if (!r.has[0] && !r.has[1] && !r.has[2])
       fail(name, lineno, "row", std::string(line), "measures nothing (drawbar_pull_N, torque_Nm and sinkage_m empty)");
     d.rows.push_back(std::move(r));
   }
   if (header_line == 0) raise(errc::bad_input, fmt::format("{}: no header row (MODEL.md §8)", name));
   if (d.rows.empty()) raise(errc::bad_input, fmt::format("{}: no data rows", name));
+  return d;
+}
+
+auto with_speed(Dataset d, double v, const char* option) -> Dataset {
+  if (!(std::isfinite(v) && v >= 0.0)) raise_field(option, fmt::format("{}", v), "must be >= 0 (m/s, the wheel's forward speed)");
+  if (d.speed_column)
+    raise_field(option, fmt::format("{}", v),
+                fmt::format("is not used with data that have a speed_m_s column ({})", d.file));
+  for (Row& r : d.rows) r.speed = v;
   return d;
 }
 
@@ -226,7 +248,8 @@ auto to_csv(const Dataset& d) -> std::string {
     }
     source = source || !r.source.empty();
   }
-  s += "slip,load_N";
+  const bool speed = d.speed_column || d.has_speed();
+  s += speed ? "slip,load_N,speed_m_s" : "slip,load_N";
   for (std::size_t c = 0; c < channel_count; ++c)
     if (value[c]) s += fmt::format(",{}", channel_columns[c]);
   for (std::size_t c = 0; c < channel_count; ++c)
@@ -235,6 +258,7 @@ auto to_csv(const Dataset& d) -> std::string {
   s += "\n";
   for (const Row& r : d.rows) {
     s += fmt::format("{:.12g},{:.12g}", r.slip, r.load);
+    if (speed) s += fmt::format(",{:.12g}", r.speed);
     for (std::size_t c = 0; c < channel_count; ++c)
       if (value[c]) s += r.has[c] ? fmt::format(",{:.10g}", r.value[c]) : std::string(",");
     for (std::size_t c = 0; c < channel_count; ++c)

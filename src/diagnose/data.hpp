@@ -27,6 +27,7 @@ struct Row {
   std::array<double, channel_count> value{};  ///< measured value (valid where has[c])
   std::array<double, channel_count> sigma{};  ///< 1-sigma error, 0 when not given
   std::array<bool, channel_count> has{};      ///< the cell was measured
+  double speed = 0.0;                         ///< forward speed v, m/s (the `speed_m_s` column or --speed; 0: none)
   std::string source;                         ///< the row's `source` column, if any
   int line = 0;                               ///< line in the file (for messages)
 };
@@ -36,17 +37,31 @@ struct Dataset {
   std::vector<Row> rows;
   std::string file;                            ///< where it came from (messages)
   std::vector<std::string> comments;           ///< the '#' lines, without the '#'
+  bool speed_column = false;                   ///< the file has a speed_m_s column
 
   /// Number of measured cells of a channel, and of all channels.
   [[nodiscard]] auto count(Channel c) const -> std::size_t;
   [[nodiscard]] auto cells() const -> std::size_t;
+  /// Some row has a forward speed > 0 (the rate effect can be told from the moduli).
+  [[nodiscard]] auto has_speed() const -> bool;
   /// Distinct loads, ascending.
   [[nodiscard]] auto loads() const -> std::vector<double>;
 };
 
+/// The model at a row's forward speed (Model::speed, read by the rate effect only).
+template <class M>
+auto at_speed(M m, const Row& r) -> M {
+  m.speed = r.speed;
+  return m;
+}
+
 /// Parse CSV text; `name` is the file named in messages. Throws terra::error(bad_input) naming
 /// the file, line, column, value and rule.
 auto parse_dataset(std::string_view text, std::string_view name) -> Dataset;
+
+/// Every row at the forward speed v, m/s (--speed). Throws terra::error(bad_input) naming `option`
+/// when v is not >= 0 or when the file has its own speed_m_s column.
+auto with_speed(Dataset d, double v, const char* option) -> Dataset;
 
 /// Read a CSV file (terra::error(io) when it cannot be read).
 auto read_dataset(const std::string& path) -> Dataset;

@@ -32,6 +32,7 @@ auto typical_scale(Param p, const Model<double>& m, const Dataset& d) -> double 
     case Param::exit_rebound: return 0.1;
     case Param::tread_radius: return 0.05 * m.wheel.equivalent_radius();
     case Param::slip_shear_modulus: return 1.0;
+    case Param::rate: return 1.0;
     case Param::bulldozing: {
       // k_b such that R_b = k_b b z0^2 is a tenth of the load at the model's mean sinkage
       const auto states = predict(m, d, all_rows(d));
@@ -548,6 +549,12 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
     std::vector<std::exception_ptr> failed(pool.size());
     auto evaluate = [&](std::size_t i) {
       const Param e = pool[i];
+      if (e == Param::rate && !d.has_speed()) {
+        // MODEL.md §7: at one speed of zero the rate factor is 1; without a speed k_v has no data
+        why[i] = "rate: the data hold no speed (no speed_m_s column, no --speed), so a rate effect cannot be told "
+                 "from the moduli";
+        return;
+      }
       std::vector<FitParam> params = current->params;
       params.push_back(fit_param(e, mc, d));
       Candidate c;

@@ -49,17 +49,20 @@ auto all_rows(const Dataset& d) -> std::vector<std::size_t> {
 namespace {
 
 // The model is valid at every row's operating point.
+// (each row at its own speed: the rate effect's v, MODEL.md §7)
 auto valid_at(const Model<double>& m, const Dataset& d, const std::vector<std::size_t>& rows) -> bool {
   if (check_model(m)) return false;
-  for (std::size_t k : rows)
-    if (check_operating_point(m, d.rows[k].load, d.rows[k].slip)) return false;
+  for (std::size_t k : rows) {
+    const Model<double> mr = at_speed(m, d.rows[k]);
+    if (check_model(mr) || check_operating_point(mr, d.rows[k].load, d.rows[k].slip)) return false;
+  }
   return true;
 }
 
 auto solve_row(const Model<double>& m, const Row& r, double& guess) -> std::optional<WheelState<double>> {
   bekker::SolveOptions o;
   o.theta1_guess = guess;
-  const bekker::Solution<double> sol = bekker::solve_status(bekker::at_slip(m, r.slip), r.load, o);
+  const bekker::Solution<double> sol = bekker::solve_status(bekker::at_slip(at_speed(m, r), r.slip), r.load, o);
   if (sol.status != bekker::SolveStatus::ok) return std::nullopt;
   guess = sol.state.theta1;
   return sol.state;
@@ -146,6 +149,7 @@ class Problem {
       bekker::SolveOptions o;
       o.theta1_guess = guess_[k];
       WheelState<G> st;
+      ma.speed = row.speed;
       try {
         st = bekker::solve(ma, constant<max_fit_parameters>(row.load), constant<max_fit_parameters>(row.slip), o);
       } catch (const terra::error&) {
@@ -168,7 +172,9 @@ class Problem {
     if (const auto v = check_model(start_)) return describe(*v);
     for (std::size_t k : rows_) {
       const Row& row = data_.rows[k];
-      if (const auto v = check_operating_point(start_, row.load, row.slip))
+      if (const auto v = check_model(at_speed(start_, row)))
+        return fmt::format("{}:{}: {}", data_.file, row.line, describe(*v));
+      if (const auto v = check_operating_point(at_speed(start_, row), row.load, row.slip))
         return fmt::format("{}:{}: {}", data_.file, row.line, describe(*v));
       double g = 0.0;
       if (!solve_row(start_, row, g))

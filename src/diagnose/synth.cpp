@@ -32,30 +32,44 @@ auto synthesize(const Model<double>& m, const SynthOptions& o) -> Dataset {
   if (!(o.channels[0] || o.channels[1] || o.channels[2]))
     raise_field("channels", "none", "must name at least one of drawbar_pull, torque, sinkage");
   if (o.loads.empty() || o.slips.empty()) raise_field("points", "none", "need at least one load and one slip");
+  for (double v : o.speeds)
+    if (!(std::isfinite(v) && v >= 0.0)) raise_field("speed", fmt::format("{}", v), "must be >= 0 (m/s)");
+  const std::vector<double> speeds = o.speeds.empty() ? std::vector<double>{m.speed} : o.speeds;
   validate(m);
-  for (double w : o.loads)
-    for (double i : o.slips) validate(m, w, i);
+  for (double v : speeds) {
+    Model<double> mv = m;
+    mv.speed = v;
+    validate(mv);
+    for (double w : o.loads)
+      for (double i : o.slips) validate(mv, w, i);
+  }
 
   Dataset d;
   d.file = "<synth>";
-  for (double w : o.loads) {
-    double guess = 0.0;
-    for (double i : o.slips) {
-      bekker::SolveOptions so;
-      so.theta1_guess = guess;
-      const bekker::Solution<double> sol = bekker::solve_status(bekker::at_slip(m, i), w, so);
-      if (sol.status != bekker::SolveStatus::ok)
-        raise(errc::wheel_buried, fmt::format("synth: load_N = {} at slip {}: the wheel is buried (the soil carries "
-                                              "at most {:.6g} N)", w, i, sol.max_load));
-      guess = sol.state.theta1;
-      Row r;
-      r.slip = i;
-      r.load = w;
-      for (std::size_t c = 0; c < channel_count; ++c) {
-        r.value[c] = channel_value(sol.state, c);
-        r.has[c] = o.channels[c];
+  d.speed_column = !o.speeds.empty();
+  for (double v : speeds) {
+    Model<double> mv = m;
+    mv.speed = v;
+    for (double w : o.loads) {
+      double guess = 0.0;
+      for (double i : o.slips) {
+        bekker::SolveOptions so;
+        so.theta1_guess = guess;
+        const bekker::Solution<double> sol = bekker::solve_status(bekker::at_slip(mv, i), w, so);
+        if (sol.status != bekker::SolveStatus::ok)
+          raise(errc::wheel_buried, fmt::format("synth: load_N = {} at slip {}: the wheel is buried (the soil carries "
+                                                "at most {:.6g} N)", w, i, sol.max_load));
+        guess = sol.state.theta1;
+        Row r;
+        r.slip = i;
+        r.load = w;
+        r.speed = v;
+        for (std::size_t c = 0; c < channel_count; ++c) {
+          r.value[c] = channel_value(sol.state, c);
+          r.has[c] = o.channels[c];
+        }
+        d.rows.push_back(r);
       }
-      d.rows.push_back(r);
     }
   }
   const std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)> rng(gsl_rng_alloc(gsl_rng_mt19937), &gsl_rng_free);

@@ -20,6 +20,7 @@ struct SynthOptions {
   std::uint64_t seed = 1;     ///< GSL's mt19937 seed: the same seed gives the same data on every machine
   double missing = 0.0;       ///< probability that a cell is left empty (at least one cell stays per row)
   bool write_sigma = true;    ///< write the sigma_* columns (the noise's sigma)
+  std::vector<double> speeds; ///< forward speeds, m/s (each load at each speed; empty: no speed column)
 };
 
 /// Channels by name (drawbar_pull, torque, sinkage). Throws terra::error(bad_input) naming

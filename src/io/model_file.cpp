@@ -43,7 +43,8 @@ constexpr std::array contact_keys{KeySpec{"name", Kind::string}, KeySpec{"source
                                   KeySpec{"a", Kind::number}, KeySpec{"b", Kind::number}, KeySpec{"c", Kind::number}};
 constexpr std::array effect_keys{KeySpec{"slip_sinkage", Kind::number}, KeySpec{"stress_peak_shift", Kind::number},
                                  KeySpec{"exit_rebound", Kind::number}, KeySpec{"bulldozing", Kind::number},
-                                 KeySpec{"tread_radius", Kind::number}, KeySpec{"slip_shear_modulus", Kind::number}};
+                                 KeySpec{"tread_radius", Kind::number}, KeySpec{"slip_shear_modulus", Kind::number},
+                                 KeySpec{"rate", Kind::number}};
 
 struct Value {
   std::variant<double, long long, std::string> v;
@@ -264,6 +265,7 @@ auto build(const Flat& f, const std::vector<std::string>& files) -> ModelSpec {
   m.effects.bulldozing = number(f, "effects.bulldozing", 0.0);
   m.effects.tread_radius = number(f, "effects.tread_radius", 0.0);
   m.effects.slip_shear_modulus = number(f, "effects.slip_shear_modulus", 0.0);
+  m.effects.rate = number(f, "effects.rate", 0.0);
   for (const KeySpec& k : effect_keys) {
     const std::string sd = fmt::format("effects.{}_sd", k.key);
     if (f.count(sd) == 0) continue;
@@ -412,9 +414,9 @@ auto to_toml(const ModelSpec& spec) -> std::string {
   if (!i.contact_name.empty()) s += fmt::format("name = {}\n", (str(i.contact_name)));
   s += fmt::format("a = {}\nb = {}\nc = {}\n", m.contact.a, m.contact.b, m.contact.c);
   s += fmt::format("\n[effects]\nslip_sinkage = {}\nstress_peak_shift = {}\nexit_rebound = {}\nbulldozing = {}\n"
-                   "tread_radius = {}\nslip_shear_modulus = {}\n",
+                   "tread_radius = {}\nslip_shear_modulus = {}\nrate = {}\n",
                    m.effects.slip_sinkage, m.effects.stress_peak_shift, m.effects.exit_rebound, m.effects.bulldozing,
-                   m.effects.tread_radius, m.effects.slip_shear_modulus);
+                   m.effects.tread_radius, m.effects.slip_shear_modulus, m.effects.rate);
   for (const KeySpec& k : effect_keys) {
     const auto it = i.standard_error.find(fmt::format("effects.{}", k.key));
     if (it != i.standard_error.end()) s += fmt::format("{}_sd = {}\n", k.key, it->second);

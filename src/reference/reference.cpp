@@ -20,15 +20,15 @@ namespace {
 // parameter structs (state_at below shares the fast path's at_slip and assemble: reference.hpp).
 struct Point {
   const Model<double>* m;
-  double theta1, theta_m, theta2, slip, r, b, n, tan_phi;
+  double theta1, theta_m, theta2, slip, r, b, n, tan_phi, rate;
 
   [[nodiscard]] double pressure(double z) const {  // MODEL.md §2
     if (!(z > 0.0)) return 0.0;
     const Soil<double>& s = m->soil;
     if (s.pressure_law == PressureLaw::reece) {
-      return (s.cohesion * s.k_c_prime + s.density * standard_gravity * b * s.k_phi_prime) * std::pow(z / b, n);
+      return rate * (s.cohesion * s.k_c_prime + s.density * standard_gravity * b * s.k_phi_prime) * std::pow(z / b, n);
     }
-    return (s.k_c / b + s.k_phi) * std::pow(z, n);
+    return rate * (s.k_c / b + s.k_phi) * std::pow(z, n);
   }
   [[nodiscard]] double sigma(double t) const {
     if (t >= theta_m) return pressure(r * (std::cos(t) - std::cos(theta1)));
@@ -37,7 +37,7 @@ struct Point {
   }
   [[nodiscard]] double tau(double t) const {  // MODEL.md §3
     const double j = r * ((theta1 - t) - (1.0 - slip) * (std::sin(theta1) - std::sin(t)));
-    const double mag = (m->soil.cohesion + sigma(t) * tan_phi) * (1.0 - std::exp(-std::abs(j) / (m->soil.shear_modulus * (1.0 + m->effects.slip_shear_modulus * slip))));
+    const double mag = (m->soil.cohesion * rate + sigma(t) * tan_phi) * (1.0 - std::exp(-std::abs(j) / (m->soil.shear_modulus * (1.0 + m->effects.slip_shear_modulus * slip))));
     return j < 0.0 ? -mag : mag;
   }
 };
@@ -89,7 +89,8 @@ Point make_point(const Model<double>& m, double theta1, double slip) {
   p.r = m.wheel.radius + m.wheel.equivalence_coefficient * m.wheel.lug_height + m.effects.tread_radius;
   p.b = m.wheel.width;
   p.n = m.soil.n + m.effects.slip_sinkage * slip;
-  p.tan_phi = std::tan(m.soil.friction_angle);
+  p.rate = 1.0 + m.effects.rate * m.speed / rate_reference_speed;  // MODEL.md §7: k(v) = k (1 + k_v v / v_ref)
+  p.tan_phi = std::tan(m.soil.friction_angle) * p.rate;
   return p;
 }
 

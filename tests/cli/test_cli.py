@@ -205,6 +205,37 @@ check("text: noise model and chi^2", p.returncode == 0 and "Noise model" in p.st
       and "estimated" in p.stdout, p.stdout[:600])
 open(bad_data, "w").write("slip,load_N,sinkage_m\n0.1,1e7,0.02\n")
 bad("data buried", ["diagnose", "--model", *DRY, "--data", bad_data], "bad.csv:2", "buried")
+# the rate effect: synth --speed writes speed_m_s; diagnose reads it, or --speed; no speed: skipped
+fast = os.path.join(tmp, "rate.csv")
+p = run("synth", "--model", *DRY, "--effect", "rate=0.3", "--load", "3000", "--slip", "0.05:0.55:0.1",
+        "--speed", "0.5,1.5,3", "--noise", "0.01", "--seed", "3", "--out", fast)
+check("synth --speed exit", p.returncode == 0, p.stderr)
+rows = list(csv.DictReader(l for l in open(fast) if not l.startswith("#")))
+check("synth --speed rows and column", len(rows) == 18 and sorted({r["speed_m_s"] for r in rows}) == ["0.5", "1.5", "3"],
+      rows[:2])
+check("synth provenance names rate", "rate=0.3" in open(fast).read())
+p = run("diagnose", "--model", *DRY, "--data", fast, "--json")
+check("diagnose speed column: rate named", p.returncode == 0 and json.loads(p.stdout)["effect"] == "rate",
+      p.stdout[:400] + p.stderr)
+slow = os.path.join(tmp, "slow.csv")
+run("synth", "--model", *DRY, "--load", "3000", "--slip", "0.05:0.55:0.1", "--noise", "0.01", "--seed", "3",
+    "--out", slow)
+p = run("diagnose", "--model", *DRY, "--data", slow, "--json", "--max-steps", "1")
+check("no speed: rate skipped with its reason", p.returncode == 0 and
+      any(s.startswith("rate: the data hold no speed") for s in json.loads(p.stdout)["skipped"])
+      and all(c["name"] != "rate" for c in json.loads(p.stdout)["candidates"]), p.stdout[-400:] + p.stderr)
+p = run("diagnose", "--model", *DRY, "--data", slow, "--json", "--max-steps", "1", "--speed", "2")
+check("--speed: rate evaluated", p.returncode == 0 and
+      not any(s.startswith("rate:") for s in json.loads(p.stdout)["skipped"])
+      and any(c["name"] == "rate" for c in json.loads(p.stdout)["candidates"]), p.stdout[-400:] + p.stderr)
+bad("diagnose speed negative", ["diagnose", "--model", *DRY, "--data", slow, "--speed", "-1"], "--speed", "-1",
+    "must be >= 0")
+bad("diagnose speed with column", ["diagnose", "--model", *DRY, "--data", fast, "--speed", "1"], "--speed",
+    "speed_m_s column", "rate.csv")
+open(bad_data, "w").write("slip,load_N,speed_m_s,sinkage_m\n0.1,1000,1,0.02\n0.2,1000,-0.5,0.03\n")
+bad("data speed negative", ["diagnose", "--model", *DRY, "--data", bad_data], "bad.csv:3", "speed_m_s", "-0.5",
+    "must be >= 0")
+bad("synth speed negative", ["synth", "--model", *DRY, "--speed", "-2"], "speed", "-2", ">= 0")
 bad("synth effect", ["synth", "--model", *DRY, "--effect", "bulldozer=1"], "--effect", "bulldozer=1")
 bad("synth noise", ["synth", "--model", *DRY, "--noise", "-1"], "noise", "-1", ">= 0")
 bad("synth channels", ["synth", "--model", *DRY, "--channels", "dp"], "--channels", "dp")

@@ -40,6 +40,9 @@ CASES = [
     ("bulldozing",        "bulldozing=6e4",          [], "", []),
     ("tread_radius",      "tread_radius=0.01",       [], "", []),
     ("slip_shear_modulus", "slip_shear_modulus=1.0", [], "", []),
+    # the rate effect: 7 slips at one load, each at three forward speeds (a speed_m_s column)
+    ("rate",              "rate=0.3",                ["--load", "3000", "--slip", "0.02:0.74:0.12",
+                                                      "--speed", "0.5,1.5,3"], "", []),
     # a base parameter that is off (k_phi 30 % high in the diagnosed model) and refitted
     ("slip_sinkage",      "slip_sinkage=0.12",       [], "k_phi", ["soil.k_phi=1987000"]),
     ("bulldozing",        "bulldozing=6e4",          [], "k_phi", ["soil.k_phi=1987000"]),

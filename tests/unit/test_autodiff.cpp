@@ -72,19 +72,23 @@ TEST_CASE("the forward model differentiates through every effect", "[autodiff]")
   const double theta1 = 0.5;
   const double slip = 0.3;
   const char* names[] = {"slip_sinkage", "stress_peak_shift", "exit_rebound", "bulldozing", "tread_radius",
-                         "slip_shear_modulus"};
-  for (int e = 0; e < 6; ++e) {
+                         "slip_shear_modulus", "rate"};
+  for (int e = 0; e < 7; ++e) {
     Model<Gradient<1>> ma = to_gradient<1>(m);
+    ma.speed = 2.0;  // the rate effect's v (the others do not read it)
     Gradient<1>* fields[] = {&ma.effects.slip_sinkage, &ma.effects.stress_peak_shift, &ma.effects.exit_rebound,
-                             &ma.effects.bulldozing,   &ma.effects.tread_radius,      &ma.effects.slip_shear_modulus};
-    const double x0[] = {0.1, 0.1, 0.1, 1e5, 0.005, 0.5};
+                             &ma.effects.bulldozing,   &ma.effects.tread_radius,      &ma.effects.slip_shear_modulus,
+                             &ma.effects.rate};
+    const double x0[] = {0.1, 0.1, 0.1, 1e5, 0.005, 0.5, 0.4};
     *fields[e] = seed<1>(x0[e], 0);
     const WheelState<Gradient<1>> s =
         bekker::state_at(bekker::at_slip(ma, constant<1>(slip)), constant<1>(theta1), constant<1>(1000.0));
     auto fdp = [&](double x) {
       Model<double> mm = m;
+      mm.speed = 2.0;
       double* f[] = {&mm.effects.slip_sinkage, &mm.effects.stress_peak_shift, &mm.effects.exit_rebound,
-                     &mm.effects.bulldozing,   &mm.effects.tread_radius,      &mm.effects.slip_shear_modulus};
+                     &mm.effects.bulldozing,   &mm.effects.tread_radius,      &mm.effects.slip_shear_modulus,
+                     &mm.effects.rate};
       *f[e] = x;
       return bekker::state_at(bekker::at_slip(mm, slip), theta1, 1000.0).drawbar_pull;
     };

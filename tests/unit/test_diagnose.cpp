@@ -87,6 +87,10 @@ TEST_CASE("measured data: every rule is an error naming file, line, column, valu
   CHECK_THAT(message_of("slip,load_N,sinkage_m\n0.1,1000,\n"), Contains("measures nothing"));
   CHECK_THAT(message_of("slip,load_N,sinkage_m\n,1000,0.01\n"), Contains("'slip'") && Contains("every row"));
   CHECK_THAT(message_of("slip,load_N,slip,sinkage_m\n"), Contains("twice"));
+  CHECK_THAT(message_of("slip,load_N,speed_m_s,sinkage_m\n0.1,1000,-2,0.01\n"),
+             Contains("meas.csv:2") && Contains("'speed_m_s' = '-2'") && Contains("must be >= 0 (m/s"));
+  CHECK_THAT(message_of("slip,load_N,speed_m_s,sinkage_m\n0.1,1000,,0.01\n"),
+             Contains("'speed_m_s'") && Contains("every row"));
   CHECK_THAT(message_of("# only comments\n"), Contains("no header"));
   CHECK_THAT(message_of("slip,load_N,sinkage_m\n"), Contains("no data rows"));
 }
@@ -169,6 +173,53 @@ TEST_CASE("diagnose: noiseless data name each effect and recover its parameter",
     CHECK(dg.holdout_after() < 0.01 * dg.holdout_before());
     CHECK(dg.steps.front().candidates.front().p_value < dg.steps.front().p_threshold);
   }
+}
+
+TEST_CASE("diagnose: a hidden rate effect in data at several speeds is named; without speed it is skipped",
+          "[diagnose][rate]") {
+  const Model<double> base = test::default_model();
+  Model<double> truth = base;
+  truth.effects.rate = 0.3;
+  SynthOptions so;
+  so.loads = {3000.0, 5000.0};
+  for (int k = 0; k < 6; ++k) so.slips.push_back(0.05 + 0.1 * k);
+  so.speeds = {0.5, 1.5, 3.0};
+  so.noise = 0.01;
+  so.seed = 4;
+  const Dataset d = synthesize(truth, so);
+  REQUIRE(d.has_speed());
+  REQUIRE(d.rows.size() == 36);
+  // the speed column survives a round trip through the file format
+  const Dataset back = parse_dataset(to_csv(d), "rate.csv");
+  REQUIRE(back.speed_column);
+  for (std::size_t k = 0; k < d.rows.size(); ++k) CHECK(back.rows[k].speed == d.rows[k].speed);
+  const Diagnosis dg = diagnose::diagnose(base, back);
+  REQUIRE(!dg.chosen().empty());
+  CHECK(dg.effect_name() == "rate");
+  const Scored& f = dg.final_model();
+  REQUIRE(f.params.size() == dg.chosen().size());
+  CHECK(f.fit.value.front() == Approx(0.3).margin(3.0 * f.fit.se.front() + 0.01));
+  CHECK(dg.holdout_after() < 0.5 * dg.holdout_before());
+
+  // the same rows without their speeds: the rate candidate is not fitted, with the reason in words
+  Dataset none = d;
+  for (Row& r : none.rows) r.speed = 0.0;
+  none.speed_column = false;
+  DiagnoseOptions o;
+  o.candidates = {Param::rate, Param::slip_sinkage};
+  o.max_steps = 1;
+  const Diagnosis ds = diagnose::diagnose(base, none, o);
+  REQUIRE(ds.steps.size() == 1);
+  for (const Candidate& c : ds.steps.front().candidates) CHECK(c.effect != Param::rate);
+  REQUIRE(ds.steps.front().skipped.size() == 1);
+  CHECK_THAT(ds.steps.front().skipped.front(), Catch::Matchers::Contains("rate: the data hold no speed"));
+
+  // --speed on the library side: every row at one speed, refused for a file with its own column
+  CHECK(with_speed(none, 2.0, "--speed").rows.back().speed == 2.0);
+  CHECK_THROWS_WITH(with_speed(back, 2.0, "--speed"), Catch::Matchers::Contains("speed_m_s column"));
+  CHECK_THROWS_WITH(with_speed(none, -1.0, "--speed"),
+                    Catch::Matchers::Contains("--speed") && Catch::Matchers::Contains("-1") &&
+                        Catch::Matchers::Contains("must be >= 0"));
 }
 
 TEST_CASE("diagnose: the summary names the structure of the residuals", "[diagnose]") {

@@ -81,6 +81,43 @@ TEST_CASE("contact angles, sinkage and the effects act as MODEL.md §1 and §7 s
         Approx(bekker::state_at(bekker::at_slip(n_shift, i), th, 1000.0).load_check));
 }
 
+TEST_CASE("the rate effect scales k_p, c and tan(phi) by 1 + k_v v / v_ref, and is off at speed 0", "[model][rate]") {
+  Model<double> m = test::default_model();
+  m.soil.cohesion = 800.0;
+  const double i = 0.3, th = 0.4;
+  const bekker::SlipPoint<double> p0 = bekker::at_slip(m, i);
+  Model<double> e = m;
+  e.effects.rate = 0.7;
+  // speed 0: the factor is 1, every field and resultant unchanged bit for bit
+  const bekker::SlipPoint<double> off = bekker::at_slip(e, i);
+  CHECK(off.k_p == p0.k_p);
+  CHECK(off.cohesion == p0.cohesion);
+  CHECK(off.tan_phi == p0.tan_phi);
+  CHECK(bekker::state_at(off, th, 1000.0).drawbar_pull == bekker::state_at(p0, th, 1000.0).drawbar_pull);
+  // v = 2 m/s: factor 1 + 0.7 * 2 / 1 = 2.4 on k_p and on the shear strength c + sigma tan(phi)
+  e.speed = 2.0;
+  const double f = 1.0 + 0.7 * 2.0 / rate_reference_speed;
+  const bekker::SlipPoint<double> on = bekker::at_slip(e, i);
+  CHECK(on.k_p == Approx(f * p0.k_p).epsilon(1e-14));
+  CHECK(on.k_r == Approx(f * p0.k_r).epsilon(1e-14));
+  CHECK(on.cohesion == Approx(f * p0.cohesion).epsilon(1e-14));
+  CHECK(on.tan_phi == Approx(f * p0.tan_phi).epsilon(1e-14));
+  CHECK(on.inv_K == p0.inv_K);
+  // at a fixed theta1 the normal stress scales by f, the shear strength's friction part by f^2
+  // and its cohesion by f: with c = 0 the load integral's sigma part and R scale by exactly f
+  Model<double> nc = m, nce = e;
+  nc.soil.cohesion = 0.0;
+  nce.soil.cohesion = 0.0;
+  const WheelState<double> a = bekker::state_at(bekker::at_slip(nc, i), th, 1000.0);
+  const WheelState<double> b = bekker::state_at(bekker::at_slip(nce, i), th, 1000.0);
+  CHECK(b.resistance == Approx(f * a.resistance).epsilon(1e-12));
+  CHECK(b.sinkage == a.sinkage);
+  // a speed without the effect does nothing either
+  Model<double> v = m;
+  v.speed = 5.0;
+  CHECK(bekker::state_at(bekker::at_slip(v, i), th, 1000.0).torque == bekker::state_at(p0, th, 1000.0).torque);
+}
+
 TEST_CASE("the equivalent radius of a treaded wheel", "[model][tread]") {
   Wheel<double> w{0.316, 0.205, 0.008, 0.5};
   CHECK(w.equivalent_radius() == Approx(0.320));

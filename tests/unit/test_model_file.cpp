@@ -57,8 +57,9 @@ TEST_CASE("every bundled model file loads", "[io]") {
 
 TEST_CASE("files merge in order and --set overrides", "[io]") {
   const std::string over = write_temp("over.toml", "[soil]\nn = 0.9\n[contact]\na = 0.43\nb = 0.32\n");
-  const io::ModelSpec m = io::load_model({soil, slick, over}, {"contact.c=0.1", "effects.bulldozing = 1e5"});
+  const io::ModelSpec m = io::load_model({soil, slick, over}, {"contact.c=0.1", "effects.bulldozing = 1e5", "effects.rate=0.25"});
   CHECK(m.model.soil.n == 0.9);
+  CHECK(m.model.effects.rate == 0.25);
   CHECK(m.model.soil.k_phi == 1528.43e3);
   CHECK(m.model.contact.a == 0.43);
   CHECK(m.model.contact.c == 0.1);
@@ -70,6 +71,7 @@ TEST_CASE("files merge in order and --set overrides", "[io]") {
   CHECK(one.model.soil.n == m.model.soil.n);
   CHECK(one.model.wheel.radius == m.model.wheel.radius);
   CHECK(one.model.effects.bulldozing == m.model.effects.bulldozing);
+  CHECK(one.model.effects.rate == m.model.effects.rate);
   CHECK(one.model.soil.friction_angle == Approx(m.model.soil.friction_angle).epsilon(1e-15));
 }
 

@@ -176,3 +176,12 @@ def test_diagnose_options(dry, tmp_path):
         terra.diagnose(dry, data_text=text, sigma={"pull": 1.0})
     with pytest.raises(ValueError, match="min_gain"):
         terra.diagnose(dry, data_text=text, min_gain=2.0)
+    # the rate effect's speed: skipped without one, evaluated with speed=...; synth writes speed_m_s
+    assert any(x.startswith("rate:") for x in j["skipped"])
+    v = terra.diagnose(dry, data_text=text, fit=["k_phi"], max_steps=1, speed=2.0)
+    assert not any(x.startswith("rate:") for x in v["skipped"]) and any(c["name"] == "rate" for c in v["candidates"])
+    with pytest.raises(ValueError, match="speed"):
+        terra.diagnose(dry, data_text=text, speed=-1.0)
+    fast = terra.synth(truth, loads=[3000], slips=[0.1, 0.3], speeds=[0.5, 2.0], noise=0.0)
+    lines = [x for x in fast.splitlines() if not x.startswith("#")]
+    assert lines[0].split(",")[2] == "speed_m_s" and [x.split(",")[2] for x in lines[1:]] == ["0.5"] * 2 + ["2"] * 2

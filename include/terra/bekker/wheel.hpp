@@ -56,10 +56,11 @@ auto at_slip(const Model<S>& m, const S& slip) -> SlipPoint<S> {
   p.radius = m.wheel.equivalent_radius() + m.effects.tread_radius;
   p.width = m.wheel.width;
   p.n = m.soil.n + m.effects.slip_sinkage * slip;
-  p.k_p = pressure_coefficient(m.soil, p.n, p.width);
+  const S rate = 1.0 + m.effects.rate * (m.speed / rate_reference_speed);  // k(v) = k (1 + k_v v / v_ref)
+  p.k_p = pressure_coefficient(m.soil, p.n, p.width) * rate;
   p.k_r = p.k_p * exp(p.n * log(p.radius));
-  p.cohesion = m.soil.cohesion;
-  p.tan_phi = tan(m.soil.friction_angle);
+  p.cohesion = m.soil.cohesion * rate;
+  p.tan_phi = tan(m.soil.friction_angle) * rate;
   p.inv_K = 1.0 / (m.soil.shear_modulus * (1.0 + m.effects.slip_shear_modulus * slip));  // K(i) = K (1 + k_K i)
   p.peak = m.contact.a + (m.contact.b + m.effects.stress_peak_shift) * slip;
   p.exit = m.contact.c + m.effects.exit_rebound;

@@ -56,11 +56,15 @@ struct Effects {
   T bulldozing = T(0.0);         ///< k_b, N/m³: R_b = k_b b z0², subtracted from DP
   T tread_radius = T(0.0);       ///< Δr, m: stresses act at r + Δr
   T slip_shear_modulus = T(0.0); ///< k_K: Janosi's K(i) = K (1 + k_K i)
+  T rate = T(0.0);               ///< k_v: k_p(v) = k_p (1 + k_v v / v_ref), c and tan φ likewise (v_ref = 1 m/s)
 };
+
+/// The rate effect's reference speed v_ref (m/s): k_v is the relative rise of the moduli per v_ref.
+inline constexpr double rate_reference_speed = 1.0;
 
 /// Names of the effects, in the order of MODEL.md §7 (the diagnose workflow prints these).
 inline constexpr const char* effect_names[] = {"slip_sinkage", "stress_peak_shift", "exit_rebound", "bulldozing",
-                                               "tread_radius", "slip_shear_modulus"};
+                                               "tread_radius", "slip_shear_modulus", "rate"};
 
 /// Soil, wheel, contact rule and effects: everything but the operating point.
 template <class T = double>
@@ -69,6 +73,7 @@ struct Model {
   Wheel<T> wheel{};
   Contact<T> contact{};
   Effects<T> effects{};
+  double speed = 0.0;  ///< v, m/s: the forward speed the rate effect reads (0: quasi-static; never fitted)
 };
 
 /// The state of a wheel at an operating point (MODEL.md §6): every output of a solve.
@@ -117,6 +122,8 @@ constexpr auto cast_model(const Model<U>& m) -> Model<T> {
   r.effects.bulldozing = T(value_of(m.effects.bulldozing));
   r.effects.tread_radius = T(value_of(m.effects.tread_radius));
   r.effects.slip_shear_modulus = T(value_of(m.effects.slip_shear_modulus));
+  r.effects.rate = T(value_of(m.effects.rate));
+  r.speed = m.speed;
   return r;
 }
 
