@@ -1,6 +1,6 @@
 // Fuzz target: measured single-wheel data (MODEL.md §8 CSV) through terra::diagnose::parse_dataset,
 // the reader behind `terra diagnose --data`. An accepted dataset holds finite numbers within the
-// rules the reader states (-1 < slip < 1, load > 0, sinkage >= 0, sigma > 0), at least one
+// rules the reader states (-1 < slip < 1, load > 0, sinkage >= 0, sigma > 0, speed >= 0), at least one
 // measured cell per row.
 #include <cstddef>
 #include <cstdint>
@@ -31,6 +31,8 @@ void check(const dg::Dataset& d) {
     }
     fz::require(any, "a row that measures nothing");
     fz::require(!r.has[2] || r.value[2] >= 0.0, "sinkage_m >= 0");
+    fz::require_finite(r.speed, "speed_m_s");
+    fz::require(r.speed >= 0.0, "speed_m_s >= 0");
   }
   fz::require(d.cells() > 0 && !d.loads().empty(), "cells and loads of a non-empty dataset");
 }

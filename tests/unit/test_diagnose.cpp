@@ -175,7 +175,7 @@ TEST_CASE("diagnose: noiseless data name each effect and recover its parameter",
   }
 }
 
-TEST_CASE("diagnose: a hidden rate effect in data at several speeds is named; without speed it is skipped",
+TEST_CASE("diagnose: a hidden rate effect in data at several speeds is named, and without speed it is skipped",
           "[diagnose][rate]") {
   const Model<double> base = test::default_model();
   Model<double> truth = base;

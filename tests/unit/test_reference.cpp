@@ -77,6 +77,30 @@ TEST_CASE("fast solve agrees with the reference Brent solve", "[reference][prope
   }
 }
 
+TEST_CASE("with the rate effect on, the fast path agrees with the reference integrals", "[reference][rate]") {
+  // the reference path applies k(v) = k (1 + k_v v / v_ref) in its own pressure and shear (MODEL.md §7)
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int tested = 0;
+  while (tested < 300) {
+    test::Case c = test::random_case(rng);
+    c.model.effects.rate = 3.0 * u(rng) - 0.2;
+    c.model.speed = 3.0 * u(rng);
+    if (check_model(c.model) || check_operating_point(c.model, 1.0, c.slip)) continue;
+    const bekker::SlipPoint<double> sp = bekker::at_slip(c.model, c.slip);
+    const WheelState<double> ref = reference::state_at(c.model, c.theta1, c.slip, 1.0);
+    const double W = ref.load_check;
+    if (!(W > 0.0)) continue;
+    ++tested;
+    const WheelState<double> fast = bekker::state_at(sp, c.theta1, 1.0);
+    INFO("soil " << c.soil << " slip " << c.slip << " theta1 " << c.theta1 << " k_v " << c.model.effects.rate
+                 << " v " << c.model.speed);
+    REQUIRE(std::abs(fast.load_check - W) <= 1e-6 * W);
+    REQUIRE(std::abs(fast.drawbar_pull - ref.drawbar_pull) <= 1e-6 * (W + std::abs(ref.drawbar_pull)));
+    REQUIRE(std::abs(fast.torque - ref.torque) <= 1e-6 * (W * sp.radius + std::abs(ref.torque)));
+  }
+}
+
 TEST_CASE("the reference path reports a buried wheel", "[reference]") {
   const Model<double> m = test::default_model();
   REQUIRE_THROWS_AS(reference::solve(m, 1e7, 0.2), terra::error);
