@@ -8,6 +8,9 @@ name them. Asserts, over all seeds:
   - no §7 effect named in >= 98 % of the effect-free cases (false alarms <= 2 %; a base-parameter
     refit, e.g. of a K put off on purpose, is not a false alarm),
   - where an effect is named, held-out normalised RMSE after <= half of before (every case).
+With fewer than 20 seeds (the sanitizer run's 3) the two rates are a sub-sample: each fails only
+where it is significantly worse than its goal (one-sided exact binomial test, 5 %); the held-out
+check stays per case.
 The cases include 6-point single-load sets at 3 % noise with and without sigma columns, a base
 parameter off and not refitted (K 2x), and two effects at once.
 The time of each diagnosis is reported, not asserted (speed is shown by the benchmark
@@ -17,6 +20,7 @@ shrinks (all channels, two loads, the same noise), writes the curve and adds its
 Usage: study.py TERRA [--seeds N] [--jobs N] [--cases K,...] [--report FILE.md] [--csv FILE.csv] [--power FILE.png]
 """
 import argparse
+import math
 import concurrent.futures
 import csv
 import json
@@ -84,6 +88,14 @@ def run(cmd):
     if r.returncode != 0:
         sys.exit(f"FAILED ({r.returncode}): {' '.join(cmd)}\n{r.stderr}")
     return r.stdout
+
+
+FULL_SEEDS = 20   # the study's size; fewer seeds are a sub-sample, judged by a binomial test
+
+
+def binomial_cdf(k, n, p):
+    """P(X <= k) for X ~ Binomial(n, p); 0 for k < 0."""
+    return sum(math.comb(n, i) * p ** i * (1.0 - p) ** (n - i) for i in range(k + 1)) if k >= 0 else 0.0
 
 
 def main():
@@ -167,10 +179,23 @@ def main():
             w.writeheader()
             w.writerows(rows)
     failed = []
-    if named < 0.95:
-        failed.append("named < 95 %")
-    if false_alarm > 0.02:
-        failed.append("false alarms > 2 %")
+    if a.seeds >= FULL_SEEDS:
+        if named < 0.95:
+            failed.append("named < 95 %")
+        if false_alarm > 0.02:
+            failed.append("false alarms > 2 %")
+    else:
+        # A sub-sample (the sanitizer run's few seeds): a rate fails only where it is significantly
+        # worse than its goal, by a one-sided exact binomial test at 5 %.
+        hits, misses = round(named * len(eff)), round(false_alarm * len(clean))
+        p_named = binomial_cdf(hits, len(eff), 0.95)                 # P(X <= hits | 95 % met)
+        p_false = 1.0 - binomial_cdf(misses - 1, len(clean), 0.02)   # P(X >= misses | 2 % met)
+        print(f"{a.seeds} seeds (< {FULL_SEEDS}): named {hits}/{len(eff)}, P = {p_named:.3g} under the 95 % goal; "
+              f"false alarms {misses}/{len(clean)}, P = {p_false:.3g} under the 2 % goal (each must be >= 0.05)")
+        if p_named < 0.05:
+            failed.append("named significantly below 95 %")
+        if p_false < 0.05:
+            failed.append("false alarms significantly above 2 %")
     if worst_shrink > 0.5:
         failed.append("held-out RMSE not halved")
     if a.power:
