@@ -67,6 +67,23 @@ auto correlation(const std::vector<double>& a, const std::vector<double>& b) -> 
   return (saa > 0.0 && sbb > 0.0) ? sab / std::sqrt(saa * sbb) : 0.0;
 }
 
+// f(0) ... f(count - 1) on up to `workers` threads, each index once (f must not throw).
+template <class F>
+void for_each_parallel(std::size_t count, unsigned workers, F&& f) {
+  const std::size_t n = std::min<std::size_t>(workers, count);
+  if (n <= 1) {
+    for (std::size_t i = 0; i < count; ++i) f(i);
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i = next++; i < count; i = next++) f(i);
+  };
+  std::vector<std::thread> threads;
+  for (std::size_t t = 0; t < n; ++t) threads.emplace_back(work);
+  for (std::thread& t : threads) t.join();
+}
+
 auto aicc(double rss, std::size_t cells, std::size_t k) -> double {
   const auto m = static_cast<double>(cells);
   const auto p = static_cast<double>(k + 1);  // the parameters and the residual variance
@@ -598,24 +615,13 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
       found[i] = std::move(c);
     };
     const unsigned hw = o.threads > 0 ? static_cast<unsigned>(o.threads) : std::max(1u, std::thread::hardware_concurrency());
-    const std::size_t workers = std::min<std::size_t>(hw, pool.size());
-    std::atomic<std::size_t> next{0};
-    auto work = [&] {
-      for (std::size_t i = next++; i < pool.size(); i = next++) {
-        try {
-          evaluate(i);
-        } catch (...) {
-          failed[i] = std::current_exception();
-        }
+    for_each_parallel(pool.size(), hw, [&](std::size_t i) {
+      try {
+        evaluate(i);
+      } catch (...) {
+        failed[i] = std::current_exception();
       }
-    };
-    if (workers <= 1) {
-      work();
-    } else {
-      std::vector<std::thread> threads;
-      for (std::size_t t = 0; t < workers; ++t) threads.emplace_back(work);
-      for (std::thread& t : threads) t.join();
-    }
+    });
     for (std::size_t i = 0; i < pool.size(); ++i) {
       if (failed[i]) std::rethrow_exception(failed[i]);
       if (found[i]) st.candidates.push_back(std::move(*found[i]));
@@ -635,29 +641,18 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
       c.significant = c.identifiable && c.p_value < st.p_threshold;
       if (c.significant) to_check.push_back(i);
     }
-    next = 0;
     std::vector<std::exception_ptr> cv_failed(to_check.size());
-    auto cross = [&] {
-      for (std::size_t k = next++; k < to_check.size(); k = next++) {
-        try {
-          Candidate& c = st.candidates[to_check[k]];
-          const Scales& w = c.scored.noise.scales;
-          cross_validate_scored(c.scored, d, folds, o.fit_options);
-          c.scored.holdout_rmse = normalised_rmse(c.scored.holdout_cells, d, w);
-          c.gain = 1.0 - c.scored.holdout_rmse / c.holdout_current;
-        } catch (...) {
-          cv_failed[k] = std::current_exception();
-        }
+    for_each_parallel(to_check.size(), hw, [&](std::size_t k) {
+      try {
+        Candidate& c = st.candidates[to_check[k]];
+        const Scales& w = c.scored.noise.scales;
+        cross_validate_scored(c.scored, d, folds, o.fit_options);
+        c.scored.holdout_rmse = normalised_rmse(c.scored.holdout_cells, d, w);
+        c.gain = 1.0 - c.scored.holdout_rmse / c.holdout_current;
+      } catch (...) {
+        cv_failed[k] = std::current_exception();
       }
-    };
-    const std::size_t cv_workers = std::min<std::size_t>(hw, to_check.size());
-    if (cv_workers <= 1) {
-      cross();
-    } else {
-      std::vector<std::thread> threads;
-      for (std::size_t t = 0; t < cv_workers; ++t) threads.emplace_back(cross);
-      for (std::thread& t : threads) t.join();
-    }
+    });
     for (const std::exception_ptr& e : cv_failed)
       if (e) std::rethrow_exception(e);
     for (Candidate& c : st.candidates) c.practical = c.gain >= o.min_gain;
