@@ -30,7 +30,7 @@ extern "C" {
 #define TERRA_API
 #endif
 
-#define TERRA_API_VERSION 1
+#define TERRA_API_VERSION 2 /* 2: terra_effects carries every effect, terra_params the speed */
 #define TERRA_MESSAGE_SIZE 512 /* a buffer this size holds any message */
 
 typedef enum terra_status {
@@ -71,6 +71,9 @@ typedef struct terra_contact {
 /* MODEL.md §7; zero means off. */
 typedef struct terra_effects {
   double slip_sinkage, stress_peak_shift, exit_rebound, bulldozing, tread_radius;
+  double slip_shear_modulus; /* k_K: K(i) = K (1 + k_K i) */
+  double rate;               /* k_v: moduli times 1 + k_v v / (1 m/s), v = speed_m_s */
+  double lug_thrust;         /* k_g: the lugs' passive thrust (needs lug_height > 0) */
 } terra_effects;
 
 typedef struct terra_params {
@@ -78,6 +81,7 @@ typedef struct terra_params {
   terra_wheel wheel;
   terra_contact contact;
   terra_effects effects;
+  double speed_m_s;          /* forward speed v, m/s, that the rate effect reads (0: quasi-static) */
 } terra_params;
 
 /* Every output of a solve (MODEL.md §6), named like the CLI's JSON keys without units. */

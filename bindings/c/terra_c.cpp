@@ -75,6 +75,10 @@ auto to_model(const terra_params& p) -> terra::Model<double> {
   m.effects.exit_rebound = p.effects.exit_rebound;
   m.effects.bulldozing = p.effects.bulldozing;
   m.effects.tread_radius = p.effects.tread_radius;
+  m.effects.slip_shear_modulus = p.effects.slip_shear_modulus;
+  m.effects.rate = p.effects.rate;
+  m.effects.lug_thrust = p.effects.lug_thrust;
+  m.speed = p.speed_m_s;
   return m;
 }
 
@@ -102,6 +106,10 @@ auto to_params(const terra::Model<double>& m) -> terra_params {
   p.effects.exit_rebound = m.effects.exit_rebound;
   p.effects.bulldozing = m.effects.bulldozing;
   p.effects.tread_radius = m.effects.tread_radius;
+  p.effects.slip_shear_modulus = m.effects.slip_shear_modulus;
+  p.effects.rate = m.effects.rate;
+  p.effects.lug_thrust = m.effects.lug_thrust;
+  p.speed_m_s = m.speed;
   return p;
 }
 

@@ -76,6 +76,10 @@ inline auto check_model(const Model<double>& m) noexcept -> std::optional<Violat
   if (!finite(e.slip_shear_modulus))
     return Violation{"effects.slip_shear_modulus", e.slip_shear_modulus, "must be finite"};
   if (!finite(e.rate)) return Violation{"effects.rate", e.rate, "must be finite"};
+  if (!(finite(e.lug_thrust) && e.lug_thrust >= 0.0))
+    return Violation{"effects.lug_thrust", e.lug_thrust, "must be >= 0 (the lug faces' share of the contact area)"};
+  if (e.lug_thrust > 0.0 && !(w.lug_height > 0.0))
+    return Violation{"effects.lug_thrust", e.lug_thrust, "must be 0 on a wheel without lugs (wheel.tread.lug_height 0)"};
   if (!(finite(m.speed) && m.speed >= 0.0)) return Violation{"speed_m_s", m.speed, "must be >= 0 (m/s)"};
   if (!(1.0 + e.rate * m.speed / rate_reference_speed > 0.0))
     return Violation{"1 + effects.rate * speed_m_s", 1.0 + e.rate * m.speed / rate_reference_speed,

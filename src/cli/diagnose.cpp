@@ -564,7 +564,7 @@ void run_synth(const SynthCli& o) {
     const auto p = find_parameter(name);
     if (eq == std::string::npos || !p || !info(*p).effect)
       raise_field("--effect", e, "must be NAME=VALUE with NAME one of slip_sinkage, stress_peak_shift, exit_rebound, "
-                                 "bulldozing, tread_radius, slip_shear_modulus, rate");
+                                 "bulldozing, tread_radius, slip_shear_modulus, rate, lug_thrust");
     mo.overrides.push_back(fmt::format("effects.{}", e));
   }
   const io::ModelSpec spec = load(mo);

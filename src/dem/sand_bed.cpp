@@ -158,13 +158,32 @@ auto sand_surface_height(const ParticleStore& p, const SandBedSettings& s) -> do
 auto bed_key(const SandBedSettings& s, std::uint64_t seed) -> std::string {
   // every field that changes the bed (threads do not: the engine's forces are the same for any)
   return fmt::format(
-      "terra sand bed v1; seed {}; R {} spread {} rho {} E {} nu {} e {} mus {} mur {}; wall E {} nu {} rho {} e {} mus {} "
+      "terra sand bed v2; seed {}; R {} spread {} rho {} E {} nu {} e {} mus {} mur {}; wall E {} nu {} rho {} e {} mus {} "
       "mur {}; bin {} x {} x {} phi {}; rayleigh {} energy {}",
       seed, s.radius, s.radius_spread, s.density, s.youngs_modulus, s.poisson, s.restitution, s.static_friction,
       s.rolling_friction, s.wall_youngs_modulus, s.wall_poisson, s.wall_density, s.wall_restitution,
       s.wall_static_friction, s.wall_rolling_friction, s.length, s.width, s.depth, s.bulk_fraction, s.rayleigh_fraction,
       s.settle_energy_ratio);
 }
+
+namespace {
+// The column the bed is filled into: solid fraction 0.3 over the whole bin.
+auto fill_column(const SandBedSettings& s, std::size_t count) -> BoxRegion {
+  const double column = static_cast<double>(count) * mean_volume(s) / (0.3 * s.length * s.width);
+  return BoxRegion{{0.0, -0.5 * s.width, 0.0}, {s.length, 0.5 * s.width, column}};
+}
+
+void write_key(const std::string& path, const std::string& key) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream k(tmp, std::ios::trunc);
+    k << key << '\n';
+    k.flush();
+    if (!k) raise(errc::io, fmt::format("{}: cannot write", tmp));
+  }
+  std::filesystem::rename(tmp, path);
+}
+}  // namespace
 
 auto settle_bed(const SandBedSettings& s, std::uint64_t seed, const std::string& checkpoint_path,
                 const BedProgress& progress) -> SettledBed {
@@ -188,37 +207,55 @@ auto settle_bed(const SandBedSettings& s, std::uint64_t seed, const std::string&
       return out;
     }
   }
-  // Fill: random sequential addition at solid fraction 0.3 in a column over the whole bin.
-  const double column = static_cast<double>(count) * mean_volume(s) / (0.3 * s.length * s.width);
-  const BoxRegion box{{0.0, -0.5 * s.width, 0.0}, {s.length, 0.5 * s.width, column}};
-  const std::vector<FillSphere> fill = fill_box(box, count, s.radius, s.radius_spread, seed);
-  for (std::size_t k = 0; k < fill.size(); ++k) e.add_sphere(static_cast<std::uint32_t>(k), fill[k].x, fill[k].radius, sand_material);
-  if (progress) progress("fill", 0.0);
+  // An interrupted settling resumes from its last partial checkpoint (same key). The partial
+  // checkpoints are taken at fixed simulated times, so a resumed bed equals an uninterrupted one
+  // bit for bit (a checkpoint re-neighbours the engine; the loaded one continues alike).
+  const std::string partial = checkpoint_path + ".partial";
+  const std::string partial_key = partial + ".key";
+  bool resumed = false;
+  {
+    std::ifstream k(partial_key);
+    std::string line;
+    if (k && std::getline(k, line) && line == key && std::filesystem::exists(partial)) {
+      e.load_checkpoint(partial);
+      resumed = true;
+      out.resumed_at_s = e.time();
+    }
+  }
+  const BoxRegion box = fill_column(s, count);
+  if (!resumed) {
+    // Fill: random sequential addition at solid fraction 0.3 in a column over the whole bin.
+    const std::vector<FillSphere> fill = fill_box(box, count, s.radius, s.radius_spread, seed);
+    for (std::size_t k = 0; k < fill.size(); ++k)
+      e.add_sphere(static_cast<std::uint32_t>(k), fill[k].x, fill[k].radius, sand_material);
+    if (progress) progress("fill", 0.0);
+  }
   const double dt = rayleigh_step(e.particles(), e.materials(), s.rayleigh_fraction);
   const double m_mean = s.density * mean_volume(s);
   const double ke_limit = s.settle_energy_ratio * m_mean * gravity * s.radius * static_cast<double>(count);
   const double t_fall = std::sqrt(2.0 * box.hi.z / gravity);
   const auto check_every = static_cast<std::uint64_t>(std::max(1.0, std::round(2e-3 / dt)));
+  const auto checks_per_partial = static_cast<std::uint64_t>(std::llround(partial_checkpoint_interval_s / 2e-3));
+  if (!resumed) {  // a stale partial (other settings) goes before its key is replaced
+    std::filesystem::remove(partial);
+    write_key(partial_key, key);
+  }
   e.prepare();
-  for (;;) {
+  for (std::uint64_t round = resumed ? std::llround(e.time() / (static_cast<double>(check_every) * dt)) : 0;;) {
     for (std::uint64_t k = 0; k < check_every; ++k) e.step(dt);
+    ++round;
     if (progress) progress("settle", e.time());
     if (e.time() >= t_fall && e.kinetic_energy() < ke_limit) break;
     if (e.time() > s.max_settle_time)
       raise(errc::no_convergence,
             fmt::format("sand bed: not at rest by max settle time = {} s (kinetic energy {:.3g} J, criterion {:.3g} J)",
                         s.max_settle_time, e.kinetic_energy(), ke_limit));
+    if (round % checks_per_partial == 0) e.save_checkpoint(partial);
   }
   e.save_checkpoint(checkpoint_path);
-  {
-    const std::string tmp = key_path + ".tmp";
-    {
-      std::ofstream k(tmp, std::ios::trunc);
-      k << key << '\n';
-      if (!k) raise(errc::io, fmt::format("{}: cannot write", tmp));
-    }
-    std::filesystem::rename(tmp, key_path);
-  }
+  write_key(key_path, key);
+  std::filesystem::remove(partial);
+  std::filesystem::remove(partial_key);
   out.surface_z_m = sand_surface_height(e.particles(), s);
   out.time_step_s = dt;
   out.settle_time_s = e.time();

@@ -93,7 +93,11 @@ struct SettledBed {
   double settle_time_s = 0.0;    ///< simulated
   double wall_seconds = 0.0;
   bool from_cache = false;       ///< an existing checkpoint of the same settings and seed was used
+  double resumed_at_s = 0.0;     ///< > 0: an interrupted settling resumed from its partial checkpoint at this time
 };
+
+/// Simulated time between the partial checkpoints of a settling (checkpoint_path + ".partial").
+inline constexpr double partial_checkpoint_interval_s = 0.05;
 
 /// Progress: a stage name and the simulated time.
 using BedProgress = std::function<void(std::string_view stage, double time_s)>;
@@ -101,7 +105,10 @@ using BedProgress = std::function<void(std::string_view stage, double time_s)>;
 /// The settled bed of (settings, seed) at checkpoint_path: reused when the file exists and its
 /// key file (checkpoint_path + ".key") names the same settings and seed, else filled (fill_box:
 /// random sequential addition at solid fraction 0.3 in a column over the bin), settled until the kinetic-energy
-/// criterion holds, and written atomically (the checkpoint, then the key). Throws
+/// criterion holds, and written atomically (the checkpoint, then the key). Every
+/// partial_checkpoint_interval_s of simulated time the state goes to checkpoint_path + ".partial"
+/// (its key beside it); a call that finds one of the same key resumes from it, and the bed it ends
+/// with is the uninterrupted one bit for bit. Throws
 /// terra::error(no_convergence) when the bed is not at rest by max_settle_time.
 auto settle_bed(const SandBedSettings& s, std::uint64_t seed, const std::string& checkpoint_path,
                 const BedProgress& progress = {}) -> SettledBed;

@@ -33,6 +33,7 @@ auto typical_scale(Param p, const Model<double>& m, const Dataset& d) -> double 
     case Param::tread_radius: return 0.05 * m.wheel.equivalent_radius();
     case Param::slip_shear_modulus: return 1.0;
     case Param::rate: return 1.0;
+    case Param::lug_thrust: return 0.2;
     case Param::bulldozing: {
       // k_b such that R_b = k_b b z0^2 is a tenth of the load at the model's mean sinkage
       const auto states = predict(m, d, all_rows(d));
@@ -570,6 +571,10 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
         // MODEL.md §7: at one speed of zero the rate factor is 1; without a speed k_v has no data
         why[i] = "rate: the data hold no speed (no speed_m_s column, no --speed), so a rate effect cannot be told "
                  "from the moduli";
+        return;
+      }
+      if (e == Param::lug_thrust && !(mc.wheel.lug_height > 0.0)) {
+        why[i] = "lug_thrust: the wheel has no lugs (wheel.tread.lug_height 0)";
         return;
       }
       std::vector<FitParam> params = current->params;

@@ -34,6 +34,7 @@ enum class Param : int {
   tread_radius,
   slip_shear_modulus,
   rate,
+  lug_thrust,
 };
 
 /// What a fit needs to know about a parameter. Values are in the user's unit (the model file's):
@@ -73,6 +74,7 @@ inline constexpr std::array parameters{
     ParamInfo{Param::slip_shear_modulus, "slip_shear_modulus", "effects.slip_shear_modulus", "-", 1.0, -1.0, 20.0,
               true},
     ParamInfo{Param::rate, "rate", "effects.rate", "-", 1.0, -0.9, 50.0, true},
+    ParamInfo{Param::lug_thrust, "lug_thrust", "effects.lug_thrust", "-", 1.0, 0.0, 5.0, true},
 };
 
 inline constexpr auto info(Param p) -> const ParamInfo& {
@@ -84,7 +86,7 @@ inline constexpr auto info(Param p) -> const ParamInfo& {
 /// The effect candidates, in the order of MODEL.md §7.
 inline constexpr std::array candidates{Param::slip_sinkage, Param::stress_peak_shift, Param::exit_rebound,
                                        Param::bulldozing,   Param::tread_radius,      Param::slip_shear_modulus,
-                                       Param::rate};
+                                       Param::rate,         Param::lug_thrust};
 
 /// Look a parameter up by its name ("k_phi") or model-file key ("soil.k_phi").
 inline auto find_parameter(std::string_view name) -> std::optional<Param> {
@@ -116,6 +118,7 @@ constexpr auto field(Model<T>& m, Param p) -> T& {
     case Param::tread_radius: return m.effects.tread_radius;
     case Param::slip_shear_modulus: return m.effects.slip_shear_modulus;
     case Param::rate: return m.effects.rate;
+    case Param::lug_thrust: return m.effects.lug_thrust;
   }
   return m.soil.n;  // unreachable
 }

@@ -44,7 +44,7 @@ constexpr std::array contact_keys{KeySpec{"name", Kind::string}, KeySpec{"source
 constexpr std::array effect_keys{KeySpec{"slip_sinkage", Kind::number}, KeySpec{"stress_peak_shift", Kind::number},
                                  KeySpec{"exit_rebound", Kind::number}, KeySpec{"bulldozing", Kind::number},
                                  KeySpec{"tread_radius", Kind::number}, KeySpec{"slip_shear_modulus", Kind::number},
-                                 KeySpec{"rate", Kind::number}};
+                                 KeySpec{"rate", Kind::number}, KeySpec{"lug_thrust", Kind::number}};
 
 struct Value {
   std::variant<double, long long, std::string> v;
@@ -266,6 +266,7 @@ auto build(const Flat& f, const std::vector<std::string>& files) -> ModelSpec {
   m.effects.tread_radius = number(f, "effects.tread_radius", 0.0);
   m.effects.slip_shear_modulus = number(f, "effects.slip_shear_modulus", 0.0);
   m.effects.rate = number(f, "effects.rate", 0.0);
+  m.effects.lug_thrust = number(f, "effects.lug_thrust", 0.0);
   for (const KeySpec& k : effect_keys) {
     const std::string sd = fmt::format("effects.{}_sd", k.key);
     if (f.count(sd) == 0) continue;
@@ -414,9 +415,9 @@ auto to_toml(const ModelSpec& spec) -> std::string {
   if (!i.contact_name.empty()) s += fmt::format("name = {}\n", (str(i.contact_name)));
   s += fmt::format("a = {}\nb = {}\nc = {}\n", m.contact.a, m.contact.b, m.contact.c);
   s += fmt::format("\n[effects]\nslip_sinkage = {}\nstress_peak_shift = {}\nexit_rebound = {}\nbulldozing = {}\n"
-                   "tread_radius = {}\nslip_shear_modulus = {}\nrate = {}\n",
+                   "tread_radius = {}\nslip_shear_modulus = {}\nrate = {}\nlug_thrust = {}\n",
                    m.effects.slip_sinkage, m.effects.stress_peak_shift, m.effects.exit_rebound, m.effects.bulldozing,
-                   m.effects.tread_radius, m.effects.slip_shear_modulus, m.effects.rate);
+                   m.effects.tread_radius, m.effects.slip_shear_modulus, m.effects.rate, m.effects.lug_thrust);
   for (const KeySpec& k : effect_keys) {
     const auto it = i.standard_error.find(fmt::format("effects.{}", k.key));
     if (it != i.standard_error.end()) s += fmt::format("{}_sd = {}\n", k.key, it->second);

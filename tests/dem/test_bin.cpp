@@ -27,6 +27,41 @@ auto temp_path(const std::string& name) -> std::string {
 }
 }  // namespace
 
+TEST_CASE("bin: an interrupted settling resumes from its partial checkpoint and ends with the same bed", "[dem][bin]") {
+  dem::SandBedSettings s = dem::SandBedSettings::smoke();
+  s.length *= 0.5;  // a smaller bed: the test settles it twice
+  const std::string a = temp_path("whole.ckpt"), b = temp_path("resumed.ckpt");
+  for (const std::string& f : {a, b})
+    for (const char* x : {"", ".key", ".partial", ".partial.key"}) std::filesystem::remove(f + x);
+  const dem::SettledBed whole = dem::settle_bed(s, 3, a);
+  CHECK_FALSE(std::filesystem::exists(a + ".partial"));  // removed once the bed is settled
+  REQUIRE(whole.settle_time_s > 2.5 * dem::partial_checkpoint_interval_s);
+  // a run killed after two partial checkpoints (the callback throws as a kill stops it)
+  struct Killed {};
+  try {
+    (void)dem::settle_bed(s, 3, b, [&](std::string_view, double t) {
+      if (t > 2.2 * dem::partial_checkpoint_interval_s) throw Killed{};
+    });
+    FAIL("not interrupted");
+  } catch (const Killed&) {
+  }
+  REQUIRE(std::filesystem::exists(b + ".partial"));
+  CHECK_FALSE(std::filesystem::exists(b));
+  const dem::SettledBed resumed = dem::settle_bed(s, 3, b);
+  CHECK(resumed.resumed_at_s == Approx(2.0 * dem::partial_checkpoint_interval_s).margin(1e-3));
+  CHECK(resumed.settle_time_s == whole.settle_time_s);
+  CHECK(resumed.surface_z_m == whole.surface_z_m);
+  auto bytes = [](const std::string& f) {
+    std::ifstream in(f, std::ios::binary);
+    std::ostringstream o;
+    o << in.rdbuf();
+    return o.str();
+  };
+  CHECK(bytes(a) == bytes(b));  // the same bed bit for bit
+  for (const std::string& f : {a, b})
+    for (const char* x : {"", ".key", ".partial", ".partial.key"}) std::filesystem::remove(f + x);
+}
+
 TEST_CASE("bin: the smoke sand bed settles to its depth, and a second call reuses the checkpoint", "[dem][bin]") {
   const dem::SandBedSettings s = dem::SandBedSettings::smoke();
   const std::string path = temp_path("bed.ckpt");

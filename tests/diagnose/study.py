@@ -37,6 +37,8 @@ THREE_LOADS = ["--load", "2000,3500,5000", "--slip", "0.02:0.74:0.12"]   # 21 po
 SIX = ["--load", "3000", "--slip", "0:0.6:0.12"]                          # 6 points at one load (a typical paper)
 SIX_NS = SIX + ["--no-sigma"]                                             # ... and no sigma columns
 K_OFF = ["soil.shear_modulus=0.05"]                                       # K 2x off, not refitted
+LUGS = ["wheel.tread.lug_height=0.008", "wheel.tread.lug_count=60"]       # the slick given 8 mm lugs, 60 of them
+LUG_SYNTH = [x for s in LUGS for x in ("--set", s)]
 CASES = [
     ("slip_sinkage",      "slip_sinkage=0.08",       [], "", []),
     ("stress_peak_shift", "stress_peak_shift=0.05",  [], "", []),
@@ -80,6 +82,11 @@ CASES = [
     ("none", None, THREE_LOADS, "k_phi", []),
     ("none", None, SIX_NS, "k_phi", []),
     ("none", None, SIX, "k_phi", K_OFF),
+    # (appended, so that the cases above keep their seeds) the lugs' passive thrust, on a wheel
+    # with lugs (synthesised and diagnosed with them), and the same wheel without the effect
+    ("lug_thrust",        "lug_thrust=0.15",         LUG_SYNTH, "", LUGS),
+    ("lug_thrust",        "lug_thrust=0.15",         THREE_LOADS + LUG_SYNTH, "k_phi", LUGS),
+    ("none", None, LUG_SYNTH, "", LUGS),
 ]
 
 

@@ -21,7 +21,8 @@ void check_finite(const ModelSpec& spec) {
                          m.soil.friction_angle, m.soil.shear_modulus, m.soil.density, m.wheel.radius, m.wheel.width,
                          m.wheel.lug_height, m.wheel.equivalence_coefficient, m.contact.a, m.contact.b, m.contact.c,
                          m.effects.slip_sinkage, m.effects.stress_peak_shift, m.effects.exit_rebound,
-                         m.effects.bulldozing, m.effects.tread_radius})
+                         m.effects.bulldozing, m.effects.tread_radius, m.effects.slip_shear_modulus, m.effects.rate,
+                         m.effects.lug_thrust})
     fz::require_finite(v, "model field");
   for (const auto& [k, se] : spec.info.standard_error) fz::require_finite(se, k);
   fz::require(!terra::check_model(m).has_value(), "the model breaks a rule of terra/validate.hpp");
@@ -48,7 +49,9 @@ void check_round_trip(const ModelSpec& spec) {
       close(a.effects.slip_sinkage, b.effects.slip_sinkage) &&
       close(a.effects.stress_peak_shift, b.effects.stress_peak_shift) &&
       close(a.effects.exit_rebound, b.effects.exit_rebound) && close(a.effects.bulldozing, b.effects.bulldozing) &&
-      close(a.effects.tread_radius, b.effects.tread_radius) && spec.info.standard_error == back.info.standard_error &&
+      close(a.effects.tread_radius, b.effects.tread_radius) &&
+      close(a.effects.slip_shear_modulus, b.effects.slip_shear_modulus) && close(a.effects.rate, b.effects.rate) &&
+      close(a.effects.lug_thrust, b.effects.lug_thrust) && spec.info.standard_error == back.info.standard_error &&
       spec.info.soil_name == back.info.soil_name && spec.info.wheel_name == back.info.wheel_name &&
       spec.info.contact_name == back.info.contact_name && spec.info.soil_source == back.info.soil_source &&
       spec.info.wheel_source == back.info.wheel_source;

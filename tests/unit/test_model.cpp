@@ -8,6 +8,7 @@
 #include "terra/bekker/stress.hpp"
 #include "terra/bekker/tread.hpp"
 #include "terra/bekker/wheel.hpp"
+#include "terra/validate.hpp"
 
 using namespace terra;
 
@@ -79,6 +80,53 @@ TEST_CASE("contact angles, sinkage and the effects act as MODEL.md §1 and §7 s
   n_shift.soil.n += 0.2 * i;
   CHECK(bekker::state_at(bekker::at_slip(e, i), th, 1000.0).load_check ==
         Approx(bekker::state_at(bekker::at_slip(n_shift, i), th, 1000.0).load_check));
+}
+
+TEST_CASE("the lug thrust adds Rankine's passive pressure on the lug faces to H and r H to T, nothing to W",
+          "[model][lug_thrust]") {
+  Model<double> m = test::default_model();
+  m.soil.cohesion = 600.0;
+  m.soil.density = 1600.0;
+  m.wheel.lug_height = 0.012;
+  m.contact = {0.43, 0.32, 0.1};
+  const double th = 0.45;
+  for (const double i : {0.3, 0.0, -0.4}) {
+    INFO("slip " << i);
+    const bekker::SlipPoint<double> p0 = bekker::at_slip(m, i);
+    const WheelState<double> base = bekker::state_at(p0, th, 1000.0);
+    Model<double> e = m;
+    e.effects.lug_thrust = 0.25;
+    const WheelState<double> s = bekker::state_at(bekker::at_slip(e, i), th, 1000.0);
+    // by hand, MODEL.md §7: H_g = k_g b L sigma_g m(j_e), L = r (theta1 - theta2)
+    const double r = m.wheel.equivalent_radius(), b = m.wheel.width, phi = m.soil.friction_angle;
+    const double n_phi = std::pow(std::tan(pi / 4 + phi / 2), 2);
+    const double theta2 = -0.1 * th, z0 = r * (1 - std::cos(th));
+    const double sigma_g = 0.5 * 1600.0 * standard_gravity * n_phi * (z0 + 0.012) + 2 * 600.0 * std::sqrt(n_phi);
+    const double j = r * ((th - theta2) - (1 - i) * (std::sin(th) - std::sin(theta2)));
+    const double mob = (j >= 0 ? 1.0 : -1.0) * (1 - std::exp(-std::abs(j) / m.soil.shear_modulus));
+    const double hg = 0.25 * b * r * (th - theta2) * sigma_g * mob;
+    CHECK(s.thrust - base.thrust == Approx(hg).epsilon(1e-12));
+    CHECK(s.drawbar_pull - base.drawbar_pull == Approx(hg).epsilon(1e-12));
+    CHECK(s.torque - base.torque == Approx(r * hg).epsilon(1e-12));
+    CHECK(s.load_check == base.load_check);  // tangential at the rim: W and so theta1 unchanged
+    CHECK(s.sinkage == base.sinkage);
+    CHECK(s.resistance == base.resistance);
+    if (i > 0.0) CHECK(hg > 0.0);   // driving: the lugs push the soil back
+    if (i < -0.1) CHECK(hg < 0.0);  // skid: they hold the wheel back
+  }
+  // off: the state is the slick-rule state bit for bit
+  const bekker::SlipPoint<double> off = bekker::at_slip(m, 0.3);
+  CHECK(off.lug == 0.0);
+  CHECK(off.lug_gamma == 0.0);
+  // validation: >= 0, and only on a wheel with lugs
+  Model<double> bad = m;
+  bad.effects.lug_thrust = -0.1;
+  REQUIRE(check_model(bad));
+  CHECK(check_model(bad)->field == std::string("effects.lug_thrust"));
+  bad.effects.lug_thrust = 0.1;
+  bad.wheel.lug_height = 0.0;
+  REQUIRE(check_model(bad));
+  CHECK(std::string(check_model(bad)->rule).find("without lugs") != std::string::npos);
 }
 
 TEST_CASE("the rate effect scales k_p, c and tan(phi) by 1 + k_v v / v_ref, and is off at speed 0", "[model][rate]") {

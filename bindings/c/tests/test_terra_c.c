@@ -93,6 +93,35 @@ int main(int argc, char** argv) {
         s2.drawbar_pull, s.drawbar_pull);
   terra_model_free(m2);
 
+  /* every effect travels through the struct: the lugs' passive thrust on the same wheel given lugs
+     adds r H_g to the torque and H_g to DP, W (so theta1) unchanged (MODEL.md section 7) */
+  {
+    terra_params q = p;
+    q.wheel.lug_height = 0.008;
+    q.wheel.equivalence_coefficient = 0.0;
+    terra_model* plain = NULL;
+    terra_model* lugged = NULL;
+    CHECK(terra_model_from_params(&q, &plain, msg, sizeof msg) == TERRA_OK, "%s", msg);
+    q.effects.lug_thrust = 0.2;
+    CHECK(terra_model_from_params(&q, &lugged, msg, sizeof msg) == TERRA_OK, "%s", msg);
+    terra_params back;
+    CHECK(terra_model_params(lugged, &back) == TERRA_OK && back.effects.lug_thrust == 0.2, "lug_thrust %g",
+          back.effects.lug_thrust);
+    terra_state a, b;
+    CHECK(terra_solve(plain, 1000.0, 0.2, 0.0, &a, msg, sizeof msg) == TERRA_OK, "%s", msg);
+    CHECK(terra_solve(lugged, 1000.0, 0.2, 0.0, &b, msg, sizeof msg) == TERRA_OK, "%s", msg);
+    const double hg = b.drawbar_pull - a.drawbar_pull;
+    CHECK(hg > 0.0 && fabs((b.torque - a.torque) - 0.316 * hg) <= 1e-9 * b.torque && b.theta1 == a.theta1,
+          "H_g %g, dT %g, theta1 %g vs %g", hg, b.torque - a.torque, b.theta1, a.theta1);
+    terra_model_free(plain);
+    terra_model_free(lugged);
+    /* on a slick it is refused, naming the field */
+    q.wheel.lug_height = 0.0;
+    terra_model* slick = NULL;
+    st = terra_model_from_params(&q, &slick, msg, sizeof msg);
+    CHECK(st == TERRA_BAD_INPUT && slick == NULL && strstr(msg, "effects.lug_thrust"), "%s", msg);
+  }
+
   /* from TOML text, all tables in one text */
   const char* text =
       "[soil]\nn = 1.1\nk_c = 0.99e3\nk_phi = 1528.43e3\ncohesion = 1.04e3\nfriction_angle_deg = 28.0\n"

@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 
 #include "terra/bekker/stress.hpp"
 #include "terra/core/params.hpp"
@@ -42,13 +43,31 @@ struct SlipPoint {
   S peak{};          ///< a + (b + Δb) i: theta_m / theta1
   S exit{};          ///< c + Δc: −theta2 / theta1
   S bulldozing{};    ///< k_b b, N/m²: R_b = k_b b z0²
+  S lug{};           ///< k_g b, m: the lug thrust H_g = lug L σ_g m(j_e) (0: off)
+  S lug_gamma{};     ///< ½ γ N_φ, Pa/m: σ_g = lug_gamma (z0 + b_L) + lug_cohesion
+  S lug_cohesion{};  ///< 2 c √N_φ, Pa
+  S lug_height{};    ///< b_L, m
 };
+
+namespace detail {
+/// An effect whose parameter is exactly zero and carries no derivative: its terms can be skipped
+/// (a derivative scalar keeps them, so d/dk at k = 0 is exact).
+template <class S>
+constexpr auto effect_off(const S& k) -> bool {
+  if constexpr (std::is_arithmetic_v<S>) {
+    return k == 0.0;
+  } else {
+    return false;
+  }
+}
+}  // namespace detail
 
 /// Prepare a model at a slip (no validation: see terra/validate.hpp).
 template <class S>
 auto at_slip(const Model<S>& m, const S& slip) -> SlipPoint<S> {
   using std::exp;
   using std::log;
+  using std::sqrt;
   using std::tan;
   SlipPoint<S> p;
   p.slip = slip;
@@ -65,6 +84,15 @@ auto at_slip(const Model<S>& m, const S& slip) -> SlipPoint<S> {
   p.peak = m.contact.a + (m.contact.b + m.effects.stress_peak_shift) * slip;
   p.exit = m.contact.c + m.effects.exit_rebound;
   p.bulldozing = m.effects.bulldozing * p.width;
+  p.lug = m.effects.lug_thrust * p.width;
+  if (!detail::effect_off(p.lug)) {
+    // Rankine's passive pressure on a lug face, N_φ = tan²(π/4 + φ/2) (Rankine; Wong, Theory of Ground Vehicles, grouser thrust)
+    const S t = tan(pi / 4.0 + 0.5 * m.soil.friction_angle);
+    const S n_phi = t * t;
+    p.lug_gamma = 0.5 * m.soil.density * standard_gravity * n_phi;
+    p.lug_cohesion = 2.0 * p.cohesion * t;
+    p.lug_height = m.wheel.lug_height;
+  }
   return p;
 }
 
@@ -283,7 +311,24 @@ auto resultants(const SlipPoint<S>& p, const T& theta1) -> Resultants<T> {
   return out;
 }
 
-/// The wheel state from the resultants at theta1 (adds sinkage, bulldozing, DP, DP/W, η).
+/// The lugs' passive thrust at theta1 (MODEL.md §7, the lug_thrust effect): the lug faces, k_g of
+/// the contact arc's area b L (k_g ≈ b_L / pitch), carry Rankine's passive pressure at their mean
+/// depth, σ_g = ½ γ N_φ (z0 + b_L) + 2 c √N_φ, mobilised as Janosi's law at the exit's shear
+/// displacement j_e: H_g = k_g b L σ_g (1 − exp(−|j_e| / K)) sign(j_e), L = r (theta1 − theta2).
+/// Tangential at the rim: it adds r H_g to the torque and nothing to W (so theta1 is unchanged).
+template <class S, class T>
+auto lug_thrust(const SlipPoint<S>& p, const T& theta1, const T& theta2, const T& sinkage) -> T {
+  using std::exp;
+  using std::sin;
+  if (detail::effect_off(p.lug)) return T(0.0);
+  const T arc = theta1 - theta2;
+  const T j = p.radius * (arc - p.q * (sin(theta1) - sin(theta2)));  // Janosi displacement at the exit
+  const T mobilised = value_of(j) >= 0.0 ? T(1.0 - exp(-(j * p.inv_K))) : T(exp(j * p.inv_K) - 1.0);
+  const T sigma_g = p.lug_gamma * (sinkage + p.lug_height) + p.lug_cohesion;
+  return p.lug * p.radius * arc * sigma_g * mobilised;
+}
+
+/// The wheel state from the resultants at theta1 (adds sinkage, bulldozing, the lug thrust, DP, DP/W, η).
 template <class S, class T>
 auto assemble(const SlipPoint<S>& p, const T& theta1, const Resultants<T>& res, const T& load) -> WheelState<T> {
   using std::cos;
@@ -295,14 +340,15 @@ auto assemble(const SlipPoint<S>& p, const T& theta1, const Resultants<T>& res, 
   s.theta2 = 0.0 - p.exit * theta1;  // +0, not -0, when there is no rear region
   s.sinkage = p.radius * (1.0 - cos(theta1));
   const T bulldoze = p.bulldozing * s.sinkage * s.sinkage;  // R_b = k_b b z0²
-  s.thrust = res.thrust;
+  const T lugs = lug_thrust(p, theta1, s.theta2, s.sinkage);
+  s.thrust = res.thrust + lugs;
   s.resistance = res.resistance + bulldoze;
-  s.drawbar_pull = res.thrust - s.resistance;
-  s.torque = res.torque;
+  s.drawbar_pull = s.thrust - s.resistance;
+  s.torque = res.torque + p.radius * lugs;
   s.load_check = res.load;
   s.dp_over_w = s.drawbar_pull / load;
-  s.has_efficiency = value_of(p.slip) >= 0.0 && value_of(res.torque) > 0.0;
-  s.efficiency = s.has_efficiency ? T(s.drawbar_pull * p.q * p.radius / res.torque) : T(0.0);
+  s.has_efficiency = value_of(p.slip) >= 0.0 && value_of(s.torque) > 0.0;
+  s.efficiency = s.has_efficiency ? T(s.drawbar_pull * p.q * p.radius / s.torque) : T(0.0);
   return s;
 }
 

@@ -57,6 +57,7 @@ struct Effects {
   T tread_radius = T(0.0);       ///< Δr, m: stresses act at r + Δr
   T slip_shear_modulus = T(0.0); ///< k_K: Janosi's K(i) = K (1 + k_K i)
   T rate = T(0.0);               ///< k_v: k_p(v) = k_p (1 + k_v v / v_ref), c and tan φ likewise (v_ref = 1 m/s)
+  T lug_thrust = T(0.0);         ///< k_g: the lugs' passive thrust H_g = k_g b L σ_g m(j_e), T_g = r H_g (MODEL.md §7)
 };
 
 /// The rate effect's reference speed v_ref (m/s): k_v is the relative rise of the moduli per v_ref.
@@ -64,7 +65,8 @@ inline constexpr double rate_reference_speed = 1.0;
 
 /// Names of the effects, in the order of MODEL.md §7 (the diagnose workflow prints these).
 inline constexpr const char* effect_names[] = {"slip_sinkage", "stress_peak_shift", "exit_rebound", "bulldozing",
-                                               "tread_radius", "slip_shear_modulus", "rate"};
+                                               "tread_radius", "slip_shear_modulus", "rate",
+                                               "lug_thrust"};
 
 /// Soil, wheel, contact rule and effects: everything but the operating point.
 template <class T = double>
@@ -123,6 +125,7 @@ constexpr auto cast_model(const Model<U>& m) -> Model<T> {
   r.effects.tread_radius = T(value_of(m.effects.tread_radius));
   r.effects.slip_shear_modulus = T(value_of(m.effects.slip_shear_modulus));
   r.effects.rate = T(value_of(m.effects.rate));
+  r.effects.lug_thrust = T(value_of(m.effects.lug_thrust));
   r.speed = m.speed;
   return r;
 }
