@@ -135,6 +135,14 @@ auto curve(const Model<double>& m, double load, double lo, double hi, std::size_
   return s;
 }
 
+// The chosen set in words: every named effect, then each base refit the selection took.
+auto chosen_names(const Diagnosis& dg) -> std::string {
+  std::string s;
+  for (Param p : dg.effects()) s += (s.empty() ? "" : ", ") + std::string(info(p).name);
+  for (Param p : dg.refits()) s += (s.empty() ? "" : ", ") + std::string(info(p).name) + " refit";
+  return s.empty() ? "none" : s;
+}
+
 void write_plots(const Diagnosis& dg, const Dataset& d, const std::string& title, const std::string& path) {
   namespace fs = std::filesystem;
   const fs::path p(path);
@@ -149,7 +157,9 @@ void write_plots(const Diagnosis& dg, const Dataset& d, const std::string& title
     hi = std::max(hi, r.slip);
   }
   const std::vector<double> loads = d.loads();
-  const std::string effect = dg.effect_name();
+  const std::string effect = chosen_names(dg);
+  // the legend has room for one name; a longer set is in the title
+  const std::string added = effect.size() <= 18 ? "+ " + effect : "final model";
 
   plot::Figure fit;
   fit.title = title;
@@ -167,7 +177,7 @@ void write_plots(const Diagnosis& dg, const Dataset& d, const std::string& title
       const int colour = static_cast<int>(l);
       plot::Series meas{fmt::format("W {:g} N: measured", w), {}, {}, true};
       plot::Series rb{fmt::format("W {:g} N: base", w), {}, {}, true};
-      plot::Series ra{fmt::format("W {:g} N: + {}", w, effect), {}, {}, true};
+      plot::Series ra{fmt::format("W {:g} N: {}", w, added), {}, {}, true};
       meas.colour = colour;
       rb.colour = colour;
       ra.colour = colour + 4;
@@ -197,7 +207,7 @@ void write_plots(const Diagnosis& dg, const Dataset& d, const std::string& title
       pf.series.push_back(cb);
       if (!dg.chosen().empty()) {
         plot::Series ca = curve(after, w, lo, hi, c);
-        ca.label = fmt::format("W {:g} N: + {}", w, effect);
+        ca.label = fmt::format("W {:g} N: {}", w, added);
         ca.colour = colour;
         pf.series.push_back(ca);
       }
@@ -292,7 +302,7 @@ void run_diagnose(const DiagnoseCli& o) {
   if (!o.plot.empty()) {
     write_plots(dg, data,
                 fmt::format("{}: measured and model (missing effect: {})",
-                            std::filesystem::path(data_path).filename().string(), dg.effect_name()),
+                            std::filesystem::path(data_path).filename().string(), chosen_names(dg)),
                 o.plot);
   }
 

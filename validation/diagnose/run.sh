@@ -23,6 +23,6 @@ done | tee cmu_smooth_wheel_load_sensitivity.txt
 bin=../dem/bin/default
 for t in slick treaded; do
   "$terra" diagnose --data "$bin/${t}_data.csv" --model ../dem/bevameter/default_seed1.toml \
-    "../../models/wheels/205_55_R16_$t.toml" ../../models/contact/seed_paper.toml --fit k_phi --folds 3 \
+    "../../models/wheels/205_55_R16_$t.toml" ../../models/contact/seed_paper.toml --fit k_phi --folds 3 --speed 5 \
     | sed "s|against .*|against validation/dem/bin/default/${t}_data.csv|" > "dem_bin_${t}_report.txt"
 done

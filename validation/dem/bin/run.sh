@@ -49,6 +49,6 @@ cd "$out"
   --plot compare_plates1.png --csv compare_plates1.csv | tee compare_plates1.txt
 for t in slick treaded; do
   "$terra" diagnose --data ${t}_data.csv --model "$soil" "$models/wheels/205_55_R16_$t.toml" \
-    "$models/contact/seed_paper.toml" --fit k_phi --folds 3 --plot diagnose_$t.png --out-model diagnose_${t}_fitted.toml \
+    "$models/contact/seed_paper.toml" --fit k_phi --folds 3 --speed 5 --plot diagnose_$t.png --out-model diagnose_${t}_fitted.toml \
     | tee diagnose_$t.txt
 done
