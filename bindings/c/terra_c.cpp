@@ -51,6 +51,16 @@ auto violation(const terra::Violation& v, char* buf, std::size_t size) -> terra_
   return TERRA_BAD_INPUT;
 }
 
+// terra_effects has terra::Effects' field names, so the one table (terra::effect_fields) copies both
+// ways; a field missing from either struct does not compile.
+template <class From, class To>
+void copy_effects(const From& from, To& to) {
+  const auto src = terra::effect_fields(from);
+  const auto dst = terra::effect_fields(to);
+  static_assert(sizeof(terra_effects) == terra::effect_count * sizeof(double), "terra_effects: one double per effect");
+  for (std::size_t k = 0; k < terra::effect_count; ++k) *dst[k] = *src[k];
+}
+
 auto to_model(const terra_params& p) -> terra::Model<double> {
   terra::Model<double> m;
   m.soil.pressure_law = p.soil.pressure_law == TERRA_REECE ? terra::PressureLaw::reece : terra::PressureLaw::bekker;
@@ -70,14 +80,7 @@ auto to_model(const terra_params& p) -> terra::Model<double> {
   m.contact.a = p.contact.a;
   m.contact.b = p.contact.b;
   m.contact.c = p.contact.c;
-  m.effects.slip_sinkage = p.effects.slip_sinkage;
-  m.effects.stress_peak_shift = p.effects.stress_peak_shift;
-  m.effects.exit_rebound = p.effects.exit_rebound;
-  m.effects.bulldozing = p.effects.bulldozing;
-  m.effects.tread_radius = p.effects.tread_radius;
-  m.effects.slip_shear_modulus = p.effects.slip_shear_modulus;
-  m.effects.rate = p.effects.rate;
-  m.effects.lug_thrust = p.effects.lug_thrust;
+  copy_effects(p.effects, m.effects);
   m.speed = p.speed_m_s;
   return m;
 }
@@ -101,14 +104,7 @@ auto to_params(const terra::Model<double>& m) -> terra_params {
   p.contact.a = m.contact.a;
   p.contact.b = m.contact.b;
   p.contact.c = m.contact.c;
-  p.effects.slip_sinkage = m.effects.slip_sinkage;
-  p.effects.stress_peak_shift = m.effects.stress_peak_shift;
-  p.effects.exit_rebound = m.effects.exit_rebound;
-  p.effects.bulldozing = m.effects.bulldozing;
-  p.effects.tread_radius = m.effects.tread_radius;
-  p.effects.slip_shear_modulus = m.effects.slip_shear_modulus;
-  p.effects.rate = m.effects.rate;
-  p.effects.lug_thrust = m.effects.lug_thrust;
+  copy_effects(m.effects, p.effects);
   p.speed_m_s = m.speed;
   return p;
 }

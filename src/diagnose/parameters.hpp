@@ -1,6 +1,6 @@
 // The parameters a fit may move: the base model's (named with --fit) and the effect candidates of
-// MODEL.md §7 (one parameter each). A candidate is one row of `parameters` below and one field of
-// terra::Effects; adding one is those two lines plus its term in terra/bekker/wheel.hpp.
+// MODEL.md §7 (one parameter each). A candidate is one row of `parameters` below (its bounds), its
+// Param, and its entry in terra::effect_names / effect_fields (params.hpp), plus its physics.
 #pragma once
 
 #include <array>
@@ -83,10 +83,35 @@ inline constexpr auto info(Param p) -> const ParamInfo& {
   return parameters[k < parameters.size() ? k : 0];
 }
 
-/// The effect candidates, in the order of MODEL.md §7.
-inline constexpr std::array candidates{Param::slip_sinkage, Param::stress_peak_shift, Param::exit_rebound,
-                                       Param::bulldozing,   Param::tread_radius,      Param::slip_shear_modulus,
-                                       Param::rate,         Param::lug_thrust};
+/// The effect candidates, in the order of MODEL.md §7: the Params from slip_sinkage on, one per
+/// entry of terra::effect_names and in its order (checked below).
+inline constexpr Param first_effect = Param::slip_sinkage;
+inline constexpr auto candidates = [] {
+  std::array<Param, effect_count> c{};
+  for (std::size_t k = 0; k < effect_count; ++k) c[k] = static_cast<Param>(static_cast<int>(first_effect) + static_cast<int>(k));
+  return c;
+}();
+
+namespace detail {
+constexpr auto same(const char* a, const char* b) -> bool {
+  for (; *a != '\0' && *a == *b; ++a, ++b) {
+  }
+  return *a == *b;
+}
+constexpr auto effects_match_the_table() -> bool {
+  if (static_cast<std::size_t>(first_effect) + effect_count != parameters.size()) return false;
+  for (std::size_t k = 0; k < effect_count; ++k) {
+    const ParamInfo& i = parameters[static_cast<std::size_t>(first_effect) + k];
+    if (!i.effect || static_cast<std::size_t>(i.id) != static_cast<std::size_t>(first_effect) + k ||
+        !same(i.name, effect_names[k]))
+      return false;
+  }
+  for (std::size_t k = 0; k < static_cast<std::size_t>(first_effect); ++k)
+    if (parameters[k].effect || static_cast<std::size_t>(parameters[k].id) != k) return false;
+  return true;
+}
+static_assert(effects_match_the_table(), "parameters: one row per Param in order, the effects as terra::effect_names");
+}  // namespace detail
 
 /// Look a parameter up by its name ("k_phi") or model-file key ("soil.k_phi").
 inline auto find_parameter(std::string_view name) -> std::optional<Param> {
@@ -111,14 +136,8 @@ constexpr auto field(Model<T>& m, Param p) -> T& {
     case Param::contact_b: return m.contact.b;
     case Param::contact_c: return m.contact.c;
     case Param::equivalence_coefficient: return m.wheel.equivalence_coefficient;
-    case Param::slip_sinkage: return m.effects.slip_sinkage;
-    case Param::stress_peak_shift: return m.effects.stress_peak_shift;
-    case Param::exit_rebound: return m.effects.exit_rebound;
-    case Param::bulldozing: return m.effects.bulldozing;
-    case Param::tread_radius: return m.effects.tread_radius;
-    case Param::slip_shear_modulus: return m.effects.slip_shear_modulus;
-    case Param::rate: return m.effects.rate;
-    case Param::lug_thrust: return m.effects.lug_thrust;
+    default:  // an effect: its field in the table's order
+      return *effect_fields(m.effects)[static_cast<std::size_t>(static_cast<int>(p) - static_cast<int>(first_effect))];
   }
   return m.soil.n;  // unreachable
 }

@@ -41,10 +41,12 @@ constexpr std::array tread_keys{KeySpec{"lug_height", Kind::number}, KeySpec{"lu
                                 KeySpec{"equivalence_coefficient", Kind::number}};
 constexpr std::array contact_keys{KeySpec{"name", Kind::string}, KeySpec{"source", Kind::string},
                                   KeySpec{"a", Kind::number}, KeySpec{"b", Kind::number}, KeySpec{"c", Kind::number}};
-constexpr std::array effect_keys{KeySpec{"slip_sinkage", Kind::number}, KeySpec{"stress_peak_shift", Kind::number},
-                                 KeySpec{"exit_rebound", Kind::number}, KeySpec{"bulldozing", Kind::number},
-                                 KeySpec{"tread_radius", Kind::number}, KeySpec{"slip_shear_modulus", Kind::number},
-                                 KeySpec{"rate", Kind::number}, KeySpec{"lug_thrust", Kind::number}};
+// [effects]: one number per entry of terra::effect_names (params.hpp), in its order
+constexpr auto effect_keys = [] {
+  std::array<KeySpec, effect_count> k{};
+  for (std::size_t i = 0; i < effect_count; ++i) k[i] = KeySpec{effect_names[i], Kind::number};
+  return k;
+}();
 
 struct Value {
   std::variant<double, long long, std::string> v;
@@ -259,14 +261,11 @@ auto build(const Flat& f, const std::vector<std::string>& files) -> ModelSpec {
   m.contact.a = number(f, "contact.a", 0.5);
   m.contact.b = number(f, "contact.b", 0.0);
   m.contact.c = number(f, "contact.c", 0.0);
-  m.effects.slip_sinkage = number(f, "effects.slip_sinkage", 0.0);
-  m.effects.stress_peak_shift = number(f, "effects.stress_peak_shift", 0.0);
-  m.effects.exit_rebound = number(f, "effects.exit_rebound", 0.0);
-  m.effects.bulldozing = number(f, "effects.bulldozing", 0.0);
-  m.effects.tread_radius = number(f, "effects.tread_radius", 0.0);
-  m.effects.slip_shear_modulus = number(f, "effects.slip_shear_modulus", 0.0);
-  m.effects.rate = number(f, "effects.rate", 0.0);
-  m.effects.lug_thrust = number(f, "effects.lug_thrust", 0.0);
+  {
+    const auto fields = effect_fields(m.effects);
+    for (std::size_t k = 0; k < effect_count; ++k)
+      *fields[k] = number(f, fmt::format("effects.{}", effect_names[k]), 0.0);
+  }
   for (const KeySpec& k : effect_keys) {
     const std::string sd = fmt::format("effects.{}_sd", k.key);
     if (f.count(sd) == 0) continue;
@@ -414,10 +413,11 @@ auto to_toml(const ModelSpec& spec) -> std::string {
   s += "\n[contact]\n";
   if (!i.contact_name.empty()) s += fmt::format("name = {}\n", (str(i.contact_name)));
   s += fmt::format("a = {}\nb = {}\nc = {}\n", m.contact.a, m.contact.b, m.contact.c);
-  s += fmt::format("\n[effects]\nslip_sinkage = {}\nstress_peak_shift = {}\nexit_rebound = {}\nbulldozing = {}\n"
-                   "tread_radius = {}\nslip_shear_modulus = {}\nrate = {}\nlug_thrust = {}\n",
-                   m.effects.slip_sinkage, m.effects.stress_peak_shift, m.effects.exit_rebound, m.effects.bulldozing,
-                   m.effects.tread_radius, m.effects.slip_shear_modulus, m.effects.rate, m.effects.lug_thrust);
+  s += "\n[effects]\n";
+  {
+    const auto fields = effect_fields(m.effects);
+    for (std::size_t k = 0; k < effect_count; ++k) s += fmt::format("{} = {}\n", effect_names[k], *fields[k]);
+  }
   for (const KeySpec& k : effect_keys) {
     const auto it = i.standard_error.find(fmt::format("effects.{}", k.key));
     if (it != i.standard_error.end()) s += fmt::format("{}_sd = {}\n", k.key, it->second);

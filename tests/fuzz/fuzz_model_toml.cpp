@@ -19,17 +19,23 @@ void check_finite(const ModelSpec& spec) {
   const terra::Model<double>& m = spec.model;
   for (const double v : {m.soil.n, m.soil.k_c, m.soil.k_phi, m.soil.k_c_prime, m.soil.k_phi_prime, m.soil.cohesion,
                          m.soil.friction_angle, m.soil.shear_modulus, m.soil.density, m.wheel.radius, m.wheel.width,
-                         m.wheel.lug_height, m.wheel.equivalence_coefficient, m.contact.a, m.contact.b, m.contact.c,
-                         m.effects.slip_sinkage, m.effects.stress_peak_shift, m.effects.exit_rebound,
-                         m.effects.bulldozing, m.effects.tread_radius, m.effects.slip_shear_modulus, m.effects.rate,
-                         m.effects.lug_thrust})
+                         m.wheel.lug_height, m.wheel.equivalence_coefficient, m.contact.a, m.contact.b, m.contact.c})
     fz::require_finite(v, "model field");
+  for (const double* v : terra::effect_fields(m.effects)) fz::require_finite(*v, "effect");
   for (const auto& [k, se] : spec.info.standard_error) fz::require_finite(se, k);
   fz::require(!terra::check_model(m).has_value(), "the model breaks a rule of terra/validate.hpp");
 }
 
 // Equal to a few ulps: the friction angle goes through degrees and back.
 auto close(double a, double b) -> bool { return a == b || std::fabs(a - b) <= 1e-12 * std::fmax(std::fabs(a), std::fabs(b)); }
+
+auto same_effects(const terra::Effects<double>& a, const terra::Effects<double>& b) -> bool {
+  const auto x = terra::effect_fields(a);
+  const auto y = terra::effect_fields(b);
+  for (std::size_t k = 0; k < terra::effect_count; ++k)
+    if (!close(*x[k], *y[k])) return false;
+  return true;
+}
 
 void check_round_trip(const ModelSpec& spec) {
   ModelSpec back;
@@ -46,12 +52,7 @@ void check_round_trip(const ModelSpec& spec) {
       close(a.wheel.width, b.wheel.width) && close(a.wheel.lug_height, b.wheel.lug_height) &&
       (!treaded || std::fabs(a.wheel.equivalence_coefficient - b.wheel.equivalence_coefficient) <= 1e-9) &&
       close(a.contact.a, b.contact.a) && close(a.contact.b, b.contact.b) && close(a.contact.c, b.contact.c) &&
-      close(a.effects.slip_sinkage, b.effects.slip_sinkage) &&
-      close(a.effects.stress_peak_shift, b.effects.stress_peak_shift) &&
-      close(a.effects.exit_rebound, b.effects.exit_rebound) && close(a.effects.bulldozing, b.effects.bulldozing) &&
-      close(a.effects.tread_radius, b.effects.tread_radius) &&
-      close(a.effects.slip_shear_modulus, b.effects.slip_shear_modulus) && close(a.effects.rate, b.effects.rate) &&
-      close(a.effects.lug_thrust, b.effects.lug_thrust) && spec.info.standard_error == back.info.standard_error &&
+      same_effects(a.effects, b.effects) && spec.info.standard_error == back.info.standard_error &&
       spec.info.soil_name == back.info.soil_name && spec.info.wheel_name == back.info.wheel_name &&
       spec.info.contact_name == back.info.contact_name && spec.info.soil_source == back.info.soil_source &&
       spec.info.wheel_source == back.info.wheel_source;

@@ -2,6 +2,10 @@
 // that any field can carry a derivative; fields that are never differentiated stay double.
 #pragma once
 
+#include <array>
+#include <cstddef>
+#include <type_traits>
+
 #include "terra/core/scalar.hpp"
 
 namespace terra {
@@ -63,10 +67,23 @@ struct Effects {
 /// The rate effect's reference speed v_ref (m/s): k_v is the relative rise of the moduli per v_ref.
 inline constexpr double rate_reference_speed = 1.0;
 
-/// Names of the effects, in the order of MODEL.md §7 (the diagnose workflow prints these).
+/// The effects' one table: their names, in the order of MODEL.md §7 (what diagnose prints and the
+/// model file's [effects] holds), and effect_fields() below, the fields in the same order. The model
+/// file's reader and writer, cast_model, the diagnose parameters and the C API are made from these:
+/// adding an effect is a field of Effects, its entry in both lists, its rule (terra/validate.hpp),
+/// its row in src/diagnose/parameters.hpp and its physics.
 inline constexpr const char* effect_names[] = {"slip_sinkage", "stress_peak_shift", "exit_rebound", "bulldozing",
                                                "tread_radius", "slip_shear_modulus", "rate",
                                                "lug_thrust"};
+inline constexpr std::size_t effect_count = sizeof effect_names / sizeof effect_names[0];
+
+/// The fields of `e`, in the order of effect_names.
+template <class E>
+constexpr auto effect_fields(E& e) {
+  using F = std::remove_reference_t<decltype((e.slip_sinkage))>;  // const for a const e
+  return std::array<F*, effect_count>{&e.slip_sinkage, &e.stress_peak_shift, &e.exit_rebound, &e.bulldozing,
+                                      &e.tread_radius, &e.slip_shear_modulus, &e.rate,         &e.lug_thrust};
+}
 
 /// Soil, wheel, contact rule and effects: everything but the operating point.
 template <class T = double>
@@ -118,14 +135,11 @@ constexpr auto cast_model(const Model<U>& m) -> Model<T> {
   r.contact.a = T(value_of(m.contact.a));
   r.contact.b = T(value_of(m.contact.b));
   r.contact.c = T(value_of(m.contact.c));
-  r.effects.slip_sinkage = T(value_of(m.effects.slip_sinkage));
-  r.effects.stress_peak_shift = T(value_of(m.effects.stress_peak_shift));
-  r.effects.exit_rebound = T(value_of(m.effects.exit_rebound));
-  r.effects.bulldozing = T(value_of(m.effects.bulldozing));
-  r.effects.tread_radius = T(value_of(m.effects.tread_radius));
-  r.effects.slip_shear_modulus = T(value_of(m.effects.slip_shear_modulus));
-  r.effects.rate = T(value_of(m.effects.rate));
-  r.effects.lug_thrust = T(value_of(m.effects.lug_thrust));
+  {
+    const auto src = effect_fields(m.effects);
+    const auto dst = effect_fields(r.effects);
+    for (std::size_t k = 0; k < effect_count; ++k) *dst[k] = T(value_of(*src[k]));
+  }
   r.speed = m.speed;
   return r;
 }
