@@ -21,8 +21,8 @@ namespace terra::bekker {
 
 namespace detail {
 
-/// The rim points of one evaluation: front nodes first (psi = phi), then the rear's, each region
-/// padded to a multiple of four with zero-weight points. phi = theta1 − theta, h = phi / 2,
+/// The rim points of one evaluation: front nodes first (psi = phi), then the rear's, padded at the
+/// end to a multiple of four with zero-weight points; [0, front_end) are whole groups of front nodes. phi = theta1 − theta, h = phi / 2,
 /// g = psi / 2 (the Wong–Reece front-equivalent half angle), w the weight.
 template <std::size_t N>
 struct RimNodes {
@@ -32,8 +32,8 @@ struct RimNodes {
   alignas(32) std::array<double, capacity> h{};
   alignas(32) std::array<double, capacity> g{};
   alignas(32) std::array<double, capacity> w{};
-  std::size_t front_end = 0;  ///< [0, front_end): front nodes
-  std::size_t end = 0;        ///< [front_end, end): rear nodes
+  std::size_t front_end = 0;  ///< [0, front_end): groups of four front nodes (the front formula)
+  std::size_t end = 0;        ///< [front_end, end): the rest (the rear formula; g = h on front nodes)
 
   void push(double phi_k, double h_k, double g_k, double w_k) {
     phi[end] = phi_k;
@@ -74,8 +74,10 @@ void rim_nodes(const SlipPoint<double>& p, double theta1, RimNodes<N>& out) {
     }
     front_piece(u, 1.0);
   }
-  out.pad();
-  out.front_end = out.end;
+  // No padding between the regions: the front nodes past the last full group of four share a
+  // group with the first rear nodes and take the rear's formula, which for them (g = h) is the
+  // front's: one group fewer than two padded regions.
+  out.front_end = out.end / 4 * 4;
   const double rear = theta_m - theta2;
   if (rear > 0.0) {
     const double span = theta1 - theta2;
