@@ -78,7 +78,9 @@ target_link_libraries(terra_io PUBLIC terra_model PRIVATE fmt::fmt $<BUILD_INTER
 find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
 target_include_directories(terra_io PRIVATE ${TOMLPP_INCLUDE_DIR})
 
-set(TERRA_INSTALL_TARGETS terra_model terra_autodiff terra_reference terra_io)
+add_subdirectory(src/runtime)
+
+set(TERRA_INSTALL_TARGETS terra_model terra_autodiff terra_reference terra_io terra_runtime)
 
 add_subdirectory(src/diagnose)
 add_subdirectory(src/calibrate)

@@ -15,8 +15,9 @@ add_executable(terra_tests
   unit/test_diagnose.cpp
   unit/test_dynamics.cpp
   unit/test_domain.cpp
+  unit/test_runtime.cpp
   $<TARGET_OBJECTS:terra_catch_main>)
-target_link_libraries(terra_tests PRIVATE terra_model terra_autodiff terra_reference terra_io terra_diagnose
+target_link_libraries(terra_tests PRIVATE terra_model terra_autodiff terra_reference terra_io terra_diagnose terra_runtime
                                           Catch2::Catch2 fmt::fmt Boost::boost)
 target_compile_definitions(terra_tests PRIVATE TERRA_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 # --warn NoTests: a ctest entry whose name matches no test case fails instead of passing empty
