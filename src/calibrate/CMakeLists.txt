@@ -8,4 +8,4 @@ target_include_directories(terra_calibrate PUBLIC $<BUILD_INTERFACE:${CMAKE_CURR
 # src/common: header-only helpers shared inside the project (common/json.hpp)
 target_include_directories(terra_calibrate PRIVATE ${PROJECT_SOURCE_DIR}/src)
 find_package(Threads REQUIRED)  # the loop's worker threads
-target_link_libraries(terra_calibrate PUBLIC terra_model Eigen3::Eigen Threads::Threads PRIVATE GSL::gsl fmt::fmt terra_warnings)
+target_link_libraries(terra_calibrate PUBLIC terra_model Eigen3::Eigen Threads::Threads PRIVATE terra_runtime GSL::gsl fmt::fmt terra_warnings)

@@ -12,10 +12,10 @@
 #include <exception>
 #include <limits>
 #include <mutex>
-#include <thread>
 
 #include "common/hash.hpp"
 #include "terra/core/error.hpp"
+#include "terra/runtime/jobs.hpp"
 
 namespace terra::calibrate {
 namespace {
@@ -71,47 +71,22 @@ class Runner {
     report();
     if (todo.empty()) return out;
 
-    std::size_t next = 0;
-    bool stop = false;
-    std::exception_ptr failure;
-    auto work = [&] {
-      for (;;) {
-        std::size_t n = 0;
-        {
-          const std::lock_guard<std::mutex> lock(mutex_);
-          if (stop || next >= todo.size()) return;
-          n = todo[next++];
-        }
-        const Task& t = tasks[n];
-        try {
-          const Clock::time_point t0 = Clock::now();
-          const double v = run_one(t);
-          const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-          store_.append({t.key, v, wall});  // stored (fsync'ed) before the run counts as done
-          const std::lock_guard<std::mutex> lock(mutex_);
-          out[n] = v;
-          ++phase_done_;
-          ++done_;
-          ++computed_;
-          last_ = v;
-          report_locked();
-        } catch (...) {
-          const std::lock_guard<std::mutex> lock(mutex_);
-          if (!failure) failure = std::current_exception();
-          stop = true;
-          return;
-        }
-      }
-    };
-    const std::size_t threads = std::min(jobs_, todo.size());
-    if (threads <= 1) {
-      work();
-    } else {
-      std::vector<std::jthread> pool;
-      pool.reserve(threads);
-      for (std::size_t i = 0; i < threads; ++i) pool.emplace_back(work);
-    }  // the jthreads join here
-    if (failure) std::rethrow_exception(failure);
+    // After a failed run no further run starts; the failure of the earliest run is rethrown.
+    runtime::for_each_parallel(todo.size(), jobs_, [&](std::size_t k) {
+      const std::size_t n = todo[k];
+      const Task& t = tasks[n];
+      const Clock::time_point t0 = Clock::now();
+      const double v = run_one(t);
+      const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+      store_.append({t.key, v, wall});  // stored (fsync'ed) before the run counts as done
+      const std::lock_guard<std::mutex> lock(mutex_);
+      out[n] = v;
+      ++phase_done_;
+      ++done_;
+      ++computed_;
+      last_ = v;
+      report_locked();
+    }, runtime::on_error::stop);
     return out;
   }
 

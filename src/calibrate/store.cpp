@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "terra/core/error.hpp"
+#include "terra/runtime/durable.hpp"
 
 namespace terra::calibrate {
 namespace {
@@ -210,34 +211,6 @@ auto parse_header(const std::string& line, StoreSettings& settings) -> bool {
   return true;
 }
 
-void write_whole(const fs::path& target, const std::string& content) {
-  const fs::path tmp = target.parent_path() / fmt::format(".{}.tmp{}", target.filename().string(), ::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) raise(errc::io, fmt::format("{}: cannot write: {}", target.string(), std::strerror(errno)));
-  std::size_t done = 0;
-  while (done < content.size()) {
-    const ssize_t w = ::write(fd, content.data() + done, content.size() - done);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) {
-      const int e = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      raise(errc::io, fmt::format("{}: cannot write: {}", target.string(), std::strerror(e)));
-    }
-    done += static_cast<std::size_t>(w);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    ::unlink(tmp.c_str());
-    raise(errc::io, fmt::format("{}: cannot write: {}", target.string(), std::strerror(errno)));
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    raise(errc::io, fmt::format("{}: cannot write: {}", target.string(), ec.message()));
-  }
-}
-
 auto describe(const StoreSettings& s, const std::string& key) -> std::string {
   for (const auto& kv : s)
     if (kv.first == key) return kv.second;
@@ -327,10 +300,7 @@ RunStore::RunStore(std::string path, StoreSettings settings, bool restart) : pat
     if (ec) raise(errc::io, fmt::format("{}: cannot create the directory: {}", target.parent_path().string(), ec.message()));
   }
   // Stale temporaries of a process killed while rewriting the file.
-  const std::string stale = fmt::format(".{}.tmp", target.filename().string());
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.path().filename().string().rfind(stale, 0) == 0) fs::remove(e.path(), ec);
+  runtime::remove_stale_temporaries(target.parent_path().string(), target.filename().string());
 
   const std::string header = store_header_line(settings);
   bool fresh = restart || !fs::exists(target, ec);
@@ -352,14 +322,14 @@ RunStore::RunStore(std::string path, StoreSettings settings, bool restart) : pat
         }
       }
       resumed_ = records_.size();
-      if (c.dropped_tail) write_whole(target, c.kept);
+      if (c.dropped_tail) runtime::write_durably(path_, c.kept);
     }
   }
   if (fresh) {
     records_.clear();
     index_.clear();
     resumed_ = 0;
-    write_whole(target, header + "\n");
+    runtime::write_durably(path_, header + "\n");
   }
   fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
   if (fd_ < 0) raise(errc::io, fmt::format("{}: cannot open the run store for appending: {}", path_, std::strerror(errno)));

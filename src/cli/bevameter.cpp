@@ -325,7 +325,7 @@ void run_bevameter_cli(const BevameterOptions& o) {
     print_plates_only(r, o, bed);
     return;
   }
-  write_atomically(o.out, soil_toml(r, o));
+  runtime::write_durably(o.out, soil_toml(r, o));
   // The file must read as a model (with the bundled slick tire and the seed's contact rule).
   std::string model_error;
   try {

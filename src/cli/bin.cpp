@@ -15,7 +15,6 @@
 #include <mutex>
 #include <numbers>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "commands.hpp"
@@ -27,6 +26,7 @@
 #include "dem/tire.hpp"
 #include "plot.hpp"
 #include "terra/core/error.hpp"
+#include "terra/runtime/jobs.hpp"
 
 namespace terra::cli {
 namespace {
@@ -410,27 +410,8 @@ void run_bin_cli(const BinOptions& o) {
     if (std::find(seeds.begin(), seeds.end(), j.seed) == seeds.end()) seeds.push_back(j.seed);
   std::vector<dem::SettledBed> beds(seeds.size());
   auto parallel = [&](std::size_t n, auto&& body) {
-    const int workers = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(o.threads), std::max<std::size_t>(n, 1)));
-    const int inner = std::max(1, o.threads / workers);
-    std::atomic<std::size_t> next{0};
-    std::vector<std::exception_ptr> errors(n);
-    auto work_fn = [&] {
-      for (;;) {
-        const std::size_t k = next.fetch_add(1);
-        if (k >= n) return;
-        try {
-          body(k, inner);
-        } catch (...) {
-          errors[k] = std::current_exception();
-        }
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int w = 1; w < workers; ++w) pool.emplace_back(work_fn);
-    work_fn();
-    for (std::thread& t : pool) t.join();
-    for (const std::exception_ptr& e : errors)
-      if (e) std::rethrow_exception(e);
+    const int inner = static_cast<int>(runtime::threads_per_job(static_cast<std::size_t>(o.threads), n));
+    runtime::for_each_parallel(n, static_cast<std::size_t>(o.threads), [&](std::size_t k) { body(k, inner); });
   };
   parallel(seeds.size(), [&](std::size_t k, int inner) {
     dem::SandBedSettings sand = base.sand;
@@ -454,7 +435,7 @@ void run_bin_cli(const BinOptions& o) {
     results[k] = dem::run_bin(s, tire, beds[b], [&](std::string_view stage, double t, double x) {
       say(fmt::format("dem bin: slip {} seed {} {} t = {:.3f} s x = {:.3f} m", jobs[k].slip, jobs[k].seed, stage, t, x), false);
     }, tmp);
-    fs::rename(tmp, csv);  // the series is complete only once the point is
+    runtime::commit_durably(tmp, csv);  // the series is complete only once the point is
     if (o.sweep && !o.no_plot) {
       // Each point's figures (force, sinkage, flow field, side view) and its flow VTK, before
       // the point counts as done. PLplot is one state per process: one figure at a time.
@@ -520,7 +501,7 @@ void run_bin_cli(const BinOptions& o) {
     for (const Point& p : points)
       csv += fmt::format("{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", p.slip, p.n, p.v[0],
                          p.sd[0], p.v[1], p.sd[1], p.v[2], p.sd[2], p.v[3], p.sd[3], p.v[4], p.sd[4], p.steady ? 1 : 0);
-    write_atomically((fs::path(o.out) / "sweep.csv").string(), csv);
+    runtime::write_durably((fs::path(o.out) / "sweep.csv").string(), csv);
     if (!o.no_plot) {
       plot::Series dp{"drawbar pull", {}, {}}, t{"drive torque", {}, {}}, z{"sinkage", {}, {}};
       plot::Series dpe{"+- sd", {}, {}, true}, te{"+- sd", {}, {}, true}, ze{"+- sd", {}, {}, true};

@@ -465,10 +465,7 @@ void run_calibrate_repose(const CalibrateCli& o) {
   std::error_code ec;
   fs::create_directories(work, ec);
   if (ec) raise(errc::io, fmt::format("--work {}: cannot create the directory: {}", o.work, ec.message()));
-  for (const auto& e : fs::directory_iterator(work, ec)) {  // temporaries of a process killed while writing
-    const std::string n = e.path().filename().string();
-    if (n.size() > 1 && n.front() == '.' && n.find(".tmp") != std::string::npos) fs::remove(e.path(), ec);
-  }
+  runtime::remove_stale_temporaries(work.string());  // of a process killed while writing
   RunStore store((work / "runs.jsonl").string(), loop_settings(factors, lo, extra), o.restart);
   if (store.resumed() > 0)
     fmt::print(stderr, "calibrate repose: resuming: {} finished runs read back from {}\n", store.resumed(),
@@ -486,8 +483,8 @@ void run_calibrate_repose(const CalibrateCli& o) {
 
   const std::string json = result_json(r, desc, sand);
   const std::string table = result_table(r, desc);
-  write_atomically((work / "result.json").string(), json + "\n");
-  write_atomically((work / "report.txt").string(), table);
+  runtime::write_durably((work / "result.json").string(), json + "\n");
+  runtime::write_durably((work / "report.txt").string(), table);
   if (o.json) fmt::print("{}\n", json);
   else fmt::print("{}", table);
   if (!r.converged) {
@@ -504,7 +501,7 @@ void run_calibrate_repose(const CalibrateCli& o) {
                                        [](const PathLevel& a, const PathLevel& b) { return a.mean < b.mean; })->mean));
   }
   const std::string out = o.out.empty() ? (work / "calibrated_sand.toml").string() : o.out;
-  write_atomically(out, material_toml(r, desc, sand, provenance(o, factors)));
+  runtime::write_durably(out, material_toml(r, desc, sand, provenance(o, factors)));
   fmt::print(stderr, "calibrate repose: converged in {} runs ({} resumed); wrote {}\n", r.runs, r.runs_resumed, out);
 }
 

@@ -66,25 +66,6 @@ auto json_object(const WheelState<double>& s) -> std::string {
   return out;
 }
 
-void write_atomically(const std::string& path, const std::string& content) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path tmp = target.parent_path() / fmt::format(".{}.tmp{}", target.filename().string(), ::getpid());
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) raise(errc::io, fmt::format("{}: cannot write: {}", path, std::strerror(errno)));
-    f << content;
-    f.flush();
-    if (!f) raise(errc::io, fmt::format("{}: cannot write: {}", path, std::strerror(errno)));
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    raise(errc::io, fmt::format("{}: cannot write: {}", path, ec.message()));
-  }
-}
-
 namespace {
 auto to_double(std::string_view s, const char* field, const std::string& whole) -> double {
   double v = 0.0;

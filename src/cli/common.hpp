@@ -8,6 +8,7 @@
 
 #include "terra/core/params.hpp"
 #include "terra/io/model_file.hpp"
+#include "terra/runtime/durable.hpp"  // runtime::write_durably: every file the CLI writes
 
 namespace terra::cli {
 
@@ -35,9 +36,6 @@ inline const std::vector<std::string> state_columns{
 /// The values of state_columns for one state; efficiency is "" (CSV) or null (JSON) when undefined.
 auto csv_row(const WheelState<double>& s) -> std::string;
 auto json_object(const WheelState<double>& s) -> std::string;
-
-/// Write a file atomically: a temporary file beside it, then rename. Throws terra::error(io).
-void write_atomically(const std::string& path, const std::string& content);
 
 /// Parse "START:STOP:STEP" (inclusive of STOP) and "N[,N...]". Throw terra::error(bad_input).
 auto parse_range(const std::string& spec, const char* field) -> std::vector<double>;

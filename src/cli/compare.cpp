@@ -97,7 +97,7 @@ void run_compare(const CompareOptions& o) {
         for (int q = 0; q < 3; ++q) csv += fmt::format(",{:.6g},{:.6g},{:.6g}", t.dem[k].v[q], t.dem[k].sd[q], model_value(t.model[k], q));
         csv += "\n";
       }
-    write_atomically(o.csv, csv);
+    runtime::write_durably(o.csv, csv);
   }
   if (!o.no_plot) {
     plot::Figure f;

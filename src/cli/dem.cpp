@@ -17,7 +17,6 @@
 #include <mutex>
 #include <numbers>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "commands.hpp"
@@ -28,6 +27,7 @@
 #include "dem/repose.hpp"
 #include "plot.hpp"
 #include "terra/core/error.hpp"
+#include "terra/runtime/jobs.hpp"
 
 namespace terra::cli {
 namespace {
@@ -358,13 +358,10 @@ void run_repose_cli(const ReposeOptions& o) {
   if (o.max_time > 0.0) st.max_time = o.max_time;
   // Seeds in parallel, one run per worker; threads left over go inside the runs. The angles do
   // not depend on either (the engine's gather scheme is bit-identical for any thread count).
-  const int workers = std::min(o.threads, o.seeds);
-  st.threads = std::max(1, o.threads / workers);
+  st.threads = static_cast<int>(runtime::threads_per_job(static_cast<std::size_t>(o.threads), static_cast<std::size_t>(o.seeds)));
   dem::validate(st);
   const std::size_t n = static_cast<std::size_t>(o.seeds);
   std::vector<dem::ReposeResult> results(n);
-  std::vector<std::exception_ptr> errors(n);
-  std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> done{0};
   std::mutex io;
   const bool tty = isatty(fileno(stderr)) != 0;
@@ -372,36 +369,28 @@ void run_repose_cli(const ReposeOptions& o) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   auto last = t0;
-  auto work = [&] {
-    for (;;) {
-      const std::size_t k = next.fetch_add(1);
-      if (k >= n) return;
+  std::exception_ptr failure;
+  try {
+    runtime::for_each_parallel(n, static_cast<std::size_t>(o.threads), [&](std::size_t k) {
       const std::uint64_t seed = static_cast<std::uint64_t>(o.first_seed) + k;
-      try {
-        const std::string monitor = o.monitor.empty() ? std::string{} : fmt::format("{}.seed{}.csv", o.monitor, seed);
-        results[k] = dem::run_repose(st, seed, [&](std::string_view stage, double t) {
-          if (!show) return;
-          const std::lock_guard<std::mutex> lock(io);
-          const auto now = clock::now();
-          if (std::chrono::duration<double>(now - last).count() < 1.0) return;
-          last = now;
-          fmt::print(stderr, "{}dem repose: seed {} {} t = {:.3f} s ({} of {} runs done, {:.0f} s){}", tty ? "\r" : "", seed,
-                     stage, t, done.load(), n, std::chrono::duration<double>(now - t0).count(), tty ? "   " : "\n");
-          std::fflush(stderr);
-        }, monitor);
-      } catch (...) {
-        errors[k] = std::current_exception();
-      }
+      const std::string monitor = o.monitor.empty() ? std::string{} : fmt::format("{}.seed{}.csv", o.monitor, seed);
+      results[k] = dem::run_repose(st, seed, [&](std::string_view stage, double t) {
+        if (!show) return;
+        const std::lock_guard<std::mutex> lock(io);
+        const auto now = clock::now();
+        if (std::chrono::duration<double>(now - last).count() < 1.0) return;
+        last = now;
+        fmt::print(stderr, "{}dem repose: seed {} {} t = {:.3f} s ({} of {} runs done, {:.0f} s){}", tty ? "\r" : "", seed,
+                   stage, t, done.load(), n, std::chrono::duration<double>(now - t0).count(), tty ? "   " : "\n");
+        std::fflush(stderr);
+      }, monitor);
       ++done;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
+    });
+  } catch (...) {
+    failure = std::current_exception();
+  }
   if (show && tty) fmt::print(stderr, "\r{:100}\r", "");
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
+  if (failure) std::rethrow_exception(failure);
 
   std::vector<double> angles, silhouettes;
   for (const dem::ReposeResult& r : results) angles.push_back(r.angle_deg), silhouettes.push_back(r.silhouette_angle_deg);

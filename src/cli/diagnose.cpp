@@ -288,7 +288,7 @@ void run_diagnose(const DiagnoseCli& o) {
   const Scored& fin = dg.final_model();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  if (!o.out_model.empty()) write_atomically(o.out_model, fitted_model_toml(spec, dg, data_path));
+  if (!o.out_model.empty()) runtime::write_durably(o.out_model, fitted_model_toml(spec, dg, data_path));
   if (!o.plot.empty()) {
     write_plots(dg, data,
                 fmt::format("{}: measured and model (missing effect: {})",
@@ -487,13 +487,9 @@ void run_batch(const DiagnoseCli& o) {
                               header_path.string()));
     }
   } else {
-    write_atomically(header_path.string(), header);
+    runtime::write_durably(header_path.string(), header);
   }
-  // Stale temporaries of a killed run.
-  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
-    const std::string f = e.path().filename().string();
-    if (f.size() > 1 && f[0] == '.' && f.find(".tmp") != std::string::npos) fs::remove(e.path(), ec);
-  }
+  runtime::remove_stale_temporaries(dir.string());  // of a killed run
 
   const bool show = o.progress || isatty(fileno(stderr)) != 0;
   std::vector<std::string> rows;
@@ -513,17 +509,17 @@ void run_batch(const DiagnoseCli& o) {
     const auto t1 = std::chrono::steady_clock::now();
     const Diagnosis dg = diagnose::diagnose(spec.model, it.data, opt);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-    write_atomically((dir / (it.name + ".toml")).string(), fitted_model_toml(spec, dg, it.path));
+    runtime::write_durably((dir / (it.name + ".toml")).string(), fitted_model_toml(spec, dg, it.path));
     rows.push_back(batch_row(it.path, it.name, it.data, dg));
-    write_atomically(row.string(), rows.back() + "\n");
-    write_atomically(json.string(), to_json(dg, it.data, seconds) + "\n");  // last: the file is done
+    runtime::write_durably(row.string(), rows.back() + "\n");
+    runtime::write_durably(json.string(), to_json(dg, it.data, seconds) + "\n");  // last: the file is done
     if (show)
       fmt::print(stderr, "diagnose batch: {}/{} {}: {} ({:.2f} s)\n", k + 1, items.size(), it.path, dg.effect_name(),
                  seconds);
   }
   std::string summary = std::string(batch_columns) + "\n";
   for (const std::string& r : rows) summary += r + "\n";
-  write_atomically((dir / "summary.csv").string(), summary);
+  runtime::write_durably((dir / "summary.csv").string(), summary);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   if (o.json) {
@@ -596,7 +592,7 @@ void run_synth(const SynthCli& o) {
   if (o.out.empty()) {
     fmt::print("{}", csv);
   } else {
-    write_atomically(o.out, csv);
+    runtime::write_durably(o.out, csv);
   }
 }
 

@@ -185,7 +185,7 @@ void run_launch(const LaunchOptions& o, bool load_given) {
       for (const dynamics::Sample& q : r.samples)
         csv += fmt::format("{},{:.6g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", r.name, q.t, q.v,
                            q.omega, q.slip, q.drawbar_pull, q.soil_torque, q.motor_torque, q.sinkage);
-    write_atomically(o.out, csv);
+    runtime::write_durably(o.out, csv);
     if (!o.quiet) fmt::print("wrote {}\n", o.out);
   }
   if (!o.plot.empty()) {

@@ -369,7 +369,7 @@ void run_design(const DesignCli& o) {
   if (o.out.empty()) {
     fmt::print("{}", csv);
   } else {
-    write_atomically(o.out, csv);
+    runtime::write_durably(o.out, csv);
     fmt::print("wrote {} runs ({}, {} factors) to {}\n", n, o.type, k, o.out);
   }
 }

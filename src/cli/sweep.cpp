@@ -70,7 +70,7 @@ void run_sweep(const SweepOptions& o) {
     csv += "\n";
     for (const auto& series : rows)
       for (const WheelState<double>& s : series) csv += csv_row(s) + "\n";
-    write_atomically(o.out, csv);
+    runtime::write_durably(o.out, csv);
     if (!o.quiet) fmt::print("wrote {}\n", o.out);
   }
   if (!o.plot.empty()) {

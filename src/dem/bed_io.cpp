@@ -15,6 +15,7 @@
 #include <unordered_map>
 
 #include "terra/core/error.hpp"
+#include "terra/runtime/durable.hpp"
 
 namespace terra::dem {
 
@@ -235,17 +236,7 @@ void write_vtk(const std::string& path, const ParticleStore& p, std::span<const 
   s += "VECTORS angular_velocity double\n";
   for (const Vec3& w : p.angular_velocity) fmt::format_to(std::back_inserter(s), "{:.9g} {:.9g} {:.9g}\n", w.x, w.y, w.z);
 
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) raise(errc::io, fmt::format("{}: cannot write", tmp));
-    f.write(s.data(), static_cast<std::streamsize>(s.size()));
-    f.flush();
-    if (!f) raise(errc::io, fmt::format("{}: write failed", tmp));
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) raise(errc::io, fmt::format("{}: cannot rename to {}: {}", tmp, path, ec.message()));
+  runtime::write_durably(path, s);
 }
 
 }  // namespace terra::dem

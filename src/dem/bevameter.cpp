@@ -16,13 +16,14 @@
 #include <mutex>
 #include <numbers>
 #include <sstream>
-#include <thread>
 #include <type_traits>
 
 #include "common/hash.hpp"
 #include "dem/engine.hpp"
 #include "dem/point_store.hpp"
 #include "terra/core/error.hpp"
+#include "terra/runtime/durable.hpp"
+#include "terra/runtime/jobs.hpp"
 
 namespace terra::dem {
 
@@ -1091,78 +1092,60 @@ auto run_bevameter(const BevameterSettings& s, std::uint64_t seed, const std::st
   r.plates.resize(s.plate_widths.size());
   r.shears.resize(s.shear ? s.normal_stresses.size() : 0);
   r.runs = jobs.size();
-  const int workers = std::min<int>(s.threads, static_cast<int>(jobs.size()));
-  const int inner = std::max(1, s.threads / workers);
-  std::vector<std::exception_ptr> errors(jobs.size());
-  std::atomic<std::size_t> next{0};
+  const int inner = static_cast<int>(runtime::threads_per_job(static_cast<std::size_t>(s.threads), jobs.size()));
   std::atomic<std::size_t> from_store{0};
   if (!run_store.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(run_store, ec);
     if (!std::filesystem::is_directory(run_store, ec)) raise_field("run store", run_store, "must be a directory that can be created");
   }
-  auto work = [&] {
-    for (;;) {
-      const std::size_t o = next.fetch_add(1);
-      if (o >= order.size()) return;
-      const std::size_t k = order[o];
-      const Job& j = jobs[k];
-      try {
-        // The run's file in the store: its key names the settings, the bed and the run's items.
-        const bool trays = items[j.items[0]].kind == 1;
-        std::string key = settings_key(s, seed) + (trays ? "; run of trays:" : "; run of plates:");
-        for (std::size_t q = 0; q < j.items.size(); ++q) {
-          const Item& it = items[j.items[q]];
-          key += trays ? fmt::format(" sigma {} at {}", s.normal_stresses[it.index], j.x[q])
-                       : fmt::format(" b {} v {} at {}", s.plate_widths[it.index],
-                                     it.kind == 2 ? 0.5 * s.sinkage_speed : s.sinkage_speed, j.x[q]);
-        }
-        const std::string file =
-            run_store.empty() ? std::string{}
-                              : (std::filesystem::path(run_store) / fmt::format("bevameter_{:016x}.run", hash::fnv1a(key))).string();
-        std::vector<ShearCurve> shear_curves;
-        std::vector<SinkageCurve> plate_curves;
-        bool stored = false;
-        if (!file.empty() && std::filesystem::exists(file)) {
-          if (trays) read_run(file, key, j.items.size(), shear_curves, "shear");
-          else read_run(file, key, j.items.size(), plate_curves, "plate");
-          stored = true;
-        } else if (trays) {
-          std::vector<ShearSpec> specs;
-          for (std::size_t q = 0; q < j.items.size(); ++q) specs.push_back({s.normal_stresses[items[j.items[q]].index], j.x[q]});
-          shear_curves = run_shears(s, r.bed, specs, inner, progress);
-        } else {
-          std::vector<PlateSpec> specs;
-          for (std::size_t q = 0; q < j.items.size(); ++q) {
-            const Item& it = items[j.items[q]];
-            specs.push_back({s.plate_widths[it.index], it.kind == 2 ? 0.5 * s.sinkage_speed : s.sinkage_speed, j.x[q]});
-          }
-          plate_curves = run_plates(s, r.bed, specs, inner, progress);
-        }
-        if (!stored && !file.empty()) {
-          write_durably(file, format_run(key, shear_curves, plate_curves));
-        }
-        if (stored) {
-          ++from_store;
-          report(progress, trays ? "trays" : "plates", "from the run store", 1.0);
-        }
-        for (std::size_t q = 0; q < j.items.size(); ++q) {
-          const Item& it = items[j.items[q]];
-          if (trays) r.shears[it.index] = std::move(shear_curves[q]);
-          else if (it.kind == 2) r.half_speed = std::move(plate_curves[q]);
-          else r.plates[it.index] = std::move(plate_curves[q]);
-        }
-      } catch (...) {
-        errors[k] = std::current_exception();
-      }
+  runtime::for_each_parallel(order.size(), static_cast<std::size_t>(s.threads), [&](std::size_t o) {
+    const Job& j = jobs[order[o]];
+    // The run's file in the store: its key names the settings, the bed and the run's items.
+    const bool trays = items[j.items[0]].kind == 1;
+    std::string key = settings_key(s, seed) + (trays ? "; run of trays:" : "; run of plates:");
+    for (std::size_t q = 0; q < j.items.size(); ++q) {
+      const Item& it = items[j.items[q]];
+      key += trays ? fmt::format(" sigma {} at {}", s.normal_stresses[it.index], j.x[q])
+                   : fmt::format(" b {} v {} at {}", s.plate_widths[it.index],
+                                 it.kind == 2 ? 0.5 * s.sinkage_speed : s.sinkage_speed, j.x[q]);
     }
-  };
-  std::vector<std::thread> pool;
-  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
+    const std::string file =
+        run_store.empty() ? std::string{}
+                          : (std::filesystem::path(run_store) / fmt::format("bevameter_{:016x}.run", hash::fnv1a(key))).string();
+    std::vector<ShearCurve> shear_curves;
+    std::vector<SinkageCurve> plate_curves;
+    bool stored = false;
+    if (!file.empty() && std::filesystem::exists(file)) {
+      if (trays) read_run(file, key, j.items.size(), shear_curves, "shear");
+      else read_run(file, key, j.items.size(), plate_curves, "plate");
+      stored = true;
+    } else if (trays) {
+      std::vector<ShearSpec> specs;
+      for (std::size_t q = 0; q < j.items.size(); ++q) specs.push_back({s.normal_stresses[items[j.items[q]].index], j.x[q]});
+      shear_curves = run_shears(s, r.bed, specs, inner, progress);
+    } else {
+      std::vector<PlateSpec> specs;
+      for (std::size_t q = 0; q < j.items.size(); ++q) {
+        const Item& it = items[j.items[q]];
+        specs.push_back({s.plate_widths[it.index], it.kind == 2 ? 0.5 * s.sinkage_speed : s.sinkage_speed, j.x[q]});
+      }
+      plate_curves = run_plates(s, r.bed, specs, inner, progress);
+    }
+    if (!stored && !file.empty()) {
+      runtime::write_durably(file, format_run(key, shear_curves, plate_curves));
+    }
+    if (stored) {
+      ++from_store;
+      report(progress, trays ? "trays" : "plates", "from the run store", 1.0);
+    }
+    for (std::size_t q = 0; q < j.items.size(); ++q) {
+      const Item& it = items[j.items[q]];
+      if (trays) r.shears[it.index] = std::move(shear_curves[q]);
+      else if (it.kind == 2) r.half_speed = std::move(plate_curves[q]);
+      else r.plates[it.index] = std::move(plate_curves[q]);
+    }
+  });
   r.runs_from_store = from_store.load();
 
   r.bekker = fit_bekker(r.plates, s.fit_min_sinkage, s.max_sinkage);

@@ -203,7 +203,7 @@ using BevameterProgress = std::function<void(std::string_view run, std::string_v
 
 /// Settle (or reuse) the bed at checkpoint_path (settle_bed), run every test and fit.
 /// run_store (a directory; empty: none) keeps each finished run's curves in a file of its own,
-/// bevameter_<FNV-1a of its key>.run, written durably (write_durably) as soon as the run ends; its
+/// bevameter_<FNV-1a of its key>.run, written durably (runtime::write_durably) as soon as the run ends; its
 /// first line is the key (the settings but the threads, the bed's key, the run's items). A rerun
 /// reads the stored runs back instead of running them again, so an interrupted test loses at most
 /// the runs in progress, and the result equals an uninterrupted one's (the runs are bit-identical).

@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "terra/core/error.hpp"
+#include "terra/runtime/durable.hpp"
 
 namespace terra::dem {
 
@@ -423,9 +424,7 @@ void write_flow_vtk(const std::string& path, const FlowField& f, double y_mid) {
     for (std::uint32_t h : f.hits) o << h << '\n';
     if (!o) raise(errc::io, fmt::format("{}: write failed", tmp));
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) raise(errc::io, fmt::format("{}: cannot rename to {}: {}", tmp, path, ec.message()));
+  runtime::commit_durably(tmp, path);
 }
 
 }  // namespace terra::dem

@@ -14,6 +14,7 @@
 
 #include "dem/integrator.hpp"
 #include "terra/core/error.hpp"
+#include "terra/runtime/durable.hpp"
 
 #if defined(_OPENMP)
 #include <omp.h>
@@ -1017,9 +1018,7 @@ void BasicEngine<Law>::save_checkpoint(const std::string& path) {
     if (!f) raise(errc::io, fmt::format("{}: write failed", tmp));
   }
   carried_.clear();
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) raise(errc::io, fmt::format("{}: cannot rename to {}: {}", tmp, path, ec.message()));
+  runtime::commit_durably(tmp, path);
 }
 
 template <class Law>

@@ -15,6 +15,7 @@
 #include <tuple>
 
 #include "terra/core/error.hpp"
+#include "terra/runtime/durable.hpp"
 
 namespace terra::dem {
 
@@ -220,9 +221,7 @@ void write_stl(const std::string& path, const TriangleMesh& mesh, std::string_vi
     f.flush();
     if (!f) raise(errc::io, fmt::format("{}: write failed", tmp));
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) raise(errc::io, fmt::format("{}: cannot rename to {}: {}", tmp, path, ec.message()));
+  runtime::commit_durably(tmp, path);
 }
 
 auto build_topology(const TriangleMesh& mesh, std::string_view name) -> MeshTopology {

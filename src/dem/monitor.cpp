@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "terra/core/error.hpp"
+#include "terra/runtime/durable.hpp"
 
 namespace terra::dem {
 
@@ -66,12 +67,12 @@ MonitorCsv::MonitorCsv(std::string path, std::vector<std::string> walls, double 
     f_ = nullptr;
     raise(errc::io, fmt::format("{}: write failed", tmp));
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path_, ec);
-  if (ec) {
+  try {
+    runtime::commit_durably(tmp, path_);  // the open stream goes on appending to the renamed file
+  } catch (...) {
     std::fclose(f_);
     f_ = nullptr;
-    raise(errc::io, fmt::format("{}: cannot rename to {}: {}", tmp, path_, ec.message()));
+    throw;
   }
 }
 

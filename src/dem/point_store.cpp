@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "terra/core/error.hpp"
+#include "terra/runtime/durable.hpp"
 
 namespace terra::dem {
 
@@ -35,27 +36,6 @@ auto shown(const std::string& line) -> std::string {
 }
 
 }  // namespace
-
-void write_durably(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) raise(errc::io, fmt::format("{}: cannot write: {}", tmp, std::strerror(errno)));
-  const char* p = content.data();
-  std::size_t left = content.size();
-  while (left > 0) {
-    const ssize_t w = ::write(fd, p, left);
-    if (w <= 0) {
-      ::close(fd);
-      raise(errc::io, fmt::format("{}: write failed: {}", tmp, std::strerror(errno)));
-    }
-    p += w;
-    left -= static_cast<std::size_t>(w);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) raise(errc::io, fmt::format("{}: cannot sync: {}", tmp, std::strerror(errno)));
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) raise(errc::io, fmt::format("{}: cannot rename to {}: {}", tmp, path, ec.message()));
-}
 
 auto parse_point_store(const std::string& text, const std::string& path, const std::string& key,
                        const std::vector<std::string>& columns) -> PointStoreText {
@@ -113,7 +93,7 @@ PointStore::PointStore(std::string path, std::string key, std::vector<std::strin
     rows_ = std::move(read.rows);
     kept = text.substr(0, read.complete);
   }
-  write_durably(path_, kept);  // drops a half-written last row, or creates the store
+  runtime::write_durably(path_, kept);  // drops a half-written last row, or creates the store
   fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND);
   if (fd_ < 0) raise(errc::io, fmt::format("{}: cannot open for appending: {}", path_, std::strerror(errno)));
 }

@@ -11,10 +11,6 @@
 
 namespace terra::dem {
 
-/// Write a whole file durably: a temporary beside it, write(2), fsync(2), then rename(2) over
-/// `path`; a reader sees the old file or the new one, never a part. Throws terra::error(io).
-void write_durably(const std::string& path, const std::string& content);
-
 /// What a point store's text holds: its complete rows, and the length of the text they end at (the
 /// key line, the header and every complete row; a half-written last row is what lies beyond).
 struct PointStoreText {

@@ -15,6 +15,7 @@
 #include "dem/fill.hpp"
 #include "dem/integrator.hpp"
 #include "terra/core/error.hpp"
+#include "terra/runtime/durable.hpp"
 
 namespace terra::dem {
 
@@ -173,16 +174,7 @@ auto fill_column(const SandBedSettings& s, std::size_t count) -> BoxRegion {
   return BoxRegion{{0.0, -0.5 * s.width, 0.0}, {s.length, 0.5 * s.width, column}};
 }
 
-void write_key(const std::string& path, const std::string& key) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream k(tmp, std::ios::trunc);
-    k << key << '\n';
-    k.flush();
-    if (!k) raise(errc::io, fmt::format("{}: cannot write", tmp));
-  }
-  std::filesystem::rename(tmp, path);
-}
+void write_key(const std::string& path, const std::string& key) { runtime::write_durably(path, key + '\n'); }
 }  // namespace
 
 auto settle_bed(const SandBedSettings& s, std::uint64_t seed, const std::string& checkpoint_path,

@@ -6,4 +6,4 @@ target_include_directories(terra_diagnose PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRE
 # src/common: header-only helpers shared inside the project (common/json.hpp)
 target_include_directories(terra_diagnose PRIVATE ${PROJECT_SOURCE_DIR}/src)
 find_package(Threads REQUIRED)  # a step's candidates on worker threads
-target_link_libraries(terra_diagnose PUBLIC terra_model terra_autodiff Threads::Threads PRIVATE GSL::gsl fmt::fmt terra_warnings)
+target_link_libraries(terra_diagnose PUBLIC terra_model terra_autodiff Threads::Threads PRIVATE terra_runtime GSL::gsl fmt::fmt terra_warnings)

@@ -4,14 +4,13 @@
 #include <gsl/gsl_cdf.h>
 
 #include <algorithm>
-#include <atomic>
-#include <exception>
 #include <thread>
 #include <cmath>
 #include <numeric>
 #include <optional>
 
 #include "terra/core/error.hpp"
+#include "terra/runtime/jobs.hpp"
 
 namespace terra::diagnose {
 namespace {
@@ -66,23 +65,6 @@ auto correlation(const std::vector<double>& a, const std::vector<double>& b) -> 
     sbb += (b[k] - mb) * (b[k] - mb);
   }
   return (saa > 0.0 && sbb > 0.0) ? sab / std::sqrt(saa * sbb) : 0.0;
-}
-
-// f(0) ... f(count - 1) on up to `workers` threads, each index once (f must not throw).
-template <class F>
-void for_each_parallel(std::size_t count, unsigned workers, F&& f) {
-  const std::size_t n = std::min<std::size_t>(workers, count);
-  if (n <= 1) {
-    for (std::size_t i = 0; i < count; ++i) f(i);
-    return;
-  }
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t i = next++; i < count; i = next++) f(i);
-  };
-  std::vector<std::thread> threads;
-  for (std::size_t t = 0; t < n; ++t) threads.emplace_back(work);
-  for (std::thread& t : threads) t.join();
 }
 
 auto aicc(double rss, std::size_t cells, std::size_t k) -> double {
@@ -564,7 +546,6 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
     // every candidate of the step is independent: evaluated on worker threads, kept in pool order
     std::vector<std::optional<Candidate>> found(pool.size());
     std::vector<std::string> why(pool.size());
-    std::vector<std::exception_ptr> failed(pool.size());
     auto evaluate = [&](std::size_t i) {
       const Param e = pool[i];
       if (e == Param::rate && !d.has_speed()) {
@@ -620,15 +601,8 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
       found[i] = std::move(c);
     };
     const unsigned hw = o.threads > 0 ? static_cast<unsigned>(o.threads) : std::max(1u, std::thread::hardware_concurrency());
-    for_each_parallel(pool.size(), hw, [&](std::size_t i) {
-      try {
-        evaluate(i);
-      } catch (...) {
-        failed[i] = std::current_exception();
-      }
-    });
+    runtime::for_each_parallel(pool.size(), hw, evaluate);  // rethrows the first candidate's failure
     for (std::size_t i = 0; i < pool.size(); ++i) {
-      if (failed[i]) std::rethrow_exception(failed[i]);
       if (found[i]) st.candidates.push_back(std::move(*found[i]));
       else st.skipped.push_back(why[i]);
     }
@@ -646,20 +620,13 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
       c.significant = c.identifiable && c.p_value < st.p_threshold;
       if (c.significant) to_check.push_back(i);
     }
-    std::vector<std::exception_ptr> cv_failed(to_check.size());
-    for_each_parallel(to_check.size(), hw, [&](std::size_t k) {
-      try {
-        Candidate& c = st.candidates[to_check[k]];
-        const Scales& w = c.scored.noise.scales;
-        cross_validate_scored(c.scored, d, folds, o.fit_options);
-        c.scored.holdout_rmse = normalised_rmse(c.scored.holdout_cells, d, w);
-        c.gain = 1.0 - c.scored.holdout_rmse / c.holdout_current;
-      } catch (...) {
-        cv_failed[k] = std::current_exception();
-      }
+    runtime::for_each_parallel(to_check.size(), hw, [&](std::size_t k) {
+      Candidate& c = st.candidates[to_check[k]];
+      const Scales& w = c.scored.noise.scales;
+      cross_validate_scored(c.scored, d, folds, o.fit_options);
+      c.scored.holdout_rmse = normalised_rmse(c.scored.holdout_cells, d, w);
+      c.gain = 1.0 - c.scored.holdout_rmse / c.holdout_current;
     });
-    for (const std::exception_ptr& e : cv_failed)
-      if (e) std::rethrow_exception(e);
     for (Candidate& c : st.candidates) c.practical = c.gain >= o.min_gain;
     // the candidates that qualify (significant, and practically: the held-out gain) by their
     // in-sample evidence (F: with one parameter each, the likelihood's order), then the others by p

@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "terra/core/error.hpp"
+#include "terra/runtime/durable.hpp"
 
 namespace terra::plot {
 namespace {
@@ -50,9 +51,7 @@ constexpr int grid = 10;
 }  // namespace
 
 void write_png(const Figure& fig, const std::string& path) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path tmp = target.parent_path() / fmt::format(".{}.tmp{}", target.filename().string(), ::getpid());
+  const std::string tmp = runtime::temporary_for(path);
   const int np = static_cast<int>(std::max<std::size_t>(fig.panels.size(), 1));
 
   plsdev("pngcairo");
@@ -228,12 +227,7 @@ void write_png(const Figure& fig, const std::string& path) {
   plcol0(ink);
   plmtex("t", 1.5, 0.5, 0.5, fig.title.c_str());
   plend();
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    raise(errc::io, fmt::format("{}: cannot write plot: {}", path, ec.message()));
-  }
+  runtime::commit_durably(tmp, path);
 }
 
 }  // namespace terra::plot

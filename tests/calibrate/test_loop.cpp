@@ -18,6 +18,7 @@
 #include "terra/calibrate/loop.hpp"
 #include "terra/calibrate/store.hpp"
 #include "terra/core/error.hpp"
+#include "../unit/temp_dir.hpp"
 
 using namespace terra::calibrate;
 namespace fs = std::filesystem;
@@ -35,22 +36,7 @@ auto seed_surface_response(double noise_sd) -> Response {
   };
 }
 
-// A fresh directory under the system's temporary directory, removed at the end of the test.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static std::atomic<int> counter{0};
-    path = fs::temp_directory_path() / ("terra_test_loop_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  auto operator=(const TempDir&) -> TempDir& = delete;
-};
+using TempDir = terra::test::TempDir;  // tests/unit/temp_dir.hpp
 
 auto read(const fs::path& p) -> std::string {
   std::ifstream f(p, std::ios::binary);

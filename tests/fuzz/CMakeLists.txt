@@ -3,7 +3,8 @@
 #  - with TERRA_FUZZ (clang): as a libFuzzer binary terra_fuzz_<target> (tests/fuzz/run.sh);
 #  - with TERRA_BUILD_TESTS (any compiler): into terra_fuzz_regress_<target>, which runs it on
 #    regressions/<target>/ and the seed corpus, registered in ctest as "fuzz: <target>".
-# Each target compiles only the reader it fuzzes (its source file), not the whole library.
+# Each target compiles only the reader it fuzzes (its source file), not the whole library (and
+# terra::runtime, for the writers beside the readers).
 
 set(_src ${PROJECT_SOURCE_DIR}/src)
 set(TERRA_FUZZ_TARGETS model_toml diagnose_csv diagnose_batch rsm_runs calibrate_store sweep_csv)
@@ -19,14 +20,14 @@ add_library(terra_fuzz_read_runs OBJECT ${_src}/calibrate/runs.cpp)
 target_link_libraries(terra_fuzz_read_runs PUBLIC terra_model Eigen3::Eigen fmt::fmt PRIVATE terra_warnings)
 target_include_directories(terra_fuzz_read_runs PUBLIC ${_src}/calibrate)
 add_library(terra_fuzz_read_store OBJECT ${_src}/calibrate/store.cpp)
-target_link_libraries(terra_fuzz_read_store PUBLIC terra_model fmt::fmt PRIVATE terra_warnings)
+target_link_libraries(terra_fuzz_read_store PUBLIC terra_model terra_runtime fmt::fmt PRIVATE terra_warnings)
 target_include_directories(terra_fuzz_read_store PUBLIC ${_src}/calibrate PRIVATE ${_src})
 if(TERRA_BUILD_DEM)
   add_library(terra_fuzz_read_lammps OBJECT ${_src}/dem/bed_io.cpp)
-  target_link_libraries(terra_fuzz_read_lammps PUBLIC terra_model fmt::fmt PRIVATE terra_warnings)
+  target_link_libraries(terra_fuzz_read_lammps PUBLIC terra_model terra_runtime fmt::fmt PRIVATE terra_warnings)
   target_include_directories(terra_fuzz_read_lammps PUBLIC ${_src})
   add_library(terra_fuzz_read_points OBJECT ${_src}/dem/point_store.cpp)
-  target_link_libraries(terra_fuzz_read_points PUBLIC terra_model fmt::fmt PRIVATE terra_warnings)
+  target_link_libraries(terra_fuzz_read_points PUBLIC terra_model terra_runtime fmt::fmt PRIVATE terra_warnings)
   target_include_directories(terra_fuzz_read_points PUBLIC ${_src})
 endif()
 add_library(terra_fuzz_read_batch INTERFACE)  # src/common/batch_header.hpp is header-only

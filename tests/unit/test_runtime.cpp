@@ -16,25 +16,13 @@
 #include "terra/core/error.hpp"
 #include "terra/runtime/durable.hpp"
 #include "terra/runtime/jobs.hpp"
+#include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Dir {
-  fs::path path;
-  explicit Dir(const std::string& name)
-      : path(fs::temp_directory_path() / ("terra_runtime_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~Dir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  Dir(const Dir&) = delete;
-  auto operator=(const Dir&) -> Dir& = delete;
-};
+using Dir = terra::test::TempDir;
 
 auto slurp(const fs::path& p) -> std::string {
   std::ifstream in(p, std::ios::binary);
