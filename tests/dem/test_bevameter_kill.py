@@ -69,7 +69,7 @@ runs = ref.get("runs", 0)
 check("uninterrupted: at least two runs, each stored", runs >= 2 and len(ref_files) == runs, (runs, sorted(ref_files)))
 check("uninterrupted: nothing from the store", ref.get("runs_from_store") == 0, ref.get("runs_from_store"))
 for name, data in ref_files.items():
-    check("run file %s: key first, end last" % name, data.startswith(b"# key: terra bevameter run v1; terra sand bed v1; seed 2;")
+    check("run file %s: key first, end last" % name, data.startswith(b"# key: terra bevameter run v1; terra sand bed v2; seed 2;")
           and data.endswith(b"\nend\n"), data[:120])
 
 # The same again, into B from A's bed, killed after the first stored run.
