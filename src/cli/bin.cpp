@@ -16,6 +16,8 @@
 #include <numbers>
 #include <string>
 #include <thread>
+#include <cstdlib>
+#include <map>
 #include <vector>
 
 #include "commands.hpp"
@@ -24,6 +26,8 @@
 #include "dem/bed_io.hpp"
 #include "dem/bin.hpp"
 #include "dem/point_store.hpp"
+#include "dem/liggghts.hpp"
+#include "dem/repose.hpp"
 #include "dem/tire.hpp"
 #include "plot.hpp"
 #include "terra/core/error.hpp"
@@ -355,6 +359,87 @@ void write_run_plots(const std::string& dir, const std::string& title, const dem
 // serves a sweep asking for 0.3).
 auto same_slip(double stored, double asked) -> bool { return std::abs(stored - asked) <= 1e-9; }
 
+struct Point {
+  double slip;
+  int n;
+  double v[5];   // DP, Fz, T, sinkage, sinkage from the touch height: means over seeds
+  double sd[5];  // sd over seeds (one seed: the steady samples' sd)
+  bool steady;   // every seed's run steady
+};
+
+// The points of the rows (point_columns) per slip over the seeds first_seed .. first_seed + seeds - 1.
+auto aggregate_points(const std::vector<std::vector<double>>& rows, const std::vector<double>& slips, long long first_seed, int seeds)
+    -> std::vector<Point> {
+  constexpr std::size_t value_col[5] = {2, 4, 6, 8, 15};  // point_columns
+  constexpr std::size_t sd_col[5] = {3, 5, 7, 9, 9};      // the touch sinkage's samples spread as the sinkage's
+  constexpr std::size_t steady_col = 21;
+  std::vector<Point> points;
+  for (double i : slips) {
+    Point p{i, 0, {}, {}, true};
+    std::vector<std::vector<double>> mine;
+    for (const auto& row : rows)
+      if (same_slip(row[0], i) && row[1] >= static_cast<double>(first_seed) && row[1] < static_cast<double>(first_seed + seeds))
+        mine.push_back(row);
+    p.n = static_cast<int>(mine.size());
+    for (const auto& row : mine) p.steady = p.steady && row[steady_col] > 0.5;
+    for (std::size_t q = 0; q < 5; ++q) {
+      const std::size_t col = value_col[q];
+      double m = 0.0;
+      for (const auto& row : mine) m += row[col];
+      m /= static_cast<double>(std::max<std::size_t>(mine.size(), 1));
+      double ss = 0.0;
+      for (const auto& row : mine) ss += (row[col] - m) * (row[col] - m);
+      p.v[q] = m;
+      p.sd[q] = mine.size() > 1 ? std::sqrt(ss / static_cast<double>(mine.size() - 1)) : (mine.empty() ? 0.0 : mine[0][sd_col[q]]);
+    }
+    points.push_back(p);
+  }
+  return points;
+}
+
+// sweep.csv (terra/io/sweep_csv.hpp: what terra compare and terra diagnose read).
+auto sweep_csv_text(const std::vector<Point>& points) -> std::string {
+  std::string csv = "slip,seeds,drawbar_pull_N,drawbar_pull_N_sd,vertical_force_N,vertical_force_N_sd,torque_Nm,torque_Nm_sd,"
+                    "sinkage_m,sinkage_m_sd,sinkage_touch_m,sinkage_touch_m_sd,steady\n";
+  for (const Point& p : points)
+    csv += fmt::format("{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", p.slip, p.n, p.v[0],
+                       p.sd[0], p.v[1], p.sd[1], p.v[2], p.sd[2], p.v[3], p.sd[3], p.v[4], p.sd[4], p.steady ? 1 : 0);
+  return csv;
+}
+
+auto point_json(const Point& p) -> std::string {
+  return fmt::format("\"slip\": {}, \"seeds\": {}, \"drawbar_pull_N\": {}, \"drawbar_pull_N_sd\": {}, \"vertical_force_N\": {}, "
+                     "\"vertical_force_N_sd\": {}, \"torque_Nm\": {}, \"torque_Nm_sd\": {}, \"sinkage_m\": {}, \"sinkage_m_sd\": {}, "
+                     "\"sinkage_touch_m\": {}, \"sinkage_touch_m_sd\": {}, \"steady\": {}",
+                     jnum(p.slip), p.n, jnum(p.v[0]), jnum(p.sd[0]), jnum(p.v[1]), jnum(p.sd[1]), jnum(p.v[2]), jnum(p.sd[2]),
+                     jnum(p.v[3]), jnum(p.sd[3]), jnum(p.v[4]), jnum(p.sd[4]), p.steady ? "true" : "false");
+}
+
+auto run_json(double slip, std::uint64_t seed, const dem::BinResult& r) -> std::string {
+  return fmt::format("{{\"slip\": {}, \"seed\": {}, \"drawbar_pull_N\": {}, \"vertical_force_N\": {}, \"torque_Nm\": {}, "
+                     "\"sinkage_m\": {}, \"sinkage_touch_m\": {}, \"steady\": {}, \"drawbar_pull_drift_N\": {}, "
+                     "\"drawbar_pull_drift_ci_N\": {}, \"sinkage_drift_m\": {}, \"sinkage_drift_ci_m\": {}, \"steady_samples\": {}, "
+                     "\"lowered_sinkage_m\": {}, \"lowered_sinkage_touch_m\": {}, \"surface_z_m\": {}, \"touch_z_m\": {}, "
+                     "\"omega_rad_s\": {}, \"time_step_s\": {}, \"particles\": {}, \"steps\": {}, \"wall_seconds\": {}}}",
+                     jnum(slip), seed, jnum(r.drawbar_pull_N), jnum(r.vertical_force_N), jnum(r.torque_Nm), jnum(r.sinkage_m),
+                     jnum(r.sinkage_touch_m), r.steady ? "true" : "false", jnum(r.pull_drift.drift), jnum(r.pull_drift.drift_ci),
+                     jnum(r.sinkage_drift.drift), jnum(r.sinkage_drift.drift_ci), r.steady_samples, jnum(r.lowered_sinkage_m),
+                     jnum(r.lowered_sinkage_touch_m), jnum(r.surface_z_m), jnum(r.touch_z_m), jnum(r.omega_rad_s), jnum(r.time_step_s),
+                     r.particles, r.steps, jnum(r.wall_seconds));
+}
+
+auto common_json(const BinOptions& o, const dem::BinSettings& base, std::size_t particles, double seconds, const std::string& runs)
+    -> std::string {
+  return fmt::format(
+      "\"tire\": {}, \"scale\": {}, \"load_N\": {}, \"speed_m_s\": {}, \"tire_mass_kg\": {}, \"particles\": {}, "
+      "\"grain_radius_m\": {}, \"bin_m\": [{}, {}, {}], \"steady_from\": {}, \"drive_ramp_time_s\": {}, "
+      "\"rubber\": {{\"restitution\": {}, \"static_friction\": {}, \"rolling_friction\": {}}}, \"seconds\": {}, \"runs\": [{}]",
+      json::quote(o.tire), json::quote(o.scale), jnum(base.load), jnum(base.speed), jnum(base.tire_mass), particles, jnum(base.sand.radius),
+      jnum(base.sand.length), jnum(base.sand.width), jnum(base.sand.depth), jnum(base.steady_from), jnum(base.drive_ramp_time),
+      jnum(base.sand.rubber_restitution), jnum(base.sand.rubber_static_friction), jnum(base.sand.rubber_rolling_friction), jnum(seconds),
+      runs);
+}
+
 struct Job {
   double slip;
   std::uint64_t seed;
@@ -477,37 +562,7 @@ void run_bin_cli(const BinOptions& o) {
   if (store) rows = store->rows();
   else
     for (std::size_t k = 0; k < jobs.size(); ++k) rows.push_back(point_row(jobs[k].slip, jobs[k].seed, results[k]));
-  struct Point {
-    double slip;
-    int n;
-    double v[5];   // DP, Fz, T, sinkage, sinkage from the touch height: means over seeds
-    double sd[5];  // sd over seeds (one seed: the steady samples' sd)
-    bool steady;   // every seed's run steady
-  };
-  constexpr std::size_t value_col[5] = {2, 4, 6, 8, 15};  // point_columns
-  constexpr std::size_t sd_col[5] = {3, 5, 7, 9, 9};      // the touch sinkage's samples spread as the sinkage's
-  constexpr std::size_t steady_col = 21;
-  std::vector<Point> points;
-  for (double i : slips) {
-    Point p{i, 0, {}, {}, true};
-    std::vector<std::vector<double>> mine;
-    for (const auto& row : rows)
-      if (same_slip(row[0], i) && row[1] >= static_cast<double>(o.first_seed) && row[1] < static_cast<double>(o.first_seed + o.seeds))
-        mine.push_back(row);
-    p.n = static_cast<int>(mine.size());
-    for (const auto& row : mine) p.steady = p.steady && row[steady_col] > 0.5;
-    for (std::size_t q = 0; q < 5; ++q) {
-      const std::size_t col = value_col[q];
-      double m = 0.0;
-      for (const auto& row : mine) m += row[col];
-      m /= static_cast<double>(std::max<std::size_t>(mine.size(), 1));
-      double ss = 0.0;
-      for (const auto& row : mine) ss += (row[col] - m) * (row[col] - m);
-      p.v[q] = m;
-      p.sd[q] = mine.size() > 1 ? std::sqrt(ss / static_cast<double>(mine.size() - 1)) : (mine.empty() ? 0.0 : mine[0][sd_col[q]]);
-    }
-    points.push_back(p);
-  }
+  const std::vector<Point> points = aggregate_points(rows, slips, o.first_seed, o.seeds);
   const std::string title = fmt::format("205/55 R16 {} on bin sand ({} scale), {} N, {} m/s", o.tire, o.scale, base.load, base.speed);
   if (!o.no_plot && !o.sweep && !jobs.empty()) write_run_plots(o.out, fmt::format("{}, slip {}", title, jobs[0].slip), results[0], base);
   if (!o.sweep && !jobs.empty()) {
@@ -515,11 +570,7 @@ void run_bin_cli(const BinOptions& o) {
     dem::write_stl((fs::path(o.out) / "tire_final.stl").string(), results[0].final_tire, "tire at the end of the run");
   }
   if (o.sweep) {
-    std::string csv = "slip,seeds,drawbar_pull_N,drawbar_pull_N_sd,vertical_force_N,vertical_force_N_sd,torque_Nm,torque_Nm_sd,"
-                      "sinkage_m,sinkage_m_sd,sinkage_touch_m,sinkage_touch_m_sd,steady\n";
-    for (const Point& p : points)
-      csv += fmt::format("{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", p.slip, p.n, p.v[0],
-                         p.sd[0], p.v[1], p.sd[1], p.v[2], p.sd[2], p.v[3], p.sd[3], p.v[4], p.sd[4], p.steady ? 1 : 0);
+    const std::string csv = sweep_csv_text(points);
     write_atomically((fs::path(o.out) / "sweep.csv").string(), csv);
     if (!o.no_plot) {
       plot::Series dp{"drawbar pull", {}, {}}, t{"drive torque", {}, {}}, z{"sinkage", {}, {}};
@@ -562,36 +613,9 @@ void run_bin_cli(const BinOptions& o) {
 
   const double seconds = std::chrono::duration<double>(clock::now() - t0).count();
   if (o.json) {
-    auto point_json = [&](const Point& p) {
-      return fmt::format("\"slip\": {}, \"seeds\": {}, \"drawbar_pull_N\": {}, \"drawbar_pull_N_sd\": {}, \"vertical_force_N\": {}, "
-                         "\"vertical_force_N_sd\": {}, \"torque_Nm\": {}, \"torque_Nm_sd\": {}, \"sinkage_m\": {}, \"sinkage_m_sd\": {}, "
-                         "\"sinkage_touch_m\": {}, \"sinkage_touch_m_sd\": {}, \"steady\": {}",
-                         jnum(p.slip), p.n, jnum(p.v[0]), jnum(p.sd[0]), jnum(p.v[1]), jnum(p.sd[1]), jnum(p.v[2]), jnum(p.sd[2]),
-                         jnum(p.v[3]), jnum(p.sd[3]), jnum(p.v[4]), jnum(p.sd[4]), p.steady ? "true" : "false");
-    };
     std::string runs;
-    for (std::size_t k = 0; k < jobs.size(); ++k) {
-      const dem::BinResult& r = results[k];
-      runs += fmt::format("{}{{\"slip\": {}, \"seed\": {}, \"drawbar_pull_N\": {}, \"vertical_force_N\": {}, \"torque_Nm\": {}, "
-                          "\"sinkage_m\": {}, \"sinkage_touch_m\": {}, \"steady\": {}, \"drawbar_pull_drift_N\": {}, "
-                          "\"drawbar_pull_drift_ci_N\": {}, \"sinkage_drift_m\": {}, \"sinkage_drift_ci_m\": {}, \"steady_samples\": {}, "
-                          "\"lowered_sinkage_m\": {}, \"lowered_sinkage_touch_m\": {}, \"surface_z_m\": {}, \"touch_z_m\": {}, "
-                          "\"omega_rad_s\": {}, \"time_step_s\": {}, \"particles\": {}, \"steps\": {}, \"wall_seconds\": {}}}",
-                          k ? ", " : "", jnum(jobs[k].slip), jobs[k].seed, jnum(r.drawbar_pull_N), jnum(r.vertical_force_N),
-                          jnum(r.torque_Nm), jnum(r.sinkage_m), jnum(r.sinkage_touch_m), r.steady ? "true" : "false",
-                          jnum(r.pull_drift.drift), jnum(r.pull_drift.drift_ci), jnum(r.sinkage_drift.drift),
-                          jnum(r.sinkage_drift.drift_ci), r.steady_samples, jnum(r.lowered_sinkage_m),
-                          jnum(r.lowered_sinkage_touch_m), jnum(r.surface_z_m), jnum(r.touch_z_m), jnum(r.omega_rad_s),
-                          jnum(r.time_step_s), r.particles, r.steps, jnum(r.wall_seconds));
-    }
-    const std::string common = fmt::format(
-        "\"tire\": {}, \"scale\": {}, \"load_N\": {}, \"speed_m_s\": {}, \"tire_mass_kg\": {}, \"particles\": {}, "
-        "\"grain_radius_m\": {}, \"bin_m\": [{}, {}, {}], \"steady_from\": {}, \"drive_ramp_time_s\": {}, "
-        "\"rubber\": {{\"restitution\": {}, \"static_friction\": {}, \"rolling_friction\": {}}}, \"seconds\": {}, \"runs\": [{}]",
-        json::quote(o.tire), json::quote(o.scale), jnum(base.load), jnum(base.speed), jnum(base.tire_mass),
-        beds.empty() ? 0 : beds[0].particles, jnum(base.sand.radius), jnum(base.sand.length), jnum(base.sand.width),
-        jnum(base.sand.depth), jnum(base.steady_from), jnum(base.drive_ramp_time), jnum(base.sand.rubber_restitution),
-        jnum(base.sand.rubber_static_friction), jnum(base.sand.rubber_rolling_friction), jnum(seconds), runs);
+    for (std::size_t k = 0; k < jobs.size(); ++k) runs += (k ? ", " : "") + run_json(jobs[k].slip, jobs[k].seed, results[k]);
+    const std::string common = common_json(o, base, beds.empty() ? 0 : beds[0].particles, seconds, runs);
     if (o.sweep) {
       std::string list;
       for (std::size_t k = 0; k < points.size(); ++k) list += fmt::format("{}{{{}}}", k ? ", " : "", point_json(points[k]));
@@ -653,6 +677,224 @@ void add_bin_options(CLI::App* c, const std::shared_ptr<BinOptions>& b) {
   c->add_flag("--progress", b->progress, "Progress lines on stderr even when it is not a terminal");
 }
 
+
+// --- LIGGGHTS export and import ------------------------------------------------------------------
+
+struct ExportOptions {
+  BinOptions b;
+  std::string engine = "liggghts";
+  std::string experiment = "bin";
+  bool json = false;
+};
+
+auto num_or_none(double v) -> std::string { return std::isnan(v) ? "none" : fmt::format("{:.17g}", v); }
+
+void check_engine(const std::string& engine) {
+  if (engine != "liggghts") raise_field("--engine", engine, "must be liggghts");
+}
+
+void run_export(ExportOptions& e) {
+  check_engine(e.engine);
+  BinOptions& o = e.b;
+  if (o.out.empty()) raise_field("--out", "''", "must name a directory");
+  if (o.seeds != 1) raise_field("--seeds", num(o.seeds), "must be 1 (one deck, one bed)");
+  if (!(o.first_seed >= 0 && o.first_seed <= 4000000000LL))
+    raise_field("--first-seed", num(static_cast<double>(o.first_seed)), "must satisfy 0 <= seed <= 4e9");
+  if (!(o.threads >= 1 && o.threads <= 1024)) raise_field("--threads", num(o.threads), "must satisfy 1 <= threads <= 1024");
+  const auto seed = static_cast<std::uint64_t>(o.first_seed);
+  if (e.experiment == "repose") {
+    dem::ReposeSettings rs;
+    if (o.scale == "smoke" || o.scale == "coarse") rs = dem::ReposeSettings::coarse();
+    else if (o.scale != "default" && o.scale != "seed") raise_field("--scale", o.scale, "must be smoke or coarse (the CI-sized test), default or seed (the seed's)");
+    const dem::LiggghtsExport x = dem::export_liggghts_repose(rs, seed, o.out, {{"scale", o.scale}});
+    if (e.json)
+      fmt::print("{{\"engine\": \"liggghts\", \"experiment\": \"repose\", \"out\": {}, \"particles\": {}, \"time_step_s\": {}}}\n",
+                 json::quote(o.out), x.particles, jnum(x.time_step_s));
+    else
+      fmt::print("LIGGGHTS repose deck: {} spheres, dt {:.4g} s -> {}/in.repose (run: {}/run.sh [RANKS])\n", x.particles, x.time_step_s,
+                 o.out, o.out);
+    return;
+  }
+  if (e.experiment != "bin") raise_field("--experiment", e.experiment, "must be bin or repose");
+  const std::vector<double> slips = parse_list(o.slips, "--slip");
+  if (slips.size() != 1) raise_field("--slip", o.slips, "must be one slip (one deck per point)");
+  if (!(slips[0] >= 0.0 && slips[0] < 1.0)) raise_field("--slip", num(slips[0]), "must satisfy 0 <= slip < 1");
+  dem::BinSettings s = settings_of(o);
+  s.slip = slips[0];
+  s.sand.threads = o.threads;
+  dem::validate(s);
+  const dem::TriangleMesh tire = tire_mesh(o);
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  if (ec || !fs::is_directory(o.out)) raise_field("--out", o.out, "must be a directory that can be created");
+  dem::LiggghtsBinSource src;
+  src.tire = &tire;
+  dem::SettledBed bed;
+  if (o.scale != "seed") {
+    // terra's own bed (cached as terra dem bin caches it), so that both codes start from the same grains
+    const std::string work = o.work.empty() ? (fs::path(o.out) / "beds").string() : o.work;
+    fs::create_directories(work, ec);
+    if (ec || !fs::is_directory(work)) raise_field("--work", work, "must be a directory that can be created");
+    const bool tty = isatty(fileno(stderr)) != 0;
+    bed = dem::settle_bed(s.sand, seed, (fs::path(work) / fmt::format("bed_{}_seed{}.ckpt", o.scale, seed)).string(),
+                          [&](std::string_view stage, double t) {
+                            if (o.progress || tty) fmt::print(stderr, "dem export: bed seed {} {} t = {:.3f} s\n", seed, stage, t);
+                          });
+    src.bed = &bed;
+  }
+  src.meta = {{"tire", o.tire},
+              {"stl_scale", fmt::format("{:.17g}", o.stl_scale)},
+              {"scale", o.scale},
+              {"slip", fmt::format("{:.17g}", s.slip)},
+              {"seed", fmt::format("{}", seed)},
+              {"speed", num_or_none(o.speed)},
+              {"load", fmt::format("{:.17g}", o.load)},
+              {"tire_mass", fmt::format("{:.17g}", o.tire_mass)},
+              {"rubber_restitution", num_or_none(o.rubber_restitution)},
+              {"rubber_friction", num_or_none(o.rubber_friction)},
+              {"rubber_rolling_friction", num_or_none(o.rubber_rolling_friction)},
+              {"ramp_time", num_or_none(o.ramp_time)},
+              {"bin_length", num_or_none(o.bin_length)}};
+  const dem::LiggghtsExport x = dem::export_liggghts_bin(s, src, o.out);
+  if (e.json) {
+    fmt::print("{{\"engine\": \"liggghts\", \"experiment\": \"bin\", \"out\": {}, \"tire\": {}, \"scale\": {}, \"slip\": {}, "
+               "\"particles\": {}, \"time_step_s\": {}, \"drive_steps\": {}, \"bed_settled_by\": {}}}\n",
+               json::quote(o.out), json::quote(o.tire), json::quote(o.scale), jnum(s.slip), x.particles, jnum(x.time_step_s),
+               x.drive_steps, src.bed ? "\"terra\"" : "\"liggghts\"");
+  } else {
+    fmt::print("LIGGGHTS soil-bin deck: {} spheres ({}), dt {:.4g} s, {} drive steps -> {}/in.bin (run: {}/run.sh [RANKS])\n",
+               x.particles, src.bed ? "terra's settled bed" : "inserted and settled by LIGGGHTS", x.time_step_s, x.drive_steps, o.out,
+               o.out);
+  }
+}
+
+struct ImportOptions {
+  std::string engine = "liggghts";
+  std::vector<std::string> dirs;
+  std::string out;  // sweep.csv; default DIR/sweep.csv of the first DIR
+  bool json = false;
+};
+
+auto meta_number(const std::map<std::string, std::string>& m, const std::string& key, const std::string& file) -> double {
+  const auto it = m.find(key);
+  if (it == m.end()) raise_field(key, "missing", "must be given", file);
+  if (it->second == "none") return std::numeric_limits<double>::quiet_NaN();
+  char* end = nullptr;
+  const double v = std::strtod(it->second.c_str(), &end);
+  if (it->second.empty() || end == nullptr || *end != '\0' || !std::isfinite(v)) raise_field(key, it->second, "must be a finite number or none", file);
+  return v;
+}
+
+auto meta_text(const std::map<std::string, std::string>& m, const std::string& key, const std::string& file) -> std::string {
+  const auto it = m.find(key);
+  if (it == m.end()) raise_field(key, "missing", "must be given", file);
+  return it->second;
+}
+
+void run_import(const ImportOptions& io) {
+  check_engine(io.engine);
+  if (io.dirs.empty()) raise_field("DIR", "none", "name at least one exported run's directory");
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::map<std::string, std::string>> metas;
+  for (const std::string& d : io.dirs) {
+    if (!fs::is_directory(d)) raise_field("DIR", d, "must be a directory (an exported and run deck)");
+    metas.push_back(dem::read_key_values((fs::path(d) / "terra.meta").string()));
+  }
+  const std::string meta0 = (fs::path(io.dirs[0]) / "terra.meta").string();
+  const std::string experiment = meta_text(metas[0], "experiment", meta0);
+  if (experiment == "repose") {
+    if (io.dirs.size() != 1) raise_field("DIR", fmt::format("{} directories", io.dirs.size()), "a repose import reads one");
+    const std::string sc = meta_text(metas[0], "scale", meta0);
+    const dem::ReposeSettings rs = (sc == "smoke" || sc == "coarse") ? dem::ReposeSettings::coarse() : dem::ReposeSettings{};
+    const dem::ReposeResult r = dem::import_liggghts_repose(rs, io.dirs[0]);
+    if (io.json)
+      fmt::print("{{\"engine\": \"liggghts\", \"experiment\": \"repose\", \"scale\": {}, \"particles\": {}, \"silhouette_angle_mean_deg\": {}, "
+                 "\"silhouette_angle_sd_deg\": {}, \"wall_seconds\": {}}}\n",
+                 json::quote(sc), r.particles, jnum(r.silhouette_angle_deg), jnum(r.silhouette_angle_sd_deg), jnum(r.wall_seconds));
+    else
+      fmt::print("LIGGGHTS repose ({} scale): {} spheres, side silhouette {:.3f} +- {:.3f} deg (4 views, 8 flanks)\n", sc, r.particles,
+                 r.silhouette_angle_deg, r.silhouette_angle_sd_deg);
+    return;
+  }
+  if (experiment != "bin") raise_field("experiment", experiment, "must be bin or repose", meta0);
+  BinOptions o;
+  std::vector<std::vector<double>> rows;
+  std::vector<double> slips;
+  std::vector<dem::BinResult> results;
+  std::vector<Job> jobs;
+  dem::BinSettings base;
+  std::size_t particles = 0;
+  for (std::size_t k = 0; k < io.dirs.size(); ++k) {
+    const std::string mp = (fs::path(io.dirs[k]) / "terra.meta").string();
+    const auto& m = metas[k];
+    if (meta_text(m, "experiment", mp) != "bin") raise_field("experiment", meta_text(m, "experiment", mp), "must be bin (as the first DIR's)", mp);
+    BinOptions ok;
+    ok.tire = meta_text(m, "tire", mp);
+    ok.scale = meta_text(m, "scale", mp);
+    ok.speed = meta_number(m, "speed", mp);
+    ok.load = meta_number(m, "load", mp);
+    ok.tire_mass = meta_number(m, "tire_mass", mp);
+    ok.rubber_restitution = meta_number(m, "rubber_restitution", mp);
+    ok.rubber_friction = meta_number(m, "rubber_friction", mp);
+    ok.rubber_rolling_friction = meta_number(m, "rubber_rolling_friction", mp);
+    ok.ramp_time = meta_number(m, "ramp_time", mp);
+    ok.bin_length = meta_number(m, "bin_length", mp);
+    dem::BinSettings s = settings_of(ok);
+    s.slip = meta_number(m, "slip", mp);
+    const double seed = meta_number(m, "seed", mp);
+    if (!(seed >= 0.0 && seed <= 4e9 && seed == std::floor(seed))) raise_field("seed", num(seed), "must be an integer in [0, 4e9]", mp);
+    dem::validate(s);
+    if (k == 0) {
+      o = ok;
+      base = s;
+    } else if (ok.tire != o.tire || ok.scale != o.scale) {
+      raise_field("tire / scale", fmt::format("{} / {}", ok.tire, ok.scale), fmt::format("must be the first DIR's {} / {}", o.tire, o.scale), mp);
+    }
+    const dem::LiggghtsBinImport im = dem::import_liggghts_bin(s, io.dirs[k], m);
+    particles = im.result.particles;
+    jobs.push_back({s.slip, static_cast<std::uint64_t>(seed)});
+    results.push_back(im.result);
+    rows.push_back(point_row(s.slip, static_cast<std::uint64_t>(seed), im.result));
+    if (std::none_of(slips.begin(), slips.end(), [&](double x) { return same_slip(x, s.slip); })) slips.push_back(s.slip);
+  }
+  std::sort(slips.begin(), slips.end());
+  long long lo = static_cast<long long>(jobs[0].seed), hi = lo;
+  for (const Job& j : jobs) lo = std::min(lo, static_cast<long long>(j.seed)), hi = std::max(hi, static_cast<long long>(j.seed));
+  const std::vector<Point> points = aggregate_points(rows, slips, lo, static_cast<int>(hi - lo + 1));
+  const std::string csv_path = io.out.empty() ? (fs::path(io.dirs[0]) / "sweep.csv").string() : io.out;
+  write_atomically(csv_path, sweep_csv_text(points));
+  // the point rows as terra dem sweep stores them (points.csv's columns)
+  std::string pts;
+  for (std::size_t c = 0; c < point_columns.size(); ++c) pts += (c ? "," : "") + point_columns[c];
+  pts += "\n";
+  for (const auto& row : rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) pts += fmt::format("{}{:.10g}", c ? "," : "", row[c]);
+    pts += "\n";
+  }
+  write_atomically((fs::path(csv_path).parent_path().empty() ? fs::path("points.csv") : fs::path(csv_path).parent_path() / "points.csv").string(), pts);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (io.json) {
+    std::string runs;
+    for (std::size_t k = 0; k < jobs.size(); ++k) runs += (k ? ", " : "") + run_json(jobs[k].slip, jobs[k].seed, results[k]);
+    const std::string common = common_json(o, base, particles, seconds, runs);
+    if (points.size() == 1) {
+      fmt::print("{{{}, {}}}\n", common, point_json(points[0]));
+    } else {
+      std::string list;
+      for (std::size_t k = 0; k < points.size(); ++k) list += fmt::format("{}{{{}}}", k ? ", " : "", point_json(points[k]));
+      fmt::print("{{{}, \"resumed_points\": 0, \"points\": [{}]}}\n", common, list);
+    }
+    return;
+  }
+  fmt::print("# dem import (LIGGGHTS): 205/55 R16 {} on bin sand ({} scale), {} N; {} spheres\n", o.tire, o.scale, base.load, particles);
+  fmt::print("{:>6} {:>18} {:>18} {:>16} {:>14} {:>13} {}\n", "slip", "drawbar pull [N]", "vertical [N]", "torque [N m]", "sinkage [mm]",
+             "touch [mm]", "steady");
+  for (const Point& p : points)
+    fmt::print("{:>6.3f} {:>10.1f} +- {:<5.1f} {:>10.1f} +- {:<5.1f} {:>8.1f} +- {:<5.1f} {:>6.1f} +- {:<5.1f} {:>13.1f} {}\n", p.slip, p.v[0],
+               p.sd[0], p.v[1], p.sd[1], p.v[2], p.sd[2], 1e3 * p.v[3], 1e3 * p.sd[3], 1e3 * p.v[4], p.steady ? "yes" : "NOT STEADY");
+  fmt::print("wrote {}\n", csv_path);
+}
+
 }  // namespace
 
 void setup_dem_bin(CLI::App& dem) {
@@ -689,6 +931,26 @@ void setup_dem_bin(CLI::App& dem) {
   sc->add_option("--slips", s->slips, "START:STOP:STEP or one slip")->capture_default_str();
   add_bin_options(sc, s);
   sc->callback([s] { run_bin_cli(*s); });
+
+  auto x = std::make_shared<ExportOptions>();
+  x->b.out = "liggghts";
+  CLI::App* xc = dem.add_subcommand("export", "Write the soil bin (or the repose test) as a LIGGGHTS input deck with run.sh and a Slurm job");
+  xc->add_option("--engine", x->engine, "The DEM code: liggghts")->capture_default_str();
+  xc->add_option("--experiment", x->experiment, "bin or repose")->capture_default_str();
+  xc->add_option("--slip", x->b.slips, "Slip i = 1 - v / (omega r), 0 <= i < 1")->capture_default_str();
+  add_bin_options(xc, std::shared_ptr<BinOptions>(x, &x->b));
+  xc->callback([x] {
+    x->json = x->b.json;
+    run_export(*x);
+  });
+
+  auto im = std::make_shared<ImportOptions>();
+  CLI::App* ic = dem.add_subcommand("import", "Read exported and run LIGGGHTS decks back: the point rows, sweep.csv, the JSON of terra dem bin");
+  ic->add_option("--engine", im->engine, "The DEM code: liggghts")->capture_default_str();
+  ic->add_option("dirs", im->dirs, "The runs' directories (one point each)")->required();
+  ic->add_option("--out", im->out, "The sweep CSV (default DIR/sweep.csv of the first DIR; points.csv beside it)");
+  ic->add_flag("--json", im->json, "Print one JSON object (the keys of terra dem bin --json)");
+  ic->callback([im] { run_import(*im); });
 }
 
 }  // namespace terra::cli

@@ -134,13 +134,40 @@ void validate(const BinSettings& s) {
   if (!(s.flow_slab >= 0.0 && std::isfinite(s.flow_slab))) raise_field("flow slab", num(s.flow_slab), "must be >= 0 (m; 0: a grain diameter)");
 }
 
+auto tire_outer_radius(const TriangleMesh& tire) -> double {
+  double r = 0.0;
+  for (const Vec3& v : tire.vertices) r = std::max(r, std::hypot(v.x, v.z));
+  return r;
+}
+
+auto tire_half_width(const TriangleMesh& tire) -> double {
+  double h = 0.0;
+  for (const Vec3& v : tire.vertices) h = std::max(h, std::abs(v.y));
+  return h;
+}
+
+auto tire_start_height(const ParticleStore& p, double x, double r, double half_width, double reference_z) -> double {
+  double z_start = reference_z;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3& c = p.position[i];
+    const double reach = r + p.radius[i];
+    const double dx = c.x - x;
+    if (std::abs(c.y) > half_width + p.radius[i] || std::abs(dx) >= reach) continue;
+    z_start = std::max(z_start, c.z + std::sqrt(reach * reach - dx * dx));
+  }
+  return z_start + 0.002;
+}
+
+auto steady_start_x(const BinSettings& s, double x_drive) -> double { return x_drive + s.steady_from * (s.end_x - x_drive); }
+
+auto steady_verdict(const DriftTest& pull, const DriftTest& sinkage) -> bool { return pull.steady && sinkage.steady; }
+
 auto run_bin(const BinSettings& s, const TriangleMesh& tire, const SettledBed& bed, const BinProgress& progress,
              const std::string& monitor_csv) -> BinResult {
   const auto wall_t0 = std::chrono::steady_clock::now();
   validate(s);
   if (tire.triangles.empty()) raise_field("tire", "0 triangles", "must be a closed mesh");
-  double r = 0.0;
-  for (const Vec3& v : tire.vertices) r = std::max(r, std::hypot(v.x, v.z));
+  const double r = tire_outer_radius(tire);
   if (!(r > 0.0 && r < 0.5 * s.sand.length)) raise_field("tire radius", num(r), "must be > 0 and < half the bin length");
 
   Engine e = make_bin_engine(s.sand);
@@ -157,20 +184,7 @@ auto run_bin(const BinSettings& s, const TriangleMesh& tire, const SettledBed& b
 
   // The tire 2 mm above the highest centre height at which a cylinder of radius r over its width
   // could touch a sphere (so that the lowering finds z_touch from above).
-  double half_width = 0.0;
-  for (const Vec3& v : tire.vertices) half_width = std::max(half_width, std::abs(v.y));
-  double z_start = res.reference_z_m;
-  {
-    const ParticleStore& p = e.particles();
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const Vec3& x = p.position[i];
-      const double reach = r + p.radius[i];
-      const double dx = x.x - s.start_x;
-      if (std::abs(x.y) > half_width + p.radius[i] || std::abs(dx) >= reach) continue;
-      z_start = std::max(z_start, x.z + std::sqrt(reach * reach - dx * dx));
-    }
-  }
-  Vec3 centre{s.start_x, 0.0, z_start + 0.002};
+  Vec3 centre{s.start_x, 0.0, tire_start_height(e.particles(), s.start_x, r, tire_half_width(tire), res.reference_z_m)};
   TriangleMesh placed = tire;
   for (Vec3& v : placed.vertices) v += centre;
   const std::size_t tm = e.add_mesh(placed, centre, rubber_material, true, "tire");
@@ -250,7 +264,7 @@ auto run_bin(const BinSettings& s, const TriangleMesh& tire, const SettledBed& b
   // Stage 3: drive.
   res.t_drive_s = e.time() - t0;
   const double x_drive = e.mesh(tm).point.x;
-  const double x_steady = x_drive + s.steady_from * (s.end_x - x_drive);
+  const double x_steady = steady_start_x(s, x_drive);
   const double grain = 2.0 * s.sand.radius;
   const double cell = s.flow_cell > 0.0 ? s.flow_cell : grain;
   const double slab = s.flow_slab > 0.0 ? s.flow_slab : grain;
@@ -377,7 +391,7 @@ auto run_bin(const BinSettings& s, const TriangleMesh& tire, const SettledBed& b
   res.sinkage_touch_m = res.sinkage_m - (res.reference_z_m - res.touch_z_m);
   res.pull_drift = drift_test(block_x, block_dp);
   res.sinkage_drift = drift_test(block_x, block_z);
-  res.steady = res.pull_drift.steady && res.sinkage_drift.steady;
+  res.steady = steady_verdict(res.pull_drift, res.sinkage_drift);
   for (std::size_t c = 0; c < f.vx.size(); ++c)
     if (f.hits[c] > 0) {
       f.vx[c] /= f.hits[c];

@@ -159,6 +159,17 @@ struct BinResult {
   TriangleMesh final_tire;         ///< the tire at its final pose, m
 };
 
+/// The tire's outer radius r (the largest distance of a vertex from the axle, y) and half width.
+auto tire_outer_radius(const TriangleMesh& tire) -> double;
+auto tire_half_width(const TriangleMesh& tire) -> double;
+/// Stage 2's start: the centre height 2 mm above the highest one at which a cylinder of radius r
+/// and half width hw, its axle at x, could touch a sphere of p (never below reference_z).
+auto tire_start_height(const ParticleStore& p, double x, double r, double half_width, double reference_z) -> double;
+/// Where the steady phase starts: x_drive + steady_from × (end_x − x_drive).
+auto steady_start_x(const BinSettings& s, double x_drive) -> double;
+/// The steady-state verdict of a run: both drifts within their noise.
+auto steady_verdict(const DriftTest& pull, const DriftTest& sinkage) -> bool;
+
 using BinProgress = std::function<void(std::string_view stage, double time_s, double x_m)>;
 
 /// One run on the bed `bed` (settle_bed with the same sand settings). `tire` is the tire mesh

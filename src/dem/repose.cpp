@@ -329,6 +329,18 @@ auto repose_particle_count(const ReposeSettings& s) -> std::size_t {
   return static_cast<std::size_t>(std::llround(n));
 }
 
+auto repose_fill_column(const ReposeSettings& s, std::size_t count) -> double {
+  const double rc = 0.5 * s.cylinder_diameter;
+  const double rmax = s.radius * (1.0 + s.radius_spread);
+  return static_cast<double>(count) * mean_volume(s) / (s.insert_fraction * std::numbers::pi * (rc - rmax) * (rc - rmax)) +
+         2.0 * rmax;
+}
+
+auto repose_fill(const ReposeSettings& s, std::uint64_t seed, std::size_t count) -> std::vector<FillSphere> {
+  return fill_cylinder({0.0, 0.0, 0.5 * s.cylinder_diameter, 0.0, repose_fill_column(s, count)}, count, s.radius,
+                       s.radius_spread, seed);
+}
+
 namespace {
 
 // One run with `count` spheres; settle_only: stop after the settling (the fill height alone).
@@ -340,10 +352,8 @@ auto run_repose_count(const ReposeSettings& s, std::uint64_t seed, const ReposeP
   const double rmax = s.radius * (1.0 + s.radius_spread);
 
   // 1. Fill: a column of solid fraction insert_fraction of the space the centres may take.
-  const double column =
-      static_cast<double>(count) * mean_volume(s) / (s.insert_fraction * std::numbers::pi * (rc - rmax) * (rc - rmax)) +
-      2.0 * rmax;
-  const std::vector<FillSphere> fill = fill_cylinder({0.0, 0.0, rc, 0.0, column}, count, s.radius, s.radius_spread, seed);
+  const double column = repose_fill_column(s, count);
+  const std::vector<FillSphere> fill = repose_fill(s, seed, count);
   if (progress) progress("fill", 0.0);
 
   MaterialTable mt;

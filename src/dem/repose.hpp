@@ -15,6 +15,8 @@
 #include <string_view>
 #include <vector>
 
+#include "dem/fill.hpp"
+
 namespace terra::dem {
 
 /// Everything one repose run depends on. Defaults are the seed's test (§3.3.1, Table 5 sand at
@@ -118,6 +120,10 @@ auto silhouette_angle(const std::vector<double>& positions, const std::vector<do
 /// (4/3) π R³ (1 + s²) for radii uniform in R (1 ± s). Throws like run_repose for bad settings.
 auto repose_particle_count(const ReposeSettings& settings) -> std::size_t;
 
+/// Step 1 of a run with `count` spheres: the height of the insertion column (repose.cpp), and the
+/// spheres placed in it (fill_cylinder seeded with `seed`; the cylinder's axis at x = y = 0).
+auto repose_fill_column(const ReposeSettings& settings, std::size_t count) -> double;
+auto repose_fill(const ReposeSettings& settings, std::uint64_t seed, std::size_t count) -> std::vector<FillSphere>;
 /// Check every field of the settings; throws terra::error(bad_input) naming the first bad one.
 void validate(const ReposeSettings& settings);
 

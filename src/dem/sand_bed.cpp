@@ -102,6 +102,10 @@ auto sand_bed_count(const SandBedSettings& s) -> std::size_t {
   return static_cast<std::size_t>(std::llround(s.length * s.width * s.depth * s.bulk_fraction / mean_volume(s)));
 }
 
+auto sand_fill_column(const SandBedSettings& s) -> double {
+  return static_cast<double>(sand_bed_count(s)) * mean_volume(s) / (sand_fill_fraction * s.length * s.width);
+}
+
 auto sand_materials(const SandBedSettings& s) -> MaterialTable {
   MaterialTable mt;
   mt.add({s.youngs_modulus, s.poisson, s.density});
@@ -189,7 +193,7 @@ auto settle_bed(const SandBedSettings& s, std::uint64_t seed, const std::string&
     }
   }
   // Fill: random sequential addition at solid fraction 0.3 in a column over the whole bin.
-  const double column = static_cast<double>(count) * mean_volume(s) / (0.3 * s.length * s.width);
+  const double column = sand_fill_column(s);
   const BoxRegion box{{0.0, -0.5 * s.width, 0.0}, {s.length, 0.5 * s.width, column}};
   const std::vector<FillSphere> fill = fill_box(box, count, s.radius, s.radius_spread, seed);
   for (std::size_t k = 0; k < fill.size(); ++k) e.add_sphere(static_cast<std::uint32_t>(k), fill[k].x, fill[k].radius, sand_material);

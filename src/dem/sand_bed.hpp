@@ -74,6 +74,10 @@ inline constexpr MaterialId rubber_material = 2;
 void validate(const SandBedSettings& s);
 /// N = length · width · depth · φ / V̄, V̄ = (4/3) π R³ (1 + s²).
 auto sand_bed_count(const SandBedSettings& s) -> std::size_t;
+/// The fill of settle_bed: random sequential addition at this solid fraction in a column over the
+/// whole bin, of height sand_fill_column (m).
+inline constexpr double sand_fill_fraction = 0.3;
+auto sand_fill_column(const SandBedSettings& s) -> double;
 /// Sand (0), steel (1), rubber (2) and their pairs.
 auto sand_materials(const SandBedSettings& s) -> MaterialTable;
 /// An engine with the materials and the bin's five steel planes (floor, two ends, two sides), no
