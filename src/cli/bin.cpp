@@ -95,6 +95,7 @@ struct BinOptions {
   double rubber_friction = std::numeric_limits<double>::quiet_NaN();
   double rubber_rolling_friction = std::numeric_limits<double>::quiet_NaN();
   double ramp_time = std::numeric_limits<double>::quiet_NaN();
+  double sand_rolling_friction = std::numeric_limits<double>::quiet_NaN();  // NaN: Table 5's
   double bin_length = std::numeric_limits<double>::quiet_NaN();
   int threads = 1;
   std::string out = "bin";
@@ -116,12 +117,13 @@ auto settings_of(const BinOptions& o) -> dem::BinSettings {
   if (!std::isnan(o.rubber_restitution) && !(o.rubber_restitution > 0.0 && o.rubber_restitution <= 1.0))
     raise_field("--rubber-restitution", num(o.rubber_restitution), "must satisfy 0 < e <= 1");
   for (const auto& [name, v] : {std::pair{"--rubber-friction", o.rubber_friction}, std::pair{"--rubber-rolling-friction", o.rubber_rolling_friction},
-                                std::pair{"--ramp-time", o.ramp_time}})
+                                std::pair{"--ramp-time", o.ramp_time}, std::pair{"--sand-rolling-friction", o.sand_rolling_friction}})
     if (!std::isnan(v) && !(v >= 0.0 && std::isfinite(v))) raise_field(name, num(v), "must be >= 0 and finite");
   if (!std::isnan(o.rubber_restitution)) s.sand.rubber_restitution = o.rubber_restitution;
   if (!std::isnan(o.rubber_friction)) s.sand.rubber_static_friction = o.rubber_friction;
   if (!std::isnan(o.rubber_rolling_friction)) s.sand.rubber_rolling_friction = o.rubber_rolling_friction;
   if (!std::isnan(o.ramp_time)) s.drive_ramp_time = o.ramp_time;
+  if (!std::isnan(o.sand_rolling_friction)) s.sand.rolling_friction = o.sand_rolling_friction;
   if (!std::isnan(o.bin_length)) {
     // the drive ends as far from the far wall as the scale's does
     if (!(o.bin_length > 0.0 && std::isfinite(o.bin_length))) raise_field("--bin-length", num(o.bin_length), "must be > 0 (m)");
@@ -666,6 +668,8 @@ void add_bin_options(CLI::App* c, const std::shared_ptr<BinOptions>& b) {
   c->add_option("--rubber-restitution", b->rubber_restitution, fmt::format("Sand-rubber restitution (default {})", d.rubber_restitution));
   c->add_option("--rubber-rolling-friction", b->rubber_rolling_friction,
                 fmt::format("Sand-rubber rolling friction (default {})", d.rubber_rolling_friction));
+  c->add_option("--sand-rolling-friction", b->sand_rolling_friction,
+                fmt::format("Sand-sand rolling friction (default {}, Table 5; another value settles another bed)", d.rolling_friction));
   c->add_option("--ramp-time", b->ramp_time,
                 fmt::format("Time over which speed and spin rise from rest, s (default {}; 0: at once)", dem::BinSettings{}.drive_ramp_time));
   c->add_option("--bin-length", b->bin_length, "Bin length, m (default: the scale's; the drive ends as far from the far wall)");
@@ -754,6 +758,7 @@ void run_export(ExportOptions& e) {
               {"rubber_friction", num_or_none(o.rubber_friction)},
               {"rubber_rolling_friction", num_or_none(o.rubber_rolling_friction)},
               {"ramp_time", num_or_none(o.ramp_time)},
+              {"sand_rolling_friction", num_or_none(o.sand_rolling_friction)},
               {"bin_length", num_or_none(o.bin_length)}};
   const dem::LiggghtsExport x = dem::export_liggghts_bin(s, src, o.out);
   if (e.json) {
@@ -838,6 +843,7 @@ void run_import(const ImportOptions& io) {
     ok.rubber_friction = meta_number(m, "rubber_friction", mp);
     ok.rubber_rolling_friction = meta_number(m, "rubber_rolling_friction", mp);
     ok.ramp_time = meta_number(m, "ramp_time", mp);
+    ok.sand_rolling_friction = meta_number(m, "sand_rolling_friction", mp);
     ok.bin_length = meta_number(m, "bin_length", mp);
     dem::BinSettings s = settings_of(ok);
     s.slip = meta_number(m, "slip", mp);

@@ -31,6 +31,12 @@ if(TARGET terra_cli)
   # pull rising), resume, a refused store, an STL tire, bad options.
   add_test(NAME "dem: bin cli" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_bin_cli.py $<TARGET_FILE:terra_cli>)
   set_tests_properties("dem: bin cli" PROPERTIES TIMEOUT 1200)
+  # terra dem export / import --engine liggghts: the smoke bin and coarse repose decks written and
+  # (LIGGGHTS on PATH, as CI installs it; else the test fails naming it) run for 200 steps; the
+  # import of known monitor values; bad options and files.
+  add_test(NAME "dem: liggghts export/import cli" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_liggghts_cli.py
+                                                       $<TARGET_FILE:terra_cli> ${PROJECT_SOURCE_DIR}/models)
+  set_tests_properties("dem: liggghts export/import cli" PROPERTIES TIMEOUT 600)
   # A sweep killed (SIGKILL) at a random moment and resumed: nothing finished lost, the same answer.
   # Release only: it runs six smoke points (the sanitizer build runs the bin cli test above).
   if(NOT TERRA_SANITIZE)

@@ -8,7 +8,7 @@
 set(_src ${PROJECT_SOURCE_DIR}/src)
 set(TERRA_FUZZ_TARGETS model_toml diagnose_csv diagnose_batch rsm_runs calibrate_store sweep_csv)
 if(TERRA_BUILD_DEM)
-  list(APPEND TERRA_FUZZ_TARGETS dem_lammps dem_checkpoint dem_stl dem_point_store dem_bevameter_run)
+  list(APPEND TERRA_FUZZ_TARGETS dem_lammps dem_checkpoint dem_stl dem_point_store dem_bevameter_run dem_liggghts_monitor)
 endif()
 
 # The readers, one object library each (built once for both kinds of binary).
@@ -46,6 +46,7 @@ set(_libs_diagnose_batch terra_fuzz_read_batch)
 set(_libs_sweep_csv terra_fuzz_read_sweep)
 set(_libs_dem_point_store terra_fuzz_read_points)
 set(_libs_dem_bevameter_run terra_dem)
+set(_libs_dem_liggghts_monitor terra_dem)
 
 # One binary (libFuzzer or regression driver) for a target.
 function(terra_fuzz_binary name target)
