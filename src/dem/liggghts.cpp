@@ -273,6 +273,16 @@ auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, con
   o += fmt::format("neighbor {} bin\nneigh_modify delay 0\n", g17(0.5 * sb.radius));
   o += material_block(t, "1 sand, 2 steel (bin), 3 rubber (tire), 4 the ghost sphere of the tire's vertical motion");
   o += fmt::format("timestep {}\n", g17(dt));
+  if (src.bed == nullptr) {
+    o += "# Stage 1a: the insertion (the settling follows once the walls and gravity are set)\n";
+    o += fmt::format("fix pts1 all particletemplate/sphere 15485863 atom_type 1 density constant {} radius constant {}\n", num(sb.density), g17(sb.radius));
+    o += "fix pdd1 all particledistribution/discrete 32452843 1 pts1 1.0\n";
+    o += fmt::format("region fill block 0.0 {} {} {} 0.0 {} units box\n", g17(sb.length), g17(-0.5 * sb.width), g17(0.5 * sb.width), g17(column));
+    o += fmt::format("fix ins all insert/pack seed 49979687 distributiontemplate pdd1 insert_every once overlapcheck yes all_in yes "
+                     "particles_in_region {} region fill\n",
+                     out.particles);
+    o += "run 1\nunfix ins\n";
+  }
   o += "group sand type 1\n";
   o += "# The bin: five steel planes (make_bin_engine)\n";
   const std::string wall = "wall/gran model hertz tangential history rolling_friction cdt primitive type 2";
@@ -299,16 +309,8 @@ auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, con
         "# the kinetic energy (translation + rotation) is below {} x N m g R = {:.6g} J, checked every {} steps\n"
         "# once t >= sqrt(2 H / g) (settle_bed's criterion); at most {} s.\n",
         out.particles, out.particles, sand_fill_fraction, column, sb.settle_energy_ratio, ke_limit, check, sb.max_settle_time);
-    o += fmt::format("fix pts1 all particletemplate/sphere 15485863 atom_type 1 density constant {} radius constant {}\n", num(sb.density), g17(sb.radius));
-    o += "fix pdd1 all particledistribution/discrete 32452843 1 pts1 1.0\n";
-    o += fmt::format("region fill block 0.0 {} {} {} 0.0 {} units box\n", g17(sb.length), g17(-0.5 * sb.width), g17(0.5 * sb.width), g17(column));
-    o += fmt::format("fix ins sand insert/pack seed 49979687 distributiontemplate pdd1 insert_every once overlapcheck yes all_in yes "
-                     "particles_in_region {} region fill\n",
-                     out.particles);
-    o += fmt::format("thermo {}\n", check);
-    o += "run 1\nunfix ins\n";
+    o += fmt::format("thermo {}\nrun 0\n", check);
     o += "if \"${probe} > 0\" then \"run ${probe}\" \"print 'terra: probe done' append stages.txt\" \"jump SELF finish\"\n";
-    o += "group sand type 1\n";
     o += fmt::format("variable tnow equal step*{}\nvariable kin equal c_tke+c_rke\n", g17(dt));
     o += fmt::format("variable atrest equal \"(v_tnow>={})&&(v_kin<{})\"\n", g17(std::sqrt(2.0 * column / gravity)), g17(ke_limit));
     o += loop_guard("ns", static_cast<std::uint64_t>(std::ceil(sb.max_settle_time / (static_cast<double>(check) * dt))) + 1);
