@@ -143,6 +143,8 @@ auto meta_text(const std::map<std::string, std::string>& meta) -> std::string {
   return s;
 }
 
+// The stage loops run `run N pre no post no`; a fix defined or removed between them needs a set-up
+// run (`run 0 post no`) first: LIGGGHTS fails otherwise (MultiNodeMesh::decide_rebuild).
 // `if` guards of the stage loops: a loop variable of at most n passes.
 auto loop_guard(const std::string& var, std::uint64_t n) -> std::string { return fmt::format("variable {} loop {}\n", var, n); }
 
@@ -522,12 +524,13 @@ auto export_liggghts_repose(const ReposeSettings& s, std::uint64_t seed, const s
   o += fmt::format("print \"failed not at rest by max time {} s (settle)\" append stages.txt\njump SELF finish\n", s.max_time);
   o += "label settled\nprint \"t_settled ${tnow}\" append stages.txt\n";
   o += fmt::format("# Lift at {} m/s until the rim is above every sphere's top\n", s.lift_speed);
-  o += fmt::format("variable tl0 equal ${{tnow}}\nfix lift all move/mesh mesh cyl linear 0.0 0.0 {}\n", g17(s.lift_speed));
+  o += fmt::format("variable tl0 equal ${{tnow}}\nfix lift all move/mesh mesh cyl linear 0.0 0.0 {}\n"
+                   "run 0 post no\n", g17(s.lift_speed));
   o += fmt::format("variable clear equal \"{}*(v_tnow-v_tl0)>c_top\"\n", g17(s.lift_speed));
   o += loop_guard("nl", max_checks);
   o += fmt::format("label lift\nrun {} pre no post no\nif \"${{clear}} == 1\" then \"jump SELF lifted\"\nnext nl\njump SELF lift\n", check);
   o += fmt::format("print \"failed not at rest by max time {} s (lift)\" append stages.txt\njump SELF finish\n", s.max_time);
-  o += "label lifted\nunfix lift\nprint \"t_lifted ${tnow}\" append stages.txt\nvariable tr0 equal ${tnow}\n";
+  o += "label lifted\nunfix lift\nrun 0 post no\nprint \"t_lifted ${tnow}\" append stages.txt\nvariable tr0 equal ${tnow}\n";
   o += fmt::format("# Rest: at least sqrt(2 h / g) = {:.6g} s after the lift, then the energy criterion\n", t_rest);
   o += fmt::format("variable rested equal \"(v_tnow-v_tr0>={})&&(v_kin<{})\"\n", g17(t_rest), g17(ke_limit));
   o += loop_guard("nr", max_checks);
