@@ -83,7 +83,8 @@ const char* rolling_note =
     "# Rolling friction: LIGGGHTS' constant directional torque model (rolling_friction cdt) stands for\n"
     "# terra's Eq. 26 (the seed's EDEM law). Both give a torque of magnitude mu_r F_n R against the\n"
     "# rolling. They differ in three ways: cdt takes the direction of the RELATIVE angular velocity\n"
-    "# w_i - w_j (projected on the tangent plane, torsion left out) and the effective radius R* =\n"
+    "# w_i - w_j (torsionTorque on: the whole of it, the torsion about the normal included, as Eq. 26\n"
+    "# brakes the whole spin; LIGGGHTS' default leaves the torsion out) and the effective radius R* =\n"
     "# R_i R_j / (R_i + R_j) with F_n = k_n delta_n, and gives the two bodies equal and opposite\n"
     "# torques; Eq. 26 takes each body's OWN angular velocity and its own radius R_k and does not\n"
     "# conserve angular momentum. On a wall (R_j infinite, w_j = 0) the two agree but for the torsion.\n";
@@ -99,7 +100,7 @@ auto material_block(const Types& t, const std::string& what) -> std::string {
   o += "fix m4 all property/global coefficientFriction peratomtypepair 4" + pair_matrix(t.mu) + "\n";
   o += "fix m5 all property/global coefficientRollingFriction peratomtypepair 4" + pair_matrix(t.mur) + "\n";
   o += rolling_note;
-  o += "pair_style gran model hertz tangential history rolling_friction cdt\n"
+  o += "pair_style gran model hertz tangential history rolling_friction cdt torsionTorque on\n"
        "pair_coeff * *\n";
   return o;
 }
@@ -288,11 +289,11 @@ auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, con
   o += "group sand type 1\n";
   o += "# The bin: five steel planes (make_bin_engine)\n";
   const std::string wall = "wall/gran model hertz tangential history rolling_friction cdt primitive type 2";
-  o += fmt::format("fix floor sand {} zplane 0.0\n", wall);
-  o += fmt::format("fix end0 sand {} xplane 0.0\n", wall);
-  o += fmt::format("fix end1 sand {} xplane {}\n", wall, g17(sb.length));
-  o += fmt::format("fix side0 sand {} yplane {}\n", wall, g17(-0.5 * sb.width));
-  o += fmt::format("fix side1 sand {} yplane {}\n", wall, g17(0.5 * sb.width));
+  o += fmt::format("fix floor sand {} zplane 0.0 torsionTorque on\n", wall);
+  o += fmt::format("fix end0 sand {} xplane 0.0 torsionTorque on\n", wall);
+  o += fmt::format("fix end1 sand {} xplane {} torsionTorque on\n", wall, g17(sb.length));
+  o += fmt::format("fix side0 sand {} yplane {} torsionTorque on\n", wall, g17(-0.5 * sb.width));
+  o += fmt::format("fix side1 sand {} yplane {} torsionTorque on\n", wall, g17(0.5 * sb.width));
   o += fmt::format("fix grav sand gravity {} vector 0.0 0.0 -1.0\n", gravity);
   o += "fix integ all nve/sphere\n"
        "compute rke all erotate/sphere\n"
@@ -341,7 +342,7 @@ auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, con
       "# contacts) whose vertical speed moves the mesh; the spin is superposed about the moving axle.\n",
       s.tire_mass);
   o += "fix tire all mesh/surface/stress file tire.stl type 3 move ${x0} 0.0 ${z0} reference_point ${x0} 0.0 ${z0}\n";
-  o += "fix tirewall sand wall/gran model hertz tangential history rolling_friction cdt mesh n_meshes 1 meshes tire\n";
+  o += "fix tirewall sand wall/gran model hertz tangential history rolling_friction cdt mesh n_meshes 1 meshes tire torsionTorque on\n";
   const double ghost_r = sb.radius;
   o += fmt::format("create_atoms 4 single ${{x0}} 0.0 ${{z0}} units box\ngroup ghost type 4\n");
   o += fmt::format("set group ghost diameter {} density {}\n", g17(2.0 * ghost_r), g17(s.tire_mass / (4.0 / 3.0 * std::numbers::pi * std::pow(ghost_r, 3))));
@@ -450,7 +451,7 @@ auto export_liggghts_repose(const ReposeSettings& s, std::uint64_t seed, const s
   out.time_step_s = s.rayleigh_fraction * rayleigh_time(s.radius * (1.0 - s.radius_spread), s.density, s.youngs_modulus, s.poisson);
   const double dt = out.time_step_s;
   // The heap's room: the column falls into a heap of foot radius at most ~ its volume over a monolayer.
-  const double spread = std::max(8.0 * rc, std::sqrt(static_cast<double>(count)) * 2.0 * rmax);
+  const double spread = std::max(16.0 * rc, 4.0 * std::sqrt(static_cast<double>(count)) * rmax);
   const double lift_top = 2.0 * tube_length + 0.05;
 
   // The cylinder as a mesh (LIGGGHTS lifts a mesh, not a primitive): 128 facets around, wound inward.
@@ -505,11 +506,11 @@ auto export_liggghts_repose(const ReposeSettings& s, std::uint64_t seed, const s
   o += "fix m4 all property/global coefficientFriction peratomtypepair 2" + pm(s.static_friction, s.wall_static_friction) + "\n";
   o += "fix m5 all property/global coefficientRollingFriction peratomtypepair 2" + pm(s.rolling_friction, s.wall_rolling_friction) + "\n";
   o += rolling_note;
-  o += "pair_style gran model hertz tangential history rolling_friction cdt\npair_coeff * *\n";
+  o += "pair_style gran model hertz tangential history rolling_friction cdt torsionTorque on\npair_coeff * *\n";
   o += fmt::format("timestep {}\n", g17(dt));
-  o += "fix floor all wall/gran model hertz tangential history rolling_friction cdt primitive type 2 zplane 0.0\n";
+  o += "fix floor all wall/gran model hertz tangential history rolling_friction cdt primitive type 2 zplane 0.0 torsionTorque on\n";
   o += "fix cyl all mesh/surface file cylinder.stl type 2\n";
-  o += "fix cylwall all wall/gran model hertz tangential history rolling_friction cdt mesh n_meshes 1 meshes cyl\n";
+  o += "fix cylwall all wall/gran model hertz tangential history rolling_friction cdt mesh n_meshes 1 meshes cyl torsionTorque on\n";
   o += fmt::format("fix grav all gravity {} vector 0.0 0.0 -1.0\nfix integ all nve/sphere\n", gravity);
   o += "compute rke all erotate/sphere\ncompute tke all ke\ncompute rad all property/atom radius\nvariable top atom z+c_rad\ncompute top all reduce max v_top\n";
   o += fmt::format("variable tnow equal step*{}\nvariable kin equal c_tke+c_rke\n", g17(dt));
