@@ -202,6 +202,12 @@ auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, con
     out.time_step_s = sb.rayleigh_fraction * rayleigh_time(sb.radius * (1.0 - sb.radius_spread), sb.density, sb.youngs_modulus, sb.poisson);
   }
   out.particles = src.bed != nullptr ? bed.size() : sand_bed_count(sb);
+  // Without a terra bed: a jittered simple cubic lattice at terra's fill fraction (stage 1a below).
+  const double lat = std::cbrt(4.0 / 3.0 * std::numbers::pi * std::pow(sb.radius, 3) / sand_fill_fraction);
+  const auto nx = static_cast<std::uint64_t>(std::floor(sb.length / lat));
+  const auto ny = static_cast<std::uint64_t>(std::floor(sb.width / lat));
+  const auto nz = static_cast<std::uint64_t>(std::ceil(static_cast<double>(out.particles) / static_cast<double>(std::max<std::uint64_t>(1, nx * ny))));
+  if (src.bed == nullptr) out.particles = nx * ny * nz;
   const double dt = out.time_step_s;
   const auto n_mon = static_cast<std::uint64_t>(std::max(1.0, std::round(s.monitor_interval / dt)));
   out.drive_steps = static_cast<std::uint64_t>(std::ceil(((s.end_x - s.start_x) / s.speed + 0.5 * s.drive_ramp_time) / dt)) + 1;
@@ -277,14 +283,23 @@ auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, con
   o += material_block(t, "1 sand, 2 steel (bin), 3 rubber (tire), 4 the ghost sphere of the tire's vertical motion");
   o += fmt::format("timestep {}\n", g17(dt));
   if (src.bed == nullptr) {
-    o += "# Stage 1a: the insertion (the settling follows once the walls and gravity are set)\n";
-    o += fmt::format("fix pts1 all particletemplate/sphere 15485863 atom_type 1 density constant {} radius constant {}\n", num(sb.density), g17(sb.radius));
-    o += "fix pdd1 all particledistribution/discrete 32452843 1 pts1 1.0\n";
-    o += fmt::format("region fill block 0.0 {} {} {} 0.0 {} units box\n", g17(sb.length), g17(-0.5 * sb.width), g17(0.5 * sb.width), g17(column));
-    o += fmt::format("fix ins all insert/pack seed 49979687 distributiontemplate pdd1 insert_every once overlapcheck yes all_in yes "
-                     "particles_in_region {} region fill\n",
-                     out.particles);
-    o += "run 1\nunfix ins\n";
+    // A jittered simple cubic lattice at terra's fill fraction: LIGGGHTS' random insertion (fix
+    // insert/pack) of 5.4 million spheres at that fraction had not finished after 25 min on 2 ranks.
+    o += fmt::format(
+        "# Stage 1a: {} spheres ({} x {} x {}) on a simple cubic lattice of spacing {:.6g} m (solid fraction {}, terra's\n"
+        "# fill fraction; terra's count {} rounded up to whole layers), each moved at random by up to +-{:.3g} m\n"
+        "# (the gaps are {:.3g} m); the settling follows once the walls and gravity are set. (LIGGGHTS' random\n"
+        "# insertion, fix insert/pack, of 5.4 million spheres at this fraction had not finished after 25 min\n"
+        "# on 2 ranks.)\n",
+        out.particles, nx, ny, nz, lat, sand_fill_fraction, sand_bed_count(sb), 0.4 * (lat - 2.0 * sb.radius), lat - 2.0 * sb.radius);
+    // lattice points at (i + 1/2) spacing from the bin's floor, end and side: every sphere inside it
+    const double oy = -0.5 * sb.width / lat + 0.5 - std::floor(-0.5 * sb.width / lat + 0.5);
+    o += fmt::format("lattice sc {} origin 0.5 {} 0.5\n", g17(lat), g17(oy));
+    o += fmt::format("region fill block 0.0 {} {} {} 0.0 {} units box\n", g17(static_cast<double>(nx) * lat), g17(-0.5 * sb.width),
+                     g17(-0.5 * sb.width + static_cast<double>(ny) * lat), g17(static_cast<double>(nz) * lat));
+    o += "create_atoms 1 region fill\n";
+    o += fmt::format("set type 1 diameter {} density {}\n", g17(2.0 * sb.radius), num(sb.density));
+    o += fmt::format("displace_atoms all random {0} {0} {0} 49979687 units box\n", g17(0.4 * (lat - 2.0 * sb.radius)));
   }
   o += "group sand type 1\n";
   o += "# The bin: five steel planes (make_bin_engine)\n";
@@ -308,7 +323,7 @@ auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, con
     const auto check = static_cast<std::uint64_t>(std::max(1.0, std::round(2e-3 / dt)));
     o += fmt::format(
         "# Stage 1 (LIGGGHTS, not terra: terra does not settle {} spheres in reasonable time): {} spheres\n"
-        "# inserted at random at solid fraction {} in terra's fill column (0 < z < {:.6g} m), settled until\n"
+        "# placed at solid fraction {} (stage 1a; terra's fill column is 0 < z < {:.6g} m), settled until\n"
         "# the kinetic energy (translation + rotation) is below {} x N m g R = {:.6g} J, checked every {} steps\n"
         "# once t >= sqrt(2 H / g) (settle_bed's criterion); at most {} s.\n",
         out.particles, out.particles, sand_fill_fraction, column, sb.settle_energy_ratio, ke_limit, check, sb.max_settle_time);
@@ -817,6 +832,7 @@ auto import_liggghts_repose(const ReposeSettings& s, const std::string& dir) -> 
   ReposeResult res;
   while (std::getline(in, line)) {
     ++n;
+    while (!line.empty() && (line.back() == ' ' || line.back() == '\r' || line.back() == '\t')) line.pop_back();
     if (line.rfind("ITEM: ATOMS", 0) == 0) {
       if (line != "ITEM: ATOMS id x y z radius") raise_field(fmt::format("line {}", n), shown(line), "must be 'ITEM: ATOMS id x y z radius'", path);
       atoms = true;
