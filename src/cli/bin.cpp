@@ -768,7 +768,7 @@ void run_export(ExportOptions& e) {
                x.drive_steps, src.bed ? "\"terra\"" : "\"liggghts\"");
   } else {
     fmt::print("LIGGGHTS soil-bin deck: {} spheres ({}), dt {:.4g} s, {} drive steps -> {}/in.bin (run: {}/run.sh [RANKS])\n",
-               x.particles, src.bed ? "terra's settled bed" : "inserted and settled by LIGGGHTS", x.time_step_s, x.drive_steps, o.out,
+               x.particles, src.bed ? "terra's settled bed" : "placed and settled by LIGGGHTS", x.time_step_s, x.drive_steps, o.out,
                o.out);
   }
 }

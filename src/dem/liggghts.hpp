@@ -8,8 +8,8 @@
 //    `pair gran model hertz tangential history`), with the rolling friction of Eq. 26 stood in by
 //    LIGGGHTS' constant directional torque model `rolling_friction cdt` (README "LIGGGHTS");
 //  - the five steel planes of make_bin_engine as `fix wall/gran ... primitive`;
-//  - terra's settled bed (settle_bed) as bed.data, or at the seed scale the bed inserted and
-//    settled by LIGGGHTS itself (fix insert/pack in terra's fill column, the same kinetic-energy
+//  - terra's settled bed (settle_bed) as bed.data, or at the seed scale the bed placed and
+//    settled by LIGGGHTS itself (a jittered lattice at terra's fill fraction, the same kinetic-energy
 //    criterion; written to settled.data);
 //  - the tire as tire.stl (ASCII: LIGGGHTS reads no binary STL), a `mesh/surface/stress` wall;
 //  - stage 2 and 3 of run_bin: lowered at lower_speed until the sand carries W, then free in z
@@ -37,7 +37,7 @@ namespace terra::dem {
 /// What export_liggghts_bin needs besides the settings: the tire and where the bed comes from.
 struct LiggghtsBinSource {
   const TriangleMesh* tire = nullptr;  ///< axle along y through the origin
-  /// terra's settled bed (settle_bed with the same sand settings); null: LIGGGHTS inserts and
+  /// terra's settled bed (settle_bed with the same sand settings); null: LIGGGHTS places and
   /// settles the bed itself (the seed scale, out of reach of terra on a small machine).
   const SettledBed* bed = nullptr;
   /// Written to terra.meta for `terra dem import` (the CLI's names: tire, scale, overrides).
