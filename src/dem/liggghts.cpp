@@ -356,7 +356,12 @@ auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, con
       "# fix move/mesh, so the vertical motion is integrated by a ghost sphere (type 4, mass {} kg, no\n"
       "# contacts) whose vertical speed moves the mesh; the spin is superposed about the moving axle.\n",
       s.tire_mass);
-  o += "fix tire all mesh/surface/stress file tire.stl type 3 move ${x0} 0.0 ${z0} reference_point ${x0} 0.0 ${z0}\n";
+  o += "# curvature 5: facets bending by less than 5 degrees are one smooth surface (the tread's columns are\n"
+       "# ~1 degree apart; LIGGGHTS' default of 0.256 makes every facet edge a contact of its own, which\n"
+       "# raised the torque by 38 % against terra's mesh contact: validation/dem/liggghts); curvature_tolerant:\n"
+       "# the side discs' sliver facets have angles below 5 degrees\n";
+  o += "fix tire all mesh/surface/stress file tire.stl type 3 move ${x0} 0.0 ${z0} curvature 5 curvature_tolerant yes "
+       "reference_point ${x0} 0.0 ${z0}\n";
   o += "fix tirewall sand wall/gran model hertz tangential history rolling_friction cdt mesh n_meshes 1 meshes tire torsionTorque on\n";
   const double ghost_r = sb.radius;
   o += fmt::format("create_atoms 4 single ${{x0}} 0.0 ${{z0}} units box\ngroup ghost type 4\n");
