@@ -103,6 +103,11 @@ auto sand_bed_count(const SandBedSettings& s) -> std::size_t {
   return static_cast<std::size_t>(std::llround(s.length * s.width * s.depth * s.bulk_fraction / mean_volume(s)));
 }
 
+auto sand_fill_column(const SandBedSettings& s) -> double {
+  // settle_bed's fill_column (below), its height
+  return static_cast<double>(sand_bed_count(s)) * mean_volume(s) / (sand_fill_fraction * s.length * s.width);
+}
+
 auto sand_materials(const SandBedSettings& s) -> MaterialTable {
   MaterialTable mt;
   mt.add({s.youngs_modulus, s.poisson, s.density});
@@ -168,9 +173,9 @@ auto bed_key(const SandBedSettings& s, std::uint64_t seed) -> std::string {
 }
 
 namespace {
-// The column the bed is filled into: solid fraction 0.3 over the whole bin.
+// The column the bed is filled into: solid fraction sand_fill_fraction over the whole bin.
 auto fill_column(const SandBedSettings& s, std::size_t count) -> BoxRegion {
-  const double column = static_cast<double>(count) * mean_volume(s) / (0.3 * s.length * s.width);
+  const double column = static_cast<double>(count) * mean_volume(s) / (sand_fill_fraction * s.length * s.width);
   return BoxRegion{{0.0, -0.5 * s.width, 0.0}, {s.length, 0.5 * s.width, column}};
 }
 
