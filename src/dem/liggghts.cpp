@@ -131,6 +131,16 @@ auto job_slurm(const std::string& name, int tasks, const std::string& hours) -> 
       name, tasks, hours);
 }
 
+// DIR/in.EXPERIMENT, DIR/run.sh [RANKS] and a Slurm job for it (TASKS ranks, HOURS wall time).
+void write_deck(const fs::path& d, const std::string& experiment, const std::string& deck, int tasks,
+                const std::string& hours, LiggghtsExport& out) {
+  const std::string name = "in." + experiment;
+  write_file(d / name, deck);
+  write_file(d / "run.sh", run_sh(name), true);
+  write_file(d / "job.slurm", job_slurm(experiment, tasks, hours), true);
+  for (const std::string& f : {name, std::string("run.sh"), std::string("job.slurm")}) out.files.push_back(f);
+}
+
 auto meta_text(const std::map<std::string, std::string>& meta) -> std::string {
   std::string s = "# terra dem export: what terra dem import needs to read this run back\n";
   for (const auto& [k, v] : meta) s += k + " " + v + "\n";
@@ -424,14 +434,8 @@ auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, con
   o += fmt::format("run {}\n", out.drive_steps);
   o += "print \"t_end ${t}\" append stages.txt\nprint \"done 1\" append stages.txt\n";
   o += "label finish\n";
-  write_file(d / "in.bin", o);
-  out.files.push_back("in.bin");
-
-  // How to run it, and what to read back.
-  write_file(d / "run.sh", run_sh("in.bin"), true);
-  out.files.push_back("run.sh");
-  write_file(d / "job.slurm", job_slurm("bin", 64, "24:00:00"), true);
-  out.files.push_back("job.slurm");
+  // The deck, how to run it (and below, what to read back).
+  write_deck(d, "bin", o, 64, "24:00:00", out);
   auto meta = src.meta;
   meta["experiment"] = "bin";
   meta["engine"] = "liggghts";
@@ -552,12 +556,7 @@ auto export_liggghts_repose(const ReposeSettings& s, std::uint64_t seed, const s
   o += fmt::format("print \"failed not at rest by max time {} s (rest)\" append stages.txt\njump SELF finish\n", s.max_time);
   o += "label rested\nprint \"t_end ${tnow}\" append stages.txt\n"
        "dump heap all custom 1 heap.dump id x y z radius\nrun 0\nundump heap\nprint \"done 1\" append stages.txt\nlabel finish\n";
-  write_file(d / "in.repose", o);
-  out.files.push_back("in.repose");
-  write_file(d / "run.sh", run_sh("in.repose"), true);
-  out.files.push_back("run.sh");
-  write_file(d / "job.slurm", job_slurm("repose", 16, "02:00:00"), true);
-  out.files.push_back("job.slurm");
+  write_deck(d, "repose", o, 16, "02:00:00", out);
   meta["experiment"] = "repose";
   meta["engine"] = "liggghts";
   meta["particles"] = num(static_cast<double>(count));
