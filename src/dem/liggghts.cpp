@@ -590,17 +590,26 @@ auto open_in(const std::string& path, std::ifstream& in) -> void {
   if (!in) raise_field("file", path, "cannot be read (missing or unreadable)");
 }
 
+// f(line, first, n) for every line of `in` that holds data: n counts from 1, '\r' is dropped, and
+// blank lines and comments (first non-blank character '#') are passed over.
+template <class F>
+void for_each_data_line(std::istream& in, F&& f) {
+  std::string text;
+  std::size_t n = 0;
+  while (std::getline(in, text)) {
+    ++n;
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    const auto first = text.find_first_not_of(" \t");
+    if (first == std::string::npos || text[first] == '#') continue;
+    f(static_cast<const std::string&>(text), static_cast<std::size_t>(first), n);
+  }
+}
+
 }  // namespace
 
 auto read_liggghts_monitor(std::istream& in, const std::string& name) -> std::vector<LiggghtsMonitorRow> {
   std::vector<LiggghtsMonitorRow> rows;
-  std::string line;
-  std::size_t n = 0;
-  while (std::getline(in, line)) {
-    ++n;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const auto first = line.find_first_not_of(" \t");
-    if (first == std::string::npos || line[first] == '#') continue;
+  for_each_data_line(in, [&](const std::string& line, [[maybe_unused]] std::size_t first, std::size_t n) {
     std::istringstream ls(line);
     std::vector<double> v;
     std::string tok;
@@ -619,7 +628,7 @@ auto read_liggghts_monitor(std::istream& in, const std::string& name) -> std::ve
     if (!rows.empty() && r.stage < rows.back().stage)
       raise_field(fmt::format("row {}", n), shown(line), "its stage must not go back from 3 to 2", name);
     rows.push_back(r);
-  }
+  });
   if (rows.empty()) raise_field("rows", "0", "a monitor file must hold at least one row", name);
   return rows;
 }
@@ -632,14 +641,8 @@ auto read_liggghts_monitor(const std::string& path) -> std::vector<LiggghtsMonit
 
 auto read_liggghts_approach(std::istream& in, const std::string& name, double load) -> LiggghtsApproach {
   LiggghtsApproach a;
-  std::string line;
-  std::size_t n = 0;
   double t_last = -std::numeric_limits<double>::infinity();
-  while (std::getline(in, line)) {
-    ++n;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const auto first = line.find_first_not_of(" \t");
-    if (first == std::string::npos || line[first] == '#') continue;
+  for_each_data_line(in, [&](const std::string& line, [[maybe_unused]] std::size_t first, std::size_t n) {
     std::istringstream ls(line);
     double v[3];
     std::string tok;
@@ -660,7 +663,7 @@ auto read_liggghts_approach(std::istream& in, const std::string& name, double lo
       a.released = true;
       a.t_free = v[0];
     }
-  }
+  });
   if (!a.touched) raise_field("vertical force", "never > 0", "the approach must reach the sand (is the run finished?)", name);
   return a;
 }
@@ -673,18 +676,12 @@ auto read_liggghts_approach(const std::string& path, double load) -> LiggghtsApp
 
 auto read_key_values(std::istream& in, const std::string& name) -> std::map<std::string, std::string> {
   std::map<std::string, std::string> kv;
-  std::string line;
-  std::size_t n = 0;
-  while (std::getline(in, line)) {
-    ++n;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const auto first = line.find_first_not_of(" \t");
-    if (first == std::string::npos || line[first] == '#') continue;
+  for_each_data_line(in, [&](const std::string& line, [[maybe_unused]] std::size_t first, std::size_t n) {
     const auto sp = line.find(' ', first);
     if (sp == std::string::npos) raise_field(fmt::format("line {}", n), shown(line), "must be 'key value'", name);
     const auto vstart = line.find_first_not_of(' ', sp);
     kv[line.substr(first, sp - first)] = vstart == std::string::npos ? "" : line.substr(vstart);
-  }
+  });
   return kv;
 }
 
@@ -823,10 +820,10 @@ auto import_liggghts_repose(const ReposeSettings& s, const std::string& dir) -> 
   const std::string path = (d / "heap.dump").string();
   std::ifstream in;
   open_in(path, in);
-  std::string line;
-  std::size_t n = 0;
   bool atoms = false;
   ReposeResult res;
+  std::string line;
+  std::size_t n = 0;
   while (std::getline(in, line)) {
     ++n;
     while (!line.empty() && (line.back() == ' ' || line.back() == '\r' || line.back() == '\t')) line.pop_back();
