@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "terra/core/scalar.hpp"
 #include "terra/core/error.hpp"
 #include "terra/runtime/durable.hpp"
 
@@ -17,7 +18,7 @@ namespace terra::dem {
 
 namespace {
 
-constexpr double gravity = 9.81;
+constexpr double gravity = standard_gravity;  // terra/core/scalar.hpp
 
 auto num(double v) -> std::string { return fmt::format("{}", v); }
 

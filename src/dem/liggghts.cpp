@@ -15,6 +15,7 @@
 #include "dem/engine.hpp"
 #include "dem/integrator.hpp"
 #include "dem/sand_bed.hpp"
+#include "terra/core/scalar.hpp"
 #include "terra/core/error.hpp"
 #include "terra/runtime/durable.hpp"
 
@@ -23,7 +24,7 @@ namespace terra::dem {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double gravity = 9.81;
+constexpr double gravity = standard_gravity;  // terra/core/scalar.hpp
 
 auto num(double v) -> std::string { return fmt::format("{}", v); }
 auto g17(double v) -> std::string { return fmt::format("{:.17g}", v); }

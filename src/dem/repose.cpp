@@ -38,13 +38,14 @@
 #include "dem/fill.hpp"
 #include "dem/integrator.hpp"
 #include "dem/monitor.hpp"
+#include "terra/core/scalar.hpp"
 #include "terra/core/error.hpp"
 
 namespace terra::dem {
 
 namespace {
 
-constexpr double gravity = 9.81;
+constexpr double gravity = standard_gravity;  // terra/core/scalar.hpp
 
 auto num(double v) -> std::string { return fmt::format("{}", v); }
 

@@ -14,6 +14,7 @@
 
 #include "dem/fill.hpp"
 #include "dem/integrator.hpp"
+#include "terra/core/scalar.hpp"
 #include "terra/core/error.hpp"
 #include "terra/runtime/durable.hpp"
 
@@ -21,7 +22,7 @@ namespace terra::dem {
 
 namespace {
 
-constexpr double gravity = 9.81;
+constexpr double gravity = standard_gravity;  // terra/core/scalar.hpp
 
 auto num(double v) -> std::string { return fmt::format("{}", v); }
 
