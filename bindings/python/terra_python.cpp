@@ -20,6 +20,7 @@
 #include "synth.hpp"
 #include "terra/autodiff.hpp"
 #include "terra/bekker/equilibrium.hpp"
+#include "terra/bekker/sweep.hpp"
 #include "terra/core/error.hpp"
 #include "terra/io/model_file.hpp"
 #include "terra/validate.hpp"
@@ -139,26 +140,19 @@ class PyModel {
     bool* okp = ok.mutable_data();
     {
       py::gil_scoped_release release;
-      double guess = 0.0;
-      double last_load = -1.0;
-      for (std::size_t k = 0; k < n; ++k) {
-        if (lp[k] != last_load) guess = 0.0;
-        last_load = lp[k];
-        bekker::SolveOptions o;
-        o.theta1_guess = guess;
-        const bekker::Solution<double> sol = bekker::solve_status(bekker::at_slip(spec_.model, sp[k]), lp[k], o);
-        okp[k] = sol.status == bekker::SolveStatus::ok;
-        if (okp[k]) {
-          guess = sol.state.theta1;
-          const auto v = values(sol.state);
-          for (std::size_t c = 0; c < v.size(); ++c) ptr[c][k] = v[c];
-        } else {
-          guess = 0.0;
-          for (std::size_t c = 0; c < state_keys.size(); ++c) ptr[c][k] = std::nan("");
-          ptr[0][k] = sp[k];
-          ptr[1][k] = lp[k];
-        }
-      }
+      bekker::sweep(
+          spec_.model, n, [&](std::size_t k) { return lp[k]; }, [&](std::size_t k) { return sp[k]; },
+          [&](std::size_t k, const bekker::Solution<double>& sol) {
+            okp[k] = sol.status == bekker::SolveStatus::ok;
+            if (okp[k]) {
+              const auto v = values(sol.state);
+              for (std::size_t c = 0; c < v.size(); ++c) ptr[c][k] = v[c];
+            } else {
+              for (std::size_t c = 0; c < state_keys.size(); ++c) ptr[c][k] = std::nan("");
+              ptr[0][k] = sp[k];
+              ptr[1][k] = lp[k];
+            }
+          });
     }
     py::dict d;
     for (std::size_t k = 0; k < state_keys.size(); ++k) d[py::str(state_keys[k])] = out[k];

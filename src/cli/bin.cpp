@@ -24,9 +24,9 @@
 #include "common/json.hpp"
 #include "dem/bed_io.hpp"
 #include "dem/bin.hpp"
-#include "dem/point_store.hpp"
 #include "dem/liggghts.hpp"
 #include "dem/repose.hpp"
+#include "dem/sweep.hpp"
 #include "dem/tire.hpp"
 #include "plot.hpp"
 #include "terra/core/error.hpp"
@@ -155,39 +155,6 @@ void check(const BinOptions& o, const std::vector<double>& slips) {
   for (double i : slips)
     if (!(i >= 0.0 && i < 1.0)) raise_field(o.sweep ? "--slips" : "--slip", num(i), "must satisfy 0 <= slip < 1");
   if (o.out.empty()) raise_field("--out", "''", "must name a directory");
-}
-
-const std::vector<std::string> point_columns{
-    "slip",           "seed",        "drawbar_pull_N", "drawbar_pull_sd_N", "vertical_force_N", "vertical_force_sd_N",
-    "torque_Nm",      "torque_sd_Nm", "sinkage_m",     "sinkage_sd_m",      "steady_samples",   "lowered_sinkage_m",
-    "omega_rad_s",    "particles",   "steps",
-    "sinkage_touch_m", "touch_z_m", "drawbar_pull_drift_N", "drawbar_pull_drift_ci_N", "sinkage_drift_m", "sinkage_drift_ci_m",
-    "steady",         "wall_seconds"};  // the wall time last (the only column a rerun changes)
-
-auto point_row(double slip, std::uint64_t seed, const dem::BinResult& r) -> std::vector<double> {
-  return {slip,          static_cast<double>(seed), r.drawbar_pull_N,        r.drawbar_pull_sd_N, r.vertical_force_N,
-          r.vertical_force_sd_N, r.torque_Nm,  r.torque_sd_Nm, r.sinkage_m, r.sinkage_sd_m,
-          static_cast<double>(r.steady_samples), r.lowered_sinkage_m, r.omega_rad_s, static_cast<double>(r.particles),
-          static_cast<double>(r.steps), r.sinkage_touch_m, r.touch_z_m, r.pull_drift.drift,
-          r.pull_drift.drift_ci, r.sinkage_drift.drift, r.sinkage_drift.drift_ci, r.steady ? 1.0 : 0.0, r.wall_seconds};
-}
-
-auto slip_tag(double slip) -> std::string { return fmt::format("{:.3f}", slip); }
-
-// What identifies a sweep's points: the scale, the overrides and the tire. v2 (the sand–rubber
-// contact, the drive's ramp, the start above the touch height, the steady test's columns): a
-// store of v1 is refused, naming its file and key (its points were driven from an instant start).
-auto sweep_key(const BinOptions& o, const dem::BinSettings& s, const dem::TriangleMesh& tire) -> std::string {
-  double r = 0.0;
-  for (const dem::Vec3& v : tire.vertices) r = std::max(r, std::hypot(v.x, v.z));
-  return fmt::format("terra dem sweep v2; {}; rubber e {} mus {} mur {} E {} nu {} rho {}; tire {} ({} triangles, R {:.6f} m, "
-                     "volume {:.9f} m3); speed {}; load {}; mass {}; x {} to {}; lower {} m/s tau {} rest {}; drive tau {} ramp {} s; "
-                     "monitor {} s; steady from {}",
-                     dem::bed_key(s.sand, 0), s.sand.rubber_restitution, s.sand.rubber_static_friction,
-                     s.sand.rubber_rolling_friction, s.sand.rubber_youngs_modulus, s.sand.rubber_poisson, s.sand.rubber_density,
-                     o.tire, tire.triangles.size(), r, dem::mesh_volume(tire), s.speed, s.load, s.tire_mass, s.start_x, s.end_x,
-                     s.lower_speed, s.lower_time_constant, s.rest_velocity, s.drive_time_constant, s.drive_ramp_time,
-                     s.monitor_interval, s.steady_from);
 }
 
 // Figures of one run.
@@ -358,64 +325,64 @@ void write_run_plots(const std::string& dir, const std::string& title, const dem
   }
 }
 
-// A stored point's slip is the asked one within 1e-9 (a store of 3 x 0.1 = 0.30000000000000004
-// serves a sweep asking for 0.3).
-auto same_slip(double stored, double asked) -> bool { return std::abs(stored - asked) <= 1e-9; }
-
-struct Point {
-  double slip;
-  int n;
-  double v[5];   // DP, Fz, T, sinkage, sinkage from the touch height: means over seeds
-  double sd[5];  // sd over seeds (one seed: the steady samples' sd)
-  bool steady;   // every seed's run steady
-};
-
-// The points of the rows (point_columns) per slip over the seeds first_seed .. first_seed + seeds - 1.
-auto aggregate_points(const std::vector<std::vector<double>>& rows, const std::vector<double>& slips, long long first_seed, int seeds)
-    -> std::vector<Point> {
-  constexpr std::size_t value_col[5] = {2, 4, 6, 8, 15};  // point_columns
-  constexpr std::size_t sd_col[5] = {3, 5, 7, 9, 9};      // the touch sinkage's samples spread as the sinkage's
-  constexpr std::size_t steady_col = 21;
-  std::vector<Point> points;
-  for (double i : slips) {
-    Point p{i, 0, {}, {}, true};
-    std::vector<std::vector<double>> mine;
-    for (const auto& row : rows)
-      if (same_slip(row[0], i) && row[1] >= static_cast<double>(first_seed) && row[1] < static_cast<double>(first_seed + seeds))
-        mine.push_back(row);
-    p.n = static_cast<int>(mine.size());
-    for (const auto& row : mine) p.steady = p.steady && row[steady_col] > 0.5;
-    for (std::size_t q = 0; q < 5; ++q) {
-      const std::size_t col = value_col[q];
-      double m = 0.0;
-      for (const auto& row : mine) m += row[col];
-      m /= static_cast<double>(std::max<std::size_t>(mine.size(), 1));
-      double ss = 0.0;
-      for (const auto& row : mine) ss += (row[col] - m) * (row[col] - m);
-      p.v[q] = m;
-      p.sd[q] = mine.size() > 1 ? std::sqrt(ss / static_cast<double>(mine.size() - 1)) : (mine.empty() ? 0.0 : mine[0][sd_col[q]]);
-    }
-    points.push_back(p);
-  }
-  return points;
-}
-
-// sweep.csv (terra/io/sweep_csv.hpp: what terra compare and terra diagnose read).
-auto sweep_csv_text(const std::vector<Point>& points) -> std::string {
-  std::string csv = "slip,seeds,drawbar_pull_N,drawbar_pull_N_sd,vertical_force_N,vertical_force_N_sd,torque_Nm,torque_Nm_sd,"
-                    "sinkage_m,sinkage_m_sd,sinkage_touch_m,sinkage_touch_m_sd,steady\n";
-  for (const Point& p : points)
-    csv += fmt::format("{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", p.slip, p.n, p.v[0],
-                       p.sd[0], p.v[1], p.sd[1], p.v[2], p.sd[2], p.v[3], p.sd[3], p.v[4], p.sd[4], p.steady ? 1 : 0);
-  return csv;
-}
+using Point = dem::SweepPoint;
 
 auto point_json(const Point& p) -> std::string {
   return fmt::format("\"slip\": {}, \"seeds\": {}, \"drawbar_pull_N\": {}, \"drawbar_pull_N_sd\": {}, \"vertical_force_N\": {}, "
                      "\"vertical_force_N_sd\": {}, \"torque_Nm\": {}, \"torque_Nm_sd\": {}, \"sinkage_m\": {}, \"sinkage_m_sd\": {}, "
                      "\"sinkage_touch_m\": {}, \"sinkage_touch_m_sd\": {}, \"steady\": {}",
-                     jnum(p.slip), p.n, jnum(p.v[0]), jnum(p.sd[0]), jnum(p.v[1]), jnum(p.sd[1]), jnum(p.v[2]), jnum(p.sd[2]),
-                     jnum(p.v[3]), jnum(p.sd[3]), jnum(p.v[4]), jnum(p.sd[4]), p.steady ? "true" : "false");
+                     jnum(p.slip), p.seeds, jnum(p.drawbar_pull_N), jnum(p.drawbar_pull_sd_N), jnum(p.vertical_force_N),
+                     jnum(p.vertical_force_sd_N), jnum(p.torque_Nm), jnum(p.torque_sd_Nm), jnum(p.sinkage_m), jnum(p.sinkage_sd_m),
+                     jnum(p.sinkage_touch_m), jnum(p.sinkage_touch_sd_m), p.steady ? "true" : "false");
+}
+
+// The table of points (terra dem sweep, bin and import).
+void print_points(const std::vector<Point>& points) {
+  fmt::print("{:>6} {:>18} {:>18} {:>16} {:>14} {:>13} {}\n", "slip", "drawbar pull [N]", "vertical [N]", "torque [N m]",
+             "sinkage [mm]", "touch [mm]", "steady");
+  for (const Point& p : points)
+    fmt::print("{:>6.3f} {:>10.1f} +- {:<5.1f} {:>10.1f} +- {:<5.1f} {:>8.1f} +- {:<5.1f} {:>6.1f} +- {:<5.1f} {:>13.1f} {}\n", p.slip,
+               p.drawbar_pull_N, p.drawbar_pull_sd_N, p.vertical_force_N, p.vertical_force_sd_N, p.torque_Nm, p.torque_sd_Nm,
+               1e3 * p.sinkage_m, 1e3 * p.sinkage_sd_m, 1e3 * p.sinkage_touch_m, p.steady ? "yes" : "NOT STEADY");
+}
+
+// The sweep's figure: pull, torque and sinkage against slip, +- sd, the points not steady marked.
+void write_sweep_plot(const std::vector<Point>& points, const std::string& title, int seeds, const std::string& path) {
+  plot::Series dp{"drawbar pull", {}, {}}, t{"drive torque", {}, {}}, z{"sinkage", {}, {}};
+  plot::Series dpe{"+- sd", {}, {}, true}, te{"+- sd", {}, {}, true}, ze{"+- sd", {}, {}, true};
+  for (const Point& p : points) {
+    dp.x.push_back(p.slip), dp.y.push_back(p.drawbar_pull_N);
+    t.x.push_back(p.slip), t.y.push_back(p.torque_Nm);
+    z.x.push_back(p.slip), z.y.push_back(1e3 * p.sinkage_m);
+    for (double s : {-1.0, 1.0}) {
+      dpe.x.push_back(p.slip), dpe.y.push_back(p.drawbar_pull_N + s * p.drawbar_pull_sd_N);
+      te.x.push_back(p.slip), te.y.push_back(p.torque_Nm + s * p.torque_sd_Nm);
+      ze.x.push_back(p.slip), ze.y.push_back(1e3 * (p.sinkage_m + s * p.sinkage_sd_m));
+    }
+  }
+  for (plot::Series* e : {&dpe, &te, &ze}) e->colour = 0, e->marker_scale = 0.6;
+  plot::Series dpn{"not steady", {}, {}, true}, tn{"not steady", {}, {}, true}, zn{"not steady", {}, {}, true};
+  for (const Point& p : points)
+    if (!p.steady) {
+      dpn.x.push_back(p.slip), dpn.y.push_back(p.drawbar_pull_N);
+      tn.x.push_back(p.slip), tn.y.push_back(p.torque_Nm);
+      zn.x.push_back(p.slip), zn.y.push_back(1e3 * p.sinkage_m);
+    }
+  for (plot::Series* e : {&dpn, &tn, &zn}) e->colour = 1, e->marker_scale = 1.4;
+  plot::Series zt{"sinkage from the touch height", {}, {}};
+  zt.colour = 3;
+  for (const Point& p : points) zt.x.push_back(p.slip), zt.y.push_back(1e3 * p.sinkage_touch_m);
+  plot::Figure f;
+  f.title = title + fmt::format(" ({} seed{})", seeds, seeds > 1 ? "s" : "");
+  f.xlabel = "slip";
+  auto with = [](std::vector<plot::Series> v, const plot::Series& n) {
+    if (!n.x.empty()) v.push_back(n);
+    return v;
+  };
+  f.panels.push_back({"drawbar pull [N]", with({dp, dpe}, dpn)});
+  f.panels.push_back({"drive torque [N m]", with({t, te}, tn)});
+  f.panels.push_back({"sinkage [mm]", with({z, ze, zt}, zn)});
+  plot::write_png(f, path);
 }
 
 auto run_json(double slip, std::uint64_t seed, const dem::BinResult& r) -> std::string {
@@ -443,193 +410,88 @@ auto common_json(const BinOptions& o, const dem::BinSettings& base, std::size_t 
       runs);
 }
 
-struct Job {
-  double slip;
-  std::uint64_t seed;
-};
-
 void run_bin_cli(const BinOptions& o) {
   const std::vector<double> slips = o.sweep ? parse_range(o.slips, "--slips") : parse_list(o.slips, "--slip");
   check(o, slips);
-  const dem::BinSettings base = settings_of(o);
-  dem::validate(base);
-  const dem::TriangleMesh tire = tire_mesh(o);
+  dem::SweepSpec spec;
+  spec.base = settings_of(o);
+  dem::validate(spec.base);
+  spec.tire = tire_mesh(o);
+  spec.tire_name = o.tire;
+  spec.scale = o.scale;
+  spec.slips = slips;
+  spec.seeds = o.seeds;
+  spec.first_seed = static_cast<std::uint64_t>(o.first_seed);
+  spec.threads = static_cast<std::size_t>(o.threads);
+  spec.out = o.out;
+  spec.resume = o.sweep;
   std::error_code ec;
   fs::create_directories(o.out, ec);
   if (ec || !fs::is_directory(o.out)) raise_field("--out", o.out, "must be a directory that can be created");
-  const std::string work = o.work.empty() ? (fs::path(o.out) / "beds").string() : o.work;
-  fs::create_directories(work, ec);
-  if (ec || !fs::is_directory(work)) raise_field("--work", work, "must be a directory that can be created");
+  spec.work = o.work.empty() ? (fs::path(o.out) / "beds").string() : o.work;
+  fs::create_directories(spec.work, ec);
+  if (ec || !fs::is_directory(spec.work)) raise_field("--work", spec.work, "must be a directory that can be created");
+  const dem::BinSettings& base = spec.base;
 
-  // The finished points (a sweep resumes; a single run starts afresh).
-  std::unique_ptr<dem::PointStore> store;
-  if (o.sweep) store = std::make_unique<dem::PointStore>((fs::path(o.out) / "points.csv").string(), sweep_key(o, base, tire), point_columns);
-  std::vector<Job> jobs;
-  for (double i : slips)
-    for (int k = 0; k < o.seeds; ++k) {
-      const std::uint64_t seed = static_cast<std::uint64_t>(o.first_seed) + static_cast<std::uint64_t>(k);
-      bool done = false;
-      if (store)
-        for (const auto& row : store->rows()) done = done || (same_slip(row[0], i) && row[1] == static_cast<double>(seed));
-      if (!done) jobs.push_back({i, seed});
-    }
-
-  std::mutex io;
-  const bool tty = isatty(fileno(stderr)) != 0;
-  const bool show = o.progress || tty;
-  using clock = std::chrono::steady_clock;
-  const auto t0 = clock::now();
-  auto last = t0;
-  std::atomic<std::size_t> finished{0};
-  auto say = [&](const std::string& line, bool force) {
-    if (!show) return;
-    const std::lock_guard<std::mutex> lock(io);
-    const auto now = clock::now();
-    if (!force && std::chrono::duration<double>(now - last).count() < 1.0) return;
-    last = now;
-    fmt::print(stderr, "{}{} ({} of {} points done, {:.0f} s){}", tty ? "\r" : "", line, finished.load(), jobs.size(),
-               std::chrono::duration<double>(now - t0).count(), tty ? "   " : "\n");
-    std::fflush(stderr);
+  Progress line(o.progress);
+  dem::SweepHooks hooks;
+  hooks.progress = [&](std::string_view what, std::size_t done, std::size_t total) {
+    line.say(fmt::format("{} ({} of {} points done, {:.0f} s)", what, done, total, line.seconds()));
   };
-
-  // 1. The settled beds, one per seed (in parallel; each cached in WORK).
-  std::vector<std::uint64_t> seeds;
-  for (const Job& j : jobs)
-    if (std::find(seeds.begin(), seeds.end(), j.seed) == seeds.end()) seeds.push_back(j.seed);
-  std::vector<dem::SettledBed> beds(seeds.size());
-  auto parallel = [&](std::size_t n, auto&& body) {
-    const int inner = static_cast<int>(runtime::threads_per_job(static_cast<std::size_t>(o.threads), n));
-    runtime::for_each_parallel(n, static_cast<std::size_t>(o.threads), [&](std::size_t k) { body(k, inner); });
-  };
-  parallel(seeds.size(), [&](std::size_t k, int inner) {
-    dem::SandBedSettings sand = base.sand;
-    sand.threads = inner;
-    const std::string path = (fs::path(work) / fmt::format("bed_{}_seed{}.ckpt", o.scale, seeds[k])).string();
-    beds[k] = dem::settle_bed(sand, seeds[k], path, [&](std::string_view stage, double t) {
-      say(fmt::format("dem bin: bed seed {} {} t = {:.3f} s", seeds[k], stage, t), false);
-    });
-  });
-
-  // 2. The points.
-  std::vector<dem::BinResult> results(jobs.size());
-  std::mutex store_lock;
-  parallel(jobs.size(), [&](std::size_t k, int inner) {
-    dem::BinSettings s = base;
-    s.slip = jobs[k].slip;
-    s.sand.threads = inner;
-    const std::size_t b = static_cast<std::size_t>(std::find(seeds.begin(), seeds.end(), jobs[k].seed) - seeds.begin());
-    const std::string csv = (fs::path(o.out) / fmt::format("series_slip{}_seed{}.csv", slip_tag(jobs[k].slip), jobs[k].seed)).string();
-    const std::string tmp = csv + ".part";
-    results[k] = dem::run_bin(s, tire, beds[b], [&](std::string_view stage, double t, double x) {
-      say(fmt::format("dem bin: slip {} seed {} {} t = {:.3f} s x = {:.3f} m", jobs[k].slip, jobs[k].seed, stage, t, x), false);
-    }, tmp);
-    runtime::commit_durably(tmp, csv);  // the series is complete only once the point is
-    if (o.sweep && !o.no_plot) {
+  if (o.sweep && !o.no_plot)
+    hooks.finished = [&](const dem::SweepRun& r) {
       // Each point's figures (force, sinkage, flow field, side view) and its flow VTK, before
-      // the point counts as done. PLplot is one state per process: one figure at a time.
-      const std::string dir = (fs::path(o.out) / fmt::format("slip{}_seed{}", slip_tag(jobs[k].slip), jobs[k].seed)).string();
-      const std::lock_guard<std::mutex> lock(io);
+      // the point counts as done (the library calls this one run at a time: PLplot is one state).
+      const std::string dir = (fs::path(o.out) / fmt::format("slip{}_seed{}", dem::slip_tag(r.job.slip), r.job.seed)).string();
       fs::create_directories(dir);
-      write_run_plots(dir, fmt::format("205/55 R16 {} ({} scale), slip {}, seed {}", o.tire, o.scale, jobs[k].slip, jobs[k].seed),
-                      results[k], s);
-    }
-    if (store) {
-      const std::lock_guard<std::mutex> lock(store_lock);
-      store->append(point_row(jobs[k].slip, jobs[k].seed, results[k]));
-    }
-    ++finished;
-  });
-  if (show && tty) fmt::print(stderr, "\r{:110}\r", "");
+      write_run_plots(dir, fmt::format("205/55 R16 {} ({} scale), slip {}, seed {}", o.tire, o.scale, r.job.slip, r.job.seed),
+                      r.result, r.settings);
+    };
+  const dem::SweepResult res = dem::run_sweep(spec, hooks);
+  line.clear();
+  const std::vector<dem::SweepRun>& runs = res.runs;
+  const std::vector<Point>& points = res.points;
 
-  // 3. Rows of every point (the stored ones and the new ones), per slip over seeds.
-  std::vector<std::vector<double>> rows;
-  if (store) rows = store->rows();
-  else
-    for (std::size_t k = 0; k < jobs.size(); ++k) rows.push_back(point_row(jobs[k].slip, jobs[k].seed, results[k]));
-  const std::vector<Point> points = aggregate_points(rows, slips, o.first_seed, o.seeds);
   const std::string title = fmt::format("205/55 R16 {} on bin sand ({} scale), {} N, {} m/s", o.tire, o.scale, base.load, base.speed);
-  if (!o.no_plot && !o.sweep && !jobs.empty()) write_run_plots(o.out, fmt::format("{}, slip {}", title, jobs[0].slip), results[0], base);
-  if (!o.sweep && !jobs.empty()) {
-    dem::write_vtk((fs::path(o.out) / "final.vtk").string(), results[0].final_particles, results[0].final_ids, results[0].t_end_s);
-    dem::write_stl((fs::path(o.out) / "tire_final.stl").string(), results[0].final_tire, "tire at the end of the run");
+  if (!o.no_plot && !o.sweep && !runs.empty())
+    write_run_plots(o.out, fmt::format("{}, slip {}", title, runs[0].job.slip), runs[0].result, base);
+  if (!o.sweep && !runs.empty()) {
+    dem::write_vtk((fs::path(o.out) / "final.vtk").string(), runs[0].result.final_particles, runs[0].result.final_ids,
+                   runs[0].result.t_end_s);
+    dem::write_stl((fs::path(o.out) / "tire_final.stl").string(), runs[0].result.final_tire, "tire at the end of the run");
   }
-  if (o.sweep) {
-    const std::string csv = sweep_csv_text(points);
-    runtime::write_durably((fs::path(o.out) / "sweep.csv").string(), csv);
-    if (!o.no_plot) {
-      plot::Series dp{"drawbar pull", {}, {}}, t{"drive torque", {}, {}}, z{"sinkage", {}, {}};
-      plot::Series dpe{"+- sd", {}, {}, true}, te{"+- sd", {}, {}, true}, ze{"+- sd", {}, {}, true};
-      for (const Point& p : points) {
-        dp.x.push_back(p.slip), dp.y.push_back(p.v[0]);
-        t.x.push_back(p.slip), t.y.push_back(p.v[2]);
-        z.x.push_back(p.slip), z.y.push_back(1e3 * p.v[3]);
-        for (double s : {-1.0, 1.0}) {
-          dpe.x.push_back(p.slip), dpe.y.push_back(p.v[0] + s * p.sd[0]);
-          te.x.push_back(p.slip), te.y.push_back(p.v[2] + s * p.sd[2]);
-          ze.x.push_back(p.slip), ze.y.push_back(1e3 * (p.v[3] + s * p.sd[3]));
-        }
-      }
-      for (plot::Series* e : {&dpe, &te, &ze}) e->colour = 0, e->marker_scale = 0.6;
-      plot::Series dpn{"not steady", {}, {}, true}, tn{"not steady", {}, {}, true}, zn{"not steady", {}, {}, true};
-      for (const Point& p : points)
-        if (!p.steady) {
-          dpn.x.push_back(p.slip), dpn.y.push_back(p.v[0]);
-          tn.x.push_back(p.slip), tn.y.push_back(p.v[2]);
-          zn.x.push_back(p.slip), zn.y.push_back(1e3 * p.v[3]);
-        }
-      for (plot::Series* e : {&dpn, &tn, &zn}) e->colour = 1, e->marker_scale = 1.4;
-      plot::Series zt{"sinkage from the touch height", {}, {}};
-      zt.colour = 3;
-      for (const Point& p : points) zt.x.push_back(p.slip), zt.y.push_back(1e3 * p.v[4]);
-      plot::Figure f;
-      f.title = title + fmt::format(" ({} seed{})", o.seeds, o.seeds > 1 ? "s" : "");
-      f.xlabel = "slip";
-      auto with = [](std::vector<plot::Series> v, const plot::Series& n) {
-        if (!n.x.empty()) v.push_back(n);
-        return v;
-      };
-      f.panels.push_back({"drawbar pull [N]", with({dp, dpe}, dpn)});
-      f.panels.push_back({"drive torque [N m]", with({t, te}, tn)});
-      f.panels.push_back({"sinkage [mm]", with({z, ze, zt}, zn)});
-      plot::write_png(f, (fs::path(o.out) / "sweep.png").string());
-    }
-  }
+  if (o.sweep && !o.no_plot) write_sweep_plot(points, title, o.seeds, (fs::path(o.out) / "sweep.png").string());
 
-  const double seconds = std::chrono::duration<double>(clock::now() - t0).count();
+  const double seconds = line.seconds();
   if (o.json) {
-    std::string runs;
-    for (std::size_t k = 0; k < jobs.size(); ++k) runs += (k ? ", " : "") + run_json(jobs[k].slip, jobs[k].seed, results[k]);
-    const std::string common = common_json(o, base, beds.empty() ? 0 : beds[0].particles, seconds, runs);
+    std::string list;
+    for (std::size_t k = 0; k < runs.size(); ++k) list += (k ? ", " : "") + run_json(runs[k].job.slip, runs[k].job.seed, runs[k].result);
+    const std::string common = common_json(o, base, res.particles, seconds, list);
     if (o.sweep) {
-      std::string list;
-      for (std::size_t k = 0; k < points.size(); ++k) list += fmt::format("{}{{{}}}", k ? ", " : "", point_json(points[k]));
-      fmt::print("{{{}, \"resumed_points\": {}, \"points\": [{}]}}\n", common, rows.size() - jobs.size(), list);
+      std::string pts;
+      for (std::size_t k = 0; k < points.size(); ++k) pts += fmt::format("{}{{{}}}", k ? ", " : "", point_json(points[k]));
+      fmt::print("{{{}, \"resumed_points\": {}, \"points\": [{}]}}\n", common, res.resumed, pts);
     } else {
       fmt::print("{{{}, {}}}\n", common, point_json(points[0]));
     }
     return;
   }
   fmt::print("# dem {} (seed 5.1): {}; {} spheres of R {} mm; {} seed{}; {:.0f} s\n", o.sweep ? "sweep" : "bin", title,
-             beds.empty() ? 0 : beds[0].particles, 1e3 * base.sand.radius, o.seeds, o.seeds > 1 ? "s" : "", seconds);
+             res.particles, 1e3 * base.sand.radius, o.seeds, o.seeds > 1 ? "s" : "", seconds);
   fmt::print("# sand-rubber e {} mus {} mur {}; drive ramp {} s; sinkage from the mean surface + r and (touch) from the "
              "centre height of first contact\n",
              base.sand.rubber_restitution, base.sand.rubber_static_friction, base.sand.rubber_rolling_friction,
              base.drive_ramp_time);
-  fmt::print("{:>6} {:>18} {:>18} {:>16} {:>14} {:>13} {}\n", "slip", "drawbar pull [N]", "vertical [N]", "torque [N m]",
-             "sinkage [mm]", "touch [mm]", "steady");
-  for (const Point& p : points)
-    fmt::print("{:>6.3f} {:>10.1f} +- {:<5.1f} {:>10.1f} +- {:<5.1f} {:>8.1f} +- {:<5.1f} {:>6.1f} +- {:<5.1f} {:>13.1f} {}\n", p.slip,
-               p.v[0], p.sd[0], p.v[1], p.sd[1], p.v[2], p.sd[2], 1e3 * p.v[3], 1e3 * p.sd[3], 1e3 * p.v[4],
-               p.steady ? "yes" : "NOT STEADY");
+  print_points(points);
   if (o.seeds == 1)
-    for (std::size_t k = 0; k < jobs.size(); ++k) {
-      const dem::BinResult& r = results[k];
+    for (const dem::SweepRun& run : runs) {
+      const dem::BinResult& r = run.result;
       fmt::print("# slip {} seed {}: drift over the steady window: pull {:+.1f} N (95 % +- {:.1f}), sinkage {:+.2f} mm "
                  "(95 % +- {:.2f}): {}\n",
-                 jobs[k].slip, jobs[k].seed, r.pull_drift.drift, r.pull_drift.drift_ci, 1e3 * r.sinkage_drift.drift,
+                 run.job.slip, run.job.seed, r.pull_drift.drift, r.pull_drift.drift_ci, 1e3 * r.sinkage_drift.drift,
                  1e3 * r.sinkage_drift.drift_ci, r.steady ? "steady" : "NOT STEADY");
     }
-  if (store && rows.size() > jobs.size()) fmt::print("({} points from {})\n", rows.size() - jobs.size(), store->path());
+  if (res.resumed > 0) fmt::print("({} points from {})\n", res.resumed, res.store);
   fmt::print("wrote {}\n", o.out);
 }
 
@@ -808,7 +670,7 @@ void run_import(const ImportOptions& io) {
   std::vector<std::vector<double>> rows;
   std::vector<double> slips;
   std::vector<dem::BinResult> results;
-  std::vector<Job> jobs;
+  std::vector<dem::SweepJob> jobs;
   dem::BinSettings base;
   std::size_t particles = 0;
   for (std::size_t k = 0; k < io.dirs.size(); ++k) {
@@ -842,18 +704,18 @@ void run_import(const ImportOptions& io) {
     particles = im.result.particles;
     jobs.push_back({s.slip, static_cast<std::uint64_t>(seed)});
     results.push_back(im.result);
-    rows.push_back(point_row(s.slip, static_cast<std::uint64_t>(seed), im.result));
-    if (std::none_of(slips.begin(), slips.end(), [&](double x) { return same_slip(x, s.slip); })) slips.push_back(s.slip);
+    rows.push_back(dem::point_row(s.slip, static_cast<std::uint64_t>(seed), im.result));
+    if (std::none_of(slips.begin(), slips.end(), [&](double x) { return dem::same_slip(x, s.slip); })) slips.push_back(s.slip);
   }
   std::sort(slips.begin(), slips.end());
-  long long lo = static_cast<long long>(jobs[0].seed), hi = lo;
-  for (const Job& j : jobs) lo = std::min(lo, static_cast<long long>(j.seed)), hi = std::max(hi, static_cast<long long>(j.seed));
-  const std::vector<Point> points = aggregate_points(rows, slips, lo, static_cast<int>(hi - lo + 1));
+  std::uint64_t lo = jobs[0].seed, hi = lo;
+  for (const dem::SweepJob& j : jobs) lo = std::min(lo, j.seed), hi = std::max(hi, j.seed);
+  const std::vector<Point> points = dem::aggregate_points(rows, slips, lo, static_cast<int>(hi - lo + 1));
   const std::string csv_path = io.out.empty() ? (fs::path(io.dirs[0]) / "sweep.csv").string() : io.out;
-  runtime::write_durably(csv_path, sweep_csv_text(points));
+  runtime::write_durably(csv_path, dem::sweep_csv_text(points));
   // the point rows as terra dem sweep stores them (points.csv's columns)
   std::string pts;
-  for (std::size_t c = 0; c < point_columns.size(); ++c) pts += (c ? "," : "") + point_columns[c];
+  for (std::size_t c = 0; c < dem::point_columns().size(); ++c) pts += (c ? "," : "") + dem::point_columns()[c];
   pts += "\n";
   for (const auto& row : rows) {
     for (std::size_t c = 0; c < row.size(); ++c) pts += fmt::format("{}{:.10g}", c ? "," : "", row[c]);
@@ -875,11 +737,7 @@ void run_import(const ImportOptions& io) {
     return;
   }
   fmt::print("# dem import (LIGGGHTS): 205/55 R16 {} on bin sand ({} scale), {} N; {} spheres\n", o.tire, o.scale, base.load, particles);
-  fmt::print("{:>6} {:>18} {:>18} {:>16} {:>14} {:>13} {}\n", "slip", "drawbar pull [N]", "vertical [N]", "torque [N m]", "sinkage [mm]",
-             "touch [mm]", "steady");
-  for (const Point& p : points)
-    fmt::print("{:>6.3f} {:>10.1f} +- {:<5.1f} {:>10.1f} +- {:<5.1f} {:>8.1f} +- {:<5.1f} {:>6.1f} +- {:<5.1f} {:>13.1f} {}\n", p.slip, p.v[0],
-               p.sd[0], p.v[1], p.sd[1], p.v[2], p.sd[2], 1e3 * p.v[3], 1e3 * p.sd[3], 1e3 * p.v[4], p.steady ? "yes" : "NOT STEADY");
+  print_points(points);
   fmt::print("wrote {}\n", csv_path);
 }
 

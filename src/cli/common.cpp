@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -121,6 +122,32 @@ auto describe(const io::ModelSpec& m) -> std::string {
   const std::string w = m.info.wheel_name.empty() ? "wheel" : m.info.wheel_name;
   const std::string s = m.info.soil_name.empty() ? "soil" : m.info.soil_name;
   return w + " on " + s;
+}
+
+Progress::Progress(bool forced)
+    : tty_(::isatty(STDERR_FILENO) == 1), on_(tty_ || forced), t0_(std::chrono::steady_clock::now()), last_(t0_) {}
+
+void Progress::say(std::string_view line, bool force) {
+  if (!on_) return;
+  const std::lock_guard<std::mutex> lock(mutex_);
+  const auto now = std::chrono::steady_clock::now();
+  if (!force && std::chrono::duration<double>(now - last_).count() < 1.0) return;
+  last_ = now;
+  if (tty_) fmt::print(stderr, "\r\033[K{}", line);
+  else fmt::print(stderr, "{}\n", line);
+  std::fflush(stderr);
+  pending_ = tty_;
+}
+
+void Progress::clear() {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (pending_) fmt::print(stderr, "\r\033[K");
+  std::fflush(stderr);
+  pending_ = false;
+}
+
+auto Progress::seconds() const -> double {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
 }
 
 }  // namespace terra::cli

@@ -3,7 +3,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include <chrono>
+#include <mutex>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "terra/core/params.hpp"
@@ -40,6 +43,27 @@ auto json_object(const WheelState<double>& s) -> std::string;
 /// Parse "START:STOP:STEP" (inclusive of STOP) and "N[,N...]". Throw terra::error(bad_input).
 auto parse_range(const std::string& spec, const char* field) -> std::vector<double>;
 auto parse_list(const std::string& spec, const char* field) -> std::vector<double>;
+
+/// The progress line of a long run on stderr: rewritten in place on a terminal, one line per
+/// report otherwise, and silent when stderr is not a terminal unless forced (--progress). Lines
+/// come at most once a second unless forced; safe to call from several threads.
+class Progress {
+ public:
+  explicit Progress(bool forced);
+  void say(std::string_view line, bool force = false);
+  /// Clear a terminal's line (before the results are printed).
+  void clear();
+  /// Seconds since construction.
+  [[nodiscard]] auto seconds() const -> double;
+  [[nodiscard]] auto shown() const noexcept -> bool { return on_; }
+
+ private:
+  bool tty_;
+  bool on_;
+  std::chrono::steady_clock::time_point t0_, last_;
+  bool pending_ = false;
+  std::mutex mutex_;
+};
 
 /// A short description of the model for headers: "205/55 R16 slick on Dry sand (LLL)".
 auto describe(const io::ModelSpec& m) -> std::string;

@@ -16,7 +16,7 @@
 #include "common.hpp"
 #include "common/json.hpp"
 #include "plot.hpp"
-#include "terra/bekker/equilibrium.hpp"
+#include "terra/bekker/sweep.hpp"
 #include "terra/core/error.hpp"
 #include "terra/io/sweep_csv.hpp"
 
@@ -68,20 +68,22 @@ void run_compare(const CompareOptions& o) {
     Tire t{name, io::read_sweep_csv(file), {}, {}, {}};
     const io::ModelSpec spec = io::load_model({o.soil, wheel, contact}, o.overrides);
     t.description = describe(spec);
-    for (const DemPoint& p : t.dem) {
-      spec.check_operating_point(o.load, p.slip);
-      const bekker::Solution<double> sol = bekker::solve_status(bekker::at_slip(spec.model, p.slip), o.load, {});
-      if (sol.status == bekker::SolveStatus::ok) {
-        t.model.push_back(sol.state);
-      } else {
-        WheelState<double> nan{};
-        nan.slip = p.slip;
-        nan.drawbar_pull = nan.torque = nan.sinkage = std::nan("");
-        t.model.push_back(nan);
-        t.failed.push_back(fmt::format("slip {}: {}", p.slip,
-                                       sol.status == bekker::SolveStatus::wheel_buried ? "wheel buried" : "no convergence"));
-      }
-    }
+    for (const DemPoint& p : t.dem) spec.check_operating_point(o.load, p.slip);
+    // each point from the cold start, as a single `terra solve` at that slip
+    bekker::sweep(
+        spec.model, t.dem.size(), [&](std::size_t) { return o.load; }, [&](std::size_t k) { return t.dem[k].slip; },
+        [&](std::size_t k, const bekker::Solution<double>& sol) {
+          if (sol.status == bekker::SolveStatus::ok) {
+            t.model.push_back(sol.state);
+          } else {
+            WheelState<double> nan{};
+            nan.slip = t.dem[k].slip;
+            nan.drawbar_pull = nan.torque = nan.sinkage = std::nan("");
+            t.model.push_back(nan);
+            t.failed.push_back(fmt::format("slip {}: {}", t.dem[k].slip, bekker::failure_reason(sol)));
+          }
+        },
+        {.solve = {}, .warm = false});
     tires.push_back(std::move(t));
   }
 

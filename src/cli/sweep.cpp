@@ -7,7 +7,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "plot.hpp"
-#include "terra/bekker/equilibrium.hpp"
+#include "terra/bekker/sweep.hpp"
 #include "terra/core/error.hpp"
 
 namespace terra::cli {
@@ -31,24 +31,13 @@ void run_sweep(const SweepOptions& o) {
 
   std::vector<std::vector<WheelState<double>>> rows(loads.size());
   std::vector<std::string> failures;
-  for (std::size_t l = 0; l < loads.size(); ++l) {
-    double guess = 0.0;  // warm start from the previous slip
-    for (double i : slips) {
-      bekker::SolveOptions so;
-      so.theta1_guess = guess;
-      const bekker::Solution<double> sol = bekker::solve_status(bekker::at_slip(spec.model, i), loads[l], so);
-      if (sol.status != bekker::SolveStatus::ok) {
-        failures.push_back(fmt::format("load {} N, slip {}: {}", loads[l], i,
-                                       sol.status == bekker::SolveStatus::wheel_buried
-                                           ? fmt::format("wheel buried (the soil carries at most {:.6g} N)", sol.max_load)
-                                           : std::string("theta1 solve did not converge")));
-        guess = 0.0;
-        continue;
-      }
-      guess = sol.state.theta1;
-      rows[l].push_back(sol.state);
-    }
-  }
+  const std::size_t ns = slips.size();
+  bekker::sweep(
+      spec.model, loads.size() * ns, [&](std::size_t k) { return loads[k / ns]; }, [&](std::size_t k) { return slips[k % ns]; },
+      [&](std::size_t k, const bekker::Solution<double>& sol) {
+        if (sol.status == bekker::SolveStatus::ok) rows[k / ns].push_back(sol.state);
+        else failures.push_back(fmt::format("load {} N, slip {}: {}", loads[k / ns], slips[k % ns], bekker::failure_reason(sol)));
+      });
 
   if (!o.quiet) {
     fmt::print("# {} — slip sweep\n", describe(spec));

@@ -32,6 +32,7 @@
 #include <boost/numeric/odeint.hpp>
 
 #include "terra/bekker/equilibrium.hpp"
+#include "terra/bekker/sweep.hpp"
 #include "terra/core/error.hpp"
 #include "terra/core/params.hpp"
 #include "terra/core/scalar.hpp"
@@ -292,9 +293,7 @@ class Launch {
       const bool buried = sol.status == bekker::SolveStatus::wheel_buried;
       throw detail::domain_exit{
           buried ? errc::wheel_buried : errc::no_convergence, "at t = " + detail::fmt_g(t) + " s (slip " + detail::fmt_g(q.slip) + ", load_N = " + detail::fmt_g(load_) +
-                 "): " +
-                 (buried ? "wheel buried (the soil carries at most " + detail::fmt_g(sol.max_load) + " N)"
-                         : std::string("theta1 solve did not converge"))};
+                 "): " + bekker::failure_reason(sol)};
     }
     theta1_ = sol.state.theta1;
     q.drawbar_pull = sol.state.drawbar_pull;
