@@ -18,10 +18,9 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "common/batch_header.hpp"
-#include "common/hash.hpp"
 #include "common/json.hpp"
 #include "common.hpp"
+#include "batch.hpp"
 #include "diagnose.hpp"
 #include "plot.hpp"
 #include "report.hpp"
@@ -102,18 +101,6 @@ auto parse_params(const std::string& spec) -> std::vector<Param> {
     out.push_back(*p);
   }
   return out;
-}
-
-// " N/m^3", or "" for a dimensionless parameter.
-auto unit_of(Param p) -> std::string {
-  const std::string u = info(p).unit;
-  return u == "-" ? std::string() : " " + u;
-}
-
-auto value_with_se(double v, double se, bool bound) -> std::string {
-  if (bound) return fmt::format("{:.5g} (at bound)", v);
-  if (!std::isfinite(se)) return fmt::format("{:.5g} ± (not identifiable)", v);
-  return fmt::format("{:.5g} ± {:.2g}", v, se);
 }
 
 // Solve a model along a dense slip grid at a load (for the plot's lines).
@@ -263,23 +250,6 @@ auto diagnose_options(const DiagnoseCli& o) -> DiagnoseOptions {
   return opt;
 }
 
-// The model with the chosen effect and its fitted parameter, as TOML with a provenance header.
-auto fitted_model_toml(const io::ModelSpec& spec, const Diagnosis& dg, const std::string& data_path) -> std::string {
-  const Scored& fin = dg.final_model();
-  io::ModelSpec out = spec;
-  out.model = fin.fit.model;
-  std::string head = fmt::format("# written by terra diagnose from {} (effect: {})\n", data_path, dg.effect_name());
-  for (std::size_t k = 0; k < fin.params.size(); ++k) {
-    const ParamInfo& i = info(fin.params[k].id);
-    head += fmt::format("# fitted {} = {}{}\n", i.key, value_with_se(fin.fit.value[k], fin.fit.se[k], fin.fit.at_bound[k]),
-                        unit_of(i.id));
-    if (i.effect && std::isfinite(fin.fit.se[k])) out.info.standard_error[i.key] = fin.fit.se[k];
-  }
-  head += fmt::format("# normalised RMSE {:.4g} -> {:.4g} in sample, {:.4g} -> {:.4g} held out\n", dg.rmse_before(),
-                      dg.rmse_after(), dg.holdout_before(), dg.holdout_after());
-  return head + io::to_toml(out);
-}
-
 void run_batch(const DiagnoseCli& o);
 
 void run_diagnose(const DiagnoseCli& o) {
@@ -397,155 +367,52 @@ void run_diagnose(const DiagnoseCli& o) {
   fmt::print("({:.2f} s)\n", seconds);
 }
 
-// ---- Batch mode: many data files, one result per file kept the moment it is done -------------
-//
-// DIR/batch.json    the settings every result depends on (written first; another batch's
-//                   directory is refused, naming the setting that differs)
-// DIR/NAME.toml     the fitted model of one file      NAME = <file stem>-<FNV-1a of its bytes>
-// DIR/NAME.row      its summary row (CSV)
-// DIR/NAME.json     its diagnosis (MODEL.md §10), written last: a file is done when this exists
-// DIR/summary.csv   every file's row, in the order given, when all are done
-// Each file is written atomically (a temporary beside it, then rename), so a run killed at any
-// moment leaves only whole files; the restart skips every done file and runs the others.
-
-auto read_file_text(const std::string& path) -> std::string {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) raise(errc::io, fmt::format("{}: cannot read", path));
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  if (f.bad()) raise(errc::io, fmt::format("{}: cannot read", path));
-  return ss.str();
-}
-
-auto csv_field(const std::string& v) -> std::string {
-  if (v.find_first_of(",\"\n") == std::string::npos) return v;
-  std::string q = "\"";
-  for (const char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
-constexpr const char* batch_columns =
-    "file,rows,cells,effect,value,se,rmse_before,rmse_after,holdout_rmse_before,holdout_rmse_after,result";
-
-auto batch_row(const std::string& file, const std::string& name, const Dataset& d, const Diagnosis& dg) -> std::string {
-  std::string value;
-  std::string se;
-  const auto effects = dg.effects();
-  if (!effects.empty()) {
-    const Scored& fin = dg.final_model();
-    for (std::size_t k = 0; k < fin.params.size(); ++k)
-      if (fin.params[k].id == effects.front()) {
-        value = fmt::format("{}", fin.fit.value[k]);
-        se = std::isfinite(fin.fit.se[k]) ? fmt::format("{}", fin.fit.se[k]) : std::string();
-      }
-  }
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{}", csv_field(file), d.rows.size(), d.cells(), dg.effect_name(),
-                     value, se, dg.rmse_before(), dg.rmse_after(), dg.holdout_before(), dg.holdout_after(),
-                     csv_field(name + ".json"));
-}
+// ---- Batch mode: many data files, one result per file kept the moment it is done (batch.hpp) -----
 
 void run_batch(const DiagnoseCli& o) {
-  namespace fs = std::filesystem;
   if (!o.out_model.empty()) raise_field("--out-model", o.out_model, "is not used with --batch (each file's model is DIR/NAME.toml)");
   if (!o.plot.empty()) raise_field("--plot", o.plot, "is not used with --batch (plot one file without --batch)");
   if (o.data.empty()) raise_field("--data", "(none)", "--batch needs at least one data file");
-  const auto t0 = std::chrono::steady_clock::now();
-  const io::ModelSpec spec = load(o.model);
-  const DiagnoseOptions opt = diagnose_options(o);
-
+  Progress line(o.progress);
+  BatchSpec b;
+  b.model = load(o.model);
+  b.model_description = describe(b.model);
+  b.options = diagnose_options(o);
+  b.settings = {{"fit", o.fit},
+                {"alpha", fmt::format("{}", o.alpha)},
+                {"min_gain", fmt::format("{}", o.min_gain)},
+                {"max_steps", fmt::format("{}", o.max_steps)},
+                {"sigma", o.sigma},
+                {"speed", o.speed},
+                {"folds", fmt::format("{}", o.folds)}};
+  b.dir = o.batch;
   // Every file read and checked before any work: bad input stops the batch before it starts.
-  struct Item {
-    std::string path;
-    std::string name;
-    Dataset data;
-  };
-  std::vector<Item> items;
-  std::set<std::string> names;
   for (const std::string& path : o.data) {
-    const std::string text = read_file_text(path);
-    Item it{path, fmt::format("{}-{:016x}", fs::path(path).stem().string(), hash::fnv1a(text)),
-            apply_speed(parse_dataset(text, path), o.speed)};
-    if (!names.insert(it.name).second)
-      raise_field("--data", path, "is given twice (the same file name and bytes as an earlier --data)");
-    items.push_back(std::move(it));
+    const std::string text = runtime::read_text(path);
+    BatchFile f{path, batch_file_name(path, text), apply_speed(parse_dataset(text, path), o.speed)};
+    for (const BatchFile& e : b.files)
+      if (e.name == f.name) raise_field("--data", path, "is given twice (the same file name and bytes as an earlier --data)");
+    b.files.push_back(std::move(f));
   }
-
-  // The settings the results depend on: the model (all of it), what is refitted, alpha, folds.
-  const std::string model_toml = io::to_toml(spec);
-  const std::vector<std::pair<std::string, std::string>> settings{
-      {"model", describe(spec)},
-      {"model_fnv1a", fmt::format("{:016x}", hash::fnv1a(model_toml))},
-      {"fit", o.fit},
-      {"alpha", fmt::format("{}", o.alpha)},
-      {"min_gain", fmt::format("{}", o.min_gain)},
-      {"max_steps", fmt::format("{}", o.max_steps)},
-      {"sigma", o.sigma},
-      {"speed", o.speed},
-      {"folds", fmt::format("{}", o.folds)},
-  };
-  const std::string header = batch::header(settings);
-  const fs::path dir(o.batch);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) raise(errc::io, fmt::format("{}: cannot create the batch directory: {}", o.batch, ec.message()));
-  const fs::path header_path = dir / "batch.json";
-  if (fs::exists(header_path)) {
-    const std::string there = read_file_text(header_path.string());
-    if (const std::string what = batch::difference(there, settings); !what.empty()) {
-      raise_field("--batch", o.batch,
-                  fmt::format("holds the results of another batch ({}; {}): use another directory or remove it", what,
-                              header_path.string()));
-    }
-  } else {
-    runtime::write_durably(header_path.string(), header);
-  }
-  runtime::remove_stale_temporaries(dir.string());  // of a killed run
-
-  const bool show = o.progress || isatty(fileno(stderr)) != 0;
-  std::vector<std::string> rows;
-  std::size_t resumed = 0;
-  for (std::size_t k = 0; k < items.size(); ++k) {
-    const Item& it = items[k];
-    const fs::path json = dir / (it.name + ".json");
-    const fs::path row = dir / (it.name + ".row");
-    if (fs::exists(json) && fs::exists(row)) {
-      std::string r = read_file_text(row.string());
-      while (!r.empty() && (r.back() == '\n' || r.back() == '\r')) r.pop_back();
-      rows.push_back(r);
-      ++resumed;
-      if (show) fmt::print(stderr, "diagnose batch: {}/{} {} (done before)\n", k + 1, items.size(), it.path);
-      continue;
-    }
-    const auto t1 = std::chrono::steady_clock::now();
-    const Diagnosis dg = diagnose::diagnose(spec.model, it.data, opt);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-    runtime::write_durably((dir / (it.name + ".toml")).string(), fitted_model_toml(spec, dg, it.path));
-    rows.push_back(batch_row(it.path, it.name, it.data, dg));
-    runtime::write_durably(row.string(), rows.back() + "\n");
-    runtime::write_durably(json.string(), to_json(dg, it.data, seconds) + "\n");  // last: the file is done
-    if (show)
-      fmt::print(stderr, "diagnose batch: {}/{} {}: {} ({:.2f} s)\n", k + 1, items.size(), it.path, dg.effect_name(),
-                 seconds);
-  }
-  std::string summary = std::string(batch_columns) + "\n";
-  for (const std::string& r : rows) summary += r + "\n";
-  runtime::write_durably((dir / "summary.csv").string(), summary);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
+  const BatchResult r = diagnose::run_batch(b, [&](std::size_t k, std::size_t n, const std::string& path, const std::string& effect,
+                                                   bool resumed, double seconds) {
+    if (resumed) line.say(fmt::format("diagnose batch: {}/{} {} (done before)", k + 1, n, path), true);
+    else line.say(fmt::format("diagnose batch: {}/{} {}: {} ({:.2f} s)", k + 1, n, path, effect, seconds), true);
+  });
+  line.clear();
+  const double seconds = line.seconds();
   if (o.json) {
     std::string out = fmt::format("{{\"batch\": {}, \"files\": {}, \"resumed\": {}, \"summary\": {}, \"results\": [",
-                                  json::quote(o.batch), items.size(), resumed,
-                                  json::quote((dir / "summary.csv").string()));
-    for (std::size_t k = 0; k < items.size(); ++k)
-      out += fmt::format("{}{}", k ? ", " : "", json::quote((dir / (items[k].name + ".json")).string()));
+                                  json::quote(o.batch), b.files.size(), r.resumed, json::quote(r.summary));
+    for (std::size_t k = 0; k < r.results.size(); ++k) out += fmt::format("{}{}", k ? ", " : "", json::quote(r.results[k]));
     fmt::print("{}], \"seconds\": {}}}\n", out, seconds);
     return;
   }
-  fmt::print("# terra diagnose --batch {} — {}; {} files, {} done before this run\n", o.batch, describe(spec),
-             items.size(), resumed);
+  fmt::print("# terra diagnose --batch {} — {}; {} files, {} done before this run\n", o.batch, b.model_description,
+             b.files.size(), r.resumed);
   fmt::print("{}\n", batch_columns);
-  for (const std::string& r : rows) fmt::print("{}\n", r);
-  fmt::print("wrote {}\n({:.2f} s)\n", (dir / "summary.csv").string(), seconds);
+  for (const std::string& row : r.rows) fmt::print("{}\n", row);
+  fmt::print("wrote {}\n({:.2f} s)\n", r.summary, seconds);
 }
 
 struct SynthCli {

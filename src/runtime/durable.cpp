@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "terra/core/error.hpp"
 
@@ -103,6 +105,15 @@ void commit_durably(const std::string& tmp, const std::string& path) {
   }
   ::close(fd);
   rename_over(tmp, path);
+}
+
+auto read_text(const std::string& path) -> std::string {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) raise(errc::io, fmt::format("{}: cannot read ({})", path, std::strerror(errno)));
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  if (f.bad()) raise(errc::io, fmt::format("{}: cannot read", path));
+  return ss.str();
 }
 
 }  // namespace terra::runtime

@@ -29,4 +29,7 @@ void write_durably(const std::string& path, const std::string& content);
 /// names the file and the system's reason.
 void commit_durably(const std::string& tmp, const std::string& path);
 
+/// The whole of a file's bytes. terra::error(io) "PATH: cannot read (reason)" when it cannot be.
+auto read_text(const std::string& path) -> std::string;
+
 }  // namespace terra::runtime

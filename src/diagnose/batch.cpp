@@ -1,0 +1,133 @@
+#include "batch.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "common/batch_header.hpp"
+#include "common/hash.hpp"
+#include "report.hpp"
+#include "terra/core/error.hpp"
+#include "terra/runtime/durable.hpp"
+
+namespace terra::diagnose {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+auto csv_field(const std::string& v) -> std::string {
+  if (v.find_first_of(",\"\n") == std::string::npos) return v;
+  std::string q = "\"";
+  for (const char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+auto batch_row(const std::string& file, const std::string& name, const Dataset& d, const Diagnosis& dg) -> std::string {
+  std::string value;
+  std::string se;
+  const auto effects = dg.effects();
+  if (!effects.empty()) {
+    const Scored& fin = dg.final_model();
+    for (std::size_t k = 0; k < fin.params.size(); ++k)
+      if (fin.params[k].id == effects.front()) {
+        value = fmt::format("{}", fin.fit.value[k]);
+        se = std::isfinite(fin.fit.se[k]) ? fmt::format("{}", fin.fit.se[k]) : std::string();
+      }
+  }
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{}", csv_field(file), d.rows.size(), d.cells(), dg.effect_name(), value,
+                     se, dg.rmse_before(), dg.rmse_after(), dg.holdout_before(), dg.holdout_after(), csv_field(name + ".json"));
+}
+
+}  // namespace
+
+auto batch_file_name(const std::string& path, const std::string& text) -> std::string {
+  return fmt::format("{}-{:016x}", fs::path(path).stem().string(), hash::fnv1a(text));
+}
+
+auto unit_of(Param p) -> std::string {
+  const std::string u = info(p).unit;
+  return u == "-" ? std::string() : " " + u;
+}
+
+auto value_with_se(double v, double se, bool bound) -> std::string {
+  if (bound) return fmt::format("{:.5g} (at bound)", v);
+  if (!std::isfinite(se)) return fmt::format("{:.5g} ± (not identifiable)", v);
+  return fmt::format("{:.5g} ± {:.2g}", v, se);
+}
+
+auto fitted_model_toml(const io::ModelSpec& spec, const Diagnosis& dg, const std::string& data_path) -> std::string {
+  const Scored& fin = dg.final_model();
+  io::ModelSpec out = spec;
+  out.model = fin.fit.model;
+  std::string head = fmt::format("# written by terra diagnose from {} (effect: {})\n", data_path, dg.effect_name());
+  for (std::size_t k = 0; k < fin.params.size(); ++k) {
+    const ParamInfo& i = info(fin.params[k].id);
+    head += fmt::format("# fitted {} = {}{}\n", i.key, value_with_se(fin.fit.value[k], fin.fit.se[k], fin.fit.at_bound[k]),
+                        unit_of(i.id));
+    if (i.effect && std::isfinite(fin.fit.se[k])) out.info.standard_error[i.key] = fin.fit.se[k];
+  }
+  head += fmt::format("# normalised RMSE {:.4g} -> {:.4g} in sample, {:.4g} -> {:.4g} held out\n", dg.rmse_before(),
+                      dg.rmse_after(), dg.holdout_before(), dg.holdout_after());
+  return head + io::to_toml(out);
+}
+
+auto run_batch(const BatchSpec& spec, const BatchProgress& progress) -> BatchResult {
+  std::set<std::string> names;
+  for (const BatchFile& f : spec.files)
+    if (!names.insert(f.name).second) raise_field("data", f.path, "is given twice (the same file name and bytes as an earlier --data)");
+
+  // The settings the results depend on: the model (all of it), then the caller's.
+  batch::Settings settings{{"model", spec.model_description},
+                           {"model_fnv1a", fmt::format("{:016x}", hash::fnv1a(io::to_toml(spec.model)))}};
+  settings.insert(settings.end(), spec.settings.begin(), spec.settings.end());
+  const fs::path dir(spec.dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) raise(errc::io, fmt::format("{}: cannot create the batch directory: {}", spec.dir, ec.message()));
+  const fs::path header_path = dir / "batch.json";
+  if (fs::exists(header_path)) {
+    if (const std::string what = batch::difference(runtime::read_text(header_path.string()), settings); !what.empty())
+      raise_field("batch", spec.dir,
+                  fmt::format("holds the results of another batch ({}; {}): use another directory or remove it", what,
+                              header_path.string()));
+  } else {
+    runtime::write_durably(header_path.string(), batch::header(settings));
+  }
+  runtime::remove_stale_temporaries(dir.string());  // of a killed run
+
+  BatchResult res;
+  const std::size_t n = spec.files.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const BatchFile& it = spec.files[k];
+    const fs::path json = dir / (it.name + ".json");
+    const fs::path row = dir / (it.name + ".row");
+    res.results.push_back(json.string());
+    if (fs::exists(json) && fs::exists(row)) {
+      std::string r = runtime::read_text(row.string());
+      while (!r.empty() && (r.back() == '\n' || r.back() == '\r')) r.pop_back();
+      res.rows.push_back(r);
+      ++res.resumed;
+      if (progress) progress(k, n, it.path, "", true, 0.0);
+      continue;
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    const Diagnosis dg = diagnose(spec.model.model, it.data, spec.options);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    runtime::write_durably((dir / (it.name + ".toml")).string(), fitted_model_toml(spec.model, dg, it.path));
+    res.rows.push_back(batch_row(it.path, it.name, it.data, dg));
+    runtime::write_durably(row.string(), res.rows.back() + "\n");
+    runtime::write_durably(json.string(), to_json(dg, it.data, seconds) + "\n");  // last: the file is done
+    if (progress) progress(k, n, it.path, dg.effect_name(), false, seconds);
+  }
+  std::string summary = std::string(batch_columns) + "\n";
+  for (const std::string& r : res.rows) summary += r + "\n";
+  res.summary = (dir / "summary.csv").string();
+  runtime::write_durably(res.summary, summary);
+  return res;
+}
+
+}  // namespace terra::diagnose
