@@ -5,6 +5,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <fmt/format.h>
+
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -14,6 +16,7 @@
 #include <vector>
 
 #include "data.hpp"
+#include "batch.hpp"
 #include "diagnose.hpp"
 #include "parameters.hpp"
 #include "report.hpp"
@@ -23,6 +26,7 @@
 #include "terra/bekker/sweep.hpp"
 #include "terra/core/error.hpp"
 #include "terra/io/model_file.hpp"
+#include "terra/runtime/durable.hpp"
 #include "terra/validate.hpp"
 
 namespace py = pybind11;
@@ -246,6 +250,29 @@ auto parse_fit(const std::vector<std::string>& names) -> std::vector<diagnose::P
   return out;
 }
 
+// The options of diagnose and diagnose_batch (the CLI's --fit, --alpha, ... by their Python names).
+auto diagnose_options(const std::vector<std::string>& fit, double alpha, double min_gain, int max_steps, int folds,
+                      const std::map<std::string, double>& sigma) -> diagnose::DiagnoseOptions {
+  diagnose::DiagnoseOptions o;
+  o.fit = parse_fit(fit);
+  o.alpha = alpha;
+  o.min_gain = min_gain;
+  o.max_steps = max_steps;
+  if (folds < 2) raise_field("folds", std::to_string(folds), "must be >= 2");
+  o.folds = folds;
+  for (const auto& [name, value] : sigma) {
+    std::size_t c = diagnose::channel_count;
+    for (std::size_t k = 0; k < diagnose::channel_count; ++k)
+      if (name == diagnose::channel_columns[k]) c = k;
+    if (c == diagnose::channel_count)
+      raise_field("sigma", name, "is not a channel (one of drawbar_pull_N, torque_Nm, sinkage_m)");
+    if (!(value > 0.0) || !std::isfinite(value))
+      raise_field("sigma", name + "=" + std::to_string(value), "must be a finite value > 0");
+    o.sigma[c] = value;
+  }
+  return o;
+}
+
 auto run_diagnose(const PyModel& m, const std::optional<std::string>& data, const std::optional<std::string>& data_text,
                   const std::vector<std::string>& fit, double alpha, double min_gain, int max_steps, int folds,
                   const std::map<std::string, double>& sigma, const std::optional<double>& speed) -> py::object {
@@ -257,27 +284,50 @@ auto run_diagnose(const PyModel& m, const std::optional<std::string>& data, cons
     const auto t0 = std::chrono::steady_clock::now();
     diagnose::Dataset d = data ? diagnose::read_dataset(*data) : diagnose::parse_dataset(*data_text, "<data_text>");
     if (speed) d = diagnose::with_speed(std::move(d), *speed, "speed");
-    diagnose::DiagnoseOptions o;
-    o.fit = parse_fit(fit);
-    o.alpha = alpha;
-    o.min_gain = min_gain;
-    o.max_steps = max_steps;
-    if (folds < 2) raise_field("folds", std::to_string(folds), "must be >= 2");
-    o.folds = folds;
-    for (const auto& [name, value] : sigma) {
-      std::size_t c = diagnose::channel_count;
-      for (std::size_t k = 0; k < diagnose::channel_count; ++k)
-        if (name == diagnose::channel_columns[k]) c = k;
-      if (c == diagnose::channel_count)
-        raise_field("sigma", name, "is not a channel (one of drawbar_pull_N, torque_Nm, sinkage_m)");
-      if (!(value > 0.0) || !std::isfinite(value))
-        raise_field("sigma", name + "=" + std::to_string(value), "must be a finite value > 0");
-      o.sigma[c] = value;
-    }
+    const diagnose::DiagnoseOptions o = diagnose_options(fit, alpha, min_gain, max_steps, folds, sigma);
     const diagnose::Diagnosis dg = diagnose::diagnose(m.spec().model, d, o);
     json = diagnose::to_json(dg, d, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   return py::module_::import("json").attr("loads")(json);
+}
+
+// terra diagnose --batch: every file diagnosed into `batch` (resumed when rerun); the summary.
+auto run_diagnose_batch(const PyModel& m, const std::vector<std::string>& data, const std::string& batch,
+                        const std::vector<std::string>& fit, double alpha, double min_gain, int max_steps, int folds,
+                        const std::map<std::string, double>& sigma, const std::optional<double>& speed) -> py::dict {
+  if (data.empty()) raise_field("data", "[]", "needs at least one data file");
+  diagnose::BatchResult r;
+  {
+    py::gil_scoped_release release;
+    diagnose::BatchSpec b;
+    b.model = m.spec();
+    b.options = diagnose_options(fit, alpha, min_gain, max_steps, folds, sigma);
+    std::string fits, sigmas;
+    for (const std::string& f : fit) fits += (fits.empty() ? "" : ",") + f;
+    for (const auto& [name, value] : sigma) sigmas += fmt::format("{}{}={}", sigmas.empty() ? "" : ",", name, value);
+    b.settings = {{"fit", fits},
+                  {"alpha", fmt::format("{}", alpha)},
+                  {"min_gain", fmt::format("{}", min_gain)},
+                  {"max_steps", fmt::format("{}", max_steps)},
+                  {"sigma", sigmas},
+                  {"speed", speed ? fmt::format("{}", *speed) : std::string()},
+                  {"folds", fmt::format("{}", folds)}};
+    b.dir = batch;
+    for (const std::string& path : data) {
+      const std::string text = runtime::read_text(path);
+      diagnose::Dataset d = diagnose::parse_dataset(text, path);
+      if (speed) d = diagnose::with_speed(std::move(d), *speed, "speed");
+      b.files.push_back({path, diagnose::batch_file_name(path, text), std::move(d)});
+    }
+    r = diagnose::run_batch(b);
+  }
+  py::dict d;
+  d["rows"] = r.rows;
+  d["results"] = r.results;
+  d["resumed"] = r.resumed;
+  d["summary"] = r.summary;
+  d["columns"] = std::string(diagnose::batch_columns);
+  return d;
 }
 
 auto run_synth(const PyModel& m, const std::vector<double>& loads, const std::vector<double>& slips,
@@ -339,6 +389,12 @@ PYBIND11_MODULE(terra, mod) {
           py::arg("max_steps") = 3, py::arg("folds") = 5, py::arg("sigma") = std::map<std::string, double>{},
           py::arg("speed") = py::none(),
           "Where model and data disagree, the missing effect (or 'none'): the dict of `terra diagnose --json`");
+  mod.def("diagnose_batch", &run_diagnose_batch, py::arg("model"), py::arg("data"), py::arg("batch"),
+          py::arg("fit") = std::vector<std::string>{}, py::arg("alpha") = 0.01, py::arg("min_gain") = 0.10,
+          py::arg("max_steps") = 3, py::arg("folds") = 5, py::arg("sigma") = std::map<std::string, double>{},
+          py::arg("speed") = py::none(),
+          "`terra diagnose --batch`: each data file diagnosed into the directory `batch` (a rerun resumes); "
+          "dict of rows (summary CSV rows), results (each file's JSON path), resumed, summary (its path), columns");
   mod.def("synth", &run_synth, py::arg("model"), py::arg("loads"), py::arg("slips"),
           py::arg("channels") = std::vector<std::string>{"drawbar_pull", "torque", "sinkage"}, py::arg("noise") = 0.02,
           py::arg("seed") = 1, py::arg("missing") = 0.0, py::arg("write_sigma") = true,

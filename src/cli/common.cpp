@@ -118,11 +118,7 @@ auto parse_list(const std::string& spec, const char* field) -> std::vector<doubl
   return v;
 }
 
-auto describe(const io::ModelSpec& m) -> std::string {
-  const std::string w = m.info.wheel_name.empty() ? "wheel" : m.info.wheel_name;
-  const std::string s = m.info.soil_name.empty() ? "soil" : m.info.soil_name;
-  return w + " on " + s;
-}
+auto describe(const io::ModelSpec& m) -> std::string { return m.description(); }
 
 Progress::Progress(bool forced)
     : tty_(::isatty(STDERR_FILENO) == 1), on_(tty_ || forced), t0_(std::chrono::steady_clock::now()), last_(t0_) {}

@@ -376,7 +376,6 @@ void run_batch(const DiagnoseCli& o) {
   Progress line(o.progress);
   BatchSpec b;
   b.model = load(o.model);
-  b.model_description = describe(b.model);
   b.options = diagnose_options(o);
   b.settings = {{"fit", o.fit},
                 {"alpha", fmt::format("{}", o.alpha)},
@@ -408,7 +407,7 @@ void run_batch(const DiagnoseCli& o) {
     fmt::print("{}], \"seconds\": {}}}\n", out, seconds);
     return;
   }
-  fmt::print("# terra diagnose --batch {} — {}; {} files, {} done before this run\n", o.batch, b.model_description,
+  fmt::print("# terra diagnose --batch {} — {}; {} files, {} done before this run\n", o.batch, describe(b.model),
              b.files.size(), r.resumed);
   fmt::print("{}\n", batch_columns);
   for (const std::string& row : r.rows) fmt::print("{}\n", row);

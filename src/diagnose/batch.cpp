@@ -81,7 +81,7 @@ auto run_batch(const BatchSpec& spec, const BatchProgress& progress) -> BatchRes
     if (!names.insert(f.name).second) raise_field("data", f.path, "is given twice (the same file name and bytes as an earlier --data)");
 
   // The settings the results depend on: the model (all of it), then the caller's.
-  batch::Settings settings{{"model", spec.model_description},
+  batch::Settings settings{{"model", spec.model.description()},
                            {"model_fnv1a", fmt::format("{:016x}", hash::fnv1a(io::to_toml(spec.model)))}};
   settings.insert(settings.end(), spec.settings.begin(), spec.settings.end());
   const fs::path dir(spec.dir);

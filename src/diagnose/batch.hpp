@@ -44,7 +44,6 @@ struct BatchSpec {
   /// What the results depend on, beyond the model (which is added as its description and the
   /// hash of its TOML): the options as the caller names them (fit, alpha, folds, ...).
   std::vector<std::pair<std::string, std::string>> settings;
-  std::string model_description;  ///< e.g. "205/55 R16 slick on Dry sand (LLL)"
   std::string dir;
   std::vector<BatchFile> files;  ///< distinct names (throws bad_input naming the file otherwise)
 };

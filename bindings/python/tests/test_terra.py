@@ -185,3 +185,29 @@ def test_diagnose_options(dry, tmp_path):
     fast = terra.synth(truth, loads=[3000], slips=[0.1, 0.3], speeds=[0.5, 2.0], noise=0.0)
     lines = [x for x in fast.splitlines() if not x.startswith("#")]
     assert lines[0].split(",")[2] == "speed_m_s" and [x.split(",")[2] for x in lines[1:]] == ["0.5"] * 2 + ["2"] * 2
+
+
+def test_diagnose_batch(dry, tmp_path):
+    """diagnose_batch is `terra diagnose --batch`: the same rows, the same directory (a Python rerun
+    of a CLI batch resumes every file), and another batch's directory refused."""
+    files = []
+    for k, effect in enumerate(["effects.bulldozing=80000", "effects.slip_sinkage=0.2"]):
+        truth = terra.Model.from_files(DRY, set=[effect])
+        p = tmp_path / f"m{k}.csv"
+        p.write_text(terra.synth(truth, loads=[3000, 5000], slips=list(np.arange(0.02, 0.75, 0.08)), noise=0.03,
+                                 seed=4 + k))
+        files.append(str(p))
+    py_dir, cli_dir = tmp_path / "py", tmp_path / "cli"
+    b = terra.diagnose_batch(dry, files, str(py_dir), fit=["k_phi"])
+    assert b["resumed"] == 0 and len(b["rows"]) == 2 and b["columns"].startswith("file,rows,cells,effect")
+    assert [r.split(",")[3] for r in b["rows"]] == ["bulldozing", "slip_sinkage"]
+    assert all(os.path.exists(p) for p in b["results"]) and os.path.exists(b["summary"])
+    subprocess.run([CLI, "diagnose", "--model", *DRY, "--data", *files, "--fit", "k_phi", "--batch", str(cli_dir)],
+                   check=True, capture_output=True)
+    with open(cli_dir / "summary.csv") as f:
+        cli_rows = f.read().splitlines()[1:]
+    assert [r.split(",")[:5] for r in cli_rows] == [r.split(",")[:5] for r in b["rows"]]
+    again = terra.diagnose_batch(dry, files, str(cli_dir), fit=["k_phi"])
+    assert again["resumed"] == 2 and again["rows"] == cli_rows
+    with pytest.raises(ValueError, match="alpha"):
+        terra.diagnose_batch(dry, files, str(py_dir), fit=["k_phi"], alpha=0.05)

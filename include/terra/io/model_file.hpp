@@ -31,6 +31,11 @@ struct ModelSpec {
   [[nodiscard]] auto origin_of(std::string_view field) const -> std::string;
   /// Throw terra::error(bad_input) naming field, value, rule and file when (load, slip) is invalid.
   void check_operating_point(double load, double slip) const;
+  /// For headers: "205/55 R16 slick on Dry sand (LLL)" ("wheel" / "soil" when unnamed).
+  [[nodiscard]] auto description() const -> std::string {
+    return (info.wheel_name.empty() ? std::string("wheel") : info.wheel_name) + " on " +
+           (info.soil_name.empty() ? std::string("soil") : info.soil_name);
+  }
 };
 
 /// Read and merge model files, then apply "table.key=value" overrides. Throws terra::error.
