@@ -2,6 +2,8 @@
 // caller's buffer with snprintf, and the solve path touches no heap.
 #include "terra.h"
 
+#include <array>
+#include <cstddef>
 #include <cstdio>
 #include <exception>
 #include <new>
@@ -51,36 +53,80 @@ auto violation(const terra::Violation& v, char* buf, std::size_t size) -> terra_
   return TERRA_BAD_INPUT;
 }
 
-// terra_effects has terra::Effects' field names, so the one table (terra::effect_fields) copies both
-// ways; a field missing from either struct does not compile.
-template <class From, class To>
-void copy_effects(const From& from, To& to) {
-  const auto src = terra::effect_fields(from);
-  const auto dst = terra::effect_fields(to);
-  static_assert(sizeof(terra_effects) == terra::effect_count * sizeof(double), "terra_effects: one double per effect");
-  for (std::size_t k = 0; k < terra::effect_count; ++k) *dst[k] = *src[k];
+// terra.h's structs, member by member in the order of their C++ tables (terra/core/params.hpp):
+// a C member has its row's name and holds the file's value (degrees for the friction angle), so a
+// copy is the row's from_file/to_file. The static_asserts fail the build when a struct, its list
+// here and its table differ (a member missing, listed twice, or not its row's name).
+template <class C>
+struct CField {
+  double C::*member;
+  const char* name;
+};
+#define TERRA_C_FIELD(C, m) CField<C>{&C::m, #m}
+
+template <class C, class S, std::size_t N>
+struct CFields {
+  std::array<CField<C>, N> field;
+};
+template <class S, class C, class... F>
+constexpr auto c_fields(F... f) {
+  return CFields<C, S, sizeof...(F)>{{f...}};
+}
+constexpr auto soil_fields = c_fields<terra::Soil<double>, terra_soil>(
+    TERRA_C_FIELD(terra_soil, n), TERRA_C_FIELD(terra_soil, k_c), TERRA_C_FIELD(terra_soil, k_phi),
+    TERRA_C_FIELD(terra_soil, k_c_prime), TERRA_C_FIELD(terra_soil, k_phi_prime), TERRA_C_FIELD(terra_soil, cohesion),
+    TERRA_C_FIELD(terra_soil, friction_angle_deg), TERRA_C_FIELD(terra_soil, shear_modulus),
+    TERRA_C_FIELD(terra_soil, density));
+constexpr auto wheel_fields = c_fields<terra::Wheel<double>, terra_wheel>(
+    TERRA_C_FIELD(terra_wheel, radius), TERRA_C_FIELD(terra_wheel, width), TERRA_C_FIELD(terra_wheel, lug_height),
+    TERRA_C_FIELD(terra_wheel, equivalence_coefficient));
+constexpr auto contact_fields = c_fields<terra::Contact<double>, terra_contact>(
+    TERRA_C_FIELD(terra_contact, a), TERRA_C_FIELD(terra_contact, b), TERRA_C_FIELD(terra_contact, c));
+constexpr auto effect_fields = c_fields<terra::Effects<double>, terra_effects>(
+    TERRA_C_FIELD(terra_effects, slip_sinkage), TERRA_C_FIELD(terra_effects, stress_peak_shift),
+    TERRA_C_FIELD(terra_effects, exit_rebound), TERRA_C_FIELD(terra_effects, bulldozing),
+    TERRA_C_FIELD(terra_effects, tread_radius), TERRA_C_FIELD(terra_effects, slip_shear_modulus),
+    TERRA_C_FIELD(terra_effects, rate), TERRA_C_FIELD(terra_effects, lug_thrust));
+#undef TERRA_C_FIELD
+
+template <class C, class S, std::size_t N>
+constexpr auto matches(const CFields<C, S, N>& l, std::size_t untabled = 0) -> bool {
+  const auto& rows = terra::field_rows<S>;
+  if (N != rows.size() || terra::detail::member_count<C>() != N + untabled) return false;
+  for (std::size_t i = 0; i < N; ++i) {
+    if (!terra::detail::same(l.field[i].name, rows[i].name())) return false;
+    for (std::size_t j = 0; j < i; ++j)
+      if (l.field[i].member == l.field[j].member) return false;
+  }
+  return true;
+}
+static_assert(matches(soil_fields, 1), "terra_soil and FieldTable<Soil> differ");
+static_assert(matches(wheel_fields), "terra_wheel and FieldTable<Wheel> differ");
+static_assert(matches(contact_fields), "terra_contact and FieldTable<Contact> differ");
+static_assert(matches(effect_fields), "terra_effects and FieldTable<Effects> differ");
+
+template <class C, class S, std::size_t N>
+void from_c(const CFields<C, S, N>& l, const C& c, S& s) {
+  for (std::size_t k = 0; k < N; ++k) {
+    const auto& f = terra::field_rows<S>[k];
+    s.*f.member = f.from_file(c.*l.field[k].member);
+  }
+}
+template <class C, class S, std::size_t N>
+void to_c(const CFields<C, S, N>& l, const S& s, C& c) {
+  for (std::size_t k = 0; k < N; ++k) {
+    const auto& f = terra::field_rows<S>[k];
+    c.*l.field[k].member = f.to_file(s.*f.member);
+  }
 }
 
 auto to_model(const terra_params& p) -> terra::Model<double> {
   terra::Model<double> m;
   m.soil.pressure_law = p.soil.pressure_law == TERRA_REECE ? terra::PressureLaw::reece : terra::PressureLaw::bekker;
-  m.soil.n = p.soil.n;
-  m.soil.k_c = p.soil.k_c;
-  m.soil.k_phi = p.soil.k_phi;
-  m.soil.k_c_prime = p.soil.k_c_prime;
-  m.soil.k_phi_prime = p.soil.k_phi_prime;
-  m.soil.cohesion = p.soil.cohesion;
-  m.soil.friction_angle = p.soil.friction_angle_deg * terra::pi / 180.0;
-  m.soil.shear_modulus = p.soil.shear_modulus;
-  m.soil.density = p.soil.density;
-  m.wheel.radius = p.wheel.radius;
-  m.wheel.width = p.wheel.width;
-  m.wheel.lug_height = p.wheel.lug_height;
-  m.wheel.equivalence_coefficient = p.wheel.equivalence_coefficient;
-  m.contact.a = p.contact.a;
-  m.contact.b = p.contact.b;
-  m.contact.c = p.contact.c;
-  copy_effects(p.effects, m.effects);
+  from_c(soil_fields, p.soil, m.soil);
+  from_c(wheel_fields, p.wheel, m.wheel);
+  from_c(contact_fields, p.contact, m.contact);
+  from_c(effect_fields, p.effects, m.effects);
   m.speed = p.speed_m_s;
   return m;
 }
@@ -88,23 +134,10 @@ auto to_model(const terra_params& p) -> terra::Model<double> {
 auto to_params(const terra::Model<double>& m) -> terra_params {
   terra_params p{};
   p.soil.pressure_law = m.soil.pressure_law == terra::PressureLaw::reece ? TERRA_REECE : TERRA_BEKKER;
-  p.soil.n = m.soil.n;
-  p.soil.k_c = m.soil.k_c;
-  p.soil.k_phi = m.soil.k_phi;
-  p.soil.k_c_prime = m.soil.k_c_prime;
-  p.soil.k_phi_prime = m.soil.k_phi_prime;
-  p.soil.cohesion = m.soil.cohesion;
-  p.soil.friction_angle_deg = m.soil.friction_angle * 180.0 / terra::pi;
-  p.soil.shear_modulus = m.soil.shear_modulus;
-  p.soil.density = m.soil.density;
-  p.wheel.radius = m.wheel.radius;
-  p.wheel.width = m.wheel.width;
-  p.wheel.lug_height = m.wheel.lug_height;
-  p.wheel.equivalence_coefficient = m.wheel.equivalence_coefficient;
-  p.contact.a = m.contact.a;
-  p.contact.b = m.contact.b;
-  p.contact.c = m.contact.c;
-  copy_effects(m.effects, p.effects);
+  to_c(soil_fields, m.soil, p.soil);
+  to_c(wheel_fields, m.wheel, p.wheel);
+  to_c(contact_fields, m.contact, p.contact);
+  to_c(effect_fields, m.effects, p.effects);
   p.speed_m_s = m.speed;
   return p;
 }

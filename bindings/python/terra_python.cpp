@@ -79,6 +79,13 @@ auto toml_value(const py::handle& v, const std::string& key) -> std::string {
   raise(errc::bad_input, "keyword " + key + ": must be a number or a string");
 }
 
+// Each row of S's table as name: file value, after what `d` holds.
+template <class S>
+auto table_dict(const S& s, py::dict d = {}) -> py::dict {
+  for (const auto& f : field_rows<S>) d[f.name()] = f.to_file(s.*f.member);
+  return d;
+}
+
 class PyModel {
  public:
   explicit PyModel(io::ModelSpec spec) : spec_(std::move(spec)) {}
@@ -205,32 +212,16 @@ class PyModel {
   }
 
   [[nodiscard]] auto to_toml() const -> std::string { return io::to_toml(spec_); }
+  // The model's fields by table, keyed by their names in the model file (degrees for the angle).
   [[nodiscard]] auto params() const -> py::dict {
     const Model<double>& m = spec_.model;
-    py::dict soil, wheel, contact, effects;
+    py::dict soil;
     soil["pressure_law"] = m.soil.pressure_law == PressureLaw::reece ? "reece" : "bekker";
-    soil["n"] = m.soil.n;
-    soil["k_c"] = m.soil.k_c;
-    soil["k_phi"] = m.soil.k_phi;
-    soil["k_c_prime"] = m.soil.k_c_prime;
-    soil["k_phi_prime"] = m.soil.k_phi_prime;
-    soil["cohesion"] = m.soil.cohesion;
-    soil["friction_angle_deg"] = m.soil.friction_angle * 180.0 / pi;
-    soil["shear_modulus"] = m.soil.shear_modulus;
-    soil["density"] = m.soil.density;
-    wheel["radius"] = m.wheel.radius;
-    wheel["width"] = m.wheel.width;
-    wheel["lug_height"] = m.wheel.lug_height;
-    wheel["equivalence_coefficient"] = m.wheel.equivalence_coefficient;
-    contact["a"] = m.contact.a;
-    contact["b"] = m.contact.b;
-    contact["c"] = m.contact.c;
-    for (const diagnose::Param p : diagnose::candidates) effects[diagnose::info(p).name] = diagnose::get(m, p);
     py::dict d;
-    d["soil"] = soil;
-    d["wheel"] = wheel;
-    d["contact"] = contact;
-    d["effects"] = effects;
+    d["soil"] = table_dict(m.soil, soil);
+    d["wheel"] = table_dict(m.wheel);
+    d["contact"] = table_dict(m.contact);
+    d["effects"] = table_dict(m.effects);
     return d;
   }
   [[nodiscard]] auto describe() const -> std::string {

@@ -1,6 +1,7 @@
-// Input rules of MODEL.md and the issue tracker, checked without allocation: a check returns the
-// first violation (field, value, rule) or nothing; validate() turns it into terra::error. The file
-// readers add the file a field came from.
+// Input rules of MODEL.md, checked without allocation: a check returns the first violation (field,
+// value, rule) or nothing; validate() turns it into terra::error. The file readers add the file a
+// field came from. Each field's own rule is its row's (terra/core/params.hpp); the rules across
+// fields are written here.
 #pragma once
 
 #include <cmath>
@@ -23,61 +24,68 @@ struct Violation {
 };
 
 namespace detail {
-constexpr auto finite(double x) noexcept -> bool { return x == x && x - x == 0.0; }
+/// The first row of `s`'s table read under `law` whose rule `s` breaks, in the table's order; a rule
+/// in code goes to `in_code(row, value)`.
+template <class S, class InCode>
+constexpr auto check_fields(const S& s, Law law, InCode&& in_code) noexcept -> std::optional<Violation> {
+  for (const auto& f : field_rows<S>) {
+    if (f.law != law) continue;
+    const double v = s.*f.member;
+    if (f.rule.in_code) {
+      if (const auto x = in_code(f, v)) return x;
+    } else if (!f.rule.holds(v)) {
+      return Violation{f.key, f.to_file(v), f.rule.text};
+    }
+  }
+  return std::nullopt;
+}
+/// A row's rule in code: `holds`, or the row's violation.
+template <class F>
+constexpr auto unless(bool holds, const F& f, double v) noexcept -> std::optional<Violation> {
+  if (holds) return std::nullopt;
+  return Violation{f.key, f.to_file(v), f.rule.text};
+}
+/// A table whose rules are all ranges; a rule in code this check does not know makes every model
+/// invalid, so that a test names it.
+inline constexpr auto no_rule_in_code = [](const auto& f, double v) noexcept -> std::optional<Violation> {
+  return Violation{f.key, v, "has a rule in code that check_model does not know"};
+};
 }  // namespace detail
 
-/// Check a model's fields (everything that does not depend on the operating point).
+/// Check a model's fields (everything that does not depend on the operating point): each field's
+/// rule from its table (terra/core/params.hpp), in the tables' order, and the rules across fields.
 inline auto check_model(const Model<double>& m) noexcept -> std::optional<Violation> {
+  using detail::check_fields;
   using detail::finite;
+  using detail::unless;
   const Soil<double>& s = m.soil;
   const Wheel<double>& w = m.wheel;
-  if (!(finite(w.radius) && w.radius > 0.0)) return Violation{"wheel.radius", w.radius, "must be > 0 (m)"};
-  if (!(finite(w.width) && w.width > 0.0)) return Violation{"wheel.width", w.width, "must be > 0 (m)"};
-  if (!(finite(w.lug_height) && w.lug_height >= 0.0 && w.lug_height < w.radius))
-    return Violation{"wheel.tread.lug_height", w.lug_height, "must satisfy 0 <= lug_height < radius (m)"};
-  if (!(finite(w.equivalence_coefficient) && w.equivalence_coefficient >= 0.0 && w.equivalence_coefficient <= 1.0))
-    return Violation{"wheel.tread.equivalence_coefficient", w.equivalence_coefficient, "must satisfy 0 <= k <= 1"};
-  if (!(finite(s.n) && s.n > 0.0 && s.n <= 3.0)) return Violation{"soil.n", s.n, "must satisfy 0 < n <= 3"};
-  if (!(finite(s.cohesion) && s.cohesion >= 0.0)) return Violation{"soil.cohesion", s.cohesion, "must be >= 0 (Pa)"};
-  const double phi_deg = s.friction_angle * 180.0 / pi;
-  if (!(finite(s.friction_angle) && s.friction_angle >= 0.0 && s.friction_angle < pi / 3.0))
-    return Violation{"soil.friction_angle_deg", phi_deg, "must satisfy 0 <= friction_angle_deg < 60"};
-  if (!(finite(s.shear_modulus) && s.shear_modulus > 0.0))
-    return Violation{"soil.shear_modulus", s.shear_modulus, "must be > 0 (K, m)"};
-  if (!(finite(s.density) && s.density >= 0.0)) return Violation{"soil.density", s.density, "must be >= 0 (kg/m^3)"};
+  const Contact<double>& c = m.contact;
+  const Effects<double>& e = m.effects;
+  if (const auto v = check_fields(w, Law::any, [&](const auto& f, double x) noexcept -> std::optional<Violation> {
+        if (f.member == &Wheel<double>::lug_height) return unless(finite(x) && x >= 0.0 && x < w.radius, f, x);
+        return detail::no_rule_in_code(f, x);
+      }))
+    return v;
+  if (const auto v = check_fields(s, Law::any, detail::no_rule_in_code)) return v;
   if (s.pressure_law == PressureLaw::bekker) {
-    if (!finite(s.k_c)) return Violation{"soil.k_c", s.k_c, "must be finite (N/m^(n+1))"};
-    if (!(finite(s.k_phi) && s.k_phi >= 0.0)) return Violation{"soil.k_phi", s.k_phi, "must be >= 0 (N/m^(n+2))"};
+    if (const auto v = check_fields(s, Law::bekker, detail::no_rule_in_code)) return v;
     if (!(s.k_c / w.width + s.k_phi > 0.0))
       return Violation{"soil.k_c", s.k_c, "must make k_c / wheel.width + k_phi > 0 (the soil must carry load)"};
   } else {
-    if (!(finite(s.k_c_prime) && s.k_c_prime >= 0.0)) return Violation{"soil.k_c_prime", s.k_c_prime, "must be >= 0"};
-    if (!(finite(s.k_phi_prime) && s.k_phi_prime >= 0.0))
-      return Violation{"soil.k_phi_prime", s.k_phi_prime, "must be >= 0"};
+    if (const auto v = check_fields(s, Law::reece, detail::no_rule_in_code)) return v;
     if (!(s.density > 0.0)) return Violation{"soil.density", s.density, "must be > 0 for the Reece law (kg/m^3)"};
     if (!(s.cohesion * s.k_c_prime + s.density * standard_gravity * w.width * s.k_phi_prime > 0.0))
       return Violation{"soil.k_phi_prime", s.k_phi_prime,
                        "must make cohesion * k_c_prime + density * g * width * k_phi_prime > 0"};
   }
-  const Contact<double>& c = m.contact;
-  if (!finite(c.a)) return Violation{"contact.a", c.a, "must be finite"};
-  if (!finite(c.b)) return Violation{"contact.b", c.b, "must be finite"};
-  if (!(finite(c.c) && c.c >= 0.0 && c.c <= 1.0)) return Violation{"contact.c", c.c, "must satisfy 0 <= c <= 1"};
-  const Effects<double>& e = m.effects;
-  if (!finite(e.slip_sinkage)) return Violation{"effects.slip_sinkage", e.slip_sinkage, "must be finite"};
-  if (!finite(e.stress_peak_shift))
-    return Violation{"effects.stress_peak_shift", e.stress_peak_shift, "must be finite"};
-  if (!(finite(e.exit_rebound) && c.c + e.exit_rebound >= 0.0 && c.c + e.exit_rebound <= 1.0))
-    return Violation{"effects.exit_rebound", e.exit_rebound, "must satisfy 0 <= contact.c + exit_rebound <= 1"};
-  if (!(finite(e.bulldozing) && e.bulldozing >= 0.0))
-    return Violation{"effects.bulldozing", e.bulldozing, "must be >= 0 (N/m^3)"};
-  if (!(finite(e.tread_radius) && w.equivalent_radius() + e.tread_radius > 0.0))
-    return Violation{"effects.tread_radius", e.tread_radius, "must keep the radius r + tread_radius > 0 (m)"};
-  if (!finite(e.slip_shear_modulus))
-    return Violation{"effects.slip_shear_modulus", e.slip_shear_modulus, "must be finite"};
-  if (!finite(e.rate)) return Violation{"effects.rate", e.rate, "must be finite"};
-  if (!(finite(e.lug_thrust) && e.lug_thrust >= 0.0))
-    return Violation{"effects.lug_thrust", e.lug_thrust, "must be >= 0 (the lug faces' share of the contact area)"};
+  if (const auto v = check_fields(c, Law::any, detail::no_rule_in_code)) return v;
+  if (const auto v = check_fields(e, Law::any, [&](const auto& f, double x) noexcept -> std::optional<Violation> {
+        if (f.member == &Effects<double>::exit_rebound) return unless(finite(x) && c.c + x >= 0.0 && c.c + x <= 1.0, f, x);
+        if (f.member == &Effects<double>::tread_radius) return unless(finite(x) && w.equivalent_radius() + x > 0.0, f, x);
+        return detail::no_rule_in_code(f, x);
+      }))
+    return v;
   if (e.lug_thrust > 0.0 && !(w.lug_height > 0.0))
     return Violation{"effects.lug_thrust", e.lug_thrust, "must be 0 on a wheel without lugs (wheel.tread.lug_height 0)"};
   if (!(finite(m.speed) && m.speed >= 0.0)) return Violation{"speed_m_s", m.speed, "must be >= 0 (m/s)"};

@@ -1,6 +1,8 @@
 // The parameters a fit may move: the base model's (named with --fit) and the effect candidates of
-// MODEL.md §7 (one parameter each). A candidate is one row of `parameters` below (its bounds), its
-// Param, and its entry in terra::effect_names / effect_fields (params.hpp), plus its physics.
+// MODEL.md §7 (one parameter each). Their names, units, scales and bounds are their rows in the
+// model's field tables (terra/core/params.hpp): a base parameter is its Param and its key in
+// `base_keys` below; an effect is its row in the effects' table (a Param name only where code needs
+// one), plus its physics.
 #pragma once
 
 #include <array>
@@ -9,6 +11,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "terra/core/params.hpp"
 
@@ -37,6 +40,9 @@ enum class Param : int {
   lug_thrust,
 };
 
+/// Where a parameter's field lives: its struct and its row there.
+enum class Part : unsigned char { soil, wheel, contact, effects };
+
 /// What a fit needs to know about a parameter. Values are in the user's unit (the model file's):
 /// the model field is value * to_model.
 struct ParamInfo {
@@ -47,35 +53,51 @@ struct ParamInfo {
   double to_model;       ///< model field = value * to_model
   double lo, hi;         ///< static bounds (the model's validator guards the rest)
   bool effect;           ///< a MODEL.md §7 candidate
+  Part part;             ///< the field: row `row` of this part's table
+  std::size_t row;
 };
 
 inline constexpr double inf = std::numeric_limits<double>::infinity();
 
-inline constexpr std::array parameters{
-    ParamInfo{Param::n, "n", "soil.n", "-", 1.0, 0.05, 3.0, false},
-    ParamInfo{Param::k_c, "k_c", "soil.k_c", "N/m^(n+1)", 1.0, -inf, inf, false},
-    ParamInfo{Param::k_phi, "k_phi", "soil.k_phi", "N/m^(n+2)", 1.0, 0.0, inf, false},
-    ParamInfo{Param::k_c_prime, "k_c_prime", "soil.k_c_prime", "-", 1.0, 0.0, inf, false},
-    ParamInfo{Param::k_phi_prime, "k_phi_prime", "soil.k_phi_prime", "-", 1.0, 0.0, inf, false},
-    ParamInfo{Param::cohesion, "cohesion", "soil.cohesion", "Pa", 1.0, 0.0, inf, false},
-    ParamInfo{Param::friction_angle, "friction_angle_deg", "soil.friction_angle_deg", "deg", pi / 180.0, 0.0, 59.9,
-              false},
-    ParamInfo{Param::shear_modulus, "shear_modulus", "soil.shear_modulus", "m", 1.0, 1e-6, inf, false},
-    ParamInfo{Param::contact_a, "a", "contact.a", "-", 1.0, 0.0, 1.0, false},
-    ParamInfo{Param::contact_b, "b", "contact.b", "-", 1.0, -inf, inf, false},
-    ParamInfo{Param::contact_c, "c", "contact.c", "-", 1.0, 0.0, 1.0, false},
-    ParamInfo{Param::equivalence_coefficient, "equivalence_coefficient", "wheel.tread.equivalence_coefficient", "-",
-              1.0, 0.0, 1.0, false},
-    ParamInfo{Param::slip_sinkage, "slip_sinkage", "effects.slip_sinkage", "-", 1.0, -inf, inf, true},
-    ParamInfo{Param::stress_peak_shift, "stress_peak_shift", "effects.stress_peak_shift", "-", 1.0, -inf, inf, true},
-    ParamInfo{Param::exit_rebound, "exit_rebound", "effects.exit_rebound", "-", 1.0, -1.0, 1.0, true},
-    ParamInfo{Param::bulldozing, "bulldozing", "effects.bulldozing", "N/m^3", 1.0, 0.0, inf, true},
-    ParamInfo{Param::tread_radius, "tread_radius", "effects.tread_radius", "m", 1.0, -inf, inf, true},
-    ParamInfo{Param::slip_shear_modulus, "slip_shear_modulus", "effects.slip_shear_modulus", "-", 1.0, -1.0, 20.0,
-              true},
-    ParamInfo{Param::rate, "rate", "effects.rate", "-", 1.0, -0.9, 50.0, true},
-    ParamInfo{Param::lug_thrust, "lug_thrust", "effects.lug_thrust", "-", 1.0, 0.0, 5.0, true},
-};
+/// The base parameters --fit may name, in the order of Param, by model-file key.
+inline constexpr std::array<const char*, static_cast<std::size_t>(Param::slip_sinkage)> base_keys{
+    "soil.n",         "soil.k_c",      "soil.k_phi",    "soil.k_c_prime", "soil.k_phi_prime",
+    "soil.cohesion",  "soil.friction_angle_deg",         "soil.shear_modulus",
+    "contact.a",      "contact.b",     "contact.c",     "wheel.tread.equivalence_coefficient"};
+
+namespace detail {
+template <class S>
+constexpr auto info_of(Param id, Part part, std::size_t row, bool effect) -> ParamInfo {
+  const auto& f = field_rows<S>[row];
+  return ParamInfo{id, f.name(), f.key, f.unit, f.to_model(), f.fit.lo, f.fit.hi, effect, part, row};
+}
+template <class S>
+constexpr auto find_row(const char* key) -> std::size_t {
+  for (std::size_t k = 0; k < field_rows<S>.size(); ++k)
+    if (terra::detail::same(field_rows<S>[k].key, key)) return k;
+  return field_rows<S>.size();
+}
+// The row of a base parameter's key (a key in no table does not compile).
+constexpr auto base_info(Param id, const char* key) -> ParamInfo {
+  if (const auto k = find_row<Soil<double>>(key); k < field_rows<Soil<double>>.size())
+    return info_of<Soil<double>>(id, Part::soil, k, false);
+  if (const auto k = find_row<Wheel<double>>(key); k < field_rows<Wheel<double>>.size())
+    return info_of<Wheel<double>>(id, Part::wheel, k, false);
+  if (const auto k = find_row<Contact<double>>(key); k < field_rows<Contact<double>>.size())
+    return info_of<Contact<double>>(id, Part::contact, k, false);
+  throw "base_keys: a key that is in no field table";
+}
+}  // namespace detail
+
+/// Every parameter, indexed by Param: the base ones, then the effects in their table's order.
+inline constexpr auto parameters = [] {
+  std::array<ParamInfo, base_keys.size() + effect_count> p{};
+  for (std::size_t k = 0; k < base_keys.size(); ++k) p[k] = detail::base_info(static_cast<Param>(k), base_keys[k]);
+  for (std::size_t k = 0; k < effect_count; ++k)
+    p[base_keys.size() + k] =
+        detail::info_of<Effects<double>>(static_cast<Param>(base_keys.size() + k), Part::effects, k, true);
+  return p;
+}();
 
 inline constexpr auto info(Param p) -> const ParamInfo& {
   // every Param names an entry; the guard only tells GCC so (a false -Warray-bounds under ASan)
@@ -84,7 +106,7 @@ inline constexpr auto info(Param p) -> const ParamInfo& {
 }
 
 /// The effect candidates, in the order of MODEL.md §7: the Params from slip_sinkage on, one per
-/// entry of terra::effect_names and in its order (checked below).
+/// row of the effects' table and in its order.
 inline constexpr Param first_effect = Param::slip_sinkage;
 inline constexpr auto candidates = [] {
   std::array<Param, effect_count> c{};
@@ -93,24 +115,21 @@ inline constexpr auto candidates = [] {
 }();
 
 namespace detail {
-constexpr auto same(const char* a, const char* b) -> bool {
-  for (; *a != '\0' && *a == *b; ++a, ++b) {
-  }
-  return *a == *b;
+// Each Param enumerator is its row (by name), and the rows are indexed by Param.
+constexpr auto names_match_the_table() -> bool {
+  constexpr std::pair<Param, const char*> named[] = {
+      {Param::n, "n"}, {Param::k_c, "k_c"}, {Param::k_phi, "k_phi"}, {Param::k_c_prime, "k_c_prime"},
+      {Param::k_phi_prime, "k_phi_prime"}, {Param::cohesion, "cohesion"}, {Param::friction_angle, "friction_angle_deg"},
+      {Param::shear_modulus, "shear_modulus"}, {Param::contact_a, "a"}, {Param::contact_b, "b"}, {Param::contact_c, "c"},
+      {Param::equivalence_coefficient, "equivalence_coefficient"}, {Param::slip_sinkage, "slip_sinkage"},
+      {Param::stress_peak_shift, "stress_peak_shift"}, {Param::exit_rebound, "exit_rebound"},
+      {Param::bulldozing, "bulldozing"}, {Param::tread_radius, "tread_radius"},
+      {Param::slip_shear_modulus, "slip_shear_modulus"}, {Param::rate, "rate"}, {Param::lug_thrust, "lug_thrust"}};
+  for (const auto& [p, name] : named)
+    if (!terra::detail::same(info(p).name, name) || info(p).id != p) return false;
+  return static_cast<std::size_t>(Param::lug_thrust) < parameters.size();
 }
-constexpr auto effects_match_the_table() -> bool {
-  if (static_cast<std::size_t>(first_effect) + effect_count != parameters.size()) return false;
-  for (std::size_t k = 0; k < effect_count; ++k) {
-    const ParamInfo& i = parameters[static_cast<std::size_t>(first_effect) + k];
-    if (!i.effect || static_cast<std::size_t>(i.id) != static_cast<std::size_t>(first_effect) + k ||
-        !same(i.name, effect_names[k]))
-      return false;
-  }
-  for (std::size_t k = 0; k < static_cast<std::size_t>(first_effect); ++k)
-    if (parameters[k].effect || static_cast<std::size_t>(parameters[k].id) != k) return false;
-  return true;
-}
-static_assert(effects_match_the_table(), "parameters: one row per Param in order, the effects as terra::effect_names");
+static_assert(names_match_the_table(), "Param: an enumerator that is not its row of the field tables");
 }  // namespace detail
 
 /// Look a parameter up by its name ("k_phi") or model-file key ("soil.k_phi").
@@ -123,23 +142,14 @@ inline auto find_parameter(std::string_view name) -> std::optional<Param> {
 /// The model field a parameter sets.
 template <class T>
 constexpr auto field(Model<T>& m, Param p) -> T& {
-  switch (p) {
-    case Param::n: return m.soil.n;
-    case Param::k_c: return m.soil.k_c;
-    case Param::k_phi: return m.soil.k_phi;
-    case Param::k_c_prime: return m.soil.k_c_prime;
-    case Param::k_phi_prime: return m.soil.k_phi_prime;
-    case Param::cohesion: return m.soil.cohesion;
-    case Param::friction_angle: return m.soil.friction_angle;
-    case Param::shear_modulus: return m.soil.shear_modulus;
-    case Param::contact_a: return m.contact.a;
-    case Param::contact_b: return m.contact.b;
-    case Param::contact_c: return m.contact.c;
-    case Param::equivalence_coefficient: return m.wheel.equivalence_coefficient;
-    default:  // an effect: its field in the table's order
-      return *effect_fields(m.effects)[static_cast<std::size_t>(static_cast<int>(p) - static_cast<int>(first_effect))];
+  const ParamInfo& i = info(p);
+  switch (i.part) {
+    case Part::soil: return m.soil.*(field_rows<Soil<T>>[i.row].member);
+    case Part::wheel: return m.wheel.*(field_rows<Wheel<T>>[i.row].member);
+    case Part::contact: return m.contact.*(field_rows<Contact<T>>[i.row].member);
+    case Part::effects: break;
   }
-  return m.soil.n;  // unreachable
+  return m.effects.*(field_rows<Effects<T>>[i.row].member);
 }
 
 /// A parameter's value in the user's unit.

@@ -28,23 +28,54 @@ struct KeySpec {
   Kind kind;
 };
 
-// Every key a model file may hold, by table. Order is the order of to_toml().
-constexpr std::array soil_keys{KeySpec{"name", Kind::string},        KeySpec{"source", Kind::string},
-                               KeySpec{"pressure_law", Kind::string}, KeySpec{"n", Kind::number},
-                               KeySpec{"k_c", Kind::number},          KeySpec{"k_phi", Kind::number},
-                               KeySpec{"k_c_prime", Kind::number},    KeySpec{"k_phi_prime", Kind::number},
-                               KeySpec{"cohesion", Kind::number},     KeySpec{"friction_angle_deg", Kind::number},
-                               KeySpec{"shear_modulus", Kind::number}, KeySpec{"density", Kind::number}};
-constexpr std::array wheel_keys{KeySpec{"name", Kind::string}, KeySpec{"source", Kind::string},
-                                KeySpec{"radius", Kind::number}, KeySpec{"width", Kind::number}};
-constexpr std::array tread_keys{KeySpec{"lug_height", Kind::number}, KeySpec{"lug_count", Kind::integer},
-                                KeySpec{"equivalence_coefficient", Kind::number}};
-constexpr std::array contact_keys{KeySpec{"name", Kind::string}, KeySpec{"source", Kind::string},
-                                  KeySpec{"a", Kind::number}, KeySpec{"b", Kind::number}, KeySpec{"c", Kind::number}};
-// [effects]: one number per entry of terra::effect_names (params.hpp), in its order
-constexpr auto effect_keys = [] {
-  std::array<KeySpec, effect_count> k{};
-  for (std::size_t i = 0; i < effect_count; ++i) k[i] = KeySpec{effect_names[i], Kind::number};
+// Every key a model file may hold, by table: the names and provenance (strings), the soil's
+// pressure law and the tread's lug count, then the fields of terra's tables (core/params.hpp) in
+// their order. The order is that of to_toml() and of the "known keys" of a message.
+struct Keys {
+  std::array<KeySpec, 24> key{};
+  std::size_t size = 0;
+  constexpr void add(KeySpec k) { key.at(size++) = k; }
+  [[nodiscard]] constexpr auto begin() const { return key.begin(); }
+  [[nodiscard]] constexpr auto end() const { return key.begin() + static_cast<std::ptrdiff_t>(size); }
+};
+
+// The rows of S's table in the TOML table `table`; after the row named `after` (if any), `extra`.
+template <class S>
+constexpr void add_fields(Keys& k, std::string_view table, std::string_view after = {}, KeySpec extra = {}) {
+  for (const auto& f : field_rows<S>) {
+    if (f.table() != table) continue;
+    k.add(KeySpec{f.name(), Kind::number});
+    if (f.name() == after) k.add(extra);
+  }
+}
+
+constexpr Keys soil_keys = [] {
+  Keys k;
+  for (const char* s : {"name", "source", "pressure_law"}) k.add(KeySpec{s, Kind::string});
+  add_fields<Soil<double>>(k, "soil");
+  return k;
+}();
+constexpr Keys wheel_keys = [] {
+  Keys k;
+  for (const char* s : {"name", "source"}) k.add(KeySpec{s, Kind::string});
+  add_fields<Wheel<double>>(k, "wheel");
+  return k;
+}();
+// lug_count: k derived from the tread (MODEL.md §5), instead of equivalence_coefficient
+constexpr Keys tread_keys = [] {
+  Keys k;
+  add_fields<Wheel<double>>(k, "wheel.tread", "lug_height", KeySpec{"lug_count", Kind::integer});
+  return k;
+}();
+constexpr Keys contact_keys = [] {
+  Keys k;
+  for (const char* s : {"name", "source"}) k.add(KeySpec{s, Kind::string});
+  add_fields<Contact<double>>(k, "contact");
+  return k;
+}();
+constexpr Keys effect_keys = [] {
+  Keys k;
+  add_fields<Effects<double>>(k, "effects");
   return k;
 }();
 
@@ -55,8 +86,7 @@ struct Value {
 
 using Flat = std::map<std::string, Value>;
 
-template <std::size_t N>
-auto find_key(const std::array<KeySpec, N>& keys, std::string_view k) -> const KeySpec* {
+auto find_key(const Keys& keys, std::string_view k) -> const KeySpec* {
   for (const KeySpec& s : keys) {
     if (k == s.key) return &s;
   }
@@ -83,8 +113,7 @@ auto spec_of(std::string_view full) -> const KeySpec* {
   return nullptr;
 }
 
-template <std::size_t N>
-auto key_list(const std::array<KeySpec, N>& keys) -> std::string {
+auto key_list(const Keys& keys) -> std::string {
   std::string s;
   for (const KeySpec& k : keys) {
     if (!s.empty()) s += ", ";
@@ -206,6 +235,30 @@ auto text(const Flat& f, const std::string& key, const std::string& fallback = {
   return it == f.end() ? fallback : std::get<std::string>(it->second.v);
 }
 
+// require(key, why) for each row of S's table that `need` makes required, in the table's order.
+template <class S, class Require>
+void require_fields(Require& require, Need need, const char* why) {
+  for (const auto& fld : field_rows<S>)
+    if (fld.need == need) require(fld.key, why);
+}
+
+// Each field of S's table that the file gives; the others keep the struct's defaults.
+template <class S>
+void read_fields(const Flat& f, S& s) {
+  for (const auto& fld : field_rows<S>) {
+    if (const auto it = f.find(fld.key); it != f.end()) s.*fld.member = fld.from_file(std::get<double>(it->second.v));
+  }
+}
+
+// "name = value" for each row of S's table in the TOML table `table` (and read by the soil's law).
+template <class S>
+void write_fields(std::string& out, const S& s, std::string_view table, Law law = Law::any) {
+  for (const auto& fld : field_rows<S>) {
+    if (fld.table() != table || (fld.law != Law::any && fld.law != law)) continue;
+    out += fmt::format("{} = {}\n", fld.name(), fld.to_file(s.*fld.member));
+  }
+}
+
 auto build(const Flat& f, const std::vector<std::string>& files) -> ModelSpec {
   ModelSpec spec;
   for (const auto& [k, v] : f) spec.info.origin[k] = v.origin;
@@ -226,53 +279,30 @@ auto build(const Flat& f, const std::vector<std::string>& files) -> ModelSpec {
                                        spec.origin_of("soil.pressure_law"), law));
   }
   m.soil.pressure_law = law == "reece" ? PressureLaw::reece : PressureLaw::bekker;
-  for (const char* k : {"soil.n", "soil.cohesion", "soil.friction_angle_deg", "soil.shear_modulus"}) require(k);
-  if (m.soil.pressure_law == PressureLaw::bekker) {
-    require("soil.k_c", " for pressure_law = \"bekker\"");
-    require("soil.k_phi", " for pressure_law = \"bekker\"");
-    for (const char* k : {"soil.k_c_prime", "soil.k_phi_prime"}) {
-      if (f.count(k) != 0) {
-        raise(errc::bad_input, fmt::format("{}: field '{}' is a Reece parameter but soil.pressure_law = \"bekker\"",
-                                           spec.origin_of(k), k));
-      }
-    }
-  } else {
-    for (const char* k : {"soil.k_c_prime", "soil.k_phi_prime", "soil.density"}) require(k, " for pressure_law = \"reece\"");
-    for (const char* k : {"soil.k_c", "soil.k_phi"}) {
-      if (f.count(k) != 0) {
-        raise(errc::bad_input, fmt::format("{}: field '{}' is a Bekker parameter but soil.pressure_law = \"reece\"",
-                                           spec.origin_of(k), k));
-      }
+  const bool bekker = m.soil.pressure_law == PressureLaw::bekker;
+  require_fields<Soil<double>>(require, Need::always, "");
+  require_fields<Soil<double>>(require, bekker ? Need::bekker : Need::reece,
+                               bekker ? " for pressure_law = \"bekker\"" : " for pressure_law = \"reece\"");
+  for (const auto& fld : field_rows<Soil<double>>) {  // the other law's moduli
+    if (fld.law == (bekker ? Law::reece : Law::bekker) && f.count(fld.key) != 0) {
+      raise(errc::bad_input, fmt::format("{}: field '{}' is a {} parameter but soil.pressure_law = \"{}\"",
+                                         spec.origin_of(fld.key), fld.key, bekker ? "Reece" : "Bekker", law));
     }
   }
-  require("wheel.radius");
-  require("wheel.width");
-  m.soil.n = number(f, "soil.n", 0.0);
-  m.soil.k_c = number(f, "soil.k_c", 0.0);
-  m.soil.k_phi = number(f, "soil.k_phi", 0.0);
-  m.soil.k_c_prime = number(f, "soil.k_c_prime", 0.0);
-  m.soil.k_phi_prime = number(f, "soil.k_phi_prime", 0.0);
-  m.soil.cohesion = number(f, "soil.cohesion", 0.0);
-  m.soil.friction_angle = number(f, "soil.friction_angle_deg", 0.0) * pi / 180.0;
-  m.soil.shear_modulus = number(f, "soil.shear_modulus", 0.0);
-  m.soil.density = number(f, "soil.density", 0.0);
-  m.wheel.radius = number(f, "wheel.radius", 0.0);
-  m.wheel.width = number(f, "wheel.width", 0.0);
-  m.contact.a = number(f, "contact.a", 0.5);
-  m.contact.b = number(f, "contact.b", 0.0);
-  m.contact.c = number(f, "contact.c", 0.0);
-  {
-    const auto fields = effect_fields(m.effects);
-    for (std::size_t k = 0; k < effect_count; ++k)
-      *fields[k] = number(f, fmt::format("effects.{}", effect_names[k]), 0.0);
-  }
-  for (const KeySpec& k : effect_keys) {
-    const std::string sd = fmt::format("effects.{}_sd", k.key);
+  require_fields<Wheel<double>>(require, Need::always, "");
+  require_fields<Contact<double>>(require, Need::always, "");
+  require_fields<Effects<double>>(require, Need::always, "");
+  read_fields(f, m.soil);
+  read_fields(f, m.wheel);  // the tread's lug_height and k too; checked below
+  read_fields(f, m.contact);
+  read_fields(f, m.effects);
+  for (const auto& fld : field_rows<Effects<double>>) {
+    const std::string sd = fmt::format("{}_sd", fld.key);
     if (f.count(sd) == 0) continue;
     const double v = number(f, sd, 0.0);
     if (!(std::isfinite(v) && v >= 0.0))
       raise_field(sd, fmt::format("{}", v), "must be a finite number >= 0 (a standard error)", spec.origin_of(sd));
-    spec.info.standard_error[fmt::format("effects.{}", k.key)] = v;
+    spec.info.standard_error[fld.key] = v;
   }
   spec.info.soil_name = text(f, "soil.name");
   spec.info.soil_source = text(f, "soil.source");
@@ -286,7 +316,6 @@ auto build(const Flat& f, const std::vector<std::string>& files) -> ModelSpec {
                              f.count("wheel.tread.equivalence_coefficient") != 0;
   if (has_tread) {
     require("wheel.tread.lug_height", " in [wheel.tread]");
-    m.wheel.lug_height = number(f, "wheel.tread.lug_height", 0.0);
     const bool has_k = f.count("wheel.tread.equivalence_coefficient") != 0;
     const bool has_count = f.count("wheel.tread.lug_count") != 0;
     if (has_k == has_count) {
@@ -295,9 +324,7 @@ auto build(const Flat& f, const std::vector<std::string>& files) -> ModelSpec {
                         "(k derived from the tread geometry) (model files: {})",
                         spec.origin_of("wheel.tread.lug_height"), file_list));
     }
-    if (has_k) {
-      m.wheel.equivalence_coefficient = number(f, "wheel.tread.equivalence_coefficient", 0.0);
-    } else {
+    if (!has_k) {
       const long long count = std::get<long long>(f.at("wheel.tread.lug_count").v);
       if (count < 2 || count > 10000) {
         raise(errc::bad_input, fmt::format("{}: field 'wheel.tread.lug_count' = {}: must satisfy 2 <= lug_count <= 10000",
@@ -390,18 +417,11 @@ auto to_toml(const ModelSpec& spec) -> std::string {
   if (!i.soil_source.empty()) s += fmt::format("source = {}\n", (str(i.soil_source)));
   const bool reece = m.soil.pressure_law == PressureLaw::reece;
   s += fmt::format("pressure_law = \"{}\"\n", reece ? "reece" : "bekker");
-  s += fmt::format("n = {}\n", m.soil.n);
-  if (reece) {
-    s += fmt::format("k_c_prime = {}\nk_phi_prime = {}\n", m.soil.k_c_prime, m.soil.k_phi_prime);
-  } else {
-    s += fmt::format("k_c = {}\nk_phi = {}\n", m.soil.k_c, m.soil.k_phi);
-  }
-  s += fmt::format("cohesion = {}\nfriction_angle_deg = {}\nshear_modulus = {}\ndensity = {}\n", m.soil.cohesion,
-                   m.soil.friction_angle * 180.0 / pi, m.soil.shear_modulus, m.soil.density);
+  write_fields(s, m.soil, "soil", reece ? Law::reece : Law::bekker);
   s += "\n[wheel]\n";
   if (!i.wheel_name.empty()) s += fmt::format("name = {}\n", (str(i.wheel_name)));
   if (!i.wheel_source.empty()) s += fmt::format("source = {}\n", (str(i.wheel_source)));
-  s += fmt::format("radius = {}\nwidth = {}\n", m.wheel.radius, m.wheel.width);
+  write_fields(s, m.wheel, "wheel");
   if (m.wheel.lug_height > 0.0) {
     s += fmt::format("\n[wheel.tread]\nlug_height = {}\n", m.wheel.lug_height);
     if (i.equivalence_derived) {
@@ -412,15 +432,12 @@ auto to_toml(const ModelSpec& spec) -> std::string {
   }
   s += "\n[contact]\n";
   if (!i.contact_name.empty()) s += fmt::format("name = {}\n", (str(i.contact_name)));
-  s += fmt::format("a = {}\nb = {}\nc = {}\n", m.contact.a, m.contact.b, m.contact.c);
+  write_fields(s, m.contact, "contact");
   s += "\n[effects]\n";
-  {
-    const auto fields = effect_fields(m.effects);
-    for (std::size_t k = 0; k < effect_count; ++k) s += fmt::format("{} = {}\n", effect_names[k], *fields[k]);
-  }
-  for (const KeySpec& k : effect_keys) {
-    const auto it = i.standard_error.find(fmt::format("effects.{}", k.key));
-    if (it != i.standard_error.end()) s += fmt::format("{}_sd = {}\n", k.key, it->second);
+  write_fields(s, m.effects, "effects");
+  for (const auto& fld : field_rows<Effects<double>>) {
+    const auto it = i.standard_error.find(fld.key);
+    if (it != i.standard_error.end()) s += fmt::format("{}_sd = {}\n", fld.name(), it->second);
   }
   return s;
 }

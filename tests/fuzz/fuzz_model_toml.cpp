@@ -5,6 +5,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
+#include <type_traits>
 
 #include "fuzz_common.hpp"
 #include "terra/io/model_file.hpp"
@@ -17,11 +19,13 @@ using terra::io::ModelSpec;
 
 void check_finite(const ModelSpec& spec) {
   const terra::Model<double>& m = spec.model;
-  for (const double v : {m.soil.n, m.soil.k_c, m.soil.k_phi, m.soil.k_c_prime, m.soil.k_phi_prime, m.soil.cohesion,
-                         m.soil.friction_angle, m.soil.shear_modulus, m.soil.density, m.wheel.radius, m.wheel.width,
-                         m.wheel.lug_height, m.wheel.equivalence_coefficient, m.contact.a, m.contact.b, m.contact.c})
-    fz::require_finite(v, "model field");
-  for (const double* v : terra::effect_fields(m.effects)) fz::require_finite(*v, "effect");
+  auto finite = [](const auto& s) {
+    for (const auto& f : terra::field_rows<std::remove_cvref_t<decltype(s)>>) fz::require_finite(s.*f.member, f.key);
+  };
+  finite(m.soil);
+  finite(m.wheel);
+  finite(m.contact);
+  finite(m.effects);
   for (const auto& [k, se] : spec.info.standard_error) fz::require_finite(se, k);
   fz::require(!terra::check_model(m).has_value(), "the model breaks a rule of terra/validate.hpp");
 }
@@ -29,11 +33,19 @@ void check_finite(const ModelSpec& spec) {
 // Equal to a few ulps: the friction angle goes through degrees and back.
 auto close(double a, double b) -> bool { return a == b || std::fabs(a - b) <= 1e-12 * std::fmax(std::fabs(a), std::fabs(b)); }
 
-auto same_effects(const terra::Effects<double>& a, const terra::Effects<double>& b) -> bool {
-  const auto x = terra::effect_fields(a);
-  const auto y = terra::effect_fields(b);
-  for (std::size_t k = 0; k < terra::effect_count; ++k)
-    if (!close(*x[k], *y[k])) return false;
+// Every field of a table alike; a derived k (written to 1e-9) only when the wheel has lugs (a zero
+// lug height writes no [wheel.tread]).
+template <class S>
+auto same_fields(const S& a, const S& b, bool treaded = false) -> bool {
+  for (const auto& f : terra::field_rows<S>) {
+    const double x = a.*f.member;
+    const double y = b.*f.member;
+    if (std::string_view(f.key) == "wheel.tread.equivalence_coefficient") {
+      if (treaded && std::fabs(x - y) > 1e-9) return false;
+    } else if (!close(x, y)) {
+      return false;
+    }
+  }
   return true;
 }
 
@@ -42,17 +54,11 @@ void check_round_trip(const ModelSpec& spec) {
   fz::must_succeed("to_toml wrote a file parse_model refuses", [&] { back = terra::io::parse_model(terra::io::to_toml(spec), "again.toml"); });
   const terra::Model<double>& a = spec.model;
   const terra::Model<double>& b = back.model;
-  const bool treaded = a.wheel.lug_height > 0.0;  // a zero lug height writes no [wheel.tread]
   const bool same =
-      a.soil.pressure_law == b.soil.pressure_law && close(a.soil.n, b.soil.n) && close(a.soil.k_c, b.soil.k_c) &&
-      close(a.soil.k_phi, b.soil.k_phi) && close(a.soil.k_c_prime, b.soil.k_c_prime) &&
-      close(a.soil.k_phi_prime, b.soil.k_phi_prime) && close(a.soil.cohesion, b.soil.cohesion) &&
-      close(a.soil.friction_angle, b.soil.friction_angle) && close(a.soil.shear_modulus, b.soil.shear_modulus) &&
-      close(a.soil.density, b.soil.density) && close(a.wheel.radius, b.wheel.radius) &&
-      close(a.wheel.width, b.wheel.width) && close(a.wheel.lug_height, b.wheel.lug_height) &&
-      (!treaded || std::fabs(a.wheel.equivalence_coefficient - b.wheel.equivalence_coefficient) <= 1e-9) &&
-      close(a.contact.a, b.contact.a) && close(a.contact.b, b.contact.b) && close(a.contact.c, b.contact.c) &&
-      same_effects(a.effects, b.effects) && spec.info.standard_error == back.info.standard_error &&
+      a.soil.pressure_law == b.soil.pressure_law && same_fields(a.soil, b.soil) &&
+      same_fields(a.wheel, b.wheel, a.wheel.lug_height > 0.0) &&
+      same_fields(a.contact, b.contact) && same_fields(a.effects, b.effects) &&
+      spec.info.standard_error == back.info.standard_error &&
       spec.info.soil_name == back.info.soil_name && spec.info.wheel_name == back.info.wheel_name &&
       spec.info.contact_name == back.info.contact_name && spec.info.soil_source == back.info.soil_source &&
       spec.info.wheel_source == back.info.wheel_source;

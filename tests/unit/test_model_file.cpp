@@ -7,11 +7,14 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 #include "support.hpp"
 #include "terra/bekker/tread.hpp"
 #include "terra/core/error.hpp"
 #include "terra/io/model_file.hpp"
+#include "terra/validate.hpp"
 
 using namespace terra;
 
@@ -203,4 +206,76 @@ TEST_CASE("non-ASCII text, standard errors, names written back (issue 8, tests/f
   // control characters in names are escaped by to_toml, not dropped
   const io::ModelSpec tab = io::parse_model(whole + "[contact]\nname = \"a\\tb\\u007F\"\n", "m.toml");
   CHECK(io::parse_model(io::to_toml(tab), "again.toml").info.contact_name == "a\tb\x7f");
+}
+
+namespace {
+
+// f(row, field of a, field of b) for each row of S's table that the soil's law reads.
+template <class S, class F>
+void for_rows(S& a, const S& b, PressureLaw law, F&& f) {
+  for (const auto& row : field_rows<std::remove_const_t<S>>) {
+    if (row.law == Law::any || (row.law == Law::bekker) == (law == PressureLaw::bekker))
+      f(row, a.*row.member, b.*row.member);
+  }
+}
+
+// The same over the soil, wheel, contact and effects of two models.
+template <class M, class F>
+void for_all_rows(M& a, const Model<double>& b, F&& f) {
+  const PressureLaw law = a.soil.pressure_law;
+  for_rows(a.soil, b.soil, law, f);
+  for_rows(a.wheel, b.wheel, law, f);
+  for_rows(a.contact, b.contact, law, f);
+  for_rows(a.effects, b.effects, law, f);
+}
+
+}  // namespace
+
+TEST_CASE("the field tables: every field has its rule, and is written and read back", "[io][fields]") {
+  const std::string treaded = test::models_dir() + "/wheels/205_55_R16_treaded.toml";
+  const std::string toyoura = test::models_dir() + "/soils/toyoura_sand.toml";
+  for (const auto& soil_file : {soil, toyoura}) {
+    INFO(soil_file);
+    const io::ModelSpec spec = io::load_model({soil_file, treaded});
+    REQUIRE(!check_model(spec.model));
+    // every field refuses NaN, naming its own key (its rule: its row's, or one in check_model)
+    std::size_t rows = 0;
+    Model<double> m = spec.model;
+    for_all_rows(m, spec.model, [&](const auto& row, double& v, double) {
+      const double keep = v;
+      v = std::nan("");
+      const auto bad = check_model(m);
+      INFO(row.key);
+      REQUIRE(bad);
+      CHECK(std::string(bad->field) == row.key);
+      CHECK(std::isnan(bad->value));
+      CHECK(std::string(bad->rule).rfind("must ", 0) == 0);
+      v = keep;
+      ++rows;
+    });
+    CHECK(rows == field_rows<Soil<double>>.size() - 2 + field_rows<Wheel<double>>.size() +
+                      field_rows<Contact<double>>.size() + effect_count);
+    // every field moved (within its rule) is written by to_toml under its name and read back to the
+    // bit (the angle through degrees: to an ulp)
+    io::ModelSpec moved = spec;
+    moved.info.equivalence_derived = false;  // k written as itself
+    double step = 0.0;
+    for_all_rows(moved.model, spec.model, [&](const auto& row, double& v, double) {
+      step += 1e-3;
+      v = row.from_file(row.to_file(v) + step);
+    });
+    REQUIRE(!check_model(moved.model));
+    const std::string text = io::to_toml(moved);
+    const io::ModelSpec back = io::parse_model(text, "moved.toml");
+    CHECK(io::to_toml(back) == text);
+    for_all_rows(moved.model, back.model, [&](const auto& row, double& v, double b) {
+      INFO(row.key << " in\n" << text);
+      CHECK(contains(text, std::string("\n") + row.name() + " = "));
+      if (row.scale == Scale::one) {
+        CHECK(b == v);
+      } else {
+        CHECK(b == Approx(v).epsilon(1e-15));
+      }
+    });
+  }
 }

@@ -84,6 +84,20 @@ int main(int argc, char** argv) {
   CHECK(terra_model_params(m, &p) == TERRA_OK, "params");
   CHECK(fabs(p.soil.friction_angle_deg - 28.0) < 1e-12 && p.wheel.radius == 0.316, "params %g %g",
         p.soil.friction_angle_deg, p.wheel.radius);
+  /* every field as the files give it (dry_sand.toml, 205_55_R16_slick.toml, seed_paper.toml) */
+  CHECK(p.soil.pressure_law == TERRA_BEKKER && p.soil.n == 1.1 && p.soil.k_c == 990.0 && p.soil.k_phi == 1528.43e3 &&
+            p.soil.k_c_prime == 0.0 && p.soil.k_phi_prime == 0.0 && p.soil.cohesion == 1040.0 &&
+            p.soil.shear_modulus == 0.025 && p.soil.density == 1600.0,
+        "soil %g %g %g %g %g %g %g", p.soil.n, p.soil.k_c, p.soil.k_phi, p.soil.k_c_prime, p.soil.k_phi_prime,
+        p.soil.cohesion, p.soil.density);
+  CHECK(p.wheel.width == 0.205 && p.wheel.lug_height == 0.0 && p.wheel.equivalence_coefficient == 0.0 &&
+            p.contact.a == 0.5 && p.contact.b == 0.0 && p.contact.c == 0.0 && p.speed_m_s == 0.0,
+        "wheel %g %g %g, contact %g %g %g", p.wheel.width, p.wheel.lug_height, p.wheel.equivalence_coefficient,
+        p.contact.a, p.contact.b, p.contact.c);
+  CHECK(p.effects.slip_sinkage == 0.0 && p.effects.stress_peak_shift == 0.0 && p.effects.exit_rebound == 0.0 &&
+            p.effects.bulldozing == 0.0 && p.effects.tread_radius == 0.0 && p.effects.slip_shear_modulus == 0.0 &&
+            p.effects.rate == 0.0 && p.effects.lug_thrust == 0.0,
+        "effects: all off in the files");
   terra_model* m2 = NULL;
   st = terra_model_from_params(&p, &m2, msg, sizeof msg);
   CHECK(st == TERRA_OK, "%s", msg);

@@ -96,6 +96,36 @@ def test_keyword_model_equals_files(dry):
     assert "[soil]" in m.to_toml() and repr(m).startswith("<terra.Model")
 
 
+
+def test_params_hold_every_field_and_make_the_same_model():
+    """params keys are the model file's keys (degrees for the angle): the tables as keyword arguments
+    make the same model, every field and effect included, for either pressure law."""
+    for soil in ("dry_sand", "toyoura_sand"):
+        files = [f"{MODELS}/soils/{soil}.toml", f"{MODELS}/wheels/205_55_R16_slick.toml"]
+        m = terra.Model.from_files(files, set=["wheel.tread.lug_height=0.01", "wheel.tread.equivalence_coefficient=0.4",
+                                               "contact.b=0.3", "contact.c=0.1", "effects.slip_sinkage=0.2",
+                                               "effects.stress_peak_shift=0.05", "effects.exit_rebound=0.02",
+                                               "effects.bulldozing=1e5", "effects.tread_radius=0.003",
+                                               "effects.slip_shear_modulus=0.5", "effects.rate=0.1",
+                                               "effects.lug_thrust=0.2"])
+        p = m.params
+        assert list(p) == ["soil", "wheel", "contact", "effects"]
+        assert list(p["effects"]) == ["slip_sinkage", "stress_peak_shift", "exit_rebound", "bulldozing",
+                                      "tread_radius", "slip_shear_modulus", "rate", "lug_thrust"]
+        assert all(v != 0 for v in p["effects"].values())
+        other = ("k_c", "k_phi") if p["soil"]["pressure_law"] == "reece" else ("k_c_prime", "k_phi_prime")
+        assert all(p["soil"][k] == 0 for k in other)
+        tread = ("lug_height", "equivalence_coefficient")
+        k = terra.Model(soil={k: v for k, v in p["soil"].items() if k not in other},
+                        wheel={k: v for k, v in p["wheel"].items() if k not in tread},
+                        tread={k: p["wheel"][k] for k in tread}, contact=p["contact"], effects=p["effects"])
+        q = k.params
+        for table in p:
+            assert list(q[table]) == list(p[table])
+            for key, v in p[table].items():
+                assert q[table][key] == (v if key != "friction_angle_deg" else pytest.approx(v, rel=1e-15)), key
+        assert k.solve(load=1000, slip=0.3) == m.solve(load=1000, slip=0.3)
+
 def test_derivatives_match_finite_differences(dry):
     load, slip = 1200.0, 0.25
     d = dry.derivatives(load=load, slip=slip, wrt=["slip", "load", "soil.k_phi", "soil.friction_angle_deg"])

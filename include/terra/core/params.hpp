@@ -1,11 +1,14 @@
-// The model's inputs as small aggregates in SI units (MODEL.md §1–7). Templated on the scalar so
-// that any field can carry a derivative; fields that are never differentiated stay double.
+// The model's inputs as small aggregates in SI units (MODEL.md §1–7), each followed by its field
+// table (terra/core/fields.hpp): a new field is a member and its row, and the static_asserts below
+// fail the build when a struct and its table differ. Templated on the scalar so that any field can
+// carry a derivative; fields that are never differentiated stay double.
 #pragma once
 
 #include <array>
 #include <cstddef>
 #include <type_traits>
 
+#include "terra/core/fields.hpp"
 #include "terra/core/scalar.hpp"
 
 namespace terra {
@@ -31,6 +34,35 @@ struct Soil {
   T density = T(0.0);         ///< ρ, kg/m³ (Reece's unit weight γ = ρ g)
 };
 
+/// Soil's table: the [soil] keys of a model file, in the order the writer gives them (the pressure
+/// law, a string, is read and written apart). Rules in model units (radians), fit bounds in the file's.
+template <class T>
+struct FieldTable<Soil<T>> {
+  using F = Field<Soil<T>, T>;
+  static constexpr auto rows = std::array{
+      F{"soil.n", &Soil<T>::n, "-", Scale::one, rule::range(0.0, true, 3.0, false, "must satisfy 0 < n <= 3"),
+        {0.05, 3.0}, Law::any, Need::always},
+      F{"soil.k_c", &Soil<T>::k_c, "N/m^(n+1)", Scale::one, rule::finite("must be finite (N/m^(n+1))"), {},
+        Law::bekker, Need::bekker},
+      F{"soil.k_phi", &Soil<T>::k_phi, "N/m^(n+2)", Scale::one, rule::at_least(0.0, "must be >= 0 (N/m^(n+2))"),
+        {0.0, detail::unbounded}, Law::bekker, Need::bekker},
+      F{"soil.k_c_prime", &Soil<T>::k_c_prime, "-", Scale::one, rule::at_least(0.0, "must be >= 0"),
+        {0.0, detail::unbounded}, Law::reece, Need::reece},
+      F{"soil.k_phi_prime", &Soil<T>::k_phi_prime, "-", Scale::one, rule::at_least(0.0, "must be >= 0"),
+        {0.0, detail::unbounded}, Law::reece, Need::reece},
+      F{"soil.cohesion", &Soil<T>::cohesion, "Pa", Scale::one, rule::at_least(0.0, "must be >= 0 (Pa)"),
+        {0.0, detail::unbounded}, Law::any, Need::always},
+      F{"soil.friction_angle_deg", &Soil<T>::friction_angle, "deg", Scale::degrees,
+        rule::range(0.0, false, pi / 3.0, true, "must satisfy 0 <= friction_angle_deg < 60"), {0.0, 59.9}, Law::any,
+        Need::always},
+      F{"soil.shear_modulus", &Soil<T>::shear_modulus, "m", Scale::one, rule::above(0.0, "must be > 0 (K, m)"),
+        {1e-6, detail::unbounded}, Law::any, Need::always},
+      // the Reece law's unit weight gamma = rho g: given, and > 0 (terra/validate.hpp), under that law
+      F{"soil.density", &Soil<T>::density, "kg/m^3", Scale::one, rule::at_least(0.0, "must be >= 0 (kg/m^3)"), {},
+        Law::any, Need::reece},
+  };
+};
+
 /// A rigid wheel; a treaded one is a slick of equivalent radius r0 + k b_L (MODEL.md §5).
 template <class T = double>
 struct Wheel {
@@ -43,12 +75,41 @@ struct Wheel {
   [[nodiscard]] constexpr auto equivalent_radius() const -> T { return radius + equivalence_coefficient * lug_height; }
 };
 
+/// Wheel's table: [wheel], then [wheel.tread] (whose lug_count, a file's alternative to k, is read
+/// apart: src/io/model_file.cpp).
+template <class T>
+struct FieldTable<Wheel<T>> {
+  using F = Field<Wheel<T>, T>;
+  static constexpr auto rows = std::array{
+      F{"wheel.radius", &Wheel<T>::radius, "m", Scale::one, rule::above(0.0, "must be > 0 (m)"), {}, Law::any,
+        Need::always},
+      F{"wheel.width", &Wheel<T>::width, "m", Scale::one, rule::above(0.0, "must be > 0 (m)"), {}, Law::any,
+        Need::always},
+      F{"wheel.tread.lug_height", &Wheel<T>::lug_height, "m", Scale::one,
+        rule::in_code("must satisfy 0 <= lug_height < radius (m)")},
+      F{"wheel.tread.equivalence_coefficient", &Wheel<T>::equivalence_coefficient, "-", Scale::one,
+        rule::range(0.0, false, 1.0, false, "must satisfy 0 <= k <= 1"), {0.0, 1.0}},
+  };
+};
+
 /// The contact rule: theta_m = (a + b i) theta1, theta2 = −c theta1 (MODEL.md §1).
 template <class T = double>
 struct Contact {
   T a = T(0.5);
   T b = T(0.0);
   T c = T(0.0);
+};
+
+/// Contact's table: [contact].
+template <class T>
+struct FieldTable<Contact<T>> {
+  using F = Field<Contact<T>, T>;
+  static constexpr auto rows = std::array{
+      F{"contact.a", &Contact<T>::a, "-", Scale::one, rule::finite(), {0.0, 1.0}},
+      F{"contact.b", &Contact<T>::b, "-", Scale::one, rule::finite(), {}},
+      F{"contact.c", &Contact<T>::c, "-", Scale::one, rule::range(0.0, false, 1.0, false, "must satisfy 0 <= c <= 1"),
+        {0.0, 1.0}},
+  };
 };
 
 /// The diagnose candidates of MODEL.md §7, each one parameter, zero meaning off.
@@ -67,23 +128,49 @@ struct Effects {
 /// The rate effect's reference speed v_ref (m/s): k_v is the relative rise of the moduli per v_ref.
 inline constexpr double rate_reference_speed = 1.0;
 
-/// The effects' one table: their names, in the order of MODEL.md §7 (what diagnose prints and the
-/// model file's [effects] holds), and effect_fields() below, the fields in the same order. The model
-/// file's reader and writer, cast_model, the diagnose parameters and the C API are made from these:
-/// adding an effect is a field of Effects, its entry in both lists, its rule (terra/validate.hpp),
-/// its row in src/diagnose/parameters.hpp and its physics.
-inline constexpr const char* effect_names[] = {"slip_sinkage", "stress_peak_shift", "exit_rebound", "bulldozing",
-                                               "tread_radius", "slip_shear_modulus", "rate",
-                                               "lug_thrust"};
-inline constexpr std::size_t effect_count = sizeof effect_names / sizeof effect_names[0];
+/// The effects' table, in the order of MODEL.md §7 (what diagnose prints and the model file's
+/// [effects] holds). Adding an effect is a field of Effects, its row here (the fit bounds are the
+/// diagnose candidate's) and its physics; the C API's terra_effects gets it with a new API version.
+template <class T>
+struct FieldTable<Effects<T>> {
+  using F = Field<Effects<T>, T>;
+  static constexpr auto rows = std::array{
+      F{"effects.slip_sinkage", &Effects<T>::slip_sinkage, "-", Scale::one, rule::finite(), {}},
+      F{"effects.stress_peak_shift", &Effects<T>::stress_peak_shift, "-", Scale::one, rule::finite(), {}},
+      F{"effects.exit_rebound", &Effects<T>::exit_rebound, "-", Scale::one,
+        rule::in_code("must satisfy 0 <= contact.c + exit_rebound <= 1"), {-1.0, 1.0}},
+      F{"effects.bulldozing", &Effects<T>::bulldozing, "N/m^3", Scale::one, rule::at_least(0.0, "must be >= 0 (N/m^3)"),
+        {0.0, detail::unbounded}},
+      F{"effects.tread_radius", &Effects<T>::tread_radius, "m", Scale::one,
+        rule::in_code("must keep the radius r + tread_radius > 0 (m)"), {}},
+      F{"effects.slip_shear_modulus", &Effects<T>::slip_shear_modulus, "-", Scale::one, rule::finite(), {-1.0, 20.0}},
+      F{"effects.rate", &Effects<T>::rate, "-", Scale::one, rule::finite(), {-0.9, 50.0}},
+      // and 0 on a wheel without lugs (terra/validate.hpp)
+      F{"effects.lug_thrust", &Effects<T>::lug_thrust, "-", Scale::one,
+        rule::at_least(0.0, "must be >= 0 (the lug faces' share of the contact area)"), {0.0, 5.0}},
+  };
+};
 
-/// The fields of `e`, in the order of effect_names.
+inline constexpr std::size_t effect_count = field_rows<Effects<double>>.size();
+
+/// The effects' names ("slip_sinkage", ...), in the table's order.
+inline constexpr auto effect_names = [] {
+  std::array<const char*, effect_count> n{};
+  for (std::size_t k = 0; k < effect_count; ++k) n[k] = field_rows<Effects<double>>[k].name();
+  return n;
+}();
+
+/// The fields of `e`, in the table's order.
 template <class E>
 constexpr auto effect_fields(E& e) {
-  using F = std::remove_reference_t<decltype((e.slip_sinkage))>;  // const for a const e
-  return std::array<F*, effect_count>{&e.slip_sinkage, &e.stress_peak_shift, &e.exit_rebound, &e.bulldozing,
-                                      &e.tread_radius, &e.slip_shear_modulus, &e.rate,         &e.lug_thrust};
+  return fields(e);
 }
+
+// Each struct has its table, a row per member (the soil's pressure law apart).
+static_assert(table_covers<Soil<double>>(1), "Soil: a field without its row in FieldTable<Soil> (or a row twice)");
+static_assert(table_covers<Wheel<double>>(), "Wheel: a field without its row in FieldTable<Wheel> (or a row twice)");
+static_assert(table_covers<Contact<double>>(), "Contact: a field without its row in FieldTable<Contact>");
+static_assert(table_covers<Effects<double>>(), "Effects: a field without its row in FieldTable<Effects>");
 
 /// Soil, wheel, contact rule and effects: everything but the operating point.
 template <class T = double>
@@ -115,31 +202,24 @@ struct WheelState {
   int iterations = 0;        ///< solver iterations (W evaluations)
 };
 
+namespace detail {
+template <class T, class Dst, class Src>
+constexpr void cast_fields(Dst& d, const Src& s) {
+  const auto from = fields(s);
+  const auto to = fields(d);
+  for (std::size_t k = 0; k < from.size(); ++k) *to[k] = T(value_of(*from[k]));
+}
+}  // namespace detail
+
+/// The model in another scalar: every field of every table, values only.
 template <class T, class U>
 constexpr auto cast_model(const Model<U>& m) -> Model<T> {
   Model<T> r;
   r.soil.pressure_law = m.soil.pressure_law;
-  r.soil.n = T(value_of(m.soil.n));
-  r.soil.k_c = T(value_of(m.soil.k_c));
-  r.soil.k_phi = T(value_of(m.soil.k_phi));
-  r.soil.k_c_prime = T(value_of(m.soil.k_c_prime));
-  r.soil.k_phi_prime = T(value_of(m.soil.k_phi_prime));
-  r.soil.cohesion = T(value_of(m.soil.cohesion));
-  r.soil.friction_angle = T(value_of(m.soil.friction_angle));
-  r.soil.shear_modulus = T(value_of(m.soil.shear_modulus));
-  r.soil.density = T(value_of(m.soil.density));
-  r.wheel.radius = T(value_of(m.wheel.radius));
-  r.wheel.width = T(value_of(m.wheel.width));
-  r.wheel.lug_height = T(value_of(m.wheel.lug_height));
-  r.wheel.equivalence_coefficient = T(value_of(m.wheel.equivalence_coefficient));
-  r.contact.a = T(value_of(m.contact.a));
-  r.contact.b = T(value_of(m.contact.b));
-  r.contact.c = T(value_of(m.contact.c));
-  {
-    const auto src = effect_fields(m.effects);
-    const auto dst = effect_fields(r.effects);
-    for (std::size_t k = 0; k < effect_count; ++k) *dst[k] = T(value_of(*src[k]));
-  }
+  detail::cast_fields<T>(r.soil, m.soil);
+  detail::cast_fields<T>(r.wheel, m.wheel);
+  detail::cast_fields<T>(r.contact, m.contact);
+  detail::cast_fields<T>(r.effects, m.effects);
   r.speed = m.speed;
   return r;
 }
