@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "common.hpp"
 #include "dem/bed_io.hpp"
 #include "dem/collision.hpp"
 #include "dem/engine.hpp"
@@ -304,16 +305,6 @@ void check(const ReposeOptions& o) {
   if (!(o.max_time >= 0.0 && std::isfinite(o.max_time))) raise_field("--max-time", num(o.max_time), "must be > 0 (s; 0: the default cap)");
 }
 
-auto mean_sd(const std::vector<double>& v) -> std::pair<double, double> {
-  double m = 0.0;
-  for (double a : v) m += a;
-  m /= static_cast<double>(v.size());
-  if (v.size() < 2) return {m, std::nan("")};
-  double ss = 0.0;
-  for (double a : v) ss += (a - m) * (a - m);
-  return {m, std::sqrt(ss / static_cast<double>(v.size() - 1))};  // sample standard deviation
-}
-
 // Side view: every sphere centre projected onto the x–z plane, and the fitted flank on both sides.
 void write_side_view(const std::string& path, const dem::ReposeResult& r, const ReposeOptions& o, double mean, double sd,
                      std::size_t runs) {
@@ -356,47 +347,27 @@ void run_repose_cli(const ReposeOptions& o) {
   st.rolling_friction = o.rolling_friction;
   st.fill_from_settled = o.fill_settled;
   if (o.max_time > 0.0) st.max_time = o.max_time;
-  // Seeds in parallel, one run per worker; threads left over go inside the runs. The angles do
-  // not depend on either (the engine's gather scheme is bit-identical for any thread count).
-  st.threads = static_cast<int>(runtime::threads_per_job(static_cast<std::size_t>(o.threads), static_cast<std::size_t>(o.seeds)));
-  dem::validate(st);
   const std::size_t n = static_cast<std::size_t>(o.seeds);
-  std::vector<dem::ReposeResult> results(n);
-  std::atomic<std::size_t> done{0};
-  std::mutex io;
-  const bool tty = isatty(fileno(stderr)) != 0;
-  const bool show = o.progress || tty;
-  using clock = std::chrono::steady_clock;
-  const auto t0 = clock::now();
-  auto last = t0;
+  Progress line(o.progress);
+  dem::ReposeSeries series;
   std::exception_ptr failure;
   try {
-    runtime::for_each_parallel(n, static_cast<std::size_t>(o.threads), [&](std::size_t k) {
-      const std::uint64_t seed = static_cast<std::uint64_t>(o.first_seed) + k;
-      const std::string monitor = o.monitor.empty() ? std::string{} : fmt::format("{}.seed{}.csv", o.monitor, seed);
-      results[k] = dem::run_repose(st, seed, [&](std::string_view stage, double t) {
-        if (!show) return;
-        const std::lock_guard<std::mutex> lock(io);
-        const auto now = clock::now();
-        if (std::chrono::duration<double>(now - last).count() < 1.0) return;
-        last = now;
-        fmt::print(stderr, "{}dem repose: seed {} {} t = {:.3f} s ({} of {} runs done, {:.0f} s){}", tty ? "\r" : "", seed,
-                   stage, t, done.load(), n, std::chrono::duration<double>(now - t0).count(), tty ? "   " : "\n");
-        std::fflush(stderr);
-      }, monitor);
-      ++done;
-    });
+    // seeds in parallel, one run per worker; threads left over go inside the runs
+    series = dem::run_repose_seeds(st, static_cast<std::uint64_t>(o.first_seed), n, static_cast<std::size_t>(o.threads),
+                                   [&](std::uint64_t seed, std::string_view stage, double t, std::size_t done, std::size_t total) {
+                                     line.say(fmt::format("dem repose: seed {} {} t = {:.3f} s ({} of {} runs done, {:.0f} s)", seed,
+                                                          stage, t, done, total, line.seconds()));
+                                   },
+                                   o.monitor);
   } catch (...) {
     failure = std::current_exception();
   }
-  if (show && tty) fmt::print(stderr, "\r{:100}\r", "");
+  line.clear();
   if (failure) std::rethrow_exception(failure);
-
-  std::vector<double> angles, silhouettes;
-  for (const dem::ReposeResult& r : results) angles.push_back(r.angle_deg), silhouettes.push_back(r.silhouette_angle_deg);
-  const auto [mean, sd] = mean_sd(angles);
-  const auto [sil_mean, sil_sd] = mean_sd(silhouettes);
-  const double seconds = std::chrono::duration<double>(clock::now() - t0).count();
+  const std::vector<dem::ReposeResult>& results = series.runs;
+  const double mean = series.angle_mean_deg, sd = series.angle_sd_deg;
+  const double sil_mean = series.silhouette_mean_deg, sil_sd = series.silhouette_sd_deg;
+  const double seconds = line.seconds();
   if (!o.no_plot) write_side_view(o.plot, results[0], o, mean, sd, n);
   if (!o.vtk.empty()) {
     dem::ParticleStore p;

@@ -33,6 +33,9 @@
 #include <cmath>
 #include <numbers>
 #include <optional>
+#include <atomic>
+#include <tuple>
+#include <utility>
 
 #include "dem/engine.hpp"
 #include "dem/fill.hpp"
@@ -40,6 +43,7 @@
 #include "dem/monitor.hpp"
 #include "terra/core/scalar.hpp"
 #include "terra/core/error.hpp"
+#include "terra/runtime/jobs.hpp"
 
 namespace terra::dem {
 
@@ -487,6 +491,44 @@ auto run_repose(const ReposeSettings& s, std::uint64_t seed, const ReposeProgres
   res.first_fill_height_m = first;
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_t0).count();
   return res;
+}
+
+namespace {
+// Mean and sample standard deviation (NaN for fewer than 2 values).
+auto mean_and_sd(const std::vector<double>& v) -> std::pair<double, double> {
+  double m = 0.0;
+  for (double a : v) m += a;
+  m /= static_cast<double>(v.size());
+  if (v.size() < 2) return {m, std::nan("")};
+  double ss = 0.0;
+  for (double a : v) ss += (a - m) * (a - m);
+  return {m, std::sqrt(ss / static_cast<double>(v.size() - 1))};
+}
+}  // namespace
+
+auto run_repose_seeds(const ReposeSettings& settings, std::uint64_t first_seed, std::size_t seeds, std::size_t threads,
+                      const ReposeSeriesProgress& progress, const std::string& monitor_prefix) -> ReposeSeries {
+  if (!(seeds >= 1 && seeds <= 1000)) raise_field("seeds", fmt::format("{}", seeds), "must satisfy 1 <= seeds <= 1000");
+  if (!(threads >= 1 && threads <= 1024)) raise_field("threads", fmt::format("{}", threads), "must satisfy 1 <= threads <= 1024");
+  ReposeSettings st = settings;
+  st.threads = static_cast<int>(runtime::threads_per_job(threads, seeds));
+  validate(st);
+  ReposeSeries out;
+  out.runs.resize(seeds);
+  std::atomic<std::size_t> done{0};
+  runtime::for_each_parallel(seeds, threads, [&](std::size_t k) {
+    const std::uint64_t seed = first_seed + k;
+    const std::string monitor = monitor_prefix.empty() ? std::string{} : fmt::format("{}.seed{}.csv", monitor_prefix, seed);
+    out.runs[k] = run_repose(st, seed, [&](std::string_view stage, double t) {
+      if (progress) progress(seed, stage, t, done.load(), seeds);
+    }, monitor);
+    ++done;
+  });
+  std::vector<double> angles, silhouettes;
+  for (const ReposeResult& r : out.runs) angles.push_back(r.angle_deg), silhouettes.push_back(r.silhouette_angle_deg);
+  std::tie(out.angle_mean_deg, out.angle_sd_deg) = mean_and_sd(angles);
+  std::tie(out.silhouette_mean_deg, out.silhouette_sd_deg) = mean_and_sd(silhouettes);
+  return out;
 }
 
 }  // namespace terra::dem

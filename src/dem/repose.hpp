@@ -137,4 +137,23 @@ using ReposeProgress = std::function<void(std::string_view stage, double time_s)
 auto run_repose(const ReposeSettings& settings, std::uint64_t seed, const ReposeProgress& progress = {},
                 const std::string& monitor_csv = {}, double monitor_interval_s = 0.01) -> ReposeResult;
 
+/// Repose runs of the seeds first_seed .. first_seed + seeds − 1 and their statistics.
+struct ReposeSeries {
+  std::vector<ReposeResult> runs;   ///< in seed order
+  double angle_mean_deg = 0.0;      ///< the fitted angles' mean
+  double angle_sd_deg = 0.0;        ///< their sample sd (NaN for one run)
+  double silhouette_mean_deg = 0.0;  ///< the side silhouettes' mean
+  double silhouette_sd_deg = 0.0;    ///< their sample sd (NaN for one run)
+};
+
+/// progress(seed, stage, simulated time, runs finished, runs): from the workers, often.
+using ReposeSeriesProgress =
+    std::function<void(std::uint64_t seed, std::string_view stage, double time_s, std::size_t done, std::size_t total)>;
+
+/// The runs of `seeds` seeds on the job pool (`threads` in all: seeds in parallel, the threads
+/// left over inside each run; the angles depend on neither). With a monitor prefix P, each run's
+/// loads go to P.seed<S>.csv. Throws as run_repose (the first failure, after every run ended).
+auto run_repose_seeds(const ReposeSettings& settings, std::uint64_t first_seed, std::size_t seeds, std::size_t threads,
+                      const ReposeSeriesProgress& progress = {}, const std::string& monitor_prefix = {}) -> ReposeSeries;
+
 }  // namespace terra::dem
