@@ -4,11 +4,13 @@
 // Case: 205/55 R16 slick on dry sand (LLL), seed contact (a = 0.5, b = 0, c = 0), W = 1000 N, the 61
 // slips 0:0.6:0.01. Benchmarks (all in one run):
 //   BM_solve_warm       one solve per iteration, cycling through the slips in order, each warm-started
-//                       from the previous solve's theta1 (at the wrap 0.6 -> 0 that is slip 0.6's)
+//                       from a terra::bekker::WarmStart of the previous solves (the guess extrapolated
+//                       along the slip from the last three roots; at the wrap 0.6 -> 0 slip 0.6's root)
+//   BM_solve_warm_theta1  the same, the guess only the previous solve's theta1
 //   BM_solve_cold       the same slips, cold start (Bekker's closed-form sinkage as the guess)
 //   BM_solve_reference  terra::reference::solve (QAGS + Brent) at the same slips (default Options)
-//   BM_solve_skid_warm, BM_solve_skid_cold, BM_solve_skid_reference
-//                       the same three on the braked wheel: the 60 slips -0.6:0.01:-0.01
+//   BM_solve_skid_warm, BM_solve_skid_warm_theta1, BM_solve_skid_cold, BM_solve_skid_reference
+//                       the same four on the braked wheel: the 60 slips -0.6:0.01:-0.01
 //   BM_sweep            61 slips x 3 loads (500, 1000, 2000 N), warm along slip; time per sweep
 //   BM_diagnose_20_points      the diagnose workflow with the five MODEL.md §7 effects and one step
 //                              (base fit of k_phi, 5-fold cross-validation) on 20 synthetic points x 3
@@ -84,15 +86,27 @@ auto fast_solve(const terra::Model<double>& m, double load, double slip, double 
                                      terra::bekker::SolveOptions{guess});
 }
 
-// One solve per iteration over `count` slips in order, warm-started from the previous theta1 (at the
-// wrap from the last one's) when `warm`, else cold.
-void run_solves(benchmark::State& state, bool warm, int count, double (*slip)(int)) {
+// How a solve of run_solves starts: cold, from the previous root alone, or from the WarmStart of the
+// previous roots (the guess extrapolated along the slip).
+enum class Start { cold, previous_theta1, warm_state };
+
+// One solve per iteration over `count` slips in order, started as `start` says (after the wrap from
+// the last slip's root).
+void run_solves(benchmark::State& state, Start start, int count, double (*slip)(int)) {
   const auto& m = bench_model();
-  double theta1 = warm ? fast_solve(m, load_N, slip(count - 1), 0.0).state.theta1 : 0.0;  // as if after a cycle
+  terra::bekker::WarmStart warm;
+  if (start != Start::cold) {
+    for (int k = count - 3; k < count; ++k) {  // as if after a cycle
+      terra::bekker::solve_status(terra::bekker::at_slip(m, slip(k)), load_N, warm);
+    }
+  }
+  double theta1 = warm.last[0].theta1;
   int k = 0;
   long long evaluations = 0;
   for (auto _ : state) {
-    const auto sol = fast_solve(m, load_N, slip(k), warm ? theta1 : 0.0);
+    const auto sol = start == Start::warm_state
+                         ? terra::bekker::solve_status(terra::bekker::at_slip(m, slip(k)), load_N, warm)
+                         : fast_solve(m, load_N, slip(k), start == Start::previous_theta1 ? theta1 : 0.0);
     benchmark::DoNotOptimize(sol);
     if (sol.status != terra::bekker::SolveStatus::ok) {
       state.SkipWithError("solve failed");
@@ -123,11 +137,15 @@ void run_reference(benchmark::State& state, int count, double (*slip)(int)) {
   // No "iters": reference::solve does not report its Brent iterations (WheelState::iterations = 0).
 }
 
-void BM_solve_warm(benchmark::State& state) { run_solves(state, true, slip_count, slip_at); }
-void BM_solve_cold(benchmark::State& state) { run_solves(state, false, slip_count, slip_at); }
+void BM_solve_warm(benchmark::State& state) { run_solves(state, Start::warm_state, slip_count, slip_at); }
+void BM_solve_warm_theta1(benchmark::State& state) { run_solves(state, Start::previous_theta1, slip_count, slip_at); }
+void BM_solve_cold(benchmark::State& state) { run_solves(state, Start::cold, slip_count, slip_at); }
 void BM_solve_reference(benchmark::State& state) { run_reference(state, slip_count, slip_at); }
-void BM_solve_skid_warm(benchmark::State& state) { run_solves(state, true, skid_count, skid_at); }
-void BM_solve_skid_cold(benchmark::State& state) { run_solves(state, false, skid_count, skid_at); }
+void BM_solve_skid_warm(benchmark::State& state) { run_solves(state, Start::warm_state, skid_count, skid_at); }
+void BM_solve_skid_warm_theta1(benchmark::State& state) {
+  run_solves(state, Start::previous_theta1, skid_count, skid_at);
+}
+void BM_solve_skid_cold(benchmark::State& state) { run_solves(state, Start::cold, skid_count, skid_at); }
 void BM_solve_skid_reference(benchmark::State& state) { run_reference(state, skid_count, skid_at); }
 
 void BM_sweep(benchmark::State& state) {
@@ -288,9 +306,11 @@ void BM_vehicle_adaptive(benchmark::State& state) {
 }
 
 BENCHMARK(BM_solve_warm)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_solve_warm_theta1)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_solve_cold)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_solve_reference)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_solve_skid_warm)->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_solve_skid_warm_theta1)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_solve_skid_cold)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_solve_skid_reference)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_sweep)->Unit(benchmark::kMicrosecond);

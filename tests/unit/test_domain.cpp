@@ -148,7 +148,12 @@ TEST_CASE("over the whole valid domain a solve is finite and meets the load, or 
     // (uniform and geometric towards 0) finer than the solver's scan
     constexpr int grid = 4 * bekker::skid_scan_points;
     const bekker::LoadBound bound(sp, s.theta1);
+    double bound_before = 0.0;
     for (int q = 0; q < grid; ++q) {
+      // the certificate needs the bound increasing in theta1 (the uniform grid ascends)
+      const double b_here = bound.at(s.theta1 * (q + 0.5) / grid);
+      CHECK(b_here >= bound_before);
+      bound_before = b_here;
       for (const double frac : {(q + 0.5) / grid, std::ldexp(1.0, -q / 4 - 1) * (1.0 - 0.1 * (q % 4))}) {
         const double wb = bekker::resultants(sp, s.theta1 * frac).load;
         REQUIRE(std::isfinite(wb));

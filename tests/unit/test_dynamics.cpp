@@ -134,8 +134,8 @@ TEST_CASE("launch: m dv/dt and I domega/dt are DP and T_motor − T_soil of a di
     sys(s, d, 0.5);
     const WheelState<double> direct = bekker::solve(m, W, i);
     // Both solves meet the load to 5e-10 W from different starts (warm here, cold there): the
-    // outputs agree to that order (measured 2e-9 relative).
-    CHECK(vp.mass * d[v_index] == Approx(direct.drawbar_pull).epsilon(1e-7).margin(1e-7));
+    // outputs agree to that order, DP within 1e-9 W (2e-7 N measured where DP crosses zero).
+    CHECK(vp.mass * d[v_index] == Approx(direct.drawbar_pull).epsilon(1e-7).margin(1e-9 * W));
     CHECK(vp.inertia * d[omega_index] == Approx(800.0 - direct.torque).epsilon(1e-7));
     CHECK(d[x_index] == v);
     CHECK(d[z_index] == 0.0);

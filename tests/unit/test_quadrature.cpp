@@ -134,7 +134,7 @@ TEST_CASE("convergence of the rim quadrature picks the default order", "[quadrat
 }
 
 TEST_CASE("the fast path of the resultants agrees with the generic one", "[quadrature][fast]") {
-  // bekker::fast_resultants(_dual) (four rim points at a time, libmvec) against resultants<N, P>()
+  // bekker::fast_resultants(_dual), fast_load_dual (four rim points at a time, libmvec) against resultants<N, P>()
   // with double and Dual: the same sums in another order and libmvec's last bits, so to round-off
   // (1e-12 of |W| + |H|, the derivatives of |dW| + |dH|: cancellation in the sums costs up to a few
   // hundred ulp), on the panel and at 24 entry angles over (0, pi/2] each.
@@ -149,6 +149,7 @@ TEST_CASE("the fast path of the resultants agrees with the generic one", "[quadr
       const auto g = bekker::resultants(p, Dual(t, 1.0));
       const auto f = bekker::fast_resultants_dual(p, t);
       const auto v = bekker::fast_resultants(p, t);
+      const auto l = bekker::fast_load_dual(p, t);  // the solver's: dW only, H, R, T values
       const double scale = std::abs(g.load.v) + std::abs(g.thrust.v);
       const double scale_d = std::abs(g.load.d) + std::abs(g.thrust.d);
       for (const auto& [x, y] : {std::pair{g.load, f.load}, std::pair{g.thrust, f.thrust},
@@ -158,7 +159,10 @@ TEST_CASE("the fast path of the resultants agrees with the generic one", "[quadr
       }
       worst = std::max({worst, std::abs(v.load - f.load.v) / scale, std::abs(v.thrust - f.thrust.v) / scale,
                         std::abs(v.resistance - f.resistance.v) / scale,
-                        std::abs(v.torque - f.torque.v) / (scale * p.radius)});
+                        std::abs(v.torque - f.torque.v) / (scale * p.radius), std::abs(l.load.v - g.load.v) / scale,
+                        std::abs(l.thrust - g.thrust.v) / scale, std::abs(l.resistance - g.resistance.v) / scale,
+                        std::abs(l.torque - g.torque.v) / (scale * p.radius)});
+      worst_d = std::max(worst_d, std::abs(l.load.d - g.load.d) / scale_d);
     }
   }
   std::printf("fast vs generic resultants: max difference %.2e (values), %.2e (dtheta1)\n", worst, worst_d);

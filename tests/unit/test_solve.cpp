@@ -2,6 +2,7 @@
 // that the bracketed solve relies on.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -51,6 +52,68 @@ TEST_CASE("a warm start from the previous slip of a sweep needs few iterations",
     ++n;
   }
   CHECK(static_cast<double>(total) / (n - 1) <= 3.0);
+}
+
+TEST_CASE("a WarmStart cuts a sweep to about 2 evaluations a solve and changes no answer", "[solve][warm]") {
+  // Along the benchmark's sweeps (driving 0..0.6, skid -0.6..-0.01, step 0.01) the guess extrapolated
+  // from the last three roots leaves one Newton step, whose evaluation meets the tolerance.
+  const Model<double> m = test::default_model();
+  for (const double sign : {1.0, -1.0}) {
+    bekker::WarmStart warm;
+    int total = 0;
+    int n = 0;
+    for (int k = 0; k <= 60; ++k) {
+      const double i = sign > 0.0 ? 0.01 * k : -0.01 * (61 - k);
+      if (i < -0.6 - 1e-12) continue;
+      const bekker::SlipPoint<double> sp = bekker::at_slip(m, i);
+      const bekker::Solution<double> s = bekker::solve_status(sp, 1000.0, warm);
+      const bekker::Solution<double> cold = bekker::solve_status(sp, 1000.0);
+      REQUIRE(s.status == bekker::SolveStatus::ok);
+      CHECK(std::abs(s.state.load_check - 1000.0) <= 5e-10 * 1000.0);
+      CHECK(s.state.theta1 == Approx(cold.state.theta1).epsilon(1e-9));
+      if (warm.count == 3 && k >= 3) {
+        total += s.state.iterations;
+        ++n;
+      }
+    }
+    INFO("slip sign " << sign);
+    REQUIRE(n > 50);
+    // measured: 2.00 driving, 2.07 skid (where theta1 bends most, near slip 0, a few take 3)
+    CHECK(static_cast<double>(total) / n <= (sign > 0.0 ? 2.0 : 2.1));
+  }
+}
+
+TEST_CASE("a WarmStart on a random path of slips and loads gives the cold answers", "[solve][warm]") {
+  // Random walks (small and large steps, repeated and reversed slips, loads changing) on random
+  // models: the guess is only a guess, every answer is the cold solve's (the same crossing).
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int solves = 0;
+  for (int path = 0; path < 60; ++path) {
+    const test::Case c = test::random_case(rng);
+    if (check_model(c.model)) continue;
+    bekker::WarmStart warm;
+    double slip = c.slip;
+    const double w0 = bekker::resultants(bekker::at_slip(c.model, slip), c.theta1).load;
+    if (!(w0 > 0.0)) continue;
+    double load = w0;
+    for (int k = 0; k < 40; ++k) {
+      const double r = u(rng);
+      const double step = r < 0.3 ? 1e-6 * (u(rng) - 0.5) : (r < 0.6 ? 0.02 * (u(rng) - 0.5) : (r < 0.7 ? 0.0 : 0.3 * (u(rng) - 0.5)));
+      slip = std::clamp(slip + step, -0.9, 0.9);
+      if (u(rng) < 0.3) load = w0 * (0.8 + 0.4 * u(rng));
+      if (check_operating_point(c.model, load, slip)) continue;
+      const bekker::SlipPoint<double> sp = bekker::at_slip(c.model, slip);
+      const bekker::Solution<double> s = bekker::solve_status(sp, load, warm);
+      const bekker::Solution<double> cold = bekker::solve_status(sp, load);
+      REQUIRE(s.status == cold.status);
+      if (cold.status != bekker::SolveStatus::ok) continue;
+      ++solves;
+      CHECK(std::abs(s.state.load_check - load) <= 5e-10 * load);
+      CHECK(s.state.theta1 == Approx(cold.state.theta1).epsilon(1e-8));
+    }
+  }
+  CHECK(solves > 1000);
 }
 
 TEST_CASE("a load the soil cannot carry is 'wheel buried', never a clamped answer", "[solve][errors]") {

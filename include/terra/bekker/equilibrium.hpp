@@ -6,6 +6,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -73,31 +74,43 @@ inline constexpr int skid_scan_points = 20;
 /// crossing: where it is below the load, W is too, on the whole of (0, theta1] (no evaluation of W).
 /// With theta = s theta1 (the front is s in [a, 1], a = theta_m/theta1 the peak factor), A the
 /// largest |theta|/theta1 on the rim and L the rim's length:
-///   sigma cos theta + tau sin theta <= sigma (cos theta + tan phi |sin theta|) + c min(A theta1, 1)
-///   (|tau| <= c + sigma tan phi);
+///   sigma cos theta + tau sin theta <= sigma (cos theta + mu tan phi |sin theta|) + mu c min(A theta1, 1)
+///   (|tau| <= c + sigma tan phi; mu below);
 ///   cos theta − cos theta1 <= theta1² (1 − s²) / 2 for |theta| <= theta1 <= pi (sin x <= x), so on
 ///   the front ∫ sigma <= k_r (theta1²/2)^n theta1 J and ∫ sigma |sin theta| <= k_r (theta1²/2)^n
 ///   theta1² K, with J >= ∫_a^1 (1 − s²)^n ds, K >= ∫_a^1 |s| (1 − s²)^n ds = (1 − a²)^(n+1) / (2(n+1))
-///   for a >= 0 (1/(n+1) for a < 0); for a >= 0, J bounds (1 + s)^n by its value at the end of each
-///   half of [a, 1] (m = (1 + a)/2): J = [(1 + m)^n (1 − 2^−(n+1)) + 2^n 2^−(n+1)] (1 − a)^(n+1) / (n+1);
+///   for a >= 0 (1/(n+1) for a < 0); for a >= 0, J bounds (1 + s)^n by a line on [a, 1]: for n >= 1
+///   (convex) its chord, J = (1 − a)^(n+1)/(n+1) [(1 + a)^n + (2^n − (1 + a)^n)/(n + 2)]; for n < 1
+///   (concave) its tangent at s = 1, J = 2^n (1 − a)^(n+1)/(n+1) − n 2^(n−1) (1 − a)^(n+2)/(n+2);
 ///   for −1 <= a < 0, J = beta_n + |a|, beta_n = sqrt(pi) Γ(n+1) / (2 Γ(n+3/2)); on the front cos theta
 ///   <= cos(a theta1) <= C(a theta1) = 1 − x²/2 + x⁴/24 when a >= 0; the rear (Wong–Reece) is the
 ///   front's stress compressed by rear/front (there cos theta <= 1, |sin theta| <= A theta1).
+/// The shear's mobilisation mu: where theta >= 0 (sin theta >= 0), tau sin theta <= (c + sigma tan phi)
+/// (1 − e^(−j⁺/K)) sin theta, and j = r[(theta1 − theta) − q (sin theta1 − sin theta)] <= r theta1
+/// (1 − q cos theta1) there (sin theta1 − sin theta >= (theta1 − theta) cos theta1 on [0, pi/2], q = 1 − i
+/// >= 0), so mu = min(1, r theta1 (1 − q cos theta1)⁺ / K): 0 while q cos theta1 >= 1 (a braked wheel
+/// barely sunk: its shear holds it up), which is most of the skid scan. mu applies to the front's
+/// sine term when a >= 0, to the rear's and the cohesion's when the whole rim has theta >= 0 (a >= 0
+/// and theta2 >= 0); elsewhere mu = 1, the plain bound |tau| <= c + sigma tan phi.
 /// Increasing: theta1^(2n+1) C(a theta1) is wherever x² <= 2 (2n+1)/(2n+3) (x = a theta1; then
-/// (2n+1) C + theta1 C' >= (2n+1)(1 − x²/2) − x² >= 0), checked at upto (else C = 1); the other
-/// terms are products of increasing factors. `usable` is false where the bound does not apply (a
-/// outside [−1, 1), non-positive n or k_r, negative c or tan phi): the caller then evaluates W. The
-/// computed W is a positive-weight sum of the same integrand, within 1e-6 of the integral; the
-/// factor 1 + 1e-5 covers that.
+/// (2n+1) C + theta1 C' >= (2n+1)(1 − x²/2) − x² >= 0), checked at upto (else C = 1); mu increases
+/// with theta1; the other terms are products of increasing factors. `usable` is false where the
+/// bound does not apply (a outside [−1, 1), non-positive n or k_r, negative c or tan phi): the caller
+/// then evaluates W. The computed W is a positive-weight sum of the same integrand, within 1e-6 of
+/// the integral; the factor 1 + 1e-5 covers that.
 struct LoadBound {
   double front_coefficient = 0.0;  ///< front: times theta1^(2n+1) C(a theta1)
-  double sine_coefficient = 0.0;   ///< front: times theta1^(2n+2) (the tan phi |sin theta| part)
-  double rear_coefficient = 0.0;   ///< rear: times theta1^(2n+1) (1 + tan phi A theta1)
+  double sine_coefficient = 0.0;   ///< front: times theta1^(2n+2) mu_front (the tan phi |sin theta| part)
+  double rear_coefficient = 0.0;   ///< rear: times theta1^(2n+1) (1 + mu_rim tan phi A theta1)
   double exponent = 0.0;           ///< 2n + 1
-  double cohesion = 0.0;           ///< r b c L / theta1
+  double cohesion = 0.0;           ///< r b c L / theta1, times mu_rim
   double angle = 0.0;              ///< A
   double peak = 0.0;               ///< a where C(a theta1) is used, else 0 (C = 1)
   double tan_phi = 0.0;
+  double shear_scale = 0.0;        ///< r / K: mu = min(1, shear_scale theta1 (1 − q cos theta1)⁺)
+  double q = 1.0;                  ///< 1 − i
+  bool front_mu = false;           ///< mu applies to the front's sine term (a >= 0)
+  bool rim_mu = false;             ///< mu applies to the rear's and the cohesion's (a >= 0, theta2 >= 0)
   bool usable = false;
 
   LoadBound(const SlipPoint<double>& p, double upto) {
@@ -110,9 +123,15 @@ struct LoadBound {
     double J = 0.0;
     double K = 0.0;
     if (p.peak >= 0.0) {
-      const double half = std::exp2(-n1);
-      J = (std::pow(1.0 + 0.5 * (1.0 + p.peak), p.n) * (1.0 - half) + std::exp2(p.n) * half) * std::pow(front, n1) / n1;
-      K = std::pow(1.0 - p.peak * p.peak, n1) / (2.0 * n1);
+      const double f1 = std::pow(front, n1) / n1;  // ∫_a^1 (1 − s)^n ds
+      const double pn = std::exp2(p.n);
+      if (p.n >= 1.0) {
+        const double pa = std::pow(1.0 + p.peak, p.n);
+        J = f1 * (pa + (pn - pa) / (p.n + 2.0));
+      } else {
+        J = f1 * pn - p.n * 0.5 * pn * f1 * front * n1 / (p.n + 2.0);
+      }
+      K = std::pow((1.0 - p.peak) * (1.0 + p.peak), n1) / (2.0 * n1);
     } else {
       J = std::sqrt(pi) * std::tgamma(n1) / (2.0 * std::tgamma(p.n + 1.5)) - p.peak;
       K = 1.0 / n1;
@@ -128,6 +147,10 @@ struct LoadBound {
     const double x = p.peak * upto;
     peak = (p.peak >= 0.0 && x * x <= 2.0 * exponent / (exponent + 2.0)) ? p.peak : 0.0;
     tan_phi = p.tan_phi;
+    q = p.q;
+    shear_scale = p.radius * p.inv_K;
+    front_mu = p.peak >= 0.0 && q >= 0.0 && shear_scale > 0.0 && std::isfinite(shear_scale);
+    rim_mu = front_mu && p.exit <= 0.0;
     usable = std::isfinite(front_coefficient) && std::isfinite(sine_coefficient) && std::isfinite(rear_coefficient) &&
              std::isfinite(cohesion);
   }
@@ -137,12 +160,18 @@ struct LoadBound {
     if (!usable) {
       return std::numeric_limits<double>::infinity();
     }
+    double mu = 1.0;
+    if (front_mu) {
+      mu = std::min(1.0, shear_scale * t * std::max(1.0 - q * std::cos(t), 0.0));
+    }
+    const double mu_rim = rim_mu ? mu : 1.0;
+    const double mu_front = front_mu ? mu : 1.0;
     const double at = angle * t;
     const double x2 = (peak * t) * (peak * t);
     const double c = 1.0 - 0.5 * x2 + x2 * x2 / 24.0;
     const double tp = std::exp(exponent * std::log(t));
-    return tp * (front_coefficient * c + sine_coefficient * t + rear_coefficient * (1.0 + tan_phi * at)) +
-           cohesion * t * std::min(at, 1.0);
+    return tp * (front_coefficient * c + mu_front * sine_coefficient * t + rear_coefficient * (1.0 + mu_rim * tan_phi * at)) +
+           mu_rim * cohesion * t * std::min(at, 1.0);
   }
 };
 
@@ -152,7 +181,8 @@ namespace detail {
 /// (the bound increases with theta1): searching down from the top (then bisecting), W is evaluated
 /// only above the last certified point, and the answer is that of the plain scan.
 template <std::size_t N, int P>
-auto first_crossing(const SlipPoint<double>& p, double load, double upto, double& lo, double& hi) -> bool {
+auto first_crossing(const SlipPoint<double>& p, const FastRim<N, P>& rim, double load, double upto, double& lo,
+                    double& hi) -> bool {
   auto grid = [&](int k) {
     const double u = static_cast<double>(k) / skid_scan_points;
     return upto * 0.5 * u * (1.0 + u);
@@ -179,7 +209,7 @@ auto first_crossing(const SlipPoint<double>& p, double load, double upto, double
   double prev = first > 1 ? grid(first - 1) : 0.0;
   for (int k = first; k < skid_scan_points; ++k) {
     const double t = grid(k);
-    if (fast_resultants<N, P>(p, t).load >= load) {
+    if (rim.values(t).load >= load) {
       lo = prev;
       hi = t;
       return true;
@@ -195,7 +225,12 @@ template <std::size_t N = default_order, int P = default_power>
 auto solve_status(const SlipPoint<double>& p, double load, const SolveOptions& o = {}) -> Solution<double> {
   Solution<double> out;
   double guess = o.theta1_guess;
+  // Cold, the closed form is off by up to 0.1 rad (no shear, another stress law): the first two
+  // steps are Newton's on log W against log theta1 (W is nearly a power of theta1: 2e-3 rad left
+  // after the first, against 3e-2 for a plain Newton step), one evaluation fewer a cold solve.
+  int power_steps = 0;
   if (!(guess > 0.0 && guess <= theta1_max)) {
+    power_steps = 2;
     guess = 0.5;
     if (p.n < 3.0) {
       const double z = closed_form_sinkage(p, load);
@@ -203,23 +238,24 @@ auto solve_status(const SlipPoint<double>& p, double load, const SolveOptions& o
       guess = (c > 0.0 && c < 1.0) ? std::acos(c) : 1.2;
     }
   }
-  Resultants<Dual> last{};
+  const FastRim<N, P> rim(p);
+  LoadDual last{};
   // The iteration's last evaluation is at the root it returns: its H, R, T are the outputs.
   auto fdf = [&](double x, double& f, double& df) {
-    last = fast_resultants_dual<N, P>(p, x);
+    last = rim.load_dual(x);
     f = last.load.v - load;
     df = last.load.d;
   };
   numerics::Root r =
       numerics::safeguarded_newton(fdf, 0.0, theta1_max, guess, o.load_tolerance * load, 1e-15 * theta1_max,
-                                   o.max_iterations, false);
+                                   o.max_iterations, false, power_steps, load);
   if (r.status == numerics::RootStatus::no_sign_change ||
       (p.slip < 0.0 && r.status == numerics::RootStatus::converged)) {
     // an earlier crossing below the root (skid), or below pi/2 when "buried", wins
     const double upto = r.status == numerics::RootStatus::converged ? r.x : theta1_max;
     double lo = 0.0;
     double hi = 0.0;
-    if (detail::first_crossing<N, P>(p, load, upto, lo, hi)) {
+    if (detail::first_crossing<N, P>(p, rim, load, upto, lo, hi)) {
       const int used = r.iterations;
       r = numerics::safeguarded_newton(fdf, lo, hi, 0.5 * (lo + hi), o.load_tolerance * load, 1e-15 * theta1_max,
                                        o.max_iterations, true);
@@ -236,11 +272,94 @@ auto solve_status(const SlipPoint<double>& p, double load, const SolveOptions& o
     return out;
   }
   out.dload_dtheta1 = last.load.d;
-  const Resultants<double> res{last.load.v, last.thrust.v, last.resistance.v, last.torque.v};
+  const Resultants<double> res{last.load.v, last.thrust, last.resistance, last.torque};
   out.state = assemble(p, r.x, res, load);
   out.state.iterations = r.iterations;
   return out;
 }
+/// What the solves along a path of operating points (a sweep over slip, a time-stepping loop)
+/// leave for the next one: the last three roots, from which the next guess is extrapolated along
+/// the slip — the parabola through them, else the line through the newest and the farthest older
+/// one, else the newest, never further than 4 of their spacings (so the roots' round-off, about
+/// 1e-10 rad, is amplified at most a few times) — after moving each root to the new load by
+/// dtheta1/dW = 1/W'. A sweep's step of 0.01 in slip then leaves about 1e-6 rad to the guess
+/// (the previous root alone: 6e-4), and one Newton step meets the tolerance, which is checked by
+/// evaluating W there as before: 2 W evaluations a solve instead of 3. Only the guess changes: the
+/// solve, its bracket and its stopping rule are the same, so a bad guess (a jump to another
+/// crossing, another model) costs iterations, never accuracy.
+struct WarmStart {
+  struct Root {
+    double slip = 0.0;
+    double load = 0.0;
+    double theta1 = 0.0;
+    double dload_dtheta1 = 0.0;
+  };
+  std::array<Root, 3> last{};  ///< newest first
+  int count = 0;               ///< how many of last[] hold a root (0: the next solve starts cold)
+
+  /// The guess for a solve at (load, slip): 0 (cold start) when nothing is recorded.
+  [[nodiscard]] auto guess(double load, double slip) const -> double {
+    if (count == 0) {
+      return 0.0;
+    }
+    auto at_load = [&](const Root& r) {  // the root moved to this load
+      return r.dload_dtheta1 > 0.0 ? r.theta1 + (load - r.load) / r.dload_dtheta1 : r.theta1;
+    };
+    const double t0 = at_load(last[0]);
+    const double h = slip - last[0].slip;
+    double g = t0;
+    if (count >= 2 && h != 0.0) {
+      // the line through the newest root and the older one farthest from it in slip
+      const std::size_t j = (count >= 3 && std::abs(last[2].slip - last[0].slip) > std::abs(last[1].slip - last[0].slip)) ? 2 : 1;
+      const double d = last[0].slip - last[j].slip;
+      if (d != 0.0 && std::abs(h) <= 4.0 * std::abs(d)) {
+        const double s01 = (t0 - at_load(last[1])) / (last[0].slip - last[1].slip);
+        const double s0j = (t0 - at_load(last[j])) / d;
+        const double d12 = last[1].slip - last[2].slip;
+        const double spacing = std::min({std::abs(last[0].slip - last[1].slip), std::abs(d12),
+                                         std::abs(last[0].slip - last[2].slip)});
+        if (count >= 3 && spacing > 0.0 && std::abs(h) <= 4.0 * spacing) {
+          // Newton's form: f0 + f[0,1] (x − x0) + f[0,1,2] (x − x0)(x − x1)
+          const double s12 = (at_load(last[1]) - at_load(last[2])) / d12;
+          const double c = (s01 - s12) / (last[0].slip - last[2].slip);
+          g = t0 + h * (s01 + c * (slip - last[1].slip));
+        } else {
+          g = t0 + h * s0j;
+        }
+      }
+    }
+    if (!(g > 0.0 && g <= theta1_max)) {
+      g = (t0 > 0.0 && t0 <= theta1_max) ? t0 : last[0].theta1;
+    }
+    return g;
+  }
+
+  /// Keep a solve's root (a failed solve leaves the record as it was).
+  void record(double load, double slip, const Solution<double>& s) {
+    if (s.status != SolveStatus::ok) {
+      return;
+    }
+    const Root r{slip, load, s.state.theta1, s.dload_dtheta1};
+    if (count > 0 && last[0].slip == slip) {
+      last[0] = r;  // the same slip again: no new spacing, keep the older roots
+      return;
+    }
+    last[2] = last[1];
+    last[1] = last[0];
+    last[0] = r;
+    count = std::min(count + 1, 3);
+  }
+};
+
+/// solve_status from a warm state, which it then updates with the root.
+template <std::size_t N = default_order, int P = default_power>
+auto solve_status(const SlipPoint<double>& p, double load, WarmStart& warm, SolveOptions o = {}) -> Solution<double> {
+  o.theta1_guess = warm.guess(load, p.slip);
+  const Solution<double> s = solve_status<N, P>(p, load, o);
+  warm.record(load, p.slip, s);
+  return s;
+}
+
 /// Turn a failed solve into terra::error (the message names the load and what the soil carries).
 inline void throw_if_failed(const Solution<double>& sol, double load, double slip) {
   if (sol.status == SolveStatus::wheel_buried) {

@@ -104,6 +104,15 @@ void rim_nodes(const SlipPoint<double>& p, double theta1, RimNodes<N>& out) {
 
 }  // namespace detail
 
+/// What the theta1 solve takes from one evaluation: W with dW/dtheta1, and the values of H, R, T
+/// (their derivatives are not needed, so not computed).
+struct LoadDual {
+  Dual load;
+  double thrust = 0.0;
+  double resistance = 0.0;
+  double torque = 0.0;
+};
+
 }  // namespace terra::bekker
 
 #if TERRA_HAVE_SIMD
@@ -120,15 +129,24 @@ inline auto lanes(double v, double d, vs::D4* /*tag*/) -> vs::D4 { return {vs::s
 // A node quantity x (its derivative: x / theta1).
 inline auto node(vs::v4d x, vs::v4d /*inv_t*/, vs::v4d* /*tag*/) -> vs::v4d { return x; }
 inline auto node(vs::v4d x, vs::v4d inv_t, vs::D4* /*tag*/) -> vs::D4 { return {x, x * inv_t}; }
+// A node quantity from its value at theta1 = 1, x = theta1 xu (its derivative: xu).
+inline auto unit_node(vs::v4d xu, vs::v4d t, vs::v4d* /*tag*/) -> vs::v4d { return xu * t; }
+inline auto unit_node(vs::v4d xu, vs::v4d t, vs::D4* /*tag*/) -> vs::D4 { return {xu * t, xu}; }
 
-template <class X>
+// The sums of W (X: its lanes, with or without dW/dtheta1) and of H, R, T (Y: X, or only the values).
+template <class X, class Y = X>
 struct Acc4 {
-  X w, h, r, t;
+  X w;
+  Y h, r, t;
 };
+// The part of a lane quantity that an accumulator of type Y keeps: all of it, or its value.
+inline auto keep(vs::v4d x, vs::v4d* /*tag*/) -> vs::v4d { return x; }
+inline auto keep(vs::D4 x, vs::D4* /*tag*/) -> vs::D4 { return x; }
+inline auto keep(vs::D4 x, vs::v4d* /*tag*/) -> vs::v4d { return x.v; }
 
 // Four rim points: add_point() of wheel.hpp, lane by lane.
-template <bool Front, class X>
-__attribute__((always_inline)) inline void add_points(Acc4<X>& acc, const SlipPoint<double>& p, X sin1, X cos1, X phi, X h, X g, X w) {
+template <bool Front, class X, class Y>
+__attribute__((always_inline)) inline void add_points(Acc4<X, Y>& acc, const SlipPoint<double>& p, X sin1, X cos1, X phi, X h, X g, X w) {
   X sh, ch;
   vs::vsincos(h, sh, ch);
   X s_psi = sh;
@@ -153,29 +171,40 @@ __attribute__((always_inline)) inline void add_points(Acc4<X>& acc, const SlipPo
   const X tau_abs = (p.cohesion + sigma * p.tan_phi) * (1.0 - vs::vexp(-(aj * p.inv_K)));
   const X tau = vs::select(back, -tau_abs, tau_abs);
   acc.w = acc.w + w * (sigma * cos_t + tau * sin_t);
-  acc.h = acc.h + w * (tau * cos_t);
-  acc.r = acc.r + w * (sigma * sin_t);
-  acc.t = acc.t + w * tau;
+  Y* const kept = nullptr;
+  const Y wk = keep(w, kept);
+  const Y tk = keep(tau, kept);
+  acc.h = acc.h + wk * (tk * keep(cos_t, kept));
+  acc.r = acc.r + wk * (keep(sigma, kept) * keep(sin_t, kept));
+  acc.t = acc.t + wk * tk;
 }
 
-template <std::size_t N, class X>
-inline auto sum_nodes(const SlipPoint<double>& p, double theta1, const RimNodes<N>& nd) -> Acc4<X> {
+// Unit: nd holds the nodes at theta1 = 1 (scaled here), else at theta1.
+template <std::size_t N, class X, class Y = X, bool Unit = false>
+inline auto sum_nodes(const SlipPoint<double>& p, double theta1, const RimNodes<N>& nd) -> Acc4<X, Y> {
   X* const tag = nullptr;
+  Y* const ytag = nullptr;
   double s1 = 0.0;
   double c1 = 0.0;
   sin_cos(theta1, s1, c1);
   const X sin1 = lanes(s1, c1, tag);
   const X cos1 = lanes(c1, -s1, tag);
   const vs::v4d inv_t = vs::splat(1.0 / theta1);
-  Acc4<X> acc{lanes(0.0, 0.0, tag), lanes(0.0, 0.0, tag), lanes(0.0, 0.0, tag), lanes(0.0, 0.0, tag)};
+  const vs::v4d t = vs::splat(theta1);
+  auto at = [&](const double* x) -> X {
+    if constexpr (Unit) {
+      return unit_node(vs::load(x), t, tag);
+    } else {
+      return node(vs::load(x), inv_t, tag);
+    }
+  };
+  Acc4<X, Y> acc{lanes(0.0, 0.0, tag), lanes(0.0, 0.0, ytag), lanes(0.0, 0.0, ytag), lanes(0.0, 0.0, ytag)};
   for (std::size_t k = 0; k < nd.front_end; k += 4) {
-    const X h = node(vs::load(&nd.h[k]), inv_t, tag);
-    add_points<true>(acc, p, sin1, cos1, node(vs::load(&nd.phi[k]), inv_t, tag), h, h,
-                     node(vs::load(&nd.w[k]), inv_t, tag));
+    const X h = at(&nd.h[k]);
+    add_points<true>(acc, p, sin1, cos1, at(&nd.phi[k]), h, h, at(&nd.w[k]));
   }
   for (std::size_t k = nd.front_end; k < nd.end; k += 4) {
-    add_points<false>(acc, p, sin1, cos1, node(vs::load(&nd.phi[k]), inv_t, tag), node(vs::load(&nd.h[k]), inv_t, tag),
-                      node(vs::load(&nd.g[k]), inv_t, tag), node(vs::load(&nd.w[k]), inv_t, tag));
+    add_points<false>(acc, p, sin1, cos1, at(&nd.phi[k]), at(&nd.h[k]), at(&nd.g[k]), at(&nd.w[k]));
   }
   return acc;
 }
@@ -197,6 +226,29 @@ auto resultants_avx2_dual(const SlipPoint<double>& p, double theta1) -> Resultan
   const double rb = p.radius * p.width;
   auto sum = [](const vs::D4& x, double s) { return Dual(s * vs::hsum(x.v), s * vs::hsum(x.d)); };
   return {sum(a.w, rb), sum(a.h, rb), sum(a.r, rb), sum(a.t, rb * p.radius)};
+}
+
+// W with dW/dtheta1, H, R, T from the nodes nd (Unit: nd at theta1 = 1, else at theta1).
+template <std::size_t N, bool Unit>
+auto load_dual_from(const SlipPoint<double>& p, double theta1, const RimNodes<N>& nd) -> LoadDual {
+  const Acc4<vs::D4, vs::v4d> a = sum_nodes<N, vs::D4, vs::v4d, Unit>(p, theta1, nd);
+  const double rb = p.radius * p.width;
+  return {Dual(rb * vs::hsum(a.w.v), rb * vs::hsum(a.w.d)), rb * vs::hsum(a.h), rb * vs::hsum(a.r),
+          rb * p.radius * vs::hsum(a.t)};
+}
+
+template <std::size_t N, bool Unit>
+auto values_from(const SlipPoint<double>& p, double theta1, const RimNodes<N>& nd) -> Resultants<double> {
+  const Acc4<vs::v4d> a = sum_nodes<N, vs::v4d, vs::v4d, Unit>(p, theta1, nd);
+  const double rb = p.radius * p.width;
+  return {rb * vs::hsum(a.w), rb * vs::hsum(a.h), rb * vs::hsum(a.r), rb * p.radius * vs::hsum(a.t)};
+}
+
+template <std::size_t N, int P>
+auto resultants_avx2_load_dual(const SlipPoint<double>& p, double theta1) -> LoadDual {
+  RimNodes<N> nd;
+  rim_nodes<N, P>(p, theta1, nd);
+  return load_dual_from<N, false>(p, theta1, nd);
 }
 
 }  // namespace terra::bekker::detail
@@ -227,5 +279,59 @@ auto fast_resultants_dual(const SlipPoint<double>& p, double theta1) -> Resultan
 #endif
   return resultants<N, P>(p, Dual(theta1, 1.0));
 }
+
+/// W with dW/dtheta1 and the values of H, R, T: fast_resultants_dual without the derivatives of
+/// H, R and T (the same values).
+template <std::size_t N = default_order, int P = default_power>
+auto fast_load_dual(const SlipPoint<double>& p, double theta1) -> LoadDual {
+#if TERRA_HAVE_SIMD
+  if (numerics::simd::available()) {
+    return detail::resultants_avx2_load_dual<N, P>(p, theta1);
+  }
+#endif
+  const Resultants<Dual> r = resultants<N, P>(p, Dual(theta1, 1.0));
+  return {r.load, r.thrust.v, r.resistance.v, r.torque.v};
+}
+
+/// The evaluations of the theta1 solve at one slip point. Where j keeps its sign on the rim (slip
+/// >= 0: no split of the pieces), every rim angle and weight is theta1 times its value at theta1 = 1,
+/// so the nodes are made once here and scaled in each evaluation (the same rule: the sums agree with
+/// resultants<N, P>() to round-off); in skid, where the split points move with theta1, each
+/// evaluation makes its own.
+template <std::size_t N = default_order, int P = default_power>
+class FastRim {
+ public:
+  explicit FastRim(const SlipPoint<double>& p) : p_(p) {
+#if TERRA_HAVE_SIMD
+    unit_ = numerics::simd::available() && !(1.0 - p.slip > 1.0);  // shear_roots finds none
+    if (unit_) {
+      detail::rim_nodes<N, P>(p_, 1.0, nodes_);
+    }
+#endif
+  }
+  /// fast_load_dual(p, theta1)
+  [[nodiscard]] auto load_dual(double theta1) const -> LoadDual {
+#if TERRA_HAVE_SIMD
+    if (unit_) {
+      return detail::load_dual_from<N, true>(p_, theta1, nodes_);
+    }
+#endif
+    return fast_load_dual<N, P>(p_, theta1);
+  }
+  /// fast_resultants(p, theta1)
+  [[nodiscard]] auto values(double theta1) const -> Resultants<double> {
+#if TERRA_HAVE_SIMD
+    if (unit_) {
+      return detail::values_from<N, true>(p_, theta1, nodes_);
+    }
+#endif
+    return fast_resultants<N, P>(p_, theta1);
+  }
+
+ private:
+  const SlipPoint<double>& p_;
+  bool unit_ = false;
+  detail::RimNodes<N> nodes_{};
+};
 
 }  // namespace terra::bekker

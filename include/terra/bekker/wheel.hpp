@@ -10,6 +10,7 @@
 // P (defaults below); the README states the resulting accuracy.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -228,31 +229,66 @@ inline auto shear_roots(double theta1, double theta2, double slip) -> ShearRoots
   if (!(q > 1.0)) {
     return out;  // driving: j >= 0 on the whole rim
   }
-  const double theta_c = std::acos(1.0 / q);
+  const double cos_c = 1.0 / q;
+  const double theta_c = std::acos(cos_c);
+  const double sin_c = std::sqrt((1.0 - cos_c) * (1.0 + cos_c));  // sin theta_c, no trigonometry
   const double s1 = std::sin(theta1);
-  auto J = [&](double t) { return (theta1 - t) - q * (s1 - std::sin(t)); };
-  auto solve_in = [&](double lo, double hi, double sign) {
-    // sign * J is increasing on [lo, hi]
-    auto fdf = [&](double t, double& f, double& df) {
-      f = sign * J(t);
-      df = sign * (q * std::cos(t) - 1.0);
-    };
-    const numerics::Root r = numerics::safeguarded_newton(fdf, lo, hi, 0.5 * (lo + hi), 0.0, 1e-15, 200, true);
-    out.theta[static_cast<std::size_t>(out.count++)] = r.x;
+  const double c1 = std::cos(theta1);
+  // J at t, given sin t
+  auto J = [&](double t, double sin_t) { return (theta1 - t) - q * (s1 - sin_t); };
+  auto solve_in = [&](double lo, double hi, double sign, double guess) {
+    // sign * J is increasing on [lo, hi], negative at lo, positive at hi: Newton from the guess
+    // (the midpoint if outside), bisection where a step would leave the bracket. It stops when
+    // Newton's next error, |J''| / (2 |J'|) step² (J'' = −q sin t), or the step or the bracket is
+    // within a few ulps of t (not the bisection to a 1e-15 bracket that a zero function tolerance
+    // would force).
+    double t = (guess > lo && guess < hi) ? guess : 0.5 * (lo + hi);
+    for (int it = 0; it < 200; ++it) {
+      const double sin_t = std::sin(t);
+      const double f = sign * J(t, sin_t);
+      if (f == 0.0) {
+        break;
+      }
+      (f < 0.0 ? lo : hi) = t;
+      const double df = sign * (q * std::cos(t) - 1.0);
+      const double newton = t - f / df;
+      const bool is_newton = df > 0.0 && newton > lo && newton < hi;
+      const double next = is_newton ? newton : 0.5 * (lo + hi);
+      const double step = next - t;
+      const double ulps = 2e-16 * std::max(std::abs(t), 1e-3);
+      const bool done = (is_newton && q * std::abs(sin_t) * step * step <= 2.0 * df * ulps) ||
+                        std::abs(step) <= ulps || hi - lo <= ulps;
+      t = next;
+      if (done) {
+        break;
+      }
+    }
+    out.theta[static_cast<std::size_t>(out.count++)] = t;
   };
   // [max(theta2, −theta_c), min(theta_c, theta1)]: J increasing.
   if (theta1 > theta_c) {
     const double lo = std::max(theta2, -theta_c);
-    if (J(lo) < 0.0 && J(theta_c) > 0.0) {
-      solve_in(lo, theta_c, 1.0);
+    const double sin_lo = lo == -theta_c ? -sin_c : (lo == 0.0 ? 0.0 : std::sin(lo));
+    if (J(lo, sin_lo) < 0.0 && J(theta_c, sin_c) > 0.0) {
+      // J(theta1 − x) = x (α − β x/2 + γ x²/6 + O(x³)), α = 1 − q cos theta1, β = q sin theta1,
+      // γ = q cos theta1: the front root near theta1 from the quadratic's root, one Newton step on the cubic
+      const double alpha = 1.0 - q * c1;
+      const double beta = q * s1;
+      const double gamma = q * c1;
+      double x = 2.0 * alpha / beta;
+      const double dg = gamma * x / 3.0 - 0.5 * beta;
+      if (dg < 0.0) {
+        x -= gamma * x * x / (6.0 * dg);
+      }
+      solve_in(lo, theta_c, 1.0, theta1 - x);
     }
   }
   // [theta2, −theta_c]: J decreasing.
   if (theta2 < -theta_c) {
-    const double a = J(theta2);
-    const double b = J(-theta_c);
+    const double a = J(theta2, std::sin(theta2));
+    const double b = J(-theta_c, -sin_c);
     if ((a > 0.0) != (b > 0.0) && a != 0.0 && b != 0.0) {
-      solve_in(theta2, -theta_c, a < 0.0 ? 1.0 : -1.0);
+      solve_in(theta2, -theta_c, a < 0.0 ? 1.0 : -1.0, 0.5 * (theta2 - theta_c));
     }
   }
   if (out.count == 2 && out.theta[0] < out.theta[1]) {

@@ -285,9 +285,7 @@ class Launch {
       throw detail::domain_exit{errc::bad_input, "at t = " + detail::fmt_g(t) + " s (slip " + detail::fmt_g(q.slip) +
                                        ", load_N = " + detail::fmt_g(load_) + "): " + describe(*v)};
     }
-    bekker::SolveOptions so;
-    so.theta1_guess = theta1_;
-    const bekker::Solution<double> sol = bekker::solve_status(bekker::at_slip(model_, q.slip), load_, so);
+    const bekker::Solution<double> sol = bekker::solve_status(bekker::at_slip(model_, q.slip), load_, warm_);
     if (sol.status != bekker::SolveStatus::ok) {
       const bool buried = sol.status == bekker::SolveStatus::wheel_buried;
       throw detail::domain_exit{
@@ -296,7 +294,6 @@ class Launch {
                  (buried ? "wheel buried (the soil carries at most " + detail::fmt_g(sol.max_load) + " N)"
                          : std::string("theta1 solve did not converge"))};
     }
-    theta1_ = sol.state.theta1;
     q.drawbar_pull = sol.state.drawbar_pull;
     q.soil_torque = sol.state.torque;
     q.sinkage = sol.state.sinkage;
@@ -310,7 +307,7 @@ class Launch {
   Command command_;
   double radius_ = 0.0;
   double load_ = 0.0;
-  mutable double theta1_ = 0.0;  ///< warm start of the next solve
+  mutable bekker::WarmStart warm_{};  ///< the last roots: the next solve's guess
   mutable boost::numeric::odeint::runge_kutta4<State> rk4_{};
 };
 

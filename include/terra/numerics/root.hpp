@@ -26,9 +26,13 @@ struct Root {
 /// `fdf(x, f, df)` evaluates f and f'. `f_hi_known` says whether f(hi) >= 0 is already known;
 /// if not, f(hi) is evaluated only when the iteration needs it (a warm start usually does not).
 /// Stops when |f| <= ftol, or the bracket is narrower than xtol.
+/// `power_steps` > 0: the first power_steps steps, where F = f + power_target > 0 and x > 0, are
+/// Newton's on log F against log x, x · (power_target / F)^(F / (x F')) (exact where F is a power of
+/// x, as W(theta1) nearly is), under the same safeguards; 0: plain Newton throughout.
 template <class FdF>
 auto safeguarded_newton(FdF&& fdf, double lo, double hi, double x0, double ftol, double xtol,
-                        int max_iter = 100, bool f_hi_known = false) -> Root {
+                        int max_iter = 100, bool f_hi_known = false, int power_steps = 0,
+                        double power_target = 0.0) -> Root {
   Root r;
   r.lo = lo;
   r.hi = hi;
@@ -56,7 +60,11 @@ auto safeguarded_newton(FdF&& fdf, double lo, double hi, double x0, double ftol,
       r.status = RootStatus::converged;
       return r;
     }
-    const double step = (df > 0.0) ? f / df : 0.0;
+    double step = (df > 0.0) ? f / df : 0.0;
+    if (it <= power_steps && df > 0.0 && x > 0.0 && f + power_target > 0.0 && power_target > 0.0) {
+      const double F = f + power_target;
+      step = x - x * std::exp(std::log(power_target / F) * (F / (x * df)));
+    }
     const double xn = x - step;
     const bool newton_ok = df > 0.0 && xn > r.lo && xn < r.hi && std::abs(step) <= 0.5 * dx_old;
     if (newton_ok) {
