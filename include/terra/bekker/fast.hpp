@@ -166,10 +166,10 @@ __attribute__((always_inline)) inline void add_points(Acc4<X, Y>& acc, const Sli
   const X none = lanes(0.0, 0.0, static_cast<X*>(nullptr));
   const X sigma = vs::select(carries, p.k_r * vs::vexp(p.n * vs::vlog(vs::select(carries, dcos, one))), none);
   const X j = p.radius * (phi - p.q * dsin);
-  const auto back = vs::value(j) < zero;
-  const X aj = vs::select(back, -j, j);
-  const X tau_abs = (p.cohesion + sigma * p.tan_phi) * (1.0 - vs::vexp(-(aj * p.inv_K)));
-  const X tau = vs::select(back, -tau_abs, tau_abs);
+  const vs::v4i back = vs::sign_of(vs::value(j));  // the shear acts backwards where j < 0
+  const X aj = vs::flip(j, back);                    // |j|
+  const X tau_abs = (p.cohesion + sigma * p.tan_phi) * (1.0 - vs::vexp(aj * (-p.inv_K)));
+  const X tau = vs::flip(tau_abs, back);
   acc.w = acc.w + w * (sigma * cos_t + tau * sin_t);
   Y* const kept = nullptr;
   const Y wk = keep(w, kept);

@@ -53,6 +53,16 @@ inline auto vlog(v4d x) -> v4d { return _ZGVdN4v_log(x); }
 inline auto vsin(v4d x) -> v4d { return _ZGVdN4v_sin(x); }
 inline auto vcos(v4d x) -> v4d { return _ZGVdN4v_cos(x); }
 
+/// Four 64-bit integers: the bits of a v4d.
+using v4i = long long __attribute__((vector_size(32)));
+/// The sign bits of x's lanes (for flip).
+inline auto sign_of(v4d x) -> v4i {
+  constexpr long long sign = static_cast<long long>(0x8000000000000000ULL);
+  return reinterpret_cast<v4i>(x) & v4i{sign, sign, sign, sign};
+}
+/// x with its sign flipped in the lanes where `sign` (from sign_of) is set: |s| for x = s.
+inline auto flip(v4d x, v4i sign) -> v4d { return reinterpret_cast<v4d>(reinterpret_cast<v4i>(x) ^ sign); }
+
 /// Four values and their derivatives with respect to one variable (four terra::Dual side by side).
 struct D4 {
   v4d v;
@@ -77,14 +87,14 @@ inline auto vlog(D4 x) -> D4 { return {vlog(x.v), x.d / x.v}; }
 /// their Taylor polynomials to x^15 and x^16 (remainder below (pi/4)^17/17! = 5e-17, so within
 /// an ulp or two of libm), else libmvec's.
 inline void vsincos(v4d x, v4d& s, v4d& c) {
-  const v4d ax = x < splat(0.0) ? -x : x;
-  const v4d big = ax > splat(0.7853981633974483);
-  if (__builtin_expect((big[0] != 0) | (big[1] != 0) | (big[2] != 0) | (big[3] != 0), 0)) {
+  const v4d z = x * x;
+  // any lane with x² > (pi/4)²: one compare and the sign bits in one mask (vmovmskpd)
+  const v4d big = reinterpret_cast<v4d>(z > splat(0.6168502750680849));
+  if (__builtin_expect(__builtin_ia32_movmskpd256(big) != 0, 0)) {
     s = vsin(x);
     c = vcos(x);
     return;
   }
-  const v4d z = x * x;
   // sin x = x (1 − z/3! + z²/5! − ...), cos x = 1 − z/2! + z²/4! − ..., Horner in z
   v4d ps = splat(-1.0 / 1307674368000.0);     // −1/15!
   ps = ps * z + 1.0 / 6227020800.0;           // 1/13!
@@ -111,6 +121,7 @@ inline void vsincos(D4 x, D4& s, D4& c) {
   s = {sv, cv * x.d};
   c = {cv, -sv * x.d};
 }
+inline auto flip(D4 x, v4i sign) -> D4 { return {flip(x.v, sign), flip(x.d, sign)}; }
 inline auto value(v4d x) -> v4d { return x; }
 inline auto value(D4 x) -> v4d { return x.v; }
 
