@@ -43,7 +43,7 @@ template <class T>
 struct Solution {
   SolveStatus status = SolveStatus::ok;
   WheelState<T> state{};
-  double dload_dtheta1 = 0.0;  ///< dW/dtheta1 at the root, N/rad
+  double dload_dtheta1 = 0.0;  ///< dW/dtheta1 at the root or within 1e-4 theta1 of it (where last evaluated), N/rad
   double max_load = 0.0;       ///< W(pi/2) when buried, N
 };
 
@@ -240,9 +240,19 @@ auto solve_status(const SlipPoint<double>& p, double load, const SolveOptions& o
   }
   const FastRim<N, P> rim(p);
   LoadDual last{};
-  // The iteration's last evaluation is at the root it returns: its H, R, T are the outputs.
+  double x_d = 0.0;  // where dW/dtheta1 was last evaluated (0: not yet)
+  // The iteration's last evaluation is at the root it returns: its H, R, T are the outputs. Within
+  // 1e-4 theta1 of the last derivative evaluation (the step after a good guess), a value pass with
+  // that derivative: a chord step, whose error ratio |W''/W'| |x − x_d| (about 4e-4 at most) keeps
+  // the iteration converging in as many steps, for one pass without derivatives.
   auto fdf = [&](double x, double& f, double& df) {
-    last = rim.load_dual(x);
+    if (x_d > 0.0 && std::abs(x - x_d) <= 1e-4 * x) {
+      const Resultants<double> v = rim.values(x);
+      last = {Dual(v.load, last.load.d), v.thrust, v.resistance, v.torque};
+    } else {
+      last = rim.load_dual(x);
+      x_d = x;
+    }
     f = last.load.v - load;
     df = last.load.d;
   };
@@ -391,7 +401,8 @@ auto solve(const Model<T>& m, const T& load, const T& slip, const SolveOptions& 
     const SlipPoint<T> p = at_slip(m, slip);
     const T theta1_0(sol.state.theta1);
     const Resultants<T> r0 = resultants<N, P>(p, theta1_0);
-    const T theta1 = theta1_0 - (r0.load - load) / sol.dload_dtheta1;  // one Newton step in T: the IFT
+    const double dW = fast_load_dual<N, P>(at_slip(md, id), sol.state.theta1).load.d;  // at the root itself
+    const T theta1 = theta1_0 - (r0.load - load) / dW;  // one Newton step in T: the IFT
     WheelState<T> s = state_at<N, P>(p, theta1, load);
     s.iterations = sol.state.iterations;
     return s;
