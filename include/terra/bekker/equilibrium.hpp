@@ -99,6 +99,7 @@ inline constexpr int skid_scan_points = 20;
 /// then evaluates W. The computed W is a positive-weight sum of the same integrand, within 1e-6 of
 /// the integral; the factor 1 + 1e-5 covers that.
 struct LoadBound {
+  static constexpr double ln2 = 0.6931471805599453;
   double front_coefficient = 0.0;  ///< front: times theta1^(2n+1) C(a theta1)
   double sine_coefficient = 0.0;   ///< front: times theta1^(2n+2) mu_front (the tan phi |sin theta| part)
   double rear_coefficient = 0.0;   ///< rear: times theta1^(2n+1) (1 + mu_rim tan phi A theta1)
@@ -122,22 +123,24 @@ struct LoadBound {
     const double n1 = p.n + 1.0;
     double J = 0.0;
     double K = 0.0;
+    const double pn = std::exp(p.n * ln2);  // 2^n
     if (p.peak >= 0.0) {
-      const double f1 = std::pow(front, n1) / n1;  // ∫_a^1 (1 − s)^n ds
-      const double pn = std::exp2(p.n);
+      // powers by exp and log (cheaper than pow; the factor 1 + 1e-5 below covers their last bits)
+      const double front_n1 = std::exp(n1 * std::log(front));  // (1 − a)^(n+1)
+      const double pa = std::exp(p.n * std::log1p(p.peak));    // (1 + a)^n
+      const double f1 = front_n1 / n1;                         // ∫_a^1 (1 − s)^n ds
       if (p.n >= 1.0) {
-        const double pa = std::pow(1.0 + p.peak, p.n);
         J = f1 * (pa + (pn - pa) / (p.n + 2.0));
       } else {
         J = f1 * pn - p.n * 0.5 * pn * f1 * front * n1 / (p.n + 2.0);
       }
-      K = std::pow((1.0 - p.peak) * (1.0 + p.peak), n1) / (2.0 * n1);
+      K = front_n1 * pa * (1.0 + p.peak) / (2.0 * n1);  // ((1 − a)(1 + a))^(n+1) / (2(n+1))
     } else {
       J = std::sqrt(pi) * std::tgamma(n1) / (2.0 * std::tgamma(p.n + 1.5)) - p.peak;
       K = 1.0 / n1;
     }
     const double rb = p.radius * p.width * (1.0 + 1e-5);
-    const double base = rb * p.k_r * std::exp2(-p.n);
+    const double base = rb * p.k_r / pn;
     front_coefficient = base * J;
     sine_coefficient = base * K * p.tan_phi;
     rear_coefficient = front_coefficient * rear / front;
