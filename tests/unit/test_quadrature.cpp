@@ -134,7 +134,7 @@ TEST_CASE("convergence of the rim quadrature picks the default order", "[quadrat
 }
 
 TEST_CASE("the fast path of the resultants agrees with the generic one", "[quadrature][fast]") {
-  // bekker::fast_resultants(_dual), fast_load_dual (four rim points at a time, libmvec) against resultants<N, P>()
+  // bekker::fast_resultants(_dual), fast_load_dual, FastRim (four rim points at a time, libmvec) against resultants<N, P>()
   // with double and Dual: the same sums in another order and libmvec's last bits, so to round-off
   // (1e-12 of |W| + |H|, the derivatives of |dW| + |dH|: cancellation in the sums costs up to a few
   // hundred ulp), on the panel and at 24 entry angles over (0, pi/2] each.
@@ -144,6 +144,7 @@ TEST_CASE("the fast path of the resultants agrees with the generic one", "[quadr
   double worst_d = 0.0;
   for (std::size_t k = 0; k < q.points.size(); ++k) {
     const bekker::SlipPoint<double>& p = q.points[k];
+    const bekker::FastRim<> rim(p);  // the solver's evaluations (driving: nodes made once, scaled)
     for (int a = 0; a <= 24; ++a) {
       const double t = a == 24 ? q.theta1[k] : 1.5707963267948966 * (a + 0.5) / 24.0;
       const auto g = bekker::resultants(p, Dual(t, 1.0));
@@ -163,6 +164,14 @@ TEST_CASE("the fast path of the resultants agrees with the generic one", "[quadr
                         std::abs(l.thrust - g.thrust.v) / scale, std::abs(l.resistance - g.resistance.v) / scale,
                         std::abs(l.torque - g.torque.v) / (scale * p.radius)});
       worst_d = std::max(worst_d, std::abs(l.load.d - g.load.d) / scale_d);
+      const auto ru = rim.load_dual(t);
+      const auto rv = rim.values(t);
+      worst = std::max({worst, std::abs(ru.load.v - g.load.v) / scale, std::abs(ru.thrust - g.thrust.v) / scale,
+                        std::abs(ru.resistance - g.resistance.v) / scale,
+                        std::abs(ru.torque - g.torque.v) / (scale * p.radius), std::abs(rv.load - g.load.v) / scale,
+                        std::abs(rv.thrust - g.thrust.v) / scale, std::abs(rv.resistance - g.resistance.v) / scale,
+                        std::abs(rv.torque - g.torque.v) / (scale * p.radius)});
+      worst_d = std::max(worst_d, std::abs(ru.load.d - g.load.d) / scale_d);
     }
   }
   std::printf("fast vs generic resultants: max difference %.2e (values), %.2e (dtheta1)\n", worst, worst_d);
