@@ -83,6 +83,50 @@ TEST_CASE("a WarmStart cuts a sweep to about 2 evaluations a solve and changes n
   }
 }
 
+TEST_CASE("cold solves take 4 evaluations or fewer on the benchmark's sweeps", "[solve][cold]") {
+  // Bekker's closed form, then two Newton steps on log W against log theta1 (README, θ1 solve:
+  // measured 3.82 driving, 3.98 skid; 5 with plain Newton steps)
+  const Model<double> m = test::default_model();
+  for (const double sign : {1.0, -1.0}) {
+    int total = 0;
+    int n = 0;
+    for (int k = sign > 0.0 ? 0 : 1; k <= 60; ++k) {
+      const bekker::Solution<double> s = bekker::solve_status(bekker::at_slip(m, sign * 0.01 * k), 1000.0);
+      REQUIRE(s.status == bekker::SolveStatus::ok);
+      CHECK(std::abs(s.state.load_check - 1000.0) <= 5e-10 * 1000.0);
+      total += s.state.iterations;
+      ++n;
+    }
+    INFO("slip sign " << sign);
+    CHECK(static_cast<double>(total) / n <= 4.0);
+  }
+}
+
+TEST_CASE("the first-crossing bound certifies the benchmark's skid scan at most slips", "[solve][certificate]") {
+  // README, θ1 solve: with the shear's mobilisation mu the bound certifies all 19 scan points at
+  // 53 of the 60 slips -0.6..-0.01 (7 grid points left to evaluate over the sweep; 88 without mu).
+  const Model<double> m = test::default_model();
+  int left = 0;
+  for (int k = 1; k <= 60; ++k) {
+    const bekker::SlipPoint<double> sp = bekker::at_slip(m, -0.01 * k);
+    const bekker::Solution<double> s = bekker::solve_status(sp, 1000.0);
+    REQUIRE(s.status == bekker::SolveStatus::ok);
+    const double root = s.state.theta1;
+    const bekker::LoadBound bound(sp, root);
+    int first = 1;  // the first grid point the bound does not certify, as in the solver's scan
+    for (int q = 1; q < bekker::skid_scan_points; ++q) {
+      const double u = static_cast<double>(q) / bekker::skid_scan_points;
+      const double t = root * 0.5 * u * (1.0 + u);
+      if (bound.at(t) < 1000.0) {
+        first = q + 1;
+        CHECK(bekker::resultants(sp, t).load < 1000.0);  // what it certifies holds
+      }
+    }
+    left += bekker::skid_scan_points - first;
+  }
+  CHECK(left <= 7);
+}
+
 TEST_CASE("a WarmStart on a random path of slips and loads gives the cold answers", "[solve][warm]") {
   // Random walks (small and large steps, repeated and reversed slips, loads changing) on random
   // models: the guess is only a guess, every answer is the cold solve's (the same crossing).
