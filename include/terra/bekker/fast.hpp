@@ -329,7 +329,7 @@ class FastRim {
   }
 
  private:
-  const SlipPoint<double>& p_;
+  SlipPoint<double> p_;  // a copy: a FastRim may outlive the argument
   bool unit_ = false;
   detail::RimNodes<N> nodes_{};
 };
