@@ -80,6 +80,7 @@ find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
 target_include_directories(terra_io PRIVATE ${TOMLPP_INCLUDE_DIR})
 
 add_subdirectory(src/runtime)
+add_subdirectory(src/bevameter)
 
 set(TERRA_INSTALL_TARGETS terra_model terra_autodiff terra_reference terra_io terra_runtime)
 

@@ -16,8 +16,9 @@ add_executable(terra_tests
   unit/test_dynamics.cpp
   unit/test_domain.cpp
   unit/test_runtime.cpp
+  unit/test_bevameter_fit.cpp
   $<TARGET_OBJECTS:terra_catch_main>)
-target_link_libraries(terra_tests PRIVATE terra_model terra_autodiff terra_reference terra_io terra_diagnose terra_runtime
+target_link_libraries(terra_tests PRIVATE terra_model terra_autodiff terra_reference terra_io terra_diagnose terra_runtime terra_bevameter
                                           Catch2::Catch2 fmt::fmt Boost::boost)
 target_compile_definitions(terra_tests PRIVATE TERRA_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 # --warn NoTests: a ctest entry whose name matches no test case fails instead of passing empty
@@ -51,6 +52,9 @@ if(TARGET terra_cli)
                                $<TARGET_FILE:terra_cli>)
   add_test(NAME "cli: compare" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_compare.py
                                 $<TARGET_FILE:terra_cli> ${PROJECT_SOURCE_DIR}/models)
+  # terra bevameter fit: synthetic bevameter CSVs fitted back, the soil file read by terra solve, bad input.
+  add_test(NAME "cli: bevameter fit" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bevameter_fit.py
+                                      $<TARGET_FILE:terra_cli> ${PROJECT_SOURCE_DIR}/models)
   # The README's error catalogue: each row's reproducer gives its exit status and message.
   add_test(NAME "cli: error catalogue" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_errors.py
                                         $<TARGET_FILE:terra_cli> ${PROJECT_SOURCE_DIR}/README.md

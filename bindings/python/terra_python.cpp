@@ -10,6 +10,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -22,6 +23,7 @@
 #include "report.hpp"
 #include "synth.hpp"
 #include "terra/autodiff.hpp"
+#include "terra/bevameter/data.hpp"
 #include "terra/bekker/equilibrium.hpp"
 #include "terra/bekker/sweep.hpp"
 #include "terra/core/error.hpp"
@@ -282,6 +284,38 @@ auto run_diagnose(const PyModel& m, const std::optional<std::string>& data, cons
   return py::module_::import("json").attr("loads")(json);
 }
 
+// terra bevameter fit: the soil of a bevameter's plate sinkage and shear-box CSVs (paths or text);
+// the soil file written to `out` when given. The dict of `terra bevameter fit --json`.
+auto run_bevameter_fit(const std::optional<std::string>& plates, const std::optional<std::string>& shear,
+                       const std::optional<std::string>& plates_text, const std::optional<std::string>& shear_text,
+                       const std::optional<std::string>& out, double min_sinkage, double max_sinkage, double density,
+                       const std::optional<std::string>& name) -> py::object {
+  if (plates.has_value() == plates_text.has_value())
+    raise(errc::bad_input, "bevameter_fit: give exactly one of plates (a CSV path) and plates_text (CSV text)");
+  if (shear.has_value() == shear_text.has_value())
+    raise(errc::bad_input, "bevameter_fit: give exactly one of shear (a CSV path) and shear_text (CSV text)");
+  if (!(density >= 0.0 && std::isfinite(density)))
+    raise_field("density", fmt::format("{}", density), "must be a finite number >= 0 (kg/m^3; 0: not measured)");
+  std::string json;
+  {
+    py::gil_scoped_release release;
+    bevameter::FitOptions o;
+    o.min_sinkage_m = min_sinkage;
+    o.max_sinkage_m = max_sinkage;
+    bevameter::validate(o);
+    const bevameter::SoilFit f =
+        bevameter::fit_soil(plates ? bevameter::read_plate_csv(*plates) : bevameter::parse_plate_csv(*plates_text, "<plates_text>"),
+                            shear ? bevameter::read_shear_csv(*shear) : bevameter::parse_shear_csv(*shear_text, "<shear_text>"), o);
+    if (out) {
+      const std::string source = fmt::format("terra.bevameter_fit(plates={}, shear={})", plates.value_or("<text>"),
+                                             shear.value_or("<text>"));
+      runtime::write_durably(*out, bevameter::soil_toml(f, name.value_or("bevameter soil"), source, density));
+    }
+    json = bevameter::to_json(f, {plates.value_or(""), shear.value_or(""), out.value_or(""), ""});
+  }
+  return py::module_::import("json").attr("loads")(json);
+}
+
 // terra diagnose --batch: every file diagnosed into `batch` (resumed when rerun); the summary.
 auto run_diagnose_batch(const PyModel& m, const std::vector<std::string>& data, const std::string& batch,
                         const std::vector<std::string>& fit, double alpha, double min_gain, int max_steps, int folds,
@@ -386,6 +420,12 @@ PYBIND11_MODULE(terra, mod) {
           py::arg("speed") = py::none(),
           "`terra diagnose --batch`: each data file diagnosed into the directory `batch` (a rerun resumes); "
           "dict of rows (summary CSV rows), results (each file's JSON path), resumed, summary (its path), columns");
+  mod.def("bevameter_fit", &run_bevameter_fit, py::arg("plates") = py::none(), py::arg("shear") = py::none(),
+          py::arg("plates_text") = py::none(), py::arg("shear_text") = py::none(), py::arg("out") = py::none(),
+          py::arg("min_sinkage") = 0.0, py::arg("max_sinkage") = std::numeric_limits<double>::infinity(),
+          py::arg("density") = 0.0, py::arg("name") = py::none(),
+          "Bekker n, k_c, k_phi, Janosi K and Mohr-Coulomb c, phi from a bevameter's CSVs (paths or text); "
+          "the soil file written to out: the dict of `terra bevameter fit --json`");
   mod.def("synth", &run_synth, py::arg("model"), py::arg("loads"), py::arg("slips"),
           py::arg("channels") = std::vector<std::string>{"drawbar_pull", "torque", "sinkage"}, py::arg("noise") = 0.02,
           py::arg("seed") = 1, py::arg("missing") = 0.0, py::arg("write_sigma") = true,

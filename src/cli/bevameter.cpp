@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <memory>
 #include <mutex>
-#include <numbers>
 #include <string>
 #include <vector>
 
@@ -18,6 +17,7 @@
 #include "common.hpp"
 #include "common/json.hpp"
 #include "dem/bevameter.hpp"
+#include "terra/bevameter/fit.hpp"
 #include "plot.hpp"
 #include "terra/core/error.hpp"
 #include "terra/io/model_file.hpp"
@@ -43,12 +43,6 @@ struct BevameterOptions {
 
 auto num(double v) -> std::string { return fmt::format("{}", v); }
 auto jnum(double v) -> std::string { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null"; }
-/// A TOML float (always with a '.' or an exponent, so that it never reads as an integer).
-auto tnum(double v) -> std::string {
-  std::string s = fmt::format("{:.6g}", v);
-  if (s.find_first_of(".en") == std::string::npos) s += ".0";
-  return s;
-}
 auto jlist(const std::vector<double>& v, double scale = 1.0) -> std::string {
   std::string s = "[";
   for (std::size_t i = 0; i < v.size(); ++i) s += fmt::format("{}{}", i ? ", " : "", jnum(scale * v[i]));
@@ -84,7 +78,8 @@ auto settings_of(const BevameterOptions& o) -> dem::BevameterSettings {
   return s;
 }
 
-/// The soil file (MODEL.md §9, the layout of models/soils/*.toml) with its provenance.
+/// The soil file (MODEL.md §9, the layout of models/soils/*.toml) with its provenance
+/// (terra::bevameter's writer).
 auto soil_toml(const dem::BevameterResult& r, const BevameterOptions& o) -> std::string {
   const dem::BevameterSettings& s = r.settings;
   const dem::BekkerFit& b = r.bekker;
@@ -101,43 +96,34 @@ auto soil_toml(const dem::BevameterResult& r, const BevameterOptions& o) -> std:
     stresses += fmt::format("{}sigma = {:.4g} Pa: peak tau = {:.4g} +- {:.2g} Pa at j = {:.3g} m", i ? "; " : "",
                             h.normal_stress_Pa, h.peak_shear_stress_Pa, h.peak_se_Pa, h.peak_displacement_m);
   }
-  std::string t;
-  t += fmt::format("# DEM virtual bevameter on the soil bin's sand, Bekker form. SI units.\n");
-  t += fmt::format("# terra dem bevameter --scale {} --seed {} (src/dem/bevameter.hpp); {:.0f} s on {} thread{}.\n", o.scale,
-                   o.seed, r.wall_seconds, o.threads, o.threads == 1 ? "" : "s");
-  t += fmt::format("# Bed: {} spheres of R {} mm (+-{:.0f} %), E {:.3g} Pa, mu_s {}, mu_r {}, e {}; bin {} x {} m, surface {:.4f} m.\n",
-                   r.bed.particles, 1e3 * s.bed.radius, 100.0 * s.bed.radius_spread, s.bed.youngs_modulus,
-                   s.bed.static_friction, s.bed.rolling_friction, s.bed.restitution, s.bed.length, s.bed.width,
-                   r.bed.surface_z_m);
-  t += fmt::format("# Plate sinkage at {} m/s, l = {} b, fitted over {} <= z <= {} m: {}.\n", s.sinkage_speed,
-                   s.plate_aspect, s.fit_min_sinkage, s.max_sinkage, widths);
-  t += fmt::format("# Joint fit p = (k_c/b + k_phi) z^n: {} bins, RMS of ln residuals {:.3f}, R^2(log) {:.4f}.\n", b.points,
-                   b.rms_log_residual, b.r2_log);
-  t += fmt::format("# Direct shear (grouser tray {} x {} m, grousers {} m, at {} m/s over {} m): {}.\n", s.shear_length,
-                   s.shear_width, s.grouser_height, s.shear_speed, s.shear_travel, stresses);
-  t += fmt::format("# Mohr-Coulomb through the peaks: RMS {:.3g} Pa{}; through the Janosi asymptotes: c {:.4g} Pa, phi {:.2f} deg.\n",
-                   c.rms_residual_Pa,
-                   c.c_on_bound ? fmt::format(" (free intercept {:.4g} Pa < 0: held at 0)", c.c_free) : std::string{},
-                   r.coulomb_asymptote.c, r.coulomb_asymptote.phi_deg);
-  t += fmt::format("# Janosi K with tau_max at the peaks: {} bins, RMS residual {:.3g} Pa{}; with free tau_max: K {:.4g} m.\n",
-                   r.janosi.points, r.janosi.rms_residual_Pa, r.janosi.on_bound ? " (K ON ITS SEARCH BOUND)" : "",
-                   r.janosi_free.K);
-  t += "# Coarse-scale bias (src/dem/bevameter.hpp, validation/dem/compare_smoke): few grains across the plates and the tray,\n";
-  t += "# the floor under the wide plate, a shear band ~10 grain diameters thick (K scales with the grain size).\n";
-  t += "[soil]\n";
-  t += fmt::format("name = \"DEM bin sand (virtual bevameter, {} scale, seed {})\"\n", o.scale, o.seed);
-  t += fmt::format("source = \"terra dem bevameter --scale {} --seed {}\"\n", o.scale, o.seed);
-  t += "pressure_law = \"bekker\"\n";
-  auto line = [](const std::string& kv, const std::string& comment) { return fmt::format("{:<31}# {}\n", kv, comment); };
-  t += line(fmt::format("n = {}", tnum(b.n)), fmt::format("+- {:.3g}", b.n_se));
-  t += line(fmt::format("k_c = {}", tnum(b.k_c)), fmt::format("N/m^(n+1)   +- {:.3g}", b.k_c_se));
-  t += line(fmt::format("k_phi = {}", tnum(b.k_phi)), fmt::format("N/m^(n+2)   +- {:.3g}", b.k_phi_se));
-  t += line(fmt::format("cohesion = {}", tnum(c.c)),
-            c.c_on_bound ? std::string("Pa          (held at 0: no SE)") : fmt::format("Pa          +- {:.3g}", c.c_se));
-  t += line(fmt::format("friction_angle_deg = {}", tnum(c.phi_deg)), fmt::format("+- {:.3g}", c.phi_se_deg));
-  t += line(fmt::format("shear_modulus = {}", tnum(r.janosi.K)), fmt::format("K, m        +- {:.3g}", r.janosi.K_se));
-  t += line(fmt::format("density = {}", tnum(r.bulk_density_kg_m3)), "kg/m^3      (the settled bed's bulk density)");
-  return t;
+  bevameter::SoilFile f;
+  f.name = fmt::format("DEM bin sand (virtual bevameter, {} scale, seed {})", o.scale, o.seed);
+  f.source = fmt::format("terra dem bevameter --scale {} --seed {}", o.scale, o.seed);
+  f.density_kg_m3 = r.bulk_density_kg_m3;
+  f.density_note = "(the settled bed's bulk density)";
+  f.header = {
+      "DEM virtual bevameter on the soil bin's sand, Bekker form. SI units.",
+      fmt::format("terra dem bevameter --scale {} --seed {} (src/dem/bevameter.hpp); {:.0f} s on {} thread{}.", o.scale, o.seed,
+                  r.wall_seconds, o.threads, o.threads == 1 ? "" : "s"),
+      fmt::format("Bed: {} spheres of R {} mm (+-{:.0f} %), E {:.3g} Pa, mu_s {}, mu_r {}, e {}; bin {} x {} m, surface {:.4f} m.",
+                  r.bed.particles, 1e3 * s.bed.radius, 100.0 * s.bed.radius_spread, s.bed.youngs_modulus, s.bed.static_friction,
+                  s.bed.rolling_friction, s.bed.restitution, s.bed.length, s.bed.width, r.bed.surface_z_m),
+      fmt::format("Plate sinkage at {} m/s, l = {} b, fitted over {} <= z <= {} m: {}.", s.sinkage_speed, s.plate_aspect,
+                  s.fit_min_sinkage, s.max_sinkage, widths),
+      fmt::format("Joint fit p = (k_c/b + k_phi) z^n: {} bins, RMS of ln residuals {:.3f}, R^2(log) {:.4f}.", b.points,
+                  b.rms_log_residual, b.r2_log),
+      fmt::format("Direct shear (grouser tray {} x {} m, grousers {} m, at {} m/s over {} m): {}.", s.shear_length, s.shear_width,
+                  s.grouser_height, s.shear_speed, s.shear_travel, stresses),
+      fmt::format("Mohr-Coulomb through the peaks: RMS {:.3g} Pa{}; through the Janosi asymptotes: c {:.4g} Pa, phi {:.2f} deg.",
+                  c.rms_residual_Pa,
+                  c.c_on_bound ? fmt::format(" (free intercept {:.4g} Pa < 0: held at 0)", c.c_free) : std::string{},
+                  r.coulomb_asymptote.c, r.coulomb_asymptote.phi_deg),
+      fmt::format("Janosi K with tau_max at the peaks: {} bins, RMS residual {:.3g} Pa{}; with free tau_max: K {:.4g} m.",
+                  r.janosi.points, r.janosi.rms_residual_Pa, r.janosi.on_bound ? " (K ON ITS SEARCH BOUND)" : "", r.janosi_free.K),
+      "Coarse-scale bias (src/dem/bevameter.hpp, validation/dem/compare_smoke): few grains across the plates and the tray,",
+      "the floor under the wide plate, a shear band ~10 grain diameters thick (K scales with the grain size).",
+  };
+  return bevameter::soil_toml(b, c, r.janosi, f);
 }
 
 auto max_inertial_number(const dem::BevameterResult& r) -> double {
@@ -160,11 +146,10 @@ void write_plots(const std::string& path, const dem::BevameterResult& r, const B
       d.x.push_back(1e3 * c.sinkage_m[k]);
       d.y.push_back(1e-3 * c.pressure_Pa[k]);
     }
-    const double kk = r.bekker.k_c / c.width_m + r.bekker.k_phi;
-    for (int k = 0; k <= 60; ++k) {
-      const double z = r.settings.fit_min_sinkage + (r.settings.max_sinkage - r.settings.fit_min_sinkage) * k / 60.0;
-      f.x.push_back(1e3 * z);
-      f.y.push_back(1e-3 * kk * std::pow(z, r.bekker.n));
+    const bevameter::LawCurve law = bevameter::bekker_curve(r.bekker, c.width_m, r.settings.fit_min_sinkage, r.settings.max_sinkage);
+    for (std::size_t k = 0; k < law.x.size(); ++k) {
+      f.x.push_back(1e3 * law.x[k]);
+      f.y.push_back(1e-3 * law.y[k]);
     }
     pz.series.push_back(std::move(d));
     pz.series.push_back(std::move(f));
@@ -181,10 +166,10 @@ void write_plots(const std::string& path, const dem::BevameterResult& r, const B
       d.x.push_back(1e3 * c.displacement_m[k]);
       d.y.push_back(1e-3 * c.shear_stress_Pa[k]);
     }
-    for (int k = 0; k <= 60; ++k) {
-      const double j = r.settings.shear_travel * k / 60.0;
-      f.x.push_back(1e3 * j);
-      f.y.push_back(1e-3 * c.peak_shear_stress_Pa * -std::expm1(-j / r.janosi.K));
+    const bevameter::LawCurve law = bevameter::janosi_curve(c.peak_shear_stress_Pa, r.janosi.K, r.settings.shear_travel);
+    for (std::size_t k = 0; k < law.x.size(); ++k) {
+      f.x.push_back(1e3 * law.x[k]);
+      f.y.push_back(1e-3 * law.y[k]);
     }
     tj.series.push_back(std::move(d));
     tj.series.push_back(std::move(f));
@@ -223,9 +208,8 @@ void write_plots(const std::string& path, const dem::BevameterResult& r, const B
     peaks.y.push_back(1e-3 * c.peak_shear_stress_Pa);
     smax = std::max(smax, c.normal_stress_Pa);
   }
-  const double tphi = std::tan(r.coulomb.phi_deg * std::numbers::pi / 180.0);
   plot::Series line{fmt::format("phi {:.1f} deg", r.coulomb.phi_deg), {0.0, 1.1e-3 * smax},
-                    {1e-3 * r.coulomb.c, 1e-3 * (r.coulomb.c + tphi * 1.1 * smax)}};
+                    {1e-3 * bevameter::coulomb_strength(r.coulomb, 0.0), 1e-3 * bevameter::coulomb_strength(r.coulomb, 1.1 * smax)}};
   line.colour = 1;
   plot::Figure mc;
   mc.title = fmt::format("Mohr-Coulomb ({}, seed {}): c {}, phi {:.2f} +- {:.2f} deg", o.scale, o.seed,

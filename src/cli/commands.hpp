@@ -19,5 +19,7 @@ void setup_rsm(CLI::App& app);
 void setup_calibrate(CLI::App& app);
 /// terra compare: DEM sweeps beside the analytic model (compare.cpp).
 void setup_compare(CLI::App& app);
+/// terra bevameter fit: soil identification from a bevameter's CSV files (bevameter_fit.cpp).
+void setup_bevameter(CLI::App& app);
 
 }  // namespace terra::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   terra::cli::setup_rsm(app);
   terra::cli::setup_calibrate(app);
   terra::cli::setup_compare(app);
+  terra::cli::setup_bevameter(app);
 #ifdef TERRA_HAVE_DEM
   terra::cli::setup_dem(app);
 #endif

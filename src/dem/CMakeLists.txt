@@ -10,7 +10,7 @@ set_target_properties(terra_dem PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Headers are included as "dem/contact.hpp".
 target_include_directories(terra_dem PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 target_compile_features(terra_dem PUBLIC cxx_std_20)
-target_link_libraries(terra_dem PUBLIC terra_model terra_runtime PRIVATE fmt::fmt Eigen3::Eigen terra_warnings)
+target_link_libraries(terra_dem PUBLIC terra_model terra_runtime terra_bevameter PRIVATE fmt::fmt Eigen3::Eigen terra_warnings)
 # OpenMP for the engine's force loop (engine.cpp); without it the engine runs on one thread.
 find_package(OpenMP COMPONENTS CXX)
 if(OpenMP_CXX_FOUND)

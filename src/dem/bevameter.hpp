@@ -36,7 +36,7 @@
 // (side_fraction); neither is the soil's shear strength, and neither is counted: τ = −F_x / A and
 // σ = F_z / A of the body, A its footprint, binned in the shear displacement j (bins R/4 wide).
 // The peak of each τ–j curve (its running mean over 1.25 R) gives Mohr–Coulomb
-// τ_max = c + σ tan φ (fit_coulomb; c >= 0: a negative intercept is refitted through the origin
+// τ_max = c + σ tan φ (fit_coulomb, terra/bevameter/fit.hpp; c >= 0: a negative intercept is refitted through the origin
 // and reported so); K is fitted to all the curves with τ_max held at those peaks,
 // τ = τ_max (1 − exp(−j / K)) (fit_janosi); the fit with one free τ_max per curve is the
 // cross-check.
@@ -65,6 +65,7 @@
 #include <vector>
 
 #include "dem/mesh.hpp"
+#include "terra/bevameter/fit.hpp"
 #include "dem/sand_bed.hpp"
 #include "dem/vec3.hpp"
 
@@ -147,34 +148,10 @@ struct ShearCurve {
   double wall_seconds = 0.0;           ///< of its whole run
 };
 
-struct BekkerFit {
-  double n = 0.0, n_se = 0.0;
-  double k_c = 0.0, k_c_se = 0.0;      ///< N/m^(n+1)
-  double k_phi = 0.0, k_phi_se = 0.0;  ///< N/m^(n+2)
-  std::vector<double> k, k_se;         ///< k_c / b + k_φ per plate (joint n)
-  double rms_log_residual = 0.0;       ///< RMS of ln p − ln p̂ (≈ relative RMS)
-  double r2_log = 0.0;
-  std::size_t points = 0;
-};
-
-struct JanosiFit {
-  double K = 0.0, K_se = 0.0;          ///< m
-  bool fixed_tau_max = false;          ///< the τ_max were given (K alone fitted)
-  std::vector<double> tau_max, tau_max_se;  ///< Pa, per curve (given, or fitted with K)
-  std::vector<std::vector<double>> tau_max_cov;  ///< their covariance, Pa² (0 when given)
-  double rms_residual_Pa = 0.0;
-  std::size_t points = 0;
-  bool on_bound = false;               ///< K at its search bound
-};
-
-struct CoulombFit {
-  double c = 0.0, c_se = 0.0;          ///< Pa (c_se NaN when c is held at 0)
-  double phi_deg = 0.0, phi_se_deg = 0.0;
-  double c_free = 0.0, c_free_se = 0.0;  ///< the unconstrained line
-  double phi_free_deg = 0.0, phi_free_se_deg = 0.0;
-  bool c_on_bound = false;             ///< the free intercept was < 0: refitted with c = 0
-  double rms_residual_Pa = 0.0;
-};
+// The fits' results (terra::bevameter, the pure soil-identification component: no DEM).
+using bevameter::BekkerFit;
+using bevameter::CoulombFit;
+using bevameter::JanosiFit;
 
 struct BevameterResult {
   BevameterSettings settings;
@@ -243,15 +220,12 @@ auto parse_plate_run(const std::string& text, const std::string& file, const std
 auto parse_shear_run(const std::string& text, const std::string& file, const std::string& key, std::size_t count)
     -> std::vector<ShearCurve>;
 
-/// Fits (on the curves' bins). fit_bekker also sets each curve's own n and k. Throw
+/// The fits of terra/bevameter/fit.hpp on the DEM curves' bins. fit_bekker also sets each curve's
+/// own n and k; fit_janosi names a curve by its target normal stress. Throw
 /// terra::error(no_convergence) when too few bins are in range.
 auto fit_bekker(std::vector<SinkageCurve>& plates, double z_min, double z_max) -> BekkerFit;
-/// τ = τ_max,i (1 − exp(−j/K)) over all the curves' bins with j > 0, one K: with fixed_tau_max the
-/// τ_max are those (K alone), else one τ_max per curve is fitted with K.
 auto fit_janosi(const std::vector<ShearCurve>& shears, const std::vector<double>* fixed_tau_max = nullptr) -> JanosiFit;
-/// Mohr–Coulomb through (σ_i, τ_i) with the τ covariance (may be empty: residual SEs only).
-auto fit_coulomb(const std::vector<double>& sigma, const std::vector<double>& tau,
-                 const std::vector<std::vector<double>>& tau_cov) -> CoulombFit;
+using bevameter::fit_coulomb;
 
 /// An axis-aligned closed box (12 triangles, counter-clockwise seen from outside).
 auto box_mesh(const Vec3& lo, const Vec3& hi) -> TriangleMesh;

@@ -252,10 +252,17 @@ void read_fields(const Flat& f, S& s) {
 
 // "name = value" for each row of S's table in the TOML table `table` (and read by the soil's law).
 template <class S>
-void write_fields(std::string& out, const S& s, std::string_view table, Law law = Law::any) {
+void write_fields(std::string& out, const S& s, std::string_view table, Law law = Law::any,
+                  const std::map<std::string, std::string>* comments = nullptr) {
   for (const auto& fld : field_rows<S>) {
     if (fld.table() != table || (fld.law != Law::any && fld.law != law)) continue;
-    out += fmt::format("{} = {}\n", fld.name(), fld.to_file(s.*fld.member));
+    const std::string kv = fmt::format("{} = {}", fld.name(), fld.to_file(s.*fld.member));
+    const auto c = comments != nullptr ? comments->find(fld.key) : std::map<std::string, std::string>::const_iterator{};
+    if (comments != nullptr && c != comments->end()) {
+      out += fmt::format("{:<30} # {}\n", kv, c->second);  // the layout of models/soils/*.toml
+    } else {
+      out += kv + "\n";
+    }
   }
 }
 
@@ -393,31 +400,44 @@ auto parse_model(std::string_view toml_text, std::string_view source_name) -> Mo
   return build(flat, {std::string(source_name)});
 }
 
+namespace {
+
+// A TOML basic string: control characters escaped, not lost.
+auto toml_string(const std::string& v) -> std::string {
+  std::string q = "\"";
+  for (const char ch : v) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') {
+      q += '\\';
+      q += ch;
+    } else if (u < 0x20 || u == 0x7f) {
+      q += fmt::format("\\u{:04X}", u);
+    } else {
+      q += ch;
+    }
+  }
+  return q + "\"";
+}
+
+}  // namespace
+
+auto soil_toml(const Soil<double>& soil, const ModelInfo& i, const std::map<std::string, std::string>& comments)
+    -> std::string {
+  auto str = toml_string;
+  std::string s = "[soil]\n";
+  if (!i.soil_name.empty()) s += fmt::format("name = {}\n", (str(i.soil_name)));
+  if (!i.soil_source.empty()) s += fmt::format("source = {}\n", (str(i.soil_source)));
+  const bool reece = soil.pressure_law == PressureLaw::reece;
+  s += fmt::format("pressure_law = \"{}\"\n", reece ? "reece" : "bekker");
+  write_fields(s, soil, "soil", reece ? Law::reece : Law::bekker, &comments);
+  return s;
+}
+
 auto to_toml(const ModelSpec& spec) -> std::string {
   const Model<double>& m = spec.model;
   const ModelInfo& i = spec.info;
-  std::string s;
-  auto str = [](const std::string& v) {  // a TOML basic string: control characters escaped, not lost
-    std::string q = "\"";
-    for (const char ch : v) {
-      const auto u = static_cast<unsigned char>(ch);
-      if (ch == '"' || ch == '\\') {
-        q += '\\';
-        q += ch;
-      } else if (u < 0x20 || u == 0x7f) {
-        q += fmt::format("\\u{:04X}", u);
-      } else {
-        q += ch;
-      }
-    }
-    return q + "\"";
-  };
-  s += "[soil]\n";
-  if (!i.soil_name.empty()) s += fmt::format("name = {}\n", (str(i.soil_name)));
-  if (!i.soil_source.empty()) s += fmt::format("source = {}\n", (str(i.soil_source)));
-  const bool reece = m.soil.pressure_law == PressureLaw::reece;
-  s += fmt::format("pressure_law = \"{}\"\n", reece ? "reece" : "bekker");
-  write_fields(s, m.soil, "soil", reece ? Law::reece : Law::bekker);
+  auto str = toml_string;
+  std::string s = soil_toml(m.soil, i);
   s += "\n[wheel]\n";
   if (!i.wheel_name.empty()) s += fmt::format("name = {}\n", (str(i.wheel_name)));
   if (!i.wheel_source.empty()) s += fmt::format("source = {}\n", (str(i.wheel_source)));

@@ -47,4 +47,9 @@ auto parse_model(std::string_view toml_text, std::string_view source_name = "<te
 /// A model file with every field of the model (and names), readable by load_model.
 auto to_toml(const ModelSpec& spec) -> std::string;
 
+/// Its [soil] table alone (a soil file, as models/soils/*.toml), the soil's name and source from
+/// `info`; `comments` ("soil.n" -> "+- 0.01") go after their keys' values, from column 32.
+auto soil_toml(const Soil<double>& soil, const ModelInfo& info, const std::map<std::string, std::string>& comments = {})
+    -> std::string;
+
 }  // namespace terra::io
