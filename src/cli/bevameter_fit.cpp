@@ -108,7 +108,7 @@ void print_text(const bevameter::SoilFit& f, const FitOptions& o) {
     fmt::print("{:>12} {:>7.4f} +- {:<6.4f} {:>11.5g} +- {:<8.2g} {:>8}\n", p.width_m, p.n, p.n_se, p.k, p.k_se, p.fit_points);
   fmt::print("{:>16} {:>24}\n", "sigma [Pa]", "tau_max [Pa]");
   for (std::size_t i = 0; i < f.shears.size(); ++i)
-    fmt::print("{:>16.6g} {:>12.6g} +- {:<8.3g}\n", f.shears[i].normal_stress_Pa, f.janosi.tau_max[i], f.janosi.tau_max_se[i]);
+    fmt::print("{:>16.6g} {:>12.6g} +- {:.3g}\n", f.shears[i].normal_stress_Pa, f.janosi.tau_max[i], f.janosi.tau_max_se[i]);
   fmt::print("n     = {:.5g} +- {:.3g}\n", b.n, b.n_se);
   fmt::print("k_c   = {:.6g} +- {:.3g} N/m^(n+1)\n", b.k_c, b.k_c_se);
   fmt::print("k_phi = {:.6g} +- {:.3g} N/m^(n+2)   (RMS ln residual {:.3g}, R^2(log) {:.5f})\n", b.k_phi, b.k_phi_se,
