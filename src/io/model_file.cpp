@@ -253,10 +253,13 @@ void read_fields(const Flat& f, S& s) {
 // "name = value" for each row of S's table in the TOML table `table` (and read by the soil's law).
 template <class S>
 void write_fields(std::string& out, const S& s, std::string_view table, Law law = Law::any,
-                  const std::map<std::string, std::string>* comments = nullptr) {
+                  const std::map<std::string, std::string>* comments = nullptr, bool toml_floats = false) {
   for (const auto& fld : field_rows<S>) {
     if (fld.table() != table || (fld.law != Law::any && fld.law != law)) continue;
-    const std::string kv = fmt::format("{} = {}", fld.name(), fld.to_file(s.*fld.member));
+    std::string value = fmt::format("{}", fld.to_file(s.*fld.member));
+    // a TOML float: "0.0", not the integer "0" (the shortest text that reads back exactly otherwise)
+    if (toml_floats && value.find_first_of(".eni") == std::string::npos) value += ".0";
+    const std::string kv = fmt::format("{} = {}", fld.name(), value);
     const auto c = comments != nullptr ? comments->find(fld.key) : std::map<std::string, std::string>::const_iterator{};
     if (comments != nullptr && c != comments->end()) {
       out += fmt::format("{:<30} # {}\n", kv, c->second);  // the layout of models/soils/*.toml
@@ -419,25 +422,31 @@ auto toml_string(const std::string& v) -> std::string {
   return q + "\"";
 }
 
-}  // namespace
-
-auto soil_toml(const Soil<double>& soil, const ModelInfo& i, const std::map<std::string, std::string>& comments)
-    -> std::string {
+// The [soil] table; comments and TOML floats for soil files (soil_toml), neither in to_toml.
+auto soil_table(const Soil<double>& soil, const ModelInfo& i, const std::map<std::string, std::string>* comments,
+                bool toml_floats) -> std::string {
   auto str = toml_string;
   std::string s = "[soil]\n";
   if (!i.soil_name.empty()) s += fmt::format("name = {}\n", (str(i.soil_name)));
   if (!i.soil_source.empty()) s += fmt::format("source = {}\n", (str(i.soil_source)));
   const bool reece = soil.pressure_law == PressureLaw::reece;
   s += fmt::format("pressure_law = \"{}\"\n", reece ? "reece" : "bekker");
-  write_fields(s, soil, "soil", reece ? Law::reece : Law::bekker, &comments);
+  write_fields(s, soil, "soil", reece ? Law::reece : Law::bekker, comments, toml_floats);
   return s;
+}
+
+}  // namespace
+
+auto soil_toml(const Soil<double>& soil, const ModelInfo& info, const std::map<std::string, std::string>& comments)
+    -> std::string {
+  return soil_table(soil, info, &comments, true);
 }
 
 auto to_toml(const ModelSpec& spec) -> std::string {
   const Model<double>& m = spec.model;
   const ModelInfo& i = spec.info;
   auto str = toml_string;
-  std::string s = soil_toml(m.soil, i);
+  std::string s = soil_table(m.soil, i, nullptr, false);
   s += "\n[wheel]\n";
   if (!i.wheel_name.empty()) s += fmt::format("name = {}\n", (str(i.wheel_name)));
   if (!i.wheel_source.empty()) s += fmt::format("source = {}\n", (str(i.wheel_source)));

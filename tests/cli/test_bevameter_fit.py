@@ -88,6 +88,7 @@ try:
         # exact, but for the angle: the file holds degrees, the model radians (a round trip of rounding)
         tol = 1e-13 * abs(d.get(k, 0)) if tk == "friction_angle_deg" else 0.0
         check("toml " + tk, abs(t.get(tk, 1e30) - d.get(k, 0)) <= tol, (t.get(tk), d.get(k)))
+    check("toml floats", all(isinstance(v, float) for k, v in t.items() if k not in ("name", "source", "pressure_law")), t)
 except ImportError:  # Python < 3.11
     pass
 true_soil = os.path.join(tmp, "true.toml")

@@ -48,7 +48,8 @@ auto parse_model(std::string_view toml_text, std::string_view source_name = "<te
 auto to_toml(const ModelSpec& spec) -> std::string;
 
 /// Its [soil] table alone (a soil file, as models/soils/*.toml), the soil's name and source from
-/// `info`; `comments` ("soil.n" -> "+- 0.01") go after their keys' values, from column 32.
+/// `info`, every number a TOML float; `comments` ("soil.n" -> "+- 0.01") go after their keys'
+/// values, from column 32.
 auto soil_toml(const Soil<double>& soil, const ModelInfo& info, const std::map<std::string, std::string>& comments = {})
     -> std::string;
 
