@@ -508,7 +508,7 @@ void add_bin_options(CLI::App* c, const std::shared_ptr<BinOptions>& b) {
   c->add_option("--tire-mass", b->tire_mass, "Tire mass, kg (W - m g is applied at the axle)")->capture_default_str();
   const dem::SandBedSettings d;
   c->add_option("--rubber-friction", b->rubber_friction,
-                fmt::format("Sand-rubber static friction (default {}: calibrated, validation/dem/bin)", d.rubber_static_friction));
+                fmt::format("Sand-rubber static friction (default {}; calibrated to 0.20 at the default scale, validation/dem/bin)", d.rubber_static_friction));
   c->add_option("--rubber-restitution", b->rubber_restitution, fmt::format("Sand-rubber restitution (default {})", d.rubber_restitution));
   c->add_option("--rubber-rolling-friction", b->rubber_rolling_friction,
                 fmt::format("Sand-rubber rolling friction (default {})", d.rubber_rolling_friction));
