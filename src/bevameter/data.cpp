@@ -14,45 +14,13 @@
 #include <utility>
 
 #include "terra/core/error.hpp"
+#include "terra/io/csv.hpp"
 
 namespace terra::bevameter {
 namespace {
 
-auto trim(std::string_view s) -> std::string_view {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
-
-// Split one CSV line; a cell may be double-quoted ("" inside for a quote).
-auto split(std::string_view line) -> std::vector<std::string> {
-  std::vector<std::string> out;
-  std::string cur;
-  bool quoted = false;
-  for (std::size_t k = 0; k < line.size(); ++k) {
-    const char ch = line[k];
-    if (quoted) {
-      if (ch == '"' && k + 1 < line.size() && line[k + 1] == '"') {
-        cur += '"';
-        ++k;
-      } else if (ch == '"') {
-        quoted = false;
-      } else {
-        cur += ch;
-      }
-    } else if (ch == '"' && trim(cur).empty()) {
-      cur.clear();
-      quoted = true;
-    } else if (ch == ',') {
-      out.emplace_back(trim(cur));
-      cur.clear();
-    } else {
-      cur += ch;
-    }
-  }
-  out.emplace_back(trim(cur));
-  return out;
-}
+using io::csv_split;
+using io::csv_trim;
 
 auto number(std::string_view s) -> std::optional<double> {
   double v = 0.0;
@@ -99,9 +67,9 @@ auto parse(std::string_view text, std::string_view name, const Layout& layout) -
     const std::string_view raw = text.substr(pos, nl == std::string_view::npos ? text.size() - pos : nl - pos);
     pos = nl == std::string_view::npos ? text.size() + 1 : nl + 1;
     ++lineno;
-    const std::string_view line = trim(raw);
+    const std::string_view line = csv_trim(raw);
     if (line.empty() || line.front() == '#') continue;
-    const std::vector<std::string> f = split(line);
+    const std::vector<std::string> f = csv_split(line);
     if (header_line == 0) {
       header_line = lineno;
       width = f.size();

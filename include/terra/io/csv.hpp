@@ -1,0 +1,50 @@
+// CSV lines as terra's readers take them (the measured data of diagnose, the bevameter's plate and
+// shear files): cells split at commas, a cell may be double-quoted ("" inside for a quote), spaces
+// and tabs around a cell (and a line's '\r') dropped. Header-only.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace terra::io {
+
+/// s without leading spaces/tabs and trailing spaces/tabs/'\r'.
+inline auto csv_trim(std::string_view s) -> std::string_view {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+/// The cells of one CSV line, each trimmed (a quoted cell keeps what its quotes hold).
+inline auto csv_split(std::string_view line) -> std::vector<std::string> {
+  std::vector<std::string> out;
+  std::string cur;
+  bool quoted = false;
+  for (std::size_t k = 0; k < line.size(); ++k) {
+    const char ch = line[k];
+    if (quoted) {
+      if (ch == '"' && k + 1 < line.size() && line[k + 1] == '"') {
+        cur += '"';
+        ++k;
+      } else if (ch == '"') {
+        quoted = false;
+      } else {
+        cur += ch;
+      }
+    } else if (ch == '"' && csv_trim(cur).empty()) {
+      cur.clear();
+      quoted = true;
+    } else if (ch == ',') {
+      out.emplace_back(csv_trim(cur));
+      cur.clear();
+    } else {
+      cur += ch;
+    }
+  }
+  out.emplace_back(csv_trim(cur));
+  return out;
+}
+
+}  // namespace terra::io
