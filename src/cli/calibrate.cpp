@@ -111,34 +111,12 @@ auto duration(double s) -> std::string {
   return fmt::format("{}:{:02}", t / 60, t % 60);
 }
 
-// The progress line on stderr: rewritten in place on a terminal, one line per run otherwise.
-class ProgressLine {
- public:
-  explicit ProgressLine(bool forced) : tty_(::isatty(STDERR_FILENO) == 1), on_(tty_ || forced) {}
-  void operator()(const LoopProgress& p) {
-    if (!on_) return;
-    const std::string line =
-        fmt::format("calibrate repose: {} {}/{} | runs {}/{}{} | last {} | elapsed {} | ETA {}", p.phase, p.phase_done,
-                    p.phase_total, p.done, p.total, p.resumed ? fmt::format(" ({} resumed)", p.resumed) : "",
-                    p.last ? fmt::format("{:.2f} deg", *p.last) : "-", duration(p.elapsed_s),
-                    p.eta_s ? duration(*p.eta_s) : "-");
-    const std::lock_guard<std::mutex> lock(mutex_);
-    if (tty_) fmt::print(stderr, "\r\033[K{}", line);
-    else fmt::print(stderr, "{}\n", line);
-    std::fflush(stderr);
-    pending_ = tty_;
-  }
-  void finish() {
-    if (pending_) fmt::print(stderr, "\n");
-    pending_ = false;
-  }
-
- private:
-  bool tty_;
-  bool on_;
-  bool pending_ = false;
-  std::mutex mutex_;
-};
+// The loop's progress line (cli::Progress: rewritten in place on a terminal, one line per run otherwise).
+auto progress_text(const LoopProgress& p) -> std::string {
+  return fmt::format("calibrate repose: {} {}/{} | runs {}/{}{} | last {} | elapsed {} | ETA {}", p.phase, p.phase_done,
+                     p.phase_total, p.done, p.total, p.resumed ? fmt::format(" ({} resumed)", p.resumed) : "",
+                     p.last ? fmt::format("{:.2f} deg", *p.last) : "-", duration(p.elapsed_s), p.eta_s ? duration(*p.eta_s) : "-");
+}
 
 auto factor_value(const std::vector<Factor>& f, const std::vector<double>& x, const std::string& name, double fixed)
     -> double {
@@ -471,10 +449,10 @@ void run_calibrate_repose(const CalibrateCli& o) {
     fmt::print(stderr, "calibrate repose: resuming: {} finished runs read back from {}\n", store.resumed(),
                store.path());
 
-  ProgressLine line(o.progress);
+  Progress line(o.progress);
   LoopResult r;
   try {
-    r = run_loop(factors, lo, response, store, [&line](const LoopProgress& p) { line(p); });
+    r = run_loop(factors, lo, response, store, [&line](const LoopProgress& p) { line.say(progress_text(p), true); });
   } catch (...) {
     line.finish();  // the error message on a line of its own
     throw;

@@ -142,6 +142,13 @@ void Progress::clear() {
   pending_ = false;
 }
 
+void Progress::finish() {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (pending_) fmt::print(stderr, "\n");
+  std::fflush(stderr);
+  pending_ = false;
+}
+
 auto Progress::seconds() const -> double {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
 }

@@ -53,6 +53,8 @@ class Progress {
   void say(std::string_view line, bool force = false);
   /// Clear a terminal's line (before the results are printed).
   void clear();
+  /// Keep a terminal's last line and end it (before an error message or the results).
+  void finish();
   /// Seconds since construction.
   [[nodiscard]] auto seconds() const -> double;
   [[nodiscard]] auto shown() const noexcept -> bool { return on_; }
