@@ -43,26 +43,49 @@ auto jnum(double v) -> std::string { return std::isfinite(v) ? fmt::format("{:.1
 
 // --- tire ----------------------------------------------------------------------------------------
 
+// The tread's fields as given: unset (NaN, -1) keeps the tread's own value (slick() or treaded()).
+struct TreadOptions {
+  int grooves = -1;
+  double groove_depth = std::numeric_limits<double>::quiet_NaN();
+  double groove_width = std::numeric_limits<double>::quiet_NaN();
+  double draft_deg = std::numeric_limits<double>::quiet_NaN();
+  int circ_grooves = -1;
+  double circ_groove_width = std::numeric_limits<double>::quiet_NaN();
+  double circ_groove_depth = std::numeric_limits<double>::quiet_NaN();
+};
+
 struct TireOptions {
   std::string tread = "slick";
-  dem::TireGeometry g = dem::TireGeometry::slick();
-  int grooves = -1;  // -1: the tread's default
+  dem::TireGeometry g = dem::TireGeometry::slick();  // the carcass: radius, width, shoulder, facet
+  TreadOptions t;
   std::string out = "tire.stl";
   bool json = false;
 };
 
-auto tire_geometry(const std::string& tread, int grooves, const dem::TireGeometry& given) -> dem::TireGeometry {
-  dem::TireGeometry g = given;
-  if (tread == "slick") g.grooves = 0;
-  else if (tread == "treaded") g.grooves = grooves >= 0 ? grooves : dem::TireGeometry::treaded().grooves;
-  else raise_field("--tread", tread, "must be slick or treaded");
-  if (tread == "slick" && grooves > 0) raise_field("--grooves", fmt::format("{}", grooves), "needs --tread treaded");
+auto tire_geometry(const std::string& tread, const TreadOptions& t, const dem::TireGeometry& carcass) -> dem::TireGeometry {
+  if (tread != "slick" && tread != "treaded") raise_field("--tread", tread, "must be slick or treaded");
+  if (tread == "slick" && t.grooves > 0) raise_field("--grooves", fmt::format("{}", t.grooves), "needs --tread treaded");
+  dem::TireGeometry g = tread == "treaded" ? dem::TireGeometry::treaded() : dem::TireGeometry::slick();
+  g.outer_radius = carcass.outer_radius;
+  g.width = carcass.width;
+  g.shoulder_radius = carcass.shoulder_radius;
+  g.max_facet = carcass.max_facet;
+  auto set = [](double& field, double given) {
+    if (!std::isnan(given)) field = given;
+  };
+  if (t.grooves >= 0) g.grooves = t.grooves;
+  if (t.circ_grooves >= 0) g.circ_grooves = t.circ_grooves;
+  set(g.groove_depth, t.groove_depth);
+  set(g.groove_width, t.groove_width);
+  set(g.draft_deg, t.draft_deg);
+  set(g.circ_groove_width, t.circ_groove_width);
+  set(g.circ_groove_depth, t.circ_groove_depth);
   dem::validate(g);
   return g;
 }
 
 void run_tire(const TireOptions& o) {
-  const dem::TireGeometry g = tire_geometry(o.tread, o.grooves, o.g);
+  const dem::TireGeometry g = tire_geometry(o.tread, o.t, o.g);
   const dem::TriangleMesh m = dem::make_tire(g);
   dem::write_stl(o.out, m, fmt::format("205/55 R16 {}", o.tread));
   const double v = dem::mesh_volume(m);
@@ -496,7 +519,7 @@ void run_bin_cli(const BinOptions& o) {
 }
 
 void add_bin_options(CLI::App* c, const std::shared_ptr<BinOptions>& b) {
-  c->add_option("--tire", b->tire, "slick, treaded (60 grooves 8 mm deep), or FILE.stl (axle along y through the origin)")
+  c->add_option("--tire", b->tire, "slick, treaded (P4x66: 4 circumferential grooves 10 mm and 66 lateral 6 mm wide, 8 mm deep), or FILE.stl (axle along y through the origin)")
       ->capture_default_str();
   c->add_option("--stl-scale", b->stl_scale, "Scale of the STL's coordinates to metres (0.001 for millimetres)")->capture_default_str();
   c->add_option("--scale", b->scale, "smoke (CI), default (minutes a point on 2 cores) or seed (the seed's 5 m bin of R 2 mm)")
@@ -508,7 +531,7 @@ void add_bin_options(CLI::App* c, const std::shared_ptr<BinOptions>& b) {
   c->add_option("--tire-mass", b->tire_mass, "Tire mass, kg (W - m g is applied at the axle)")->capture_default_str();
   const dem::SandBedSettings d;
   c->add_option("--rubber-friction", b->rubber_friction,
-                fmt::format("Sand-rubber static friction (default {}; calibrated to 0.20 at the default scale, validation/dem/bin)", d.rubber_static_friction));
+                fmt::format("Sand-rubber static friction (default {}: calibrated on the slick tire's pull at the default scale, validation/dem/bin)", d.rubber_static_friction));
   c->add_option("--rubber-restitution", b->rubber_restitution, fmt::format("Sand-rubber restitution (default {})", d.rubber_restitution));
   c->add_option("--rubber-rolling-friction", b->rubber_rolling_friction,
                 fmt::format("Sand-rubber rolling friction (default {})", d.rubber_rolling_friction));
@@ -747,14 +770,18 @@ void setup_dem_bin(CLI::App& dem) {
   auto t = std::make_shared<TireOptions>();
   CLI::App* tc = dem.add_subcommand("tire", "Write the rigid 205/55 R16 tire (slick or treaded) as binary STL");
   tc->add_option("--tread", t->tread, "slick or treaded")->capture_default_str();
-  tc->add_option("--grooves", t->grooves, "Transverse grooves around (treaded; default 60)");
-  tc->add_option("--groove-depth", t->g.groove_depth, "Groove depth, m")->capture_default_str();
-  tc->add_option("--groove-width", t->g.groove_width, "Groove width at the tread surface, m")->capture_default_str();
-  tc->add_option("--draft", t->g.draft_deg, "Groove wall lean from the radial, degrees")->capture_default_str();
-  tc->add_option("--circ-grooves", t->g.circ_grooves, "Circumferential grooves across the crown (a passenger pattern with --grooves)")
-      ->capture_default_str();
-  tc->add_option("--circ-groove-width", t->g.circ_groove_width, "Circumferential groove width at the surface, m")->capture_default_str();
-  tc->add_option("--circ-groove-depth", t->g.circ_groove_depth, "Circumferential groove depth, m")->capture_default_str();
+  // Defaults shown are treaded()'s (the calibrated P4x66); a slick has no grooves unless given.
+  const dem::TireGeometry tg = dem::TireGeometry::treaded();
+  tc->add_option("--grooves", t->t.grooves, fmt::format("Transverse (lateral) grooves around (treaded; default {})", tg.grooves));
+  tc->add_option("--groove-depth", t->t.groove_depth, fmt::format("Groove depth, m (treaded default {})", tg.groove_depth));
+  tc->add_option("--groove-width", t->t.groove_width, fmt::format("Groove width at the tread surface, m (treaded default {})", tg.groove_width));
+  tc->add_option("--draft", t->t.draft_deg, fmt::format("Groove wall lean from the radial, degrees (default {})", tg.draft_deg));
+  tc->add_option("--circ-grooves", t->t.circ_grooves,
+                 fmt::format("Circumferential grooves across the crown (treaded default {}; 0: transverse grooves alone)", tg.circ_grooves));
+  tc->add_option("--circ-groove-width", t->t.circ_groove_width,
+                 fmt::format("Circumferential groove width at the surface, m (treaded default {})", tg.circ_groove_width));
+  tc->add_option("--circ-groove-depth", t->t.circ_groove_depth,
+                 fmt::format("Circumferential groove depth, m (treaded default {})", tg.circ_groove_depth));
   tc->add_option("--outer-radius", t->g.outer_radius, "Outer radius, m")->capture_default_str();
   tc->add_option("--width", t->g.width, "Width, m")->capture_default_str();
   tc->add_option("--shoulder-radius", t->g.shoulder_radius, "Shoulder rounding radius, m")->capture_default_str();

@@ -41,14 +41,16 @@ struct SandBedSettings {
   double wall_static_friction = 0.5;
   double wall_rolling_friction = 0.05;
   // Rubber tire, seed Table 6 (caoutchouc). The seed gives no sand–rubber contact parameters:
-  // the sand–steel ones are the defaults (chosen); `terra dem bin/sweep --rubber-friction`,
-  // `--rubber-restitution`, `--rubber-rolling-friction` set them (validation/dem/bin calibrates
-  // the friction to the seed's slick-tire pull). The bed does not depend on them (no rubber in it).
+  // the static friction 0.20 is calibrated to the seed's slick-tire pull (73 N at 30 % slip,
+  // W 1000 N; 84.5 ± 10.7 N at the default scale, validation/dem/bin §6); restitution and
+  // rolling friction are the sand–steel ones (chosen). `terra dem bin/sweep --rubber-friction`,
+  // `--rubber-restitution`, `--rubber-rolling-friction` set them. The bed does not depend on them
+  // (no rubber in it).
   double rubber_youngs_modulus = 2e6;
   double rubber_poisson = 0.49;
   double rubber_density = 1800.0;
   double rubber_restitution = 0.6;
-  double rubber_static_friction = 0.5;
+  double rubber_static_friction = 0.2;
   double rubber_rolling_friction = 0.05;
   // The bin: x along the track from 0 to length, y across (centred), z up from the floor.
   double length = 1.5;  ///< m

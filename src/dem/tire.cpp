@@ -16,7 +16,12 @@ auto TireGeometry::slick() -> TireGeometry { return {}; }
 
 auto TireGeometry::treaded() -> TireGeometry {
   TireGeometry g;
-  g.grooves = 60;
+  g.grooves = 66;  // pitch 30 mm
+  g.groove_width = 0.006;
+  g.groove_depth = 0.008;
+  g.circ_grooves = 4;
+  g.circ_groove_width = 0.010;
+  g.circ_groove_depth = 0.008;
   return g;
 }
 

@@ -25,7 +25,7 @@ struct TireGeometry {
   double shoulder_radius = 0.025;  ///< m (< width / 2)
   int grooves = 0;                ///< transverse grooves around (0: slick)
   double groove_depth = 0.008;    ///< m (the model file's lug height b_L)
-  double groove_width = 0.0165;   ///< at the tread surface, m (half the pitch of 60 grooves)
+  double groove_width = 0.0165;   ///< at the tread surface, m (half the pitch of 60 grooves; treaded(): 6 mm)
   double draft_deg = 10.0;        ///< lean of the groove walls from the radial, degrees
   double max_facet = 0.006;       ///< the largest facet edge along the tread, m
   // Circumferential grooves (a passenger-tire pattern with the transverse ones): count, evenly
@@ -34,8 +34,9 @@ struct TireGeometry {
   int circ_grooves = 0;
   double circ_groove_width = 0.010;  ///< m
   double circ_groove_depth = 0.008;  ///< m
-  /// The seed's slick 205/55 R16; treaded(): the same with 60 grooves 8 mm deep (the model
-  /// file models/wheels/205_55_R16_treaded.toml: lug_count 60, lug_height 0.008, chosen).
+  /// The seed's slick 205/55 R16; treaded(): the passenger pattern P4x66 chosen by the soil-bin
+  /// calibration (validation/dem/bin, §6): 4 circumferential grooves 10 mm wide and 66 lateral
+  /// grooves 6 mm wide (pitch 30 mm), all 8 mm deep. The seed gives no tread dimensions.
   static auto slick() -> TireGeometry;
   static auto treaded() -> TireGeometry;
 };

@@ -97,10 +97,11 @@ TEST_CASE("bin: the smoke sand bed settles to its depth, and a second call reuse
   }
 }
 
-TEST_CASE("bin: the 205/55 R16 slick and treaded meshes are closed, outward, of the stated size and volume",
+TEST_CASE("bin: the 205/55 R16 slick and transverse-grooved meshes are closed, outward, of the stated size and volume",
           "[dem][bin][tire]") {
   const dem::TireGeometry gs = dem::TireGeometry::slick();
-  const dem::TireGeometry gt = dem::TireGeometry::treaded();
+  dem::TireGeometry gt = dem::TireGeometry::slick();  // transverse grooves alone: T60x8
+  gt.grooves = 60;
   const dem::TriangleMesh slick = dem::make_tire(gs);
   const dem::TriangleMesh treaded = dem::make_tire(gt);
   for (const dem::TriangleMesh* m : {&slick, &treaded}) {
@@ -164,6 +165,11 @@ TEST_CASE("bin: a passenger pattern (circumferential and lateral grooves) is clo
   // the lateral grooves take out their trapezoids over the width less the crossings already cut
   const double lateral = 66.0 * 0.008 * (0.006 - lean) * (g.width - 4.0 * (0.010 - lean));
   CHECK(dem::mesh_volume(ribbed) - dem::mesh_volume(passenger) == Approx(lateral).epsilon(0.12));
+  // treaded() is this pattern (the calibrated P4x66 of validation/dem/bin), on the slick's carcass
+  const dem::TireGeometry t = dem::TireGeometry::treaded();
+  CHECK(t.grooves == 66);
+  CHECK(t.circ_grooves == 4);
+  CHECK(dem::mesh_volume(dem::make_tire(t)) == Approx(dem::mesh_volume(passenger)).epsilon(1e-12));
   dem::TireGeometry bad = g;
   bad.circ_groove_width = 0.05;  // 4 × 50 mm does not fit the 155 mm crown
   CHECK_THROWS_WITH(dem::make_tire(bad), Catch::Contains("tire circumferential groove width"));

@@ -32,7 +32,7 @@ stl = os.path.join(tmp, "treaded.stl")
 r = run("tire", "--tread", "treaded", "--out", stl, "--json")
 check("tire exit 0", r.returncode == 0, r.stderr)
 d = json.loads(r.stdout) if r.returncode == 0 else {}
-check("tire triangles", d.get("triangles", 0) > 1000 and d.get("grooves") == 60, d)
+check("tire triangles", d.get("triangles", 0) > 1000 and d.get("grooves") == 66 and d.get("circ_grooves") == 4, d)
 check("tire stl written", os.path.exists(stl) and os.path.getsize(stl) == 84 + 50 * d.get("triangles", 0))
 
 # The sweep: 0 and 30 % slip.
@@ -60,6 +60,7 @@ for run_ in d.get("runs", []):
                              and abs(run_["sinkage_drift_m"]) <= run_["sinkage_drift_ci_m"]), run_)
 check("the rubber's contact in the JSON", set(d.get("rubber", {})) == {"restitution", "static_friction", "rolling_friction"},
       d.get("rubber"))
+sweep_rubber = d.get("rubber", {})
 if len(pts) == 2:
     p0, p3 = pts
     print("slip 0: DP %.1f N, Fz %.1f N, T %.1f N m, z %.1f mm" % (p0["drawbar_pull_N"], p0["vertical_force_N"],
@@ -93,17 +94,18 @@ check("other settings refused (exit 2)", r.returncode == 2 and "other settings" 
       (r.returncode, r.stderr))
 
 # The sand-rubber friction is in the store's key (a store of another friction is refused), and it
-# is the slick tire's lever: at 30 % slip a lower friction gives less pull.
-r = run("sweep", "--scale", "smoke", "--slips", "0:0.3:0.3", "--out", out, "--work", beds, "--rubber-friction", "0.1")
+# is the slick tire's lever: at 30 % slip a higher friction than the calibrated default gives more pull.
+r = run("sweep", "--scale", "smoke", "--slips", "0:0.3:0.3", "--out", out, "--work", beds, "--rubber-friction", "0.5")
 check("other rubber friction refused (exit 2)", r.returncode == 2 and "points.csv" in r.stderr, (r.returncode, r.stderr))
-low = os.path.join(tmp, "low")
-r = run("bin", "--scale", "smoke", "--slip", "0.3", "--out", low, "--work", beds, "--json", "--no-plot", "--rubber-friction", "0.1")
-check("bin at rubber friction 0.1 exit 0", r.returncode == 0, r.stderr)
-dl = json.loads(r.stdout) if r.returncode == 0 else {}
-if len(pts) == 2 and dl:
-    print("slip 0.3, rubber friction 0.1: DP %.1f N (default %.1f N)" % (dl["drawbar_pull_N"], pts[1]["drawbar_pull_N"]))
-    check("lower rubber friction, less pull", dl["drawbar_pull_N"] < pts[1]["drawbar_pull_N"] - 20.0, (dl, pts[1]))
-    check("the friction reported", dl["rubber"]["static_friction"] == 0.1, dl.get("rubber"))
+high = os.path.join(tmp, "high")
+r = run("bin", "--scale", "smoke", "--slip", "0.3", "--out", high, "--work", beds, "--json", "--no-plot", "--rubber-friction", "0.5")
+check("bin at rubber friction 0.5 exit 0", r.returncode == 0, r.stderr)
+dh = json.loads(r.stdout) if r.returncode == 0 else {}
+if len(pts) == 2 and dh:
+    print("slip 0.3, rubber friction 0.5: DP %.1f N (default %.1f N)" % (dh["drawbar_pull_N"], pts[1]["drawbar_pull_N"]))
+    check("the default is the calibrated 0.2", sweep_rubber.get("static_friction") == 0.2, sweep_rubber)
+    check("higher rubber friction, more pull", dh["drawbar_pull_N"] > pts[1]["drawbar_pull_N"] + 20.0, (dh, pts[1]))
+    check("the friction reported", dh["rubber"]["static_friction"] == 0.5, dh.get("rubber"))
 
 # A store of the first version (instant start, no rubber settings in its key) is refused, naming it.
 old = os.path.join(tmp, "old")

@@ -44,7 +44,7 @@ STAGE, SCALE = args.stage, args.scale
 TARGET_SLICK, TOL_SLICK = 73.0, 15.0
 TARGET_TREAD, TOL_TREAD, RATIO = 116.0, 25.0, 1.3
 # name: terra dem tire options
-FAMILY = {n: ["--grooves", str(c), "--groove-depth", str(d)]
+FAMILY = {n: ["--grooves", str(c), "--groove-depth", str(d), "--groove-width", "0.0165", "--circ-grooves", "0"]
           for n, c, d in (("T60x8", 60, 0.008), ("T30x8", 30, 0.008), ("T60x4", 60, 0.004), ("T30x4", 30, 0.004))}
 FAMILY["P4x66"] = ["--grooves", "66", "--groove-width", "0.006", "--groove-depth", "0.008", "--circ-grooves", "4",
                    "--circ-groove-width", "0.010", "--circ-groove-depth", "0.008"]
