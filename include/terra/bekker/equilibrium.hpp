@@ -262,6 +262,28 @@ auto solve_status(const SlipPoint<double>& p, double load, const SolveOptions& o
   numerics::Root r =
       numerics::safeguarded_newton(fdf, 0.0, theta1_max, guess, o.load_tolerance * load, 1e-15 * theta1_max,
                                    o.max_iterations, false, power_steps, load);
+  if (power_steps > 0 && r.status == numerics::RootStatus::converged && r.dfx > 0.0 &&
+      std::abs(r.fx) > 0.01 * o.load_tolerance * load) {
+    // A cold solve's last step starts from the log–log steps' ~1e-5 rad and can stop anywhere
+    // inside the tolerance (up to 4e-10 W), where a warm solve's step from ~1e-6 rad leaves 1e-12 W:
+    // one more Newton step (one evaluation, cold solves only), kept only where it lowers the residual
+    // (at tiny loads W's round-off can exceed the residual), so cold and warm solves are equally exact.
+    const double x = r.x - r.fx / r.dfx;
+    if (x > r.lo && x < r.hi) {
+      const LoadDual kept = last;
+      double f = 0.0;
+      double df = 0.0;
+      fdf(x, f, df);
+      ++r.iterations;
+      if (std::abs(f) < std::abs(r.fx)) {
+        r.x = x;
+        r.fx = f;
+        r.dfx = df;
+      } else {
+        last = kept;
+      }
+    }
+  }
   if (r.status == numerics::RootStatus::no_sign_change ||
       (p.slip < 0.0 && r.status == numerics::RootStatus::converged)) {
     // an earlier crossing below the root (skid), or below pi/2 when "buried", wins
