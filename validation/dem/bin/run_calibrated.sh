@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Issue 15's sweeps at the calibrated defaults (sand-rubber friction 0.20, the P4x66 tread): both
+# tires at 0, 20, 40 and 60 % slip and at 30 % (the calibration's point) on bed seed 1, merged into
+# one sweep per tire, set beside the seed's figures (plot_calibrated.py) and beside the model on the
+# virtual bevameter's soil (terra compare), and each diagnosed against that model (terra diagnose).
+# Writes validation/dem/bin/calibrated/.
+#   bash validation/dem/bin/run_calibrated.sh [TERRA] [WORK]
+# WORK (default /tmp/terra_bin_calibrated) keeps the settled bed and the point stores: a rerun, or a
+# run after an interruption, computes only what is missing. A point is 10-15 min of one idle core.
+# TREADED (default `treaded`) is the treaded tire given to --tire: `terra dem tire --tread treaded`
+# writes the same mesh as an STL, which is how the calibration ran it (validation/dem/bin §6).
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+terra=$(realpath "${1:-build/terra}")
+work=$(realpath -m "${2:-/tmp/terra_bin_calibrated}")
+treaded=${TREADED:-treaded}
+models=$(cd "$here/../../../models" && pwd)
+soil=$(cd "$here/../bevameter" && pwd)/default_seed1.toml
+out=$here/calibrated
+mkdir -p "$work" "$out"
+for t in slick treaded; do
+  tire=$t
+  [ "$t" = treaded ] && tire=$treaded
+  # the two stores run side by side, one core each
+  nice -n 10 "$terra" dem sweep --scale default --tire "$tire" --slips 0:0.6:0.2 --out "$work/${t}_sweep" \
+    --work "$work/beds" --threads 1 --progress &
+  nice -n 10 "$terra" dem sweep --scale default --tire "$tire" --slips 0.3 --out "$work/${t}_30" \
+    --work "$work/beds" --threads 1 --progress &
+  wait
+  mkdir -p "$out/$t"
+  # one sweep.csv, rows in slip order (both stores share the header)
+  python3 - "$work/${t}_sweep/sweep.csv" "$work/${t}_30/sweep.csv" "$out/$t/sweep.csv" <<'EOF'
+import csv, sys
+rows, header = [], None
+for src in sys.argv[1:3]:
+    r = list(csv.reader(open(src)))
+    header = header or r[0]
+    assert r[0] == header, (src, r[0], header)
+    rows += r[1:]
+rows.sort(key=lambda x: float(x[0]))
+with open(sys.argv[3] + ".tmp", "w", newline="") as f:
+    csv.writer(f, lineterminator="\n").writerows([header] + rows)
+import os; os.replace(sys.argv[3] + ".tmp", sys.argv[3])
+EOF
+  for s in sweep 30; do cp "$work/${t}_$s/points.csv" "$out/$t/points_$s.csv"; done
+  cp "$work/${t}_sweep"/series_slip*_seed1.csv "$work/${t}_30"/series_slip*_seed1.csv "$out/$t/"
+  python3 "$here/../sweep_to_data.py" "$out/$t/sweep.csv" "$out/${t}_data.csv" \
+    "terra dem sweep --scale default --tire $t --slips 0:0.6:0.2 and --slips 0.3 (bed seed 1, friction 0.20)"
+done
+cd "$out"
+# the plot is optional (matplotlib); the tables are not
+/usr/bin/env python3 "$here/plot_calibrated.py" . || echo "plot_calibrated.py: no plot (matplotlib missing?)"
+"$terra" compare --dem slick=slick/sweep.csv --dem treaded=treaded/sweep.csv --soil "$soil" \
+  --plot compare.png --csv compare.csv | tee compare.txt
+"$terra" compare --dem slick=slick/sweep.csv --dem treaded=treaded/sweep.csv --soil "${soil%.toml}_plates1.toml" \
+  --plot compare_plates1.png --csv compare_plates1.csv | tee compare_plates1.txt
+for t in slick treaded; do
+  "$terra" diagnose --data ${t}_data.csv --model "$soil" "$models/wheels/205_55_R16_$t.toml" \
+    "$models/contact/seed_paper.toml" --fit k_phi --folds 3 --speed 5 --plot diagnose_$t.png --out-model diagnose_${t}_fitted.toml \
+    | tee diagnose_$t.txt
+done
