@@ -137,42 +137,16 @@ void write_plots(const std::string& path, const dem::BevameterResult& r, const B
   plot::Panel pz{"pressure p [kPa]", {}};
   for (std::size_t i = 0; i < r.plates.size(); ++i) {
     const dem::SinkageCurve& c = r.plates[i];
-    plot::Series d{fmt::format("b {} m", c.width_m), {}, {}, true};
-    d.colour = static_cast<int>(i);
-    d.marker_scale = 0.6;
-    plot::Series f{"Bekker fit", {}, {}};
-    f.colour = static_cast<int>(i);
-    for (std::size_t k = 0; k < c.sinkage_m.size(); ++k) {
-      d.x.push_back(1e3 * c.sinkage_m[k]);
-      d.y.push_back(1e-3 * c.pressure_Pa[k]);
-    }
     const bevameter::LawCurve law = bevameter::bekker_curve(r.bekker, c.width_m, r.settings.fit_min_sinkage, r.settings.max_sinkage);
-    for (std::size_t k = 0; k < law.x.size(); ++k) {
-      f.x.push_back(1e3 * law.x[k]);
-      f.y.push_back(1e-3 * law.y[k]);
-    }
-    pz.series.push_back(std::move(d));
-    pz.series.push_back(std::move(f));
+    plot::add_measured_and_fit(pz, static_cast<int>(i), fmt::format("b {} m", c.width_m), c.sinkage_m, c.pressure_Pa,
+                               "Bekker fit", law.x, law.y, 1e3, 1e-3);
   }
   plot::Panel tj{"shear stress tau [kPa]", {}};
   for (std::size_t i = 0; i < r.shears.size(); ++i) {
     const dem::ShearCurve& c = r.shears[i];
-    plot::Series d{fmt::format("{:.1f} kPa", 1e-3 * c.normal_stress_Pa), {}, {}, true};
-    d.colour = static_cast<int>(i) + 2;
-    d.marker_scale = 0.6;
-    plot::Series f{"Janosi fit", {}, {}};
-    f.colour = static_cast<int>(i) + 2;
-    for (std::size_t k = 0; k < c.displacement_m.size(); ++k) {
-      d.x.push_back(1e3 * c.displacement_m[k]);
-      d.y.push_back(1e-3 * c.shear_stress_Pa[k]);
-    }
     const bevameter::LawCurve law = bevameter::janosi_curve(c.peak_shear_stress_Pa, r.janosi.K, r.settings.shear_travel);
-    for (std::size_t k = 0; k < law.x.size(); ++k) {
-      f.x.push_back(1e3 * law.x[k]);
-      f.y.push_back(1e-3 * law.y[k]);
-    }
-    tj.series.push_back(std::move(d));
-    tj.series.push_back(std::move(f));
+    plot::add_measured_and_fit(tj, static_cast<int>(i) + 2, fmt::format("{:.1f} kPa", 1e-3 * c.normal_stress_Pa),
+                               c.displacement_m, c.shear_stress_Pa, "Janosi fit", law.x, law.y, 1e3, 1e-3);
   }
   plot::Figure fig;
   if (o.plates_only) {

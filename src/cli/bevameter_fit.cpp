@@ -44,44 +44,18 @@ void write_plot(const std::string& path, const bevameter::SoilFit& f) {
   const double hi = std::min(f.options.max_sinkage_m, z_hi);
   for (std::size_t i = 0; i < f.plates.size(); ++i) {
     const bevameter::PlateCurve& c = f.plates[i];
-    plot::Series d{fmt::format("b {} m", c.width_m), {}, {}, true};
-    d.colour = static_cast<int>(i);
-    d.marker_scale = 0.6;
-    for (std::size_t k = 0; k < c.sinkage_m.size(); ++k) {
-      d.x.push_back(1e3 * c.sinkage_m[k]);
-      d.y.push_back(1e-3 * c.pressure_Pa[k]);
-    }
-    plot::Series l{"Bekker fit", {}, {}};
-    l.colour = static_cast<int>(i);
     const bevameter::LawCurve law = bevameter::bekker_curve(f.bekker, c.width_m, lo, hi);
-    for (std::size_t k = 0; k < law.x.size(); ++k) {
-      l.x.push_back(1e3 * law.x[k]);
-      l.y.push_back(1e-3 * law.y[k]);
-    }
-    pz.series.push_back(std::move(d));
-    pz.series.push_back(std::move(l));
+    plot::add_measured_and_fit(pz, static_cast<int>(i), fmt::format("b {} m", c.width_m), c.sinkage_m, c.pressure_Pa,
+                               "Bekker fit", law.x, law.y, 1e3, 1e-3);
   }
   plot::Panel tj{"shear stress tau [kPa]", {}};
   for (std::size_t i = 0; i < f.shears.size(); ++i) {
     const bevameter::ShearCurve& c = f.shears[i];
-    plot::Series d{fmt::format("{:.4g} kPa", 1e-3 * c.normal_stress_Pa), {}, {}, true};
-    d.colour = static_cast<int>(i) + 2;
-    d.marker_scale = 0.6;
     double j_hi = 0.0;
-    for (std::size_t k = 0; k < c.displacement_m.size(); ++k) {
-      d.x.push_back(1e3 * c.displacement_m[k]);
-      d.y.push_back(1e-3 * c.shear_stress_Pa[k]);
-      j_hi = std::max(j_hi, c.displacement_m[k]);
-    }
-    plot::Series l{"Janosi fit", {}, {}};
-    l.colour = static_cast<int>(i) + 2;
+    for (double j : c.displacement_m) j_hi = std::max(j_hi, j);
     const bevameter::LawCurve law = bevameter::janosi_curve(f.janosi.tau_max[i], f.janosi.K, j_hi);
-    for (std::size_t k = 0; k < law.x.size(); ++k) {
-      l.x.push_back(1e3 * law.x[k]);
-      l.y.push_back(1e-3 * law.y[k]);
-    }
-    tj.series.push_back(std::move(d));
-    tj.series.push_back(std::move(l));
+    plot::add_measured_and_fit(tj, static_cast<int>(i) + 2, fmt::format("{:.4g} kPa", 1e-3 * c.normal_stress_Pa),
+                               c.displacement_m, c.shear_stress_Pa, "Janosi fit", law.x, law.y, 1e3, 1e-3);
   }
   plot::Figure fig;
   fig.title = fmt::format("n {:.3f}, k_c {:.4g}, k_phi {:.4g}; c {:.4g} Pa, phi {:.2f} deg, K {:.3g} mm", f.bekker.n,

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace terra::plot {
@@ -39,6 +40,28 @@ struct Figure {
   int width_px = 900;
   int height_px_per_panel = 300;
 };
+
+/// A measured curve (markers) and the law fitted to it (a line) on `panel`, both in one colour,
+/// their coordinates multiplied by x_scale and y_scale (SI to the plot's units, e.g. m → mm).
+inline void add_measured_and_fit(Panel& panel, int colour, std::string label, const std::vector<double>& x,
+                                 const std::vector<double>& y, std::string fit_label, const std::vector<double>& fit_x,
+                                 const std::vector<double>& fit_y, double x_scale, double y_scale) {
+  Series d{std::move(label), {}, {}, true};
+  d.colour = colour;
+  d.marker_scale = 0.6;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    d.x.push_back(x_scale * x[k]);
+    d.y.push_back(y_scale * y[k]);
+  }
+  Series f{std::move(fit_label), {}, {}};
+  f.colour = colour;
+  for (std::size_t k = 0; k < fit_x.size(); ++k) {
+    f.x.push_back(x_scale * fit_x[k]);
+    f.y.push_back(y_scale * fit_y[k]);
+  }
+  panel.series.push_back(std::move(d));
+  panel.series.push_back(std::move(f));
+}
 
 /// Write the figure as PNG, atomically (temporary file, then rename). Throws terra::error(io).
 void write_png(const Figure& fig, const std::string& path);
