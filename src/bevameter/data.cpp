@@ -21,6 +21,7 @@ namespace {
 
 using io::csv_split;
 using io::csv_trim;
+using io::CsvLines;
 
 auto number(std::string_view s) -> std::optional<double> {
   double v = 0.0;
@@ -59,15 +60,11 @@ auto parse(std::string_view text, std::string_view name, const Layout& layout) -
   std::array<int, 3> at{-1, -1, -1};
   std::size_t width = 0;
   int header_line = 0;
-  int lineno = 0;
   std::vector<Group> groups;
-  std::size_t pos = 0;
-  while (pos <= text.size()) {
-    const std::size_t nl = text.find('\n', pos);
-    const std::string_view raw = text.substr(pos, nl == std::string_view::npos ? text.size() - pos : nl - pos);
-    pos = nl == std::string_view::npos ? text.size() + 1 : nl + 1;
-    ++lineno;
-    const std::string_view line = csv_trim(raw);
+  CsvLines lines(text);
+  std::string_view line;
+  while (lines.next(line)) {
+    const int lineno = lines.number();
     if (line.empty() || line.front() == '#') continue;
     const std::vector<std::string> f = csv_split(line);
     if (header_line == 0) {

@@ -24,6 +24,7 @@ constexpr std::array ignored_columns{"theta1_rad", "theta_m_rad",  "theta2_rad",
 
 using io::csv_split;
 using io::csv_trim;
+using io::CsvLines;
 
 auto number(std::string_view s) -> std::optional<double> {
   double v = 0.0;
@@ -83,14 +84,10 @@ auto parse_dataset(std::string_view text, std::string_view name) -> Dataset {
   std::vector<int> cols;
   std::array<bool, 11> seen{};
   int header_line = 0;
-  int lineno = 0;
-  std::size_t pos = 0;
-  while (pos <= text.size()) {
-    const std::size_t nl = text.find('\n', pos);
-    const std::string_view raw = text.substr(pos, nl == std::string_view::npos ? text.size() - pos : nl - pos);
-    pos = nl == std::string_view::npos ? text.size() + 1 : nl + 1;
-    ++lineno;
-    const std::string_view line = csv_trim(raw);
+  CsvLines lines(text);
+  std::string_view line;
+  while (lines.next(line)) {
+    const int lineno = lines.number();
     if (line.empty()) continue;
     if (line.front() == '#') {
       d.comments.emplace_back(csv_trim(line.substr(1)));

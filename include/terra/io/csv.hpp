@@ -47,4 +47,28 @@ inline auto csv_split(std::string_view line) -> std::vector<std::string> {
   return out;
 }
 
+/// The lines of a text one by one, trimmed as csv_trim does, with their 1-based numbers; a text
+/// ending in '\n' yields an empty last line, as the readers have always seen it.
+class CsvLines {
+ public:
+  explicit CsvLines(std::string_view text) : text_(text) {}
+  /// The next line into `line`; false after the last one.
+  auto next(std::string_view& line) -> bool {
+    if (pos_ > text_.size()) return false;
+    const std::size_t nl = text_.find('\n', pos_);
+    const std::string_view raw = text_.substr(pos_, nl == std::string_view::npos ? text_.size() - pos_ : nl - pos_);
+    pos_ = nl == std::string_view::npos ? text_.size() + 1 : nl + 1;
+    ++number_;
+    line = csv_trim(raw);
+    return true;
+  }
+  /// The number of the line `next` gave last (1 for the first).
+  [[nodiscard]] auto number() const -> int { return number_; }
+
+ private:
+  std::string_view text_;
+  std::size_t pos_ = 0;
+  int number_ = 0;
+};
+
 }  // namespace terra::io
