@@ -16,12 +16,12 @@
 #include <string>
 #include <vector>
 
-#include "data.hpp"
-#include "batch.hpp"
-#include "diagnose.hpp"
-#include "parameters.hpp"
-#include "report.hpp"
-#include "synth.hpp"
+#include "terra/diagnose/data.hpp"
+#include "terra/diagnose/batch.hpp"
+#include "terra/diagnose/diagnose.hpp"
+#include "terra/diagnose/parameters.hpp"
+#include "terra/diagnose/report.hpp"
+#include "terra/diagnose/synth.hpp"
 #include "terra/autodiff.hpp"
 #include "terra/bevameter/data.hpp"
 #include "terra/bekker/equilibrium.hpp"

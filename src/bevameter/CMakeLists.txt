@@ -6,4 +6,4 @@ add_library(terra_bevameter STATIC fit.cpp data.cpp)
 add_library(terra::bevameter ALIAS terra_bevameter)
 set_target_properties(terra_bevameter PROPERTIES EXPORT_NAME bevameter POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(terra_bevameter PUBLIC terra_model PRIVATE terra_io Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-                                                                 terra_warnings)
+                                                                 $<BUILD_INTERFACE:terra_warnings>)

@@ -1,4 +1,4 @@
-// terra dem bevameter: the virtual bevameter on the soil bin's sand (src/dem/bevameter.hpp) —
+// terra dem bevameter: the virtual bevameter on the soil bin's sand (include/terra/dem/bevameter.hpp) —
 // plate sinkage at two widths and direct shear at three normal stresses — fitted to Bekker,
 // Janosi and Mohr–Coulomb and written as a terra soil file (MODEL.md §9).
 #include <fmt/format.h>
@@ -16,7 +16,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "common/json.hpp"
-#include "dem/bevameter.hpp"
+#include "terra/dem/bevameter.hpp"
 #include "terra/bevameter/fit.hpp"
 #include "plot.hpp"
 #include "terra/core/error.hpp"

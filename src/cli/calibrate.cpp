@@ -23,7 +23,7 @@
 #include "terra/calibrate/store.hpp"
 #include "terra/core/error.hpp"
 #ifdef TERRA_HAVE_REPOSE
-#include "dem/repose.hpp"
+#include "terra/dem/repose.hpp"
 #endif
 
 namespace terra::cli {

@@ -20,11 +20,11 @@
 #include "commands.hpp"
 #include "common/json.hpp"
 #include "common.hpp"
-#include "batch.hpp"
-#include "diagnose.hpp"
+#include "terra/diagnose/batch.hpp"
+#include "terra/diagnose/diagnose.hpp"
 #include "plot.hpp"
-#include "report.hpp"
-#include "synth.hpp"
+#include "terra/diagnose/report.hpp"
+#include "terra/diagnose/synth.hpp"
 #include "terra/core/error.hpp"
 
 namespace terra::cli {

@@ -6,15 +6,17 @@ add_library(terra_dem STATIC material.cpp integrator.cpp collision.cpp neighbor.
                              mesh.cpp monitor.cpp repose.cpp sand_bed.cpp bevameter.cpp tire.cpp bin.cpp sweep.cpp point_store.cpp
                              liggghts.cpp)
 add_library(terra::dem ALIAS terra_dem)
-set_target_properties(terra_dem PROPERTIES POSITION_INDEPENDENT_CODE ON)
-# Headers are included as "dem/contact.hpp".
-target_include_directories(terra_dem PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
+set_target_properties(terra_dem PROPERTIES EXPORT_NAME dem POSITION_INDEPENDENT_CODE ON)
+# Public headers: include/terra/dem/ (included as "terra/dem/contact.hpp"). src/common: header-only
+# helpers shared inside the project (common/hash.hpp), used by the .cpp files only.
+target_include_directories(terra_dem PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_features(terra_dem PUBLIC cxx_std_20)
-target_link_libraries(terra_dem PUBLIC terra_model terra_runtime terra_bevameter PRIVATE fmt::fmt Eigen3::Eigen terra_warnings)
+target_link_libraries(terra_dem PUBLIC terra_model terra_runtime terra_bevameter PRIVATE fmt::fmt Eigen3::Eigen $<BUILD_INTERFACE:terra_warnings>)
 # OpenMP for the engine's force loop (engine.cpp); without it the engine runs on one thread.
 find_package(OpenMP COMPONENTS CXX)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(terra_dem PUBLIC OpenMP::OpenMP_CXX)
+  set(TERRA_EXPORT_OPENMP ON PARENT_SCOPE)  # terraConfig.cmake finds it for the installed terra::dem
 endif()
 # sqrt without the errno branch in the contact loop (results unchanged: only errno is not set).
 set_source_files_properties(engine.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")

@@ -1,5 +1,5 @@
 // LAMMPS data in, VTK out (see bed_io.hpp).
-#include "dem/bed_io.hpp"
+#include "terra/dem/bed_io.hpp"
 
 #include <fmt/format.h>
 

@@ -1,6 +1,6 @@
 // The virtual bevameter (bevameter.hpp): plate sinkage and direct shear on the settled bed, fitted
 // by terra::bevameter (terra/bevameter/fit.hpp).
-#include "dem/bevameter.hpp"
+#include "terra/dem/bevameter.hpp"
 
 #include <fmt/format.h>
 
@@ -18,8 +18,8 @@
 #include <type_traits>
 
 #include "common/hash.hpp"
-#include "dem/engine.hpp"
-#include "dem/point_store.hpp"
+#include "terra/dem/engine.hpp"
+#include "terra/dem/point_store.hpp"
 #include "terra/core/error.hpp"
 #include "terra/runtime/durable.hpp"
 #include "terra/runtime/jobs.hpp"

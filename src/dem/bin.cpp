@@ -1,5 +1,5 @@
 // The soil-bin run (bin.hpp).
-#include "dem/bin.hpp"
+#include "terra/dem/bin.hpp"
 
 #include <fmt/format.h>
 

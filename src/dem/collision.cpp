@@ -1,5 +1,5 @@
 // One binary collision with the seed's contact law: set up, step until separation, measure.
-#include "dem/collision.hpp"
+#include "terra/dem/collision.hpp"
 
 #include <fmt/format.h>
 
@@ -7,8 +7,8 @@
 #include <limits>
 #include <numbers>
 
-#include "dem/integrator.hpp"
-#include "dem/system.hpp"
+#include "terra/dem/integrator.hpp"
+#include "terra/dem/system.hpp"
 #include "terra/core/error.hpp"
 
 namespace terra::dem {

@@ -1,5 +1,5 @@
 // The many-sphere engine (see engine.hpp): force passes, integration, re-sorting, checkpoints.
-#include "dem/engine.hpp"
+#include "terra/dem/engine.hpp"
 
 #include <fmt/format.h>
 
@@ -12,7 +12,7 @@
 #include <limits>
 #include <numbers>
 
-#include "dem/integrator.hpp"
+#include "terra/dem/integrator.hpp"
 #include "terra/core/error.hpp"
 #include "terra/runtime/durable.hpp"
 

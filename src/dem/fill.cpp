@@ -1,6 +1,6 @@
 // Random sequential addition of spheres in a cylinder or a box (fill.hpp), on a hash grid of cells of
 // edge 2 r_max: a candidate is checked against the 27 cells around it.
-#include "dem/fill.hpp"
+#include "terra/dem/fill.hpp"
 
 #include <fmt/format.h>
 

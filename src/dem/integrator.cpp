@@ -1,5 +1,5 @@
 // Velocity Verlet kicks and drifts, and the Hertz and Rayleigh time scales.
-#include "dem/integrator.hpp"
+#include "terra/dem/integrator.hpp"
 
 #include <cmath>
 #include <numbers>

@@ -1,5 +1,5 @@
 // LIGGGHTS decks and their read-back (liggghts.hpp).
-#include "dem/liggghts.hpp"
+#include "terra/dem/liggghts.hpp"
 
 #include <fmt/format.h>
 
@@ -11,10 +11,10 @@
 #include <numbers>
 #include <sstream>
 
-#include "dem/bed_io.hpp"
-#include "dem/engine.hpp"
-#include "dem/integrator.hpp"
-#include "dem/sand_bed.hpp"
+#include "terra/dem/bed_io.hpp"
+#include "terra/dem/engine.hpp"
+#include "terra/dem/integrator.hpp"
+#include "terra/dem/sand_bed.hpp"
 #include "terra/core/scalar.hpp"
 #include "terra/core/error.hpp"
 #include "terra/runtime/durable.hpp"

@@ -1,5 +1,5 @@
 // Material mixing (seed §3.1 Eqs. 17, 21; EDEM Hertz–Mindlin no-slip) and input rules.
-#include "dem/material.hpp"
+#include "terra/dem/material.hpp"
 
 #include <fmt/format.h>
 

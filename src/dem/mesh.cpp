@@ -1,5 +1,5 @@
 // STL reading and writing, and the mesh topology of mesh.hpp.
-#include "dem/mesh.hpp"
+#include "terra/dem/mesh.hpp"
 
 #include <fmt/format.h>
 

@@ -1,5 +1,5 @@
 // CSV monitors (monitor.hpp).
-#include "dem/monitor.hpp"
+#include "terra/dem/monitor.hpp"
 
 #include <fmt/format.h>
 

@@ -1,5 +1,5 @@
 // The sweep point store (point_store.hpp).
-#include "dem/point_store.hpp"
+#include "terra/dem/point_store.hpp"
 
 #include <fcntl.h>
 #include <fmt/format.h>

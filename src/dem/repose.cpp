@@ -23,7 +23,7 @@
 //     [fit_inner, fit_outer] × foot radius (all azimuths together; this leaves out the rounded
 //     top left by the collapsing column and the loose toe), and the angle is atan(b).
 // Time step: dt = rayleigh_fraction × the Rayleigh time of the smallest sphere (integrator.hpp).
-#include "dem/repose.hpp"
+#include "terra/dem/repose.hpp"
 
 #include <fmt/format.h>
 
@@ -37,10 +37,10 @@
 #include <tuple>
 #include <utility>
 
-#include "dem/engine.hpp"
-#include "dem/fill.hpp"
-#include "dem/integrator.hpp"
-#include "dem/monitor.hpp"
+#include "terra/dem/engine.hpp"
+#include "terra/dem/fill.hpp"
+#include "terra/dem/integrator.hpp"
+#include "terra/dem/monitor.hpp"
 #include "terra/core/scalar.hpp"
 #include "terra/core/error.hpp"
 #include "terra/runtime/jobs.hpp"

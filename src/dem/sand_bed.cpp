@@ -1,5 +1,5 @@
 // The soil bin's sand bed (sand_bed.hpp).
-#include "dem/sand_bed.hpp"
+#include "terra/dem/sand_bed.hpp"
 
 #include <fmt/format.h>
 
@@ -12,8 +12,8 @@
 #include <sstream>
 #include <vector>
 
-#include "dem/fill.hpp"
-#include "dem/integrator.hpp"
+#include "terra/dem/fill.hpp"
+#include "terra/dem/integrator.hpp"
 #include "terra/core/scalar.hpp"
 #include "terra/core/error.hpp"
 #include "terra/runtime/durable.hpp"

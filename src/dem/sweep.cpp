@@ -1,4 +1,4 @@
-#include "dem/sweep.hpp"
+#include "terra/dem/sweep.hpp"
 
 #include <fmt/format.h>
 
@@ -9,8 +9,8 @@
 #include <memory>
 #include <mutex>
 
-#include "dem/point_store.hpp"
-#include "dem/tire.hpp"
+#include "terra/dem/point_store.hpp"
+#include "terra/dem/tire.hpp"
 #include "terra/core/error.hpp"
 #include "terra/runtime/durable.hpp"
 #include "terra/runtime/jobs.hpp"

@@ -1,5 +1,5 @@
 // Tire meshes (tire.hpp).
-#include "dem/tire.hpp"
+#include "terra/dem/tire.hpp"
 
 #include <fmt/format.h>
 

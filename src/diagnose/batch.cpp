@@ -1,4 +1,4 @@
-#include "batch.hpp"
+#include "terra/diagnose/batch.hpp"
 
 #include <fmt/format.h>
 
@@ -9,7 +9,7 @@
 
 #include "common/batch_header.hpp"
 #include "common/hash.hpp"
-#include "report.hpp"
+#include "terra/diagnose/report.hpp"
 #include "terra/core/error.hpp"
 #include "terra/runtime/durable.hpp"
 

@@ -1,4 +1,4 @@
-#include "data.hpp"
+#include "terra/diagnose/data.hpp"
 
 #include <fmt/format.h>
 

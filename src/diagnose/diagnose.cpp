@@ -1,4 +1,4 @@
-#include "diagnose.hpp"
+#include "terra/diagnose/diagnose.hpp"
 
 #include <fmt/format.h>
 #include <gsl/gsl_cdf.h>

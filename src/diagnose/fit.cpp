@@ -1,4 +1,4 @@
-#include "fit.hpp"
+#include "terra/diagnose/fit.hpp"
 
 #include <fmt/format.h>
 

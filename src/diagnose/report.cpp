@@ -1,4 +1,4 @@
-#include "report.hpp"
+#include "terra/diagnose/report.hpp"
 
 #include <fmt/format.h>
 #include "common/json.hpp"

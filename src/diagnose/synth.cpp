@@ -1,4 +1,4 @@
-#include "synth.hpp"
+#include "terra/diagnose/synth.hpp"
 
 #include <fmt/format.h>
 #include <gsl/gsl_randist.h>
@@ -7,7 +7,7 @@
 #include <cmath>
 #include <memory>
 
-#include "fit.hpp"
+#include "terra/diagnose/fit.hpp"
 #include "terra/bekker/equilibrium.hpp"
 #include "terra/core/error.hpp"
 #include "terra/validate.hpp"

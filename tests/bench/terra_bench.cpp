@@ -55,9 +55,9 @@
 #include "terra/bekker/wheel.hpp"
 #include "terra/io/model_file.hpp"
 #include "terra/reference.hpp"
-#include "diagnose.hpp"
+#include "terra/diagnose/diagnose.hpp"
 #include "terra/dynamics/launch.hpp"
-#include "synth.hpp"
+#include "terra/diagnose/synth.hpp"
 
 namespace {
 

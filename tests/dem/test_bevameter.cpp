@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "dem/bevameter.hpp"
+#include "terra/dem/bevameter.hpp"
 #include "terra/core/error.hpp"
 
 namespace dem = terra::dem;

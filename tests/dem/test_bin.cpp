@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "dem/bin.hpp"
-#include "dem/point_store.hpp"
-#include "dem/sand_bed.hpp"
-#include "dem/tire.hpp"
+#include "terra/dem/bin.hpp"
+#include "terra/dem/point_store.hpp"
+#include "terra/dem/sand_bed.hpp"
+#include "terra/dem/tire.hpp"
 #include "terra/core/error.hpp"
 
 namespace dem = terra::dem;

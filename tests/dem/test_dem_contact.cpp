@@ -6,12 +6,12 @@
 #include <numbers>
 #include <vector>
 
-#include "dem/collision.hpp"
-#include "dem/contact.hpp"
-#include "dem/history.hpp"
-#include "dem/integrator.hpp"
-#include "dem/material.hpp"
-#include "dem/system.hpp"
+#include "terra/dem/collision.hpp"
+#include "terra/dem/contact.hpp"
+#include "terra/dem/history.hpp"
+#include "terra/dem/integrator.hpp"
+#include "terra/dem/material.hpp"
+#include "terra/dem/system.hpp"
 #include "terra/core/error.hpp"
 
 namespace dem = terra::dem;

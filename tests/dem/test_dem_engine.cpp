@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "dem/bed_io.hpp"
-#include "dem/engine.hpp"
-#include "dem/integrator.hpp"
+#include "terra/dem/bed_io.hpp"
+#include "terra/dem/engine.hpp"
+#include "terra/dem/integrator.hpp"
 #include "terra/core/error.hpp"
 
 namespace dem = terra::dem;

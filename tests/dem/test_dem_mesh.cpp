@@ -12,9 +12,9 @@
 #include <numbers>
 #include <string>
 
-#include "dem/engine.hpp"
-#include "dem/integrator.hpp"
-#include "dem/mesh.hpp"
+#include "terra/dem/engine.hpp"
+#include "terra/dem/integrator.hpp"
+#include "terra/dem/mesh.hpp"
 #include "terra/core/error.hpp"
 #include "wall_support.hpp"
 

@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "dem/engine.hpp"
-#include "dem/integrator.hpp"
-#include "dem/monitor.hpp"
-#include "dem/walls.hpp"
+#include "terra/dem/engine.hpp"
+#include "terra/dem/integrator.hpp"
+#include "terra/dem/monitor.hpp"
+#include "terra/dem/walls.hpp"
 #include "terra/core/error.hpp"
 #include "wall_support.hpp"
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "dem/fill.hpp"
-#include "dem/repose.hpp"
+#include "terra/dem/fill.hpp"
+#include "terra/dem/repose.hpp"
 #include "terra/core/error.hpp"
 
 namespace dem = terra::dem;

@@ -4,7 +4,7 @@
 
 #include <numbers>
 
-#include "dem/engine.hpp"
+#include "terra/dem/engine.hpp"
 
 namespace wall_support {
 

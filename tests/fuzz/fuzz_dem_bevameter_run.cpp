@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "dem/bevameter.hpp"
+#include "terra/dem/bevameter.hpp"
 #include "fuzz_common.hpp"
 
 namespace {

@@ -10,7 +10,7 @@
 #include <string_view>
 #include <unordered_set>
 
-#include "dem/bed_io.hpp"
+#include "terra/dem/bed_io.hpp"
 #include "fuzz_common.hpp"
 
 namespace {

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "dem/liggghts.hpp"
+#include "terra/dem/liggghts.hpp"
 #include "fuzz_common.hpp"
 
 namespace {

@@ -3,7 +3,7 @@
 // of the same materials and walls.
 #pragma once
 
-#include "dem/engine.hpp"
+#include "terra/dem/engine.hpp"
 
 namespace terra::fuzz {
 

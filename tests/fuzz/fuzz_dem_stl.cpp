@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <string>
 
-#include "dem/mesh.hpp"
-#include "dem/tire.hpp"
+#include "terra/dem/mesh.hpp"
+#include "terra/dem/tire.hpp"
 #include "fuzz_common.hpp"
 
 namespace {

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-#include "data.hpp"
+#include "terra/diagnose/data.hpp"
 #include "fuzz_common.hpp"
 
 namespace {

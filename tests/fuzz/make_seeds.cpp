@@ -15,7 +15,7 @@
 #include <vector>
 
 #ifdef TERRA_FUZZ_DEM
-#include "dem/bevameter.hpp"
+#include "terra/dem/bevameter.hpp"
 #include "fuzz_dem_setup.hpp"
 #else
 #include "terra/calibrate/store.hpp"

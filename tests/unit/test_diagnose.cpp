@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "data.hpp"
-#include "diagnose.hpp"
-#include "fit.hpp"
+#include "terra/diagnose/data.hpp"
+#include "terra/diagnose/diagnose.hpp"
+#include "terra/diagnose/fit.hpp"
 #include "support.hpp"
-#include "synth.hpp"
+#include "terra/diagnose/synth.hpp"
 #include "terra/core/error.hpp"
 
 using namespace terra;

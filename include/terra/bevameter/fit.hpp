@@ -2,7 +2,7 @@
 // pressure–sinkage law from plate sinkage curves at two or more plate widths, the Janosi shear
 // modulus K and the Mohr–Coulomb c, φ from shear-box curves at two or more normal stresses — and
 // the soil file (MODEL.md §9) they make. Pure functions of measured curves: no DEM. The virtual
-// bevameter (src/dem/bevameter.hpp) feeds them its DEM curves; `terra bevameter fit` and
+// bevameter (include/terra/dem/bevameter.hpp) feeds them its DEM curves; `terra bevameter fit` and
 // terra.bevameter_fit feed them a real bevameter's CSV files (bevameter/csv.hpp).
 //
 // Bekker (Bekker 1969; Wong, Theory of Ground Vehicles §2.2): p = (k_c / b + k_φ) z^n. In log–log,

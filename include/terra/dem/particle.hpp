@@ -7,8 +7,8 @@
 #include <numbers>
 #include <vector>
 
-#include "dem/material.hpp"
-#include "dem/vec3.hpp"
+#include "terra/dem/material.hpp"
+#include "terra/dem/vec3.hpp"
 
 namespace terra::dem {
 

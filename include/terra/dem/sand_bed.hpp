@@ -19,7 +19,7 @@
 #include <string>
 #include <string_view>
 
-#include "dem/engine.hpp"
+#include "terra/dem/engine.hpp"
 
 namespace terra::dem {
 

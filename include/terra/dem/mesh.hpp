@@ -26,7 +26,7 @@
 #include <string_view>
 #include <vector>
 
-#include "dem/vec3.hpp"
+#include "terra/dem/vec3.hpp"
 
 namespace terra::dem {
 

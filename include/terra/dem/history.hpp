@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "dem/contact.hpp"
+#include "terra/dem/contact.hpp"
 
 namespace terra::dem {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "dem/walls.hpp"
+#include "terra/dem/walls.hpp"
 
 namespace terra::dem {
 

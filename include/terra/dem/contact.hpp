@@ -12,8 +12,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "dem/material.hpp"
-#include "dem/vec3.hpp"
+#include "terra/dem/material.hpp"
+#include "terra/dem/vec3.hpp"
 
 namespace terra::dem {
 

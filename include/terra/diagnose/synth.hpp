@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "data.hpp"
+#include "terra/diagnose/data.hpp"
 #include "terra/core/params.hpp"
 
 namespace terra::diagnose {

@@ -16,8 +16,8 @@
 #include <string_view>
 #include <vector>
 
-#include "dem/bin.hpp"
-#include "dem/mesh.hpp"
+#include "terra/dem/bin.hpp"
+#include "terra/dem/mesh.hpp"
 
 namespace terra::dem {
 

@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include "data.hpp"
-#include "diagnose.hpp"
+#include "terra/diagnose/data.hpp"
+#include "terra/diagnose/diagnose.hpp"
 
 namespace terra::diagnose {
 

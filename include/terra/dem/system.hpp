@@ -7,12 +7,12 @@
 #include <span>
 #include <vector>
 
-#include "dem/contact.hpp"
-#include "dem/forces.hpp"
-#include "dem/history.hpp"
-#include "dem/integrator.hpp"
-#include "dem/material.hpp"
-#include "dem/particle.hpp"
+#include "terra/dem/contact.hpp"
+#include "terra/dem/forces.hpp"
+#include "terra/dem/history.hpp"
+#include "terra/dem/integrator.hpp"
+#include "terra/dem/material.hpp"
+#include "terra/dem/particle.hpp"
 
 namespace terra::dem {
 

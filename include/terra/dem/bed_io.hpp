@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "dem/particle.hpp"
-#include "dem/vec3.hpp"
+#include "terra/dem/particle.hpp"
+#include "terra/dem/vec3.hpp"
 
 namespace terra::dem {
 

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "dem/vec3.hpp"
+#include "terra/dem/vec3.hpp"
 
 namespace terra::dem {
 

@@ -36,8 +36,8 @@
 #include <string_view>
 #include <vector>
 
-#include "dem/mesh.hpp"
-#include "dem/sand_bed.hpp"
+#include "terra/dem/mesh.hpp"
+#include "terra/dem/sand_bed.hpp"
 
 namespace terra::dem {
 

@@ -8,9 +8,9 @@
 #include <cmath>
 #include <cstddef>
 
-#include "dem/material.hpp"
-#include "dem/mesh.hpp"
-#include "dem/vec3.hpp"
+#include "terra/dem/material.hpp"
+#include "terra/dem/mesh.hpp"
+#include "terra/dem/vec3.hpp"
 
 namespace terra::dem {
 

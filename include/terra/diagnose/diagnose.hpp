@@ -30,9 +30,9 @@
 #include <string>
 #include <vector>
 
-#include "data.hpp"
-#include "fit.hpp"
-#include "parameters.hpp"
+#include "terra/diagnose/data.hpp"
+#include "terra/diagnose/fit.hpp"
+#include "terra/diagnose/parameters.hpp"
 
 namespace terra::diagnose {
 

@@ -28,9 +28,9 @@
 #include <string>
 #include <vector>
 
-#include "dem/bin.hpp"
-#include "dem/mesh.hpp"
-#include "dem/repose.hpp"
+#include "terra/dem/bin.hpp"
+#include "terra/dem/mesh.hpp"
+#include "terra/dem/repose.hpp"
 
 namespace terra::dem {
 

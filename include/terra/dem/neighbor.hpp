@@ -14,7 +14,7 @@
 #include <span>
 #include <vector>
 
-#include "dem/vec3.hpp"
+#include "terra/dem/vec3.hpp"
 
 namespace terra::dem {
 

@@ -18,8 +18,8 @@
 #include <utility>
 #include <vector>
 
-#include "data.hpp"
-#include "diagnose.hpp"
+#include "terra/diagnose/data.hpp"
+#include "terra/diagnose/diagnose.hpp"
 #include "terra/io/model_file.hpp"
 
 namespace terra::diagnose {

@@ -64,10 +64,10 @@
 #include <string_view>
 #include <vector>
 
-#include "dem/mesh.hpp"
+#include "terra/dem/mesh.hpp"
 #include "terra/bevameter/fit.hpp"
-#include "dem/sand_bed.hpp"
-#include "dem/vec3.hpp"
+#include "terra/dem/sand_bed.hpp"
+#include "terra/dem/vec3.hpp"
 
 namespace terra::dem {
 

@@ -46,13 +46,13 @@
 #include <string_view>
 #include <vector>
 
-#include "dem/contact.hpp"
-#include "dem/history.hpp"
-#include "dem/material.hpp"
-#include "dem/mesh.hpp"
-#include "dem/neighbor.hpp"
-#include "dem/particle.hpp"
-#include "dem/walls.hpp"
+#include "terra/dem/contact.hpp"
+#include "terra/dem/history.hpp"
+#include "terra/dem/material.hpp"
+#include "terra/dem/mesh.hpp"
+#include "terra/dem/neighbor.hpp"
+#include "terra/dem/particle.hpp"
+#include "terra/dem/walls.hpp"
 
 namespace terra::dem {
 

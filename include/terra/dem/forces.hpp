@@ -6,10 +6,10 @@
 #include <span>
 #include <vector>
 
-#include "dem/contact.hpp"
-#include "dem/history.hpp"
-#include "dem/material.hpp"
-#include "dem/particle.hpp"
+#include "terra/dem/contact.hpp"
+#include "terra/dem/history.hpp"
+#include "terra/dem/material.hpp"
+#include "terra/dem/particle.hpp"
 
 namespace terra::dem {
 

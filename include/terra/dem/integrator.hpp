@@ -7,7 +7,7 @@
 // rule for the tangential displacement over the step.
 #pragma once
 
-#include "dem/particle.hpp"
+#include "terra/dem/particle.hpp"
 
 namespace terra::dem {
 

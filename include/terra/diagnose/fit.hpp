@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "data.hpp"
-#include "parameters.hpp"
+#include "terra/diagnose/data.hpp"
+#include "terra/diagnose/parameters.hpp"
 #include "terra/core/params.hpp"
 
 namespace terra::diagnose {

@@ -15,7 +15,7 @@
 
 #include <string>
 
-#include "dem/mesh.hpp"
+#include "terra/dem/mesh.hpp"
 
 namespace terra::dem {
 

@@ -15,7 +15,7 @@
 #include <string_view>
 #include <vector>
 
-#include "dem/fill.hpp"
+#include "terra/dem/fill.hpp"
 
 namespace terra::dem {
 
