@@ -64,6 +64,13 @@ add_library(terra::autodiff ALIAS terra_autodiff)
 set_target_properties(terra_autodiff PROPERTIES EXPORT_NAME autodiff)
 target_link_libraries(terra_autodiff INTERFACE terra_model Eigen3::Eigen)
 
+# --- terra::dynamics: the launch controller (terra/dynamics/launch.hpp; header-only) on Boost.Odeint -----
+find_package(Boost 1.74 REQUIRED)  # Boost.Odeint is header-only (Debian libboost-dev)
+add_library(terra_dynamics INTERFACE)
+add_library(terra::dynamics ALIAS terra_dynamics)
+set_target_properties(terra_dynamics PROPERTIES EXPORT_NAME dynamics)
+target_link_libraries(terra_dynamics INTERFACE terra_model Boost::headers)
+
 # --- terra::reference: the adaptive GSL path (QAGS + Brent) -------------------------------------
 add_library(terra_reference src/reference/reference.cpp)
 add_library(terra::reference ALIAS terra_reference)
@@ -82,12 +89,15 @@ target_include_directories(terra_io PRIVATE ${TOMLPP_INCLUDE_DIR})
 add_subdirectory(src/runtime)
 add_subdirectory(src/bevameter)
 
-set(TERRA_INSTALL_TARGETS terra_model terra_autodiff terra_reference terra_io terra_runtime)
+set(TERRA_INSTALL_TARGETS terra_model terra_autodiff terra_dynamics terra_reference terra_io terra_runtime terra_bevameter
+                          terra_diagnose terra_calibrate)
 
 add_subdirectory(src/diagnose)
 add_subdirectory(src/calibrate)
+set(TERRA_EXPORT_OPENMP OFF)
 if(TERRA_BUILD_DEM)
   add_subdirectory(src/dem)
+  list(APPEND TERRA_INSTALL_TARGETS terra_dem)
 endif()
 
 if(TERRA_BUILD_CLI)

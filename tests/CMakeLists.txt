@@ -1,5 +1,4 @@
 find_package(Catch2 2 REQUIRED)
-find_package(Boost 1.74 REQUIRED)
 include(Catch)
 
 add_library(terra_catch_main OBJECT unit/catch_main.cpp)
@@ -19,7 +18,7 @@ add_executable(terra_tests
   unit/test_bevameter_fit.cpp
   $<TARGET_OBJECTS:terra_catch_main>)
 target_link_libraries(terra_tests PRIVATE terra_model terra_autodiff terra_reference terra_io terra_diagnose terra_runtime terra_bevameter
-                                          Catch2::Catch2 fmt::fmt Boost::boost)
+                                          terra_dynamics Catch2::Catch2 fmt::fmt)
 target_compile_definitions(terra_tests PRIVATE TERRA_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 # --warn NoTests: a ctest entry whose name matches no test case fails instead of passing empty
 # (a case name holding ';' is split by CMake into names that match nothing).
