@@ -8,3 +8,11 @@ add_executable(runtime_consumer runtime_consumer.cpp)
 target_link_libraries(runtime_consumer PRIVATE terra::runtime)
 add_executable(c_consumer c_consumer.c)
 target_link_libraries(c_consumer PRIVATE terra::c)
+# Every other installed target, each called once (terra::dem when the installed terra has it).
+add_executable(components_consumer components_consumer.cpp)
+target_link_libraries(components_consumer PRIVATE terra::io terra::reference terra::autodiff terra::bevameter
+                                                  terra::diagnose terra::calibrate terra::dynamics)
+if(TARGET terra::dem)
+  target_link_libraries(components_consumer PRIVATE terra::dem)
+  target_compile_definitions(components_consumer PRIVATE TERRA_CONSUMER_DEM)
+endif()

@@ -13,6 +13,7 @@ cmake --build "$work/build" > "$work/build.log"
 "$work/build/consumer" "$work/prefix/share/terra/models"
 "$work/build/c_consumer" "$work/prefix/share/terra/models"
 "$work/build/runtime_consumer" "$work/durable.txt"
+"$work/build/components_consumer" "$work/prefix/share/terra/models"
 test -x "$work/prefix/bin/terra"
 "$work/prefix/bin/terra" solve --load 1000 --slip 0.2 --json > /dev/null
 echo "consumer project: 1 passed, 0 failed"
