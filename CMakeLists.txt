@@ -93,11 +93,14 @@ set(TERRA_INSTALL_TARGETS terra_model terra_autodiff terra_dynamics terra_refere
                           terra_diagnose terra_calibrate)
 
 add_subdirectory(src/diagnose)
-add_subdirectory(src/calibrate)
 set(TERRA_EXPORT_OPENMP OFF)
 if(TERRA_BUILD_DEM)
   add_subdirectory(src/dem)
   list(APPEND TERRA_INSTALL_TARGETS terra_dem)
+endif()
+add_subdirectory(src/calibrate)  # after dem: terra::calibrate_repose is built with it
+if(TARGET terra_calibrate_repose)
+  list(APPEND TERRA_INSTALL_TARGETS terra_calibrate_repose)
 endif()
 
 if(TERRA_BUILD_CLI)

@@ -9,3 +9,11 @@ set_target_properties(terra_calibrate PROPERTIES EXPORT_NAME calibrate POSITION_
 target_include_directories(terra_calibrate PRIVATE ${PROJECT_SOURCE_DIR}/src)
 find_package(Threads REQUIRED)  # the loop's worker threads
 target_link_libraries(terra_calibrate PUBLIC terra_model Eigen3::Eigen Threads::Threads PRIVATE terra_runtime GSL::gsl fmt::fmt $<BUILD_INTERFACE:terra_warnings>)
+
+# terra::calibrate_repose: the DEM repose test as the loop's response (repose.cpp), with the DEM.
+if(TARGET terra_dem)
+  add_library(terra_calibrate_repose STATIC repose.cpp)
+  add_library(terra::calibrate_repose ALIAS terra_calibrate_repose)
+  set_target_properties(terra_calibrate_repose PROPERTIES EXPORT_NAME calibrate_repose POSITION_INDEPENDENT_CODE ON)
+  target_link_libraries(terra_calibrate_repose PUBLIC terra_calibrate terra_dem PRIVATE fmt::fmt $<BUILD_INTERFACE:terra_warnings>)
+endif()

@@ -103,7 +103,7 @@ auto soil_toml(const dem::BevameterResult& r, const BevameterOptions& o) -> std:
   f.density_note = "(the settled bed's bulk density)";
   f.header = {
       "DEM virtual bevameter on the soil bin's sand, Bekker form. SI units.",
-      fmt::format("terra dem bevameter --scale {} --seed {} (src/dem/bevameter.hpp); {:.0f} s on {} thread{}.", o.scale, o.seed,
+      fmt::format("terra dem bevameter --scale {} --seed {} (include/terra/dem/bevameter.hpp); {:.0f} s on {} thread{}.", o.scale, o.seed,
                   r.wall_seconds, o.threads, o.threads == 1 ? "" : "s"),
       fmt::format("Bed: {} spheres of R {} mm (+-{:.0f} %), E {:.3g} Pa, mu_s {}, mu_r {}, e {}; bin {} x {} m, surface {:.4f} m.",
                   r.bed.particles, 1e3 * s.bed.radius, 100.0 * s.bed.radius_spread, s.bed.youngs_modulus, s.bed.static_friction,
@@ -120,7 +120,7 @@ auto soil_toml(const dem::BevameterResult& r, const BevameterOptions& o) -> std:
                   r.coulomb_asymptote.c, r.coulomb_asymptote.phi_deg),
       fmt::format("Janosi K with tau_max at the peaks: {} bins, RMS residual {:.3g} Pa{}; with free tau_max: K {:.4g} m.",
                   r.janosi.points, r.janosi.rms_residual_Pa, r.janosi.on_bound ? " (K ON ITS SEARCH BOUND)" : "", r.janosi_free.K),
-      "Coarse-scale bias (src/dem/bevameter.hpp, validation/dem/compare_smoke): few grains across the plates and the tray,",
+      "Coarse-scale bias (include/terra/dem/bevameter.hpp, validation/dem/compare_smoke): few grains across the plates and the tray,",
       "the floor under the wide plate, a shear band ~10 grain diameters thick (K scales with the grain size).",
   };
   return bevameter::soil_toml(b, c, r.janosi, f);

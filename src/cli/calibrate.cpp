@@ -23,7 +23,7 @@
 #include "terra/calibrate/store.hpp"
 #include "terra/core/error.hpp"
 #ifdef TERRA_HAVE_REPOSE
-#include "terra/dem/repose.hpp"
+#include "terra/calibrate/repose.hpp"
 #endif
 
 namespace terra::cli {
@@ -117,38 +117,6 @@ auto progress_text(const LoopProgress& p) -> std::string {
                      p.phase_total, p.done, p.total, p.resumed ? fmt::format(" ({} resumed)", p.resumed) : "",
                      p.last ? fmt::format("{:.2f} deg", *p.last) : "-", duration(p.elapsed_s), p.eta_s ? duration(*p.eta_s) : "-");
 }
-
-auto factor_value(const std::vector<Factor>& f, const std::vector<double>& x, const std::string& name, double fixed)
-    -> double {
-  for (std::size_t j = 0; j < f.size(); ++j)
-    if (f[j].name == name) return x[j];
-  return fixed;
-}
-
-#ifdef TERRA_HAVE_REPOSE
-// Everything one repose run depends on but the seed and the calibrated factors (threads excluded:
-// a run with one thread is bit-for-bit repeatable).
-auto repose_settings_list(const dem::ReposeSettings& s) -> StoreSettings {
-  return {{"repose.restitution", num(s.restitution)},
-          {"repose.static_friction", num(s.static_friction)},
-          {"repose.rolling_friction", num(s.rolling_friction)},
-          {"repose.radius", num(s.radius)},
-          {"repose.radius_spread", num(s.radius_spread)},
-          {"repose.density", num(s.density)},
-          {"repose.youngs_modulus", num(s.youngs_modulus)},
-          {"repose.poisson", num(s.poisson)},
-          {"repose.cylinder_diameter", num(s.cylinder_diameter)},
-          {"repose.cylinder_height", num(s.cylinder_height)},
-          {"repose.fill_height", num(s.fill_height)},
-          {"repose.lift_speed", num(s.lift_speed)},
-          {"repose.wall_restitution", num(s.wall_restitution)},
-          {"repose.wall_static_friction", num(s.wall_static_friction)},
-          {"repose.wall_rolling_friction", num(s.wall_rolling_friction)},
-          {"repose.rayleigh_fraction", num(s.rayleigh_fraction)},
-          {"repose.settle_energy_ratio", num(s.settle_energy_ratio)},
-          {"repose.max_time", num(s.max_time)}};
-}
-#endif
 
 // The answer as one JSON object: deterministic (no times, no paths), so a resumed calibration
 // prints exactly what an uninterrupted one prints.
@@ -407,15 +375,9 @@ void run_calibrate_repose(const CalibrateCli& o) {
             base.rolling_friction};
     extra.emplace_back("response", "dem");
     extra.emplace_back("coarse", o.coarse ? "true" : "false");
-    for (const auto& kv : repose_settings_list(base)) extra.push_back(kv);
+    for (const auto& kv : repose_store_settings(base)) extra.push_back(kv);
     desc = o.coarse ? "DEM repose test (coarse)" : "DEM repose test";
-    response = [base, factors](const std::vector<double>& x, std::uint64_t seed) {
-      dem::ReposeSettings s = base;
-      s.restitution = factor_value(factors, x, "restitution", s.restitution);
-      s.static_friction = factor_value(factors, x, "static_friction", s.static_friction);
-      s.rolling_friction = factor_value(factors, x, "rolling_friction", s.rolling_friction);
-      return dem::run_repose(s, seed).angle_deg;
-    };
+    response = repose_response(base, factors);
 #else
     raise_field("--response", "dem", "this terra is built without the DEM repose test (TERRA_BUILD_DEM=OFF); "
                                      "--response quadratic is the analytic stand-in");

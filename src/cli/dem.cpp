@@ -17,11 +17,13 @@
 #include <mutex>
 #include <numbers>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "commands.hpp"
 #include "common.hpp"
 #include "terra/dem/bed_io.hpp"
+#include "terra/dem/bench.hpp"
 #include "terra/dem/collision.hpp"
 #include "terra/dem/engine.hpp"
 #include "terra/dem/integrator.hpp"
@@ -163,77 +165,36 @@ void check(const BenchOptions& o) {
 
 void run_bench(const BenchOptions& o) {
   check(o);
-  const auto [nx, ny] = parse_replicate(o.replicate);
-  const dem::BedData bed = dem::replicate(dem::read_lammps_data(o.data), nx, ny);
+  dem::BenchSettings s;
+  s.data = o.data;
+  s.steps = o.steps;
+  s.threads = o.threads;
+  s.dt = o.dt;
+  s.skin = o.skin;
+  std::tie(s.replicate_x, s.replicate_y) = parse_replicate(o.replicate);
+  s.buffers = o.scheme == "buffers";
+  s.vtk = o.vtk;
+  s.youngs_modulus = o.youngs_modulus;
+  s.poisson = o.poisson;
+  s.restitution = o.restitution;
+  s.friction = o.friction;
+  s.rolling_friction = o.rolling_friction;
+  s.gravity = o.gravity;
 
-  // One material per atom type, its density from the file (all atoms of a type must agree).
-  dem::MaterialTable mt;
-  std::map<int, double> density;
-  for (const dem::BedAtom& a : bed.atoms) {
-    const auto [it, fresh] = density.emplace(a.type, a.density);
-    if (!fresh && it->second != a.density)
-      raise_field("--data", fmt::format("type {} density {} and {}", a.type, it->second, a.density),
-                  "atoms of one type must share one density", o.data);
-  }
-  for (int t = 1; t <= bed.atom_types; ++t) {
-    const auto it = density.find(t);
-    mt.add({o.youngs_modulus, o.poisson, it == density.end() ? 2650.0 : it->second});
-  }
-  const dem::PairProperties pp{o.restitution, o.friction, o.rolling_friction};
-  for (std::size_t a = 0; a < mt.size(); ++a)
-    for (std::size_t b = 0; b < mt.size(); ++b) mt.set_pair(static_cast<dem::MaterialId>(a), static_cast<dem::MaterialId>(b), pp);
-
-  dem::EngineSettings es;
-  es.box = {bed.lo, bed.hi, true, true};
-  es.gravity = {0.0, 0.0, -o.gravity};
-  es.skin = o.skin;
-  es.threads = o.threads;
-  es.scheme = o.scheme == "buffers" ? dem::ForceScheme::buffers : dem::ForceScheme::gather;
-  dem::Engine eng(mt, es);
-  for (const dem::BedAtom& a : bed.atoms)
-    eng.add_sphere(a.id, a.x, 0.5 * a.diameter, static_cast<dem::MaterialId>(a.type - 1), a.v, a.w);
-  eng.add_plane({0.0, 0.0, bed.lo.z}, {0.0, 0.0, 1.0}, 0);  // the frictional floor, material of type 1
-  const double t_rayleigh = dem::rayleigh_step(eng.particles(), mt, 1.0);
-
-  using clock = std::chrono::steady_clock;
-  auto cpu_now = [] {
-    timespec ts{};
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-  };
-  const auto t_setup = clock::now();
-  eng.prepare();
-  const auto t0 = clock::now();
-  const double cpu0 = cpu_now();
   const bool show = o.progress || isatty(fileno(stderr)) != 0;
   const bool tty = isatty(fileno(stderr)) != 0;
-  auto last = t0;
-  for (long long k = 1; k <= o.steps; ++k) {
-    eng.step(o.dt);
-    if (show && (k & 63) == 0) {
-      const auto now = clock::now();
-      if (std::chrono::duration<double>(now - last).count() >= 1.0) {
-        last = now;
-        const double el = std::chrono::duration<double>(now - t0).count();
-        const double rate = static_cast<double>(k) * static_cast<double>(eng.size()) / el;
-        fmt::print(stderr, "{}dem bench: step {}/{} ({:.0f} %), {:.3g} particle-steps/s, {:.0f} s left{}",
-                   tty ? "\r" : "", k, o.steps, 100.0 * static_cast<double>(k) / static_cast<double>(o.steps), rate,
-                   el * static_cast<double>(o.steps - k) / static_cast<double>(k), tty ? "" : "\n");
-        std::fflush(stderr);
-      }
-    }
-  }
-  const auto t1 = clock::now();
-  const double cpu_seconds = cpu_now() - cpu0;  // all threads (spin-waits included)
+  double last = 0.0;
+  const dem::BenchResult r = dem::run_bench(s, [&](long long k, double el, std::size_t n) {
+    if (!show || el - last < 1.0) return;
+    last = el;
+    const double rate = static_cast<double>(k) * static_cast<double>(n) / el;
+    fmt::print(stderr, "{}dem bench: step {}/{} ({:.0f} %), {:.3g} particle-steps/s, {:.0f} s left{}", tty ? "\r" : "", k,
+               o.steps, 100.0 * static_cast<double>(k) / static_cast<double>(o.steps), rate,
+               el * static_cast<double>(o.steps - k) / static_cast<double>(k), tty ? "" : "\n");
+    std::fflush(stderr);
+  });
   if (show && tty) fmt::print(stderr, "\r{:80}\r", "");
-  const double seconds = std::chrono::duration<double>(t1 - t0).count();
-  const double setup = std::chrono::duration<double>(t0 - t_setup).count();
-  const auto n = static_cast<double>(eng.size());
-  const double rate = n * static_cast<double>(o.steps) / seconds;
-  const dem::EngineStats& st = eng.stats();
-  const double cpp = 2.0 * static_cast<double>(st.sphere_contacts) / n;
-  if (!o.vtk.empty()) dem::write_vtk(o.vtk, eng.particles(), eng.ids(), eng.time());
-
+  const double rate = r.particle_steps_per_second;
   if (o.json) {
     fmt::print(
         "{{\"particles\": {}, \"steps\": {}, \"threads\": {}, \"scheme\": \"{}\", \"replicate\": [{}, {}], "
@@ -241,23 +202,23 @@ void run_bench(const BenchOptions& o) {
         "\"particle_steps_per_second\": {}, \"ns_per_particle_step\": {}, \"contacts_per_particle\": {}, "
         "\"floor_contacts\": {}, \"neighbor_entries_per_particle\": {}, \"neighbor_builds\": {}, "
         "\"kinetic_energy_J\": {}}}\n",
-        eng.size(), o.steps, o.threads, o.scheme, nx, ny, json_number(o.dt), json_number(o.dt / t_rayleigh),
-        json_number(seconds), json_number(cpu_seconds), json_number(setup), json_number(rate), json_number(1e9 / rate), json_number(cpp),
-        st.plane_contacts, json_number(static_cast<double>(st.list_entries) / n), st.rebuilds,
-        json_number(eng.kinetic_energy()));
+        r.particles, o.steps, o.threads, o.scheme, s.replicate_x, s.replicate_y, json_number(o.dt),
+        json_number(o.dt / r.rayleigh_step_s), json_number(r.seconds), json_number(r.cpu_seconds), json_number(r.setup_seconds),
+        json_number(rate), json_number(1e9 / rate), json_number(r.contacts_per_particle), r.floor_contacts,
+        json_number(r.neighbor_entries_per_particle), r.neighbor_builds, json_number(r.kinetic_energy_J));
     return;
   }
   fmt::print("# dem bench: {} spheres ({} x {} tiles of {}), {} steps of {} s ({:.3g} of the Rayleigh time), {} thread{}, {} scheme\n",
-             eng.size(), nx, ny, o.data, o.steps, o.dt, o.dt / t_rayleigh, o.threads, o.threads == 1 ? "" : "s",
-             o.scheme);
+             r.particles, s.replicate_x, s.replicate_y, o.data, o.steps, o.dt, o.dt / r.rayleigh_step_s, o.threads,
+             o.threads == 1 ? "" : "s", o.scheme);
   fmt::print("{:<28} {:>14.6g}\n", "particle-steps per second", rate);
   fmt::print("{:<28} {:>14.6g}\n", "ns per particle-step", 1e9 / rate);
-  fmt::print("{:<28} {:>14.6g}\n", "seconds (steps only)", seconds);
-  fmt::print("{:<28} {:>14.6g}\n", "setup seconds", setup);
-  fmt::print("{:<28} {:>14.6g}\n", "contacts per particle", cpp);
-  fmt::print("{:<28} {:>14}\n", "floor contacts", st.plane_contacts);
-  fmt::print("{:<28} {:>14}\n", "neighbour builds", st.rebuilds);
-  fmt::print("{:<28} {:>14.6g}\n", "kinetic energy [J]", eng.kinetic_energy());
+  fmt::print("{:<28} {:>14.6g}\n", "seconds (steps only)", r.seconds);
+  fmt::print("{:<28} {:>14.6g}\n", "setup seconds", r.setup_seconds);
+  fmt::print("{:<28} {:>14.6g}\n", "contacts per particle", r.contacts_per_particle);
+  fmt::print("{:<28} {:>14}\n", "floor contacts", r.floor_contacts);
+  fmt::print("{:<28} {:>14}\n", "neighbour builds", r.neighbor_builds);
+  fmt::print("{:<28} {:>14.6g}\n", "kinetic energy [J]", r.kinetic_energy_J);
   if (!o.vtk.empty()) fmt::print("wrote {}\n", o.vtk);
 }
 

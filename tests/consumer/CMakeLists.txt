@@ -13,6 +13,6 @@ add_executable(components_consumer components_consumer.cpp)
 target_link_libraries(components_consumer PRIVATE terra::io terra::reference terra::autodiff terra::bevameter
                                                   terra::diagnose terra::calibrate terra::dynamics)
 if(TARGET terra::dem)
-  target_link_libraries(components_consumer PRIVATE terra::dem)
+  target_link_libraries(components_consumer PRIVATE terra::dem terra::calibrate_repose)
   target_compile_definitions(components_consumer PRIVATE TERRA_CONSUMER_DEM)
 endif()

@@ -8,6 +8,7 @@
 #ifdef TERRA_CONSUMER_DEM
 #include <terra/dem/collision.hpp>
 #include <terra/dem/material.hpp>
+#include <terra/calibrate/repose.hpp>
 #endif
 #include <terra/diagnose/diagnose.hpp>
 #include <terra/diagnose/fit.hpp>
@@ -77,6 +78,18 @@ int main(int argc, char** argv) {
     check(rel(r.max_force, r.hertz_max_force) < 4e-4 && rel(r.max_overlap, r.hertz_max_overlap) < 4e-4 &&
               std::abs(r.restitution - 1.0) < 1e-4,
           "dem elastic collision matches Hertz");
+  }
+  // terra::calibrate_repose: the run store's key of a repose response, the factors read by name.
+  {
+    const terra::dem::ReposeSettings coarse = terra::dem::ReposeSettings::coarse();
+    const terra::calibrate::StoreSettings key = terra::calibrate::repose_store_settings(coarse);
+    check(key.size() == 18 && key.front().first == "repose.restitution", "calibrate_repose store settings");
+    const std::vector<terra::calibrate::Factor> f{{"static_friction", 0.4, 2.5}, {"rolling_friction", 0.05, 0.3}};
+    check(terra::calibrate::factor_value(f, {1.5, 0.2}, "rolling_friction", 9.0) == 0.2 &&
+              terra::calibrate::factor_value(f, {1.5, 0.2}, "restitution", 0.6) == 0.6,
+          "calibrate factor_value");
+    const terra::calibrate::Response r = terra::calibrate::repose_response(coarse, f);
+    check(static_cast<bool>(r), "calibrate_repose response");
   }
 #endif
 

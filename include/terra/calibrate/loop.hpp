@@ -33,6 +33,15 @@ namespace terra::calibrate {
 /// throw (terra::error); the loop then stops after the runs in flight have finished and been stored.
 using Response = std::function<double(const std::vector<double>& factors, std::uint64_t seed)>;
 
+/// The value of the factor called `name` in x (x in the order of `factors`), or `fixed` when no
+/// factor has that name: how a response reads the factors it knows.
+inline auto factor_value(const std::vector<Factor>& factors, const std::vector<double>& x, const std::string& name,
+                         double fixed) -> double {
+  for (std::size_t j = 0; j < factors.size(); ++j)
+    if (factors[j].name == name) return x[j];
+  return fixed;
+}
+
 struct LoopOptions {
   double target = 31.579;          ///< the measured response (seed §3.3.1: 31.579°)
   std::size_t levels = 6;          ///< points on the path of steepest ascent (seed Table 2: 6), >= 3

@@ -1,0 +1,44 @@
+// The DEM repose test as a calibration response (terra/calibrate/repose.hpp).
+#include "terra/calibrate/repose.hpp"
+
+#include <fmt/format.h>
+
+#include <string>
+
+namespace terra::calibrate {
+
+auto repose_response(const dem::ReposeSettings& base, const std::vector<Factor>& factors) -> Response {
+  dem::ReposeSettings one = base;
+  one.threads = 1;
+  return [one, factors](const std::vector<double>& x, std::uint64_t seed) {
+    dem::ReposeSettings s = one;
+    s.restitution = factor_value(factors, x, "restitution", s.restitution);
+    s.static_friction = factor_value(factors, x, "static_friction", s.static_friction);
+    s.rolling_friction = factor_value(factors, x, "rolling_friction", s.rolling_friction);
+    return dem::run_repose(s, seed).angle_deg;
+  };
+}
+
+auto repose_store_settings(const dem::ReposeSettings& s) -> StoreSettings {
+  auto num = [](double v) { return fmt::format("{}", v); };  // shortest round trip
+  return {{"repose.restitution", num(s.restitution)},
+          {"repose.static_friction", num(s.static_friction)},
+          {"repose.rolling_friction", num(s.rolling_friction)},
+          {"repose.radius", num(s.radius)},
+          {"repose.radius_spread", num(s.radius_spread)},
+          {"repose.density", num(s.density)},
+          {"repose.youngs_modulus", num(s.youngs_modulus)},
+          {"repose.poisson", num(s.poisson)},
+          {"repose.cylinder_diameter", num(s.cylinder_diameter)},
+          {"repose.cylinder_height", num(s.cylinder_height)},
+          {"repose.fill_height", num(s.fill_height)},
+          {"repose.lift_speed", num(s.lift_speed)},
+          {"repose.wall_restitution", num(s.wall_restitution)},
+          {"repose.wall_static_friction", num(s.wall_static_friction)},
+          {"repose.wall_rolling_friction", num(s.wall_rolling_friction)},
+          {"repose.rayleigh_fraction", num(s.rayleigh_fraction)},
+          {"repose.settle_energy_ratio", num(s.settle_energy_ratio)},
+          {"repose.max_time", num(s.max_time)}};
+}
+
+}  // namespace terra::calibrate

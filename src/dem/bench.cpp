@@ -1,0 +1,80 @@
+// The bench scenario (bench.hpp).
+#include "terra/dem/bench.hpp"
+
+#include <fmt/format.h>
+#include <time.h>
+
+#include <chrono>
+#include <map>
+
+#include "terra/core/error.hpp"
+#include "terra/dem/bed_io.hpp"
+#include "terra/dem/engine.hpp"
+#include "terra/dem/integrator.hpp"
+
+namespace terra::dem {
+
+auto run_bench(const BenchSettings& s, const BenchProgress& progress) -> BenchResult {
+  const BedData bed = replicate(read_lammps_data(s.data), s.replicate_x, s.replicate_y);
+
+  // One material per atom type, its density from the file (all atoms of a type must agree).
+  MaterialTable mt;
+  std::map<int, double> density;
+  for (const BedAtom& a : bed.atoms) {
+    const auto [it, fresh] = density.emplace(a.type, a.density);
+    if (!fresh && it->second != a.density)
+      raise_field("--data", fmt::format("type {} density {} and {}", a.type, it->second, a.density),
+                  "atoms of one type must share one density", s.data);
+  }
+  for (int t = 1; t <= bed.atom_types; ++t) {
+    const auto it = density.find(t);
+    mt.add({s.youngs_modulus, s.poisson, it == density.end() ? 2650.0 : it->second});
+  }
+  const PairProperties pp{s.restitution, s.friction, s.rolling_friction};
+  for (std::size_t a = 0; a < mt.size(); ++a)
+    for (std::size_t b = 0; b < mt.size(); ++b) mt.set_pair(static_cast<MaterialId>(a), static_cast<MaterialId>(b), pp);
+
+  EngineSettings es;
+  es.box = {bed.lo, bed.hi, true, true};
+  es.gravity = {0.0, 0.0, -s.gravity};
+  es.skin = s.skin;
+  es.threads = s.threads;
+  es.scheme = s.buffers ? ForceScheme::buffers : ForceScheme::gather;
+  Engine eng(mt, es);
+  for (const BedAtom& a : bed.atoms) eng.add_sphere(a.id, a.x, 0.5 * a.diameter, static_cast<MaterialId>(a.type - 1), a.v, a.w);
+  eng.add_plane({0.0, 0.0, bed.lo.z}, {0.0, 0.0, 1.0}, 0);  // the frictional floor, material of type 1
+
+  BenchResult r;
+  r.rayleigh_step_s = rayleigh_step(eng.particles(), mt, 1.0);
+  using clock = std::chrono::steady_clock;
+  auto cpu_now = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  };
+  const auto t_setup = clock::now();
+  eng.prepare();
+  const auto t0 = clock::now();
+  const double cpu0 = cpu_now();
+  for (long long k = 1; k <= s.steps; ++k) {
+    eng.step(s.dt);
+    if (progress && (k & 63) == 0) progress(k, std::chrono::duration<double>(clock::now() - t0).count(), eng.size());
+  }
+  const auto t1 = clock::now();
+  r.cpu_seconds = cpu_now() - cpu0;
+  r.seconds = std::chrono::duration<double>(t1 - t0).count();
+  r.setup_seconds = std::chrono::duration<double>(t0 - t_setup).count();
+  r.particles = eng.size();
+  const auto n = static_cast<double>(eng.size());
+  r.particle_steps_per_second = n * static_cast<double>(s.steps) / r.seconds;
+  const EngineStats& st = eng.stats();
+  r.contacts_per_particle = 2.0 * static_cast<double>(st.sphere_contacts) / n;
+  r.floor_contacts = st.plane_contacts;
+  r.neighbor_entries_per_particle = static_cast<double>(st.list_entries) / n;
+  r.neighbor_builds = st.rebuilds;
+  r.kinetic_energy_J = eng.kinetic_energy();
+  if (!s.vtk.empty()) write_vtk(s.vtk, eng.particles(), eng.ids(), eng.time());
+  return r;
+}
+
+}  // namespace terra::dem
