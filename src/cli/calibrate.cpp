@@ -22,6 +22,7 @@
 #include "terra/calibrate/loop.hpp"
 #include "terra/calibrate/store.hpp"
 #include "terra/core/error.hpp"
+#include "terra/dem/seed_materials.hpp"
 #ifdef TERRA_HAVE_REPOSE
 #include "terra/calibrate/repose.hpp"
 #endif
@@ -34,13 +35,13 @@ namespace fs = std::filesystem;
 
 // The sand the calibrated contact parameters belong to (seed Table 5), for the material file.
 struct Sand {
-  double radius = 0.002;
-  double density = 2650.0;
-  double youngs_modulus = 2e8;
-  double poisson = 0.21;
-  double restitution = 0.638;
-  double static_friction = 1.89;
-  double rolling_friction = 0.283;
+  double radius = dem::seed::sand_radius;
+  double density = dem::seed::sand_density;
+  double youngs_modulus = dem::seed::sand_youngs_modulus;
+  double poisson = dem::seed::sand_poisson;
+  double restitution = dem::seed::sand_restitution;
+  double static_friction = dem::seed::sand_static_friction;
+  double rolling_friction = dem::seed::sand_rolling_friction;
 };
 
 struct CalibrateCli {

@@ -226,9 +226,9 @@ void run_bench(const BenchOptions& o) {
 // --- repose --------------------------------------------------------------------------------------
 
 struct ReposeOptions {
-  double restitution = 0.638;
-  double static_friction = 1.89;
-  double rolling_friction = 0.283;
+  double restitution = dem::seed::sand_restitution;
+  double static_friction = dem::seed::sand_static_friction;
+  double rolling_friction = dem::seed::sand_rolling_friction;
   int seeds = 4;
   long long first_seed = 1;
   bool coarse = false;

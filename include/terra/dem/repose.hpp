@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "terra/dem/fill.hpp"
+#include "terra/dem/seed_materials.hpp"
 
 namespace terra::dem {
 
@@ -23,28 +24,28 @@ namespace terra::dem {
 /// the calibrated point 0.638 / 1.89 / 0.283); coarse() is the CI-sized variant.
 struct ReposeSettings {
   // The three calibrated sand–sand contact parameters (seed Table 2/3 factors A, B, C).
-  double restitution = 0.638;       ///< e, sand–sand, 0 < e <= 1
-  double static_friction = 1.89;    ///< μs, sand–sand, >= 0
-  double rolling_friction = 0.283;  ///< μr, sand–sand, >= 0
+  double restitution = seed::sand_restitution;          ///< e, sand–sand, 0 < e <= 1
+  double static_friction = seed::sand_static_friction;  ///< μs, sand–sand, >= 0
+  double rolling_friction = seed::sand_rolling_friction;  ///< μr, sand–sand, >= 0
 
   // Sand (seed §3.3.1 / Table 5).
-  double radius = 0.002;            ///< particle radius R, m
+  double radius = seed::sand_radius;                    ///< particle radius R, m
   double radius_spread = 0.0;       ///< relative half-width of a uniform radius distribution (0: monodisperse)
-  double density = 2650.0;          ///< particle density ρ, kg/m³
-  double youngs_modulus = 2e8;      ///< E, Pa
-  double poisson = 0.21;            ///< ν
+  double density = seed::sand_density;                  ///< particle density ρ, kg/m³
+  double youngs_modulus = seed::sand_youngs_modulus;    ///< E, Pa
+  double poisson = seed::sand_poisson;                  ///< ν
 
   // Cylinder and floor: steel (sand–steel contact per the seed: e 0.6, μs 0.5, μr 0.05).
   double cylinder_diameter = 0.050;  ///< inner diameter, m
   double cylinder_height = 0.250;    ///< m
   double fill_height = 0.150;        ///< m
   double lift_speed = 0.5;           ///< m/s
-  double wall_restitution = 0.6;
-  double wall_static_friction = 0.5;
-  double wall_rolling_friction = 0.05;
-  double wall_youngs_modulus = 7e10;  ///< steel, seed Table 6, Pa
-  double wall_poisson = 0.3;          ///< steel, seed Table 6
-  double wall_density = 7800.0;       ///< steel, seed Table 6, kg/m³
+  double wall_restitution = seed::sand_steel_restitution;
+  double wall_static_friction = seed::sand_steel_static_friction;
+  double wall_rolling_friction = seed::sand_steel_rolling_friction;
+  double wall_youngs_modulus = seed::steel_youngs_modulus;  ///< steel, seed Table 6, Pa
+  double wall_poisson = seed::steel_poisson;                ///< steel, seed Table 6
+  double wall_density = seed::steel_density;                ///< steel, seed Table 6, kg/m³
 
   // Fill (repose.cpp): N = π r² h φ ρ / m (seed: "ρ_bulk / m", ρ_bulk = φ ρ) spheres inserted at
   // random without overlap, at solid fraction insert_fraction of the space their centres may

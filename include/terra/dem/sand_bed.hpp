@@ -20,6 +20,7 @@
 #include <string_view>
 
 #include "terra/dem/engine.hpp"
+#include "terra/dem/seed_materials.hpp"
 
 namespace terra::dem {
 
@@ -27,19 +28,19 @@ struct SandBedSettings {
   // Sand, seed Table 5 (the calibrated contact parameters 0.638 / 1.89 / 0.283).
   double radius = 0.006;          ///< mean particle radius R, m
   double radius_spread = 0.1;     ///< relative half-width of the uniform radius distribution
-  double density = 2650.0;        ///< kg/m³
-  double youngs_modulus = 2e8;    ///< Pa
-  double poisson = 0.21;
-  double restitution = 0.638;
-  double static_friction = 1.89;
-  double rolling_friction = 0.283;
+  double density = seed::sand_density;                ///< kg/m³
+  double youngs_modulus = seed::sand_youngs_modulus;  ///< Pa
+  double poisson = seed::sand_poisson;
+  double restitution = seed::sand_restitution;
+  double static_friction = seed::sand_static_friction;
+  double rolling_friction = seed::sand_rolling_friction;
   // Steel bin, seed Table 6; sand–steel 0.6 / 0.5 / 0.05 (seed §3.4, its ref. 23).
-  double wall_youngs_modulus = 7e10;
-  double wall_poisson = 0.3;
-  double wall_density = 7800.0;
-  double wall_restitution = 0.6;
-  double wall_static_friction = 0.5;
-  double wall_rolling_friction = 0.05;
+  double wall_youngs_modulus = seed::steel_youngs_modulus;
+  double wall_poisson = seed::steel_poisson;
+  double wall_density = seed::steel_density;
+  double wall_restitution = seed::sand_steel_restitution;
+  double wall_static_friction = seed::sand_steel_static_friction;
+  double wall_rolling_friction = seed::sand_steel_rolling_friction;
   // Rubber tire, seed Table 6 (caoutchouc). The seed gives no sand–rubber contact parameters:
   // the static friction 0.20 is calibrated to the seed's slick-tire pull (73 N at 30 % slip,
   // W 1000 N; 84.5 ± 10.7 N at the default scale, validation/dem/bin §6); restitution and
