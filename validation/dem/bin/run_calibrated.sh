@@ -9,11 +9,13 @@
 # run after an interruption, computes only what is missing. A point is 10-15 min of one idle core.
 # TREADED (default `treaded`) is the treaded tire given to --tire: `terra dem tire --tread treaded`
 # writes the same mesh as an STL, which is how the calibration ran it (validation/dem/bin §6).
+# SLIPS (default 0:0.6:0.2) are the sweep's slips besides the 30 % point.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 terra=$(realpath "${1:-build/terra}")
 work=$(realpath -m "${2:-/tmp/terra_bin_calibrated}")
 treaded=${TREADED:-treaded}
+slips=${SLIPS:-0:0.6:0.2}  # the sweep's slips besides 0.3 (a shorter range gathers what has finished)
 models=$(cd "$here/../../../models" && pwd)
 soil=$(cd "$here/../bevameter" && pwd)/default_seed1.toml
 out=$here/calibrated
@@ -22,7 +24,7 @@ for t in slick treaded; do
   tire=$t
   [ "$t" = treaded ] && tire=$treaded
   # the two stores run side by side, one core each
-  nice -n 10 "$terra" dem sweep --scale default --tire "$tire" --slips 0:0.6:0.2 --out "$work/${t}_sweep" \
+  nice -n 10 "$terra" dem sweep --scale default --tire "$tire" --slips "$slips" --out "$work/${t}_sweep" \
     --work "$work/beds" --threads 1 --progress &
   nice -n 10 "$terra" dem sweep --scale default --tire "$tire" --slips 0.3 --out "$work/${t}_30" \
     --work "$work/beds" --threads 1 --progress &
@@ -45,7 +47,7 @@ EOF
   for s in sweep 30; do cp "$work/${t}_$s/points.csv" "$out/$t/points_$s.csv"; done
   cp "$work/${t}_sweep"/series_slip*_seed1.csv "$work/${t}_30"/series_slip*_seed1.csv "$out/$t/"
   python3 "$here/../sweep_to_data.py" "$out/$t/sweep.csv" "$out/${t}_data.csv" \
-    "terra dem sweep --scale default --tire $t --slips 0:0.6:0.2 and --slips 0.3 (bed seed 1, friction 0.20)"
+    "terra dem sweep --scale default --tire $t --slips $slips and --slips 0.3 (bed seed 1, friction 0.20)"
 done
 cd "$out"
 # the plot is optional (matplotlib); the tables are not
