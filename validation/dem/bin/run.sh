@@ -9,14 +9,12 @@
 # or a run after an interruption, computes only what is missing. About 10 min a point on one core
 # of this 2-core machine: 14 sweep points + 4 repeats + 2 runs + 2 beds, about 2 h on 2 threads.
 # default/ was made before issue 15 (instant start, sand-rubber 0.5, sinkage from the mean surface
-# only); a rerun now drives with the 0.1 s ramp and new (v2) point stores: it is the sweep to make once
-# calibrate.py has fixed the friction and the tread (pass them as defaults, README "DEM soil bin").
+# only); a rerun now drives with the 0.1 s ramp, the calibrated friction 0.20 and the P4x66 tread
+# (today's defaults) and new (v2) point stores; run_calibrated.sh is the shorter sweep made so.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 terra=$(realpath "${1:-build/terra}")
 work=$(realpath -m "${2:-/tmp/terra_bin_default}")
-models=$(cd "$here/../../../models" && pwd)
-soil=$(cd "$here/../bevameter" && pwd)/default_seed1.toml
 out=$here/default
 mkdir -p "$work" "$out"
 for t in slick treaded; do
@@ -42,13 +40,4 @@ for t in slick treaded; do
   mkdir -p "$out/$t/slip0.300_seed1"
   cp "$work/bin_$t"/*.png "$work/bin_$t/flow.vtk" "$out/$t/slip0.300_seed1/"
 done
-cd "$out"
-"$terra" compare --dem slick=slick/sweep.csv --dem treaded=treaded/sweep.csv --soil "$soil" \
-  --plot compare.png --csv compare.csv | tee compare.txt
-"$terra" compare --dem slick=slick/sweep.csv --dem treaded=treaded/sweep.csv --soil "${soil%.toml}_plates1.toml" \
-  --plot compare_plates1.png --csv compare_plates1.csv | tee compare_plates1.txt
-for t in slick treaded; do
-  "$terra" diagnose --data ${t}_data.csv --model "$soil" "$models/wheels/205_55_R16_$t.toml" \
-    "$models/contact/seed_paper.toml" --fit k_phi --folds 3 --speed 5 --plot diagnose_$t.png --out-model diagnose_${t}_fitted.toml \
-    | tee diagnose_$t.txt
-done
+bash "$here/compare_diagnose.sh" "$terra" "$out"

@@ -16,8 +16,6 @@ terra=$(realpath "${1:-build/terra}")
 work=$(realpath -m "${2:-/tmp/terra_bin_calibrated}")
 treaded=${TREADED:-treaded}
 slips=${SLIPS:-0:0.6:0.2}  # the sweep's slips besides 0.3 (a shorter range gathers what has finished)
-models=$(cd "$here/../../../models" && pwd)
-soil=$(cd "$here/../bevameter" && pwd)/default_seed1.toml
 out=$here/calibrated
 mkdir -p "$work" "$out"
 for t in slick treaded; do
@@ -51,13 +49,5 @@ EOF
 done
 cd "$out"
 # the plot is optional (matplotlib); the tables are not
-/usr/bin/env python3 "$here/plot_calibrated.py" . || echo "plot_calibrated.py: no plot (matplotlib missing?)"
-"$terra" compare --dem slick=slick/sweep.csv --dem treaded=treaded/sweep.csv --soil "$soil" \
-  --plot compare.png --csv compare.csv | tee compare.txt
-"$terra" compare --dem slick=slick/sweep.csv --dem treaded=treaded/sweep.csv --soil "${soil%.toml}_plates1.toml" \
-  --plot compare_plates1.png --csv compare_plates1.csv | tee compare_plates1.txt
-for t in slick treaded; do
-  "$terra" diagnose --data ${t}_data.csv --model "$soil" "$models/wheels/205_55_R16_$t.toml" \
-    "$models/contact/seed_paper.toml" --fit k_phi --folds 3 --speed 5 --plot diagnose_$t.png --out-model diagnose_${t}_fitted.toml \
-    | tee diagnose_$t.txt
-done
+"${PYTHON:-python3}" "$here/plot_calibrated.py" . || echo "plot_calibrated.py: no plot (matplotlib missing?)"
+bash "$here/compare_diagnose.sh" "$terra" "$out"
