@@ -2,17 +2,14 @@
 // terra dem bench: the many-sphere engine on a settled bed (a LAMMPS data file), timed.
 // terra dem repose: the angle of repose by the cylinder method (seed §3.3.1), over seeds.
 #include <fmt/format.h>
-#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
-#include <map>
 #include <memory>
 #include <mutex>
 #include <numbers>
@@ -25,8 +22,6 @@
 #include "terra/dem/bed_io.hpp"
 #include "terra/dem/bench.hpp"
 #include "terra/dem/collision.hpp"
-#include "terra/dem/engine.hpp"
-#include "terra/dem/integrator.hpp"
 #include "terra/dem/repose.hpp"
 #include "plot.hpp"
 #include "terra/core/error.hpp"
