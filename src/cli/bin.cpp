@@ -121,6 +121,7 @@ struct BinOptions {
   double ramp_time = std::numeric_limits<double>::quiet_NaN();
   double sand_rolling_friction = std::numeric_limits<double>::quiet_NaN();  // NaN: Table 5's
   double bin_length = std::numeric_limits<double>::quiet_NaN();
+  double grain_radius = std::numeric_limits<double>::quiet_NaN();  // NaN: the scale's
   int threads = 1;
   std::string out = "bin";
   std::string work;  // the settled beds; default OUT/beds
@@ -154,9 +155,18 @@ auto settings_of(const BinOptions& o) -> dem::BinSettings {
     s.end_x += o.bin_length - s.sand.length;
     s.sand.length = o.bin_length;
   }
+  if (!std::isnan(o.grain_radius)) {
+    if (!(o.grain_radius > 0.0 && o.grain_radius <= 0.05)) raise_field("--grain-radius", num(o.grain_radius), "must satisfy 0 < R <= 0.05 (m)");
+    s.sand.radius = o.grain_radius;
+  }
   s.load = o.load;
   s.tire_mass = o.tire_mass;
   return s;
+}
+
+// The bed files are named by the scale, and by the grain radius where it is not the scale's.
+auto bed_label(const BinOptions& o) -> std::string {
+  return std::isnan(o.grain_radius) ? o.scale : fmt::format("{}_R{:.4g}mm", o.scale, 1e3 * o.grain_radius);
 }
 
 auto tire_mesh(const BinOptions& o) -> dem::TriangleMesh {
@@ -441,7 +451,7 @@ void run_bin_cli(const BinOptions& o) {
   dem::validate(spec.base);
   spec.tire = tire_mesh(o);
   spec.tire_name = o.tire;
-  spec.scale = o.scale;
+  spec.scale = bed_label(o);
   spec.slips = slips;
   spec.seeds = o.seeds;
   spec.first_seed = static_cast<std::uint64_t>(o.first_seed);
@@ -540,6 +550,8 @@ void add_bin_options(CLI::App* c, const std::shared_ptr<BinOptions>& b) {
   c->add_option("--ramp-time", b->ramp_time,
                 fmt::format("Time over which speed and spin rise from rest, s (default {}; 0: at once)", dem::BinSettings{}.drive_ramp_time));
   c->add_option("--bin-length", b->bin_length, "Bin length, m (default: the scale's; the drive ends as far from the far wall)");
+  c->add_option("--grain-radius", b->grain_radius,
+                "Mean sand grain radius R, m (default: the scale's, 0.006 at the default scale; another value settles another bed, ~R^-3 spheres)");
   c->add_option("--threads", b->threads, "Threads: points (and beds) run in parallel, the rest inside each run")->capture_default_str();
   c->add_option("--out", b->out, "Output directory (CSV series, PNGs, VTK; a sweep's point store)")->capture_default_str();
   c->add_option("--work", b->work, "Directory of the settled beds (default OUT/beds); beds are reused across runs");
@@ -607,7 +619,7 @@ void run_export(ExportOptions& e) {
     fs::create_directories(work, ec);
     if (ec || !fs::is_directory(work)) raise_field("--work", work, "must be a directory that can be created");
     const bool tty = isatty(fileno(stderr)) != 0;
-    bed = dem::settle_bed(s.sand, seed, (fs::path(work) / fmt::format("bed_{}_seed{}.ckpt", o.scale, seed)).string(),
+    bed = dem::settle_bed(s.sand, seed, (fs::path(work) / fmt::format("bed_{}_seed{}.ckpt", bed_label(o), seed)).string(),
                           [&](std::string_view stage, double t) {
                             if (o.progress || tty) fmt::print(stderr, "dem export: bed seed {} {} t = {:.3f} s\n", seed, stage, t);
                           });
