@@ -83,6 +83,43 @@ TEST_CASE("a WarmStart cuts a sweep to about 2 evaluations a solve and changes n
   }
 }
 
+TEST_CASE("a warm start's slope is only a guess, and the slope a solve reports is W' at its root", "[solve][warm]") {
+  // Driving, the warm solve's first step is a chord step with the slope the WarmStart extrapolates:
+  // any positive slope still gives the cold answer (more steps where it is far off), and the slope
+  // the solve reports (a secant of its last two value passes) is within 1e-5 of a derivative pass.
+  const Model<double> m = test::default_model();
+  bekker::WarmStart warm;
+  double worst_slope = 0.0;
+  for (int k = 0; k <= 60; ++k) {
+    const double i = 0.01 * k;
+    const bekker::SlipPoint<double> sp = bekker::at_slip(m, i);
+    const bekker::WarmStart::Guess g = warm.start(1000.0, i);
+    const bekker::Solution<double> cold = bekker::solve_status(sp, 1000.0);
+    REQUIRE(cold.status == bekker::SolveStatus::ok);
+    if (g.theta1 > 0.0) {
+      REQUIRE(g.dload_dtheta1 > 0.0);
+      for (const double f : {1e-3, 0.1, 0.5, 0.999, 1.001, 2.0, 10.0, 1e3}) {
+        bekker::SolveOptions o;
+        o.theta1_guess = g.theta1;
+        o.dload_dtheta1_guess = f * g.dload_dtheta1;
+        const bekker::Solution<double> s = bekker::solve_status(sp, 1000.0, o);
+        INFO("slip " << i << ", slope x " << f);
+        REQUIRE(s.status == bekker::SolveStatus::ok);
+        CHECK(std::abs(s.state.load_check - 1000.0) <= 5e-10 * 1000.0);
+        CHECK(s.state.theta1 == Approx(cold.state.theta1).epsilon(1e-9));
+        CHECK(s.dload_dtheta1 > 0.0);
+      }
+    }
+    const bekker::Solution<double> s = bekker::solve_status(sp, 1000.0, warm);
+    REQUIRE(s.status == bekker::SolveStatus::ok);
+    CHECK(s.state.theta1 == Approx(cold.state.theta1).epsilon(1e-9));
+    const double exact = bekker::fast_load_dual(sp, s.state.theta1).load.d;
+    if (k >= 3) worst_slope = std::max(worst_slope, std::abs(s.dload_dtheta1 - exact) / exact);
+  }
+  std::printf("warm sweep: reported slope vs a derivative pass at the root, max relative %.2e\n", worst_slope);
+  CHECK(worst_slope < 1e-5);
+}
+
 TEST_CASE("cold solves take 4 evaluations or fewer on the benchmark's sweeps", "[solve][cold]") {
   // Bekker's closed form, then two Newton steps on log W against log theta1 (README, θ1 solve:
   // measured 3.82 driving, 3.98 skid; 5 with plain Newton steps)

@@ -28,6 +28,9 @@ inline constexpr double theta1_max = pi / 2.0;
 /// Options of a solve.
 struct SolveOptions {
   double theta1_guess = 0.0;       ///< warm start in (0, pi/2]; 0: cold start from Bekker's closed form
+  /// dW/dtheta1 expected at the root, N/rad (> 0, with theta1_guess; 0: none): the first steps are
+  /// then chord steps with it, value passes without derivatives (WarmStart extrapolates it)
+  double dload_dtheta1_guess = 0.0;
   double load_tolerance = 5e-10;   ///< stop when |W(theta1) − W| <= load_tolerance · W (MODEL.md asks 1e-9)
   int max_iterations = 60;         ///< W evaluations at most
 };
@@ -43,7 +46,10 @@ template <class T>
 struct Solution {
   SolveStatus status = SolveStatus::ok;
   WheelState<T> state{};
-  double dload_dtheta1 = 0.0;  ///< dW/dtheta1 at the root or within 1e-4 theta1 of it (where last evaluated), N/rad
+  /// dW/dtheta1 near the root, N/rad: from a derivative pass within 1e-4 theta1 of it, else the
+  /// secant of the last two evaluations (within the same 1e-4), else (the guess met the tolerance
+  /// at once) the guessed slope
+  double dload_dtheta1 = 0.0;
   double max_load = 0.0;       ///< W(pi/2) when buried, N
 };
 
@@ -244,17 +250,38 @@ auto solve_status(const SlipPoint<double>& p, double load, const SolveOptions& o
   const FastRim<N, P> rim(p);
   LoadDual last{};
   double x_d = 0.0;  // where dW/dtheta1 was last evaluated (0: not yet)
+  // A warm start's slope stands for a derivative pass at the guess (the chord steps below); the
+  // derivative reported is then the secant of the last two value passes. Driving only (slip >= 0):
+  // in skid the split points move with theta1 and the secants' slopes extrapolate to about 1e-3 of
+  // W', too far for one chord step to meet the tolerance, so a skid solve keeps its derivative pass.
+  bool slope_guessed = false;
+  if (power_steps == 0 && o.dload_dtheta1_guess > 0.0 && std::isfinite(o.dload_dtheta1_guess) && p.slip >= 0.0) {
+    x_d = guess;
+    last.load.d = o.dload_dtheta1_guess;
+    slope_guessed = true;
+  }
+  double x_last = 0.0;  // the last two value passes (x, W) since the last derivative pass
+  double w_last = 0.0;
+  double x_before = 0.0;
+  double w_before = 0.0;
   // The iteration's last evaluation is at the root it returns: its H, R, T are the outputs. Within
   // 1e-4 theta1 of the last derivative evaluation (the step after a good guess), a value pass with
   // that derivative: a chord step, whose error ratio |W''/W'| |x − x_d| (about 4e-4 at most) keeps
-  // the iteration converging in as many steps, for one pass without derivatives.
+  // the iteration converging in as many steps, for one pass without derivatives. A warm start's
+  // slope, extrapolated along the slip (about 1e-5 of W' off), makes the step from the guess a
+  // chord step too: the usual warm solve is then two value passes.
   auto fdf = [&](double x, double& f, double& df) {
     if (x_d > 0.0 && std::abs(x - x_d) <= 1e-4 * x) {
       const Resultants<double> v = rim.values(x);
       last = {Dual(v.load, last.load.d), v.thrust, v.resistance, v.torque};
+      x_before = x_last;
+      w_before = w_last;
+      x_last = x;
+      w_last = v.load;
     } else {
       last = rim.load_dual(x);
       x_d = x;
+      slope_guessed = false;
     }
     f = last.load.v - load;
     df = last.load.d;
@@ -307,6 +334,14 @@ auto solve_status(const SlipPoint<double>& p, double load, const SolveOptions& o
     return out;
   }
   out.dload_dtheta1 = last.load.d;
+  if (slope_guessed && x_before > 0.0 && std::abs(x_last - x_before) > 1e-9 * x_last) {
+    // no derivative pass: the secant through the last two (1e-9 theta1 apart at least, so its
+    // round-off stays below 1e-6 of W'; its error, W'' times half the gap, about 1e-6 of W')
+    const double secant = (w_last - w_before) / (x_last - x_before);
+    if (secant > 0.0) {
+      out.dload_dtheta1 = secant;
+    }
+  }
   const Resultants<double> res{last.load.v, last.thrust, last.resistance, last.torque};
   out.state = assemble(p, r.x, res, load);
   out.state.iterations = r.iterations;
@@ -321,7 +356,10 @@ auto solve_status(const SlipPoint<double>& p, double load, const SolveOptions& o
 /// (the previous root alone: 6e-4), and one Newton step meets the tolerance, which is checked by
 /// evaluating W there as before: 2 W evaluations a solve instead of 3. Only the guess changes: the
 /// solve, its bracket and its stopping rule are the same, so a bad guess (a jump to another
-/// crossing, another model) costs iterations, never accuracy.
+/// crossing, another model) costs iterations, never accuracy. The slope dW/dtheta1 is extrapolated
+/// by the same weights (start()): driving, the step from the guess is then a chord step with it, a
+/// value pass without derivatives (2e-6 of W' off on the benchmark's sweep, where the tolerance
+/// asks 1e-4), so a warm solve is two value passes.
 struct WarmStart {
   struct Root {
     double slip = 0.0;
@@ -332,39 +370,65 @@ struct WarmStart {
   std::array<Root, 3> last{};  ///< newest first
   int count = 0;               ///< how many of last[] hold a root (0: the next solve starts cold)
 
+  /// A warm start: theta1 and the slope dW/dtheta1 expected at the root.
+  struct Guess {
+    double theta1 = 0.0;         ///< 0: cold start
+    double dload_dtheta1 = 0.0;  ///< 0: none
+  };
+
   /// The guess for a solve at (load, slip): 0 (cold start) when nothing is recorded.
-  [[nodiscard]] auto guess(double load, double slip) const -> double {
+  [[nodiscard]] auto guess(double load, double slip) const -> double { return start(load, slip).theta1; }
+
+  /// theta1 and the slope for a solve at (load, slip), both extrapolated along the slip by the same
+  /// weights; each root's slope moved to the load as W' = p W / theta1 moves (W nearly a power of theta1).
+  [[nodiscard]] auto start(double load, double slip) const -> Guess {
     if (count == 0) {
-      return 0.0;
+      return {};
     }
-    auto at_load = [&](const Root& r) {  // the root moved to this load
-      return r.dload_dtheta1 > 0.0 ? r.theta1 + (load - r.load) / r.dload_dtheta1 : r.theta1;
-    };
-    const double t0 = at_load(last[0]);
+    // the Lagrange weights of the parabola through the three roots, else of the line through the
+    // newest and the older one farthest from it in slip, else the newest alone (see above)
+    std::array<double, 3> weight{1.0, 0.0, 0.0};
     const double h = slip - last[0].slip;
-    double g = t0;
     if (count >= 2 && h != 0.0) {
-      // the line through the newest root and the older one farthest from it in slip
       const std::size_t j = (count >= 3 && std::abs(last[2].slip - last[0].slip) > std::abs(last[1].slip - last[0].slip)) ? 2 : 1;
       const double d = last[0].slip - last[j].slip;
       if (d != 0.0 && std::abs(h) <= 4.0 * std::abs(d)) {
-        const double s01 = (t0 - at_load(last[1])) / (last[0].slip - last[1].slip);
-        const double s0j = (t0 - at_load(last[j])) / d;
+        const double d01 = last[0].slip - last[1].slip;
         const double d12 = last[1].slip - last[2].slip;
-        const double spacing = std::min({std::abs(last[0].slip - last[1].slip), std::abs(d12),
-                                         std::abs(last[0].slip - last[2].slip)});
+        const double d02 = last[0].slip - last[2].slip;
+        const double spacing = std::min({std::abs(d01), std::abs(d12), std::abs(d02)});
         if (count >= 3 && spacing > 0.0 && std::abs(h) <= 4.0 * spacing) {
-          // Newton's form: f0 + f[0,1] (x − x0) + f[0,1,2] (x − x0)(x − x1)
-          const double s12 = (at_load(last[1]) - at_load(last[2])) / d12;
-          const double c = (s01 - s12) / (last[0].slip - last[2].slip);
-          g = t0 + h * (s01 + c * (slip - last[1].slip));
+          const double h1 = slip - last[1].slip;
+          const double h2 = slip - last[2].slip;
+          weight = {h1 * h2 / (d01 * d02), -h * h2 / (d01 * d12), h * h1 / (d02 * d12)};
         } else {
-          g = t0 + h * s0j;
+          weight[0] = 1.0 + h / d;
+          weight[j] = -h / d;
         }
       }
     }
-    if (!(g > 0.0 && g <= theta1_max)) {
-      g = (t0 > 0.0 && t0 <= theta1_max) ? t0 : last[0].theta1;
+    Guess g;
+    double t0 = 0.0;
+    for (int k = 0; k < count; ++k) {
+      const Root& r = last[static_cast<std::size_t>(k)];
+      double t = r.theta1;  // the root moved to this load
+      double slope = r.dload_dtheta1;
+      if (r.load != load && r.dload_dtheta1 > 0.0) {
+        t += (load - r.load) / r.dload_dtheta1;
+        slope *= (load * r.theta1) / (r.load * t);
+      }
+      if (k == 0) {
+        t0 = t;
+      }
+      g.theta1 += weight[static_cast<std::size_t>(k)] * t;
+      g.dload_dtheta1 += weight[static_cast<std::size_t>(k)] * slope;
+    }
+    if (!(g.theta1 > 0.0 && g.theta1 <= theta1_max)) {
+      g.theta1 = (t0 > 0.0 && t0 <= theta1_max) ? t0 : last[0].theta1;
+      g.dload_dtheta1 = last[0].dload_dtheta1;
+    }
+    if (!(g.dload_dtheta1 > 0.0 && std::isfinite(g.dload_dtheta1))) {
+      g.dload_dtheta1 = 0.0;
     }
     return g;
   }
@@ -389,7 +453,9 @@ struct WarmStart {
 /// solve_status from a warm state, which it then updates with the root.
 template <std::size_t N = default_order, int P = default_power>
 auto solve_status(const SlipPoint<double>& p, double load, WarmStart& warm, SolveOptions o = {}) -> Solution<double> {
-  o.theta1_guess = warm.guess(load, p.slip);
+  const WarmStart::Guess g = warm.start(load, p.slip);
+  o.theta1_guess = g.theta1;
+  o.dload_dtheta1_guess = g.dload_dtheta1;
   const Solution<double> s = solve_status<N, P>(p, load, o);
   warm.record(load, p.slip, s);
   return s;

@@ -28,10 +28,10 @@ template <std::size_t N>
 struct RimNodes {
   static constexpr std::size_t region = (3 * N + 3) / 4 * 4;  // at most three pieces per region
   static constexpr std::size_t capacity = 2 * region;
-  alignas(32) std::array<double, capacity> phi{};
-  alignas(32) std::array<double, capacity> h{};
-  alignas(32) std::array<double, capacity> g{};
-  alignas(32) std::array<double, capacity> w{};
+  alignas(32) std::array<double, capacity> phi;  // [0, end) set by push
+  alignas(32) std::array<double, capacity> h;  // [0, end) set by push
+  alignas(32) std::array<double, capacity> g;  // [0, end) set by push
+  alignas(32) std::array<double, capacity> w;  // [0, end) set by push
   std::size_t front_end = 0;  ///< [0, front_end): groups of four front nodes (the front formula)
   std::size_t end = 0;        ///< [front_end, end): the rest (the rear formula; g = h on front nodes)
 
@@ -331,7 +331,7 @@ class FastRim {
  private:
   SlipPoint<double> p_;  // a copy: a FastRim may outlive the argument
   bool unit_ = false;
-  detail::RimNodes<N> nodes_{};
+  detail::RimNodes<N> nodes_;  // made only where unit_ (not zeroed: 2.8 kB a solve)
 };
 
 }  // namespace terra::bekker
