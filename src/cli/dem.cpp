@@ -11,6 +11,7 @@
 #include <exception>
 #include <filesystem>
 #include <memory>
+#include <limits>
 #include <mutex>
 #include <numbers>
 #include <string>
@@ -235,6 +236,8 @@ struct ReposeOptions {
   std::string vtk;
   std::string monitor;  // prefix: PREFIX.seed<k>.csv
   double max_time = 0.0;  // 0: the settings' cap
+  double youngs_modulus = std::numeric_limits<double>::quiet_NaN();  // NaN: the scale's
+  double radius = std::numeric_limits<double>::quiet_NaN();          // NaN: the scale's
   bool progress = false;
 };
 
@@ -259,6 +262,9 @@ void check(const ReposeOptions& o) {
   if (!o.vtk.empty()) check_output_file("--vtk", o.vtk);
   if (!o.monitor.empty()) check_output_file("--monitor", o.monitor);
   if (!(o.max_time >= 0.0 && std::isfinite(o.max_time))) raise_field("--max-time", num(o.max_time), "must be > 0 (s; 0: the default cap)");
+  if (!std::isnan(o.youngs_modulus) && !(o.youngs_modulus >= 1e5 && o.youngs_modulus <= 1e12))
+    raise_field("--youngs-modulus", num(o.youngs_modulus), "must satisfy 1e5 <= E <= 1e12 (Pa)");
+  if (!std::isnan(o.radius) && !(o.radius > 0.0 && o.radius <= 0.01)) raise_field("--radius", num(o.radius), "must satisfy 0 < R <= 0.01 (m)");
 }
 
 // Side view: every sphere centre projected onto the x–z plane, and the fitted flank on both sides.
@@ -303,6 +309,8 @@ void run_repose_cli(const ReposeOptions& o) {
   st.rolling_friction = o.rolling_friction;
   st.fill_from_settled = o.fill_settled;
   if (o.max_time > 0.0) st.max_time = o.max_time;
+  if (!std::isnan(o.youngs_modulus)) st.youngs_modulus = o.youngs_modulus;
+  if (!std::isnan(o.radius)) st.radius = o.radius;
   const std::size_t n = static_cast<std::size_t>(o.seeds);
   Progress line(o.progress);
   dem::ReposeSeries series;
@@ -463,6 +471,9 @@ void setup_dem(CLI::App& app) {
                  "CSV time series of the floor and cylinder loads every 0.01 s: PREFIX.seed<k>.csv per run");
   rc->add_option("--max-time", r->max_time,
                  "Simulated-time cap per run, s (past it the run fails: no_convergence, exit 1; default 5)");
+  rc->add_option("--youngs-modulus", r->youngs_modulus,
+                 "Sand Young's modulus E, Pa (default: the scale's, 2e8 as the seed's Table 5, 5e6 with --coarse)");
+  rc->add_option("--radius", r->radius, "Sphere radius R, m (default: the scale's, 0.002 as the seed's, 0.0025 with --coarse)");
   rc->add_flag("--progress", r->progress, "Progress lines on stderr even when it is not a terminal");
   rc->callback([r] { run_repose_cli(*r); });
 }

@@ -73,7 +73,9 @@ for args, option, value in ((["--seeds", "0"], "--seeds", "0"), (["--threads", "
                             (["--static-friction", "-1"], "--static-friction", "-1"),
                             (["--rolling-friction", "-0.2"], "--rolling-friction", "-0.2"),
                             (["--plot", os.path.join(tmp, "missing", "x.png")], "--plot", "missing"),
-                            (["--monitor", os.path.join(tmp, "missing", "m")], "--monitor", "missing")):
+                            (["--monitor", os.path.join(tmp, "missing", "m")], "--monitor", "missing"),
+                            (["--youngs-modulus", "10"], "--youngs-modulus", "10"),
+                            (["--radius", "-0.002"], "--radius", "-0.002")):
     r = run("--coarse", *args)
     check("bad %s exit 2" % option, r.returncode == 2, (r.returncode, r.stderr))
     check("bad %s message" % option, option in r.stderr and value in r.stderr and "must" in r.stderr, r.stderr)
