@@ -659,36 +659,18 @@ struct ImportOptions {
   bool json = false;
 };
 
-auto meta_number(const std::map<std::string, std::string>& m, const std::string& key, const std::string& file) -> double {
-  const auto it = m.find(key);
-  if (it == m.end()) raise_field(key, "missing", "must be given", file);
-  if (it->second == "none") return std::numeric_limits<double>::quiet_NaN();
-  char* end = nullptr;
-  const double v = std::strtod(it->second.c_str(), &end);
-  if (it->second.empty() || end == nullptr || *end != '\0' || !std::isfinite(v)) raise_field(key, it->second, "must be a finite number or none", file);
-  return v;
-}
-
-auto meta_text(const std::map<std::string, std::string>& m, const std::string& key, const std::string& file) -> std::string {
-  const auto it = m.find(key);
-  if (it == m.end()) raise_field(key, "missing", "must be given", file);
-  return it->second;
-}
-
 void run_import(const ImportOptions& io) {
   check_engine(io.engine);
   if (io.dirs.empty()) raise_field("DIR", "none", "name at least one exported run's directory");
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<std::map<std::string, std::string>> metas;
-  for (const std::string& d : io.dirs) {
-    if (!fs::is_directory(d)) raise_field("DIR", d, "must be a directory (an exported and run deck)");
-    metas.push_back(dem::read_key_values((fs::path(d) / "terra.meta").string()));
-  }
+  // the first run's experiment says which import (the library checks every directory)
+  if (!fs::is_directory(io.dirs[0])) raise_field("DIR", io.dirs[0], "must be a directory (an exported and run deck)");
   const std::string meta0 = (fs::path(io.dirs[0]) / "terra.meta").string();
-  const std::string experiment = meta_text(metas[0], "experiment", meta0);
+  const std::map<std::string, std::string> first = dem::read_key_values(meta0);
+  const std::string experiment = dem::meta_text(first, "experiment", meta0);
   if (experiment == "repose") {
     if (io.dirs.size() != 1) raise_field("DIR", fmt::format("{} directories", io.dirs.size()), "a repose import reads one");
-    const std::string sc = meta_text(metas[0], "scale", meta0);
+    const std::string sc = dem::meta_text(first, "scale", meta0);
     const dem::ReposeSettings rs = (sc == "smoke" || sc == "coarse") ? dem::ReposeSettings::coarse() : dem::ReposeSettings{};
     const dem::ReposeResult r = dem::import_liggghts_repose(rs, io.dirs[0]);
     if (io.json)
@@ -701,62 +683,32 @@ void run_import(const ImportOptions& io) {
     return;
   }
   if (experiment != "bin") raise_field("experiment", experiment, "must be bin or repose", meta0);
-  BinOptions o;
-  std::vector<std::vector<double>> rows;
-  std::vector<double> slips;
-  std::vector<dem::BinResult> results;
-  std::vector<dem::SweepJob> jobs;
-  dem::BinSettings base;
-  std::size_t particles = 0;
-  for (std::size_t k = 0; k < io.dirs.size(); ++k) {
-    const std::string mp = (fs::path(io.dirs[k]) / "terra.meta").string();
-    const auto& m = metas[k];
-    if (meta_text(m, "experiment", mp) != "bin") raise_field("experiment", meta_text(m, "experiment", mp), "must be bin (as the first DIR's)", mp);
+  // each run's settings from its terra.meta: the options export wrote there, read as this command reads them
+  auto read = [](const std::map<std::string, std::string>& m, const std::string& mp) {
     BinOptions ok;
-    ok.tire = meta_text(m, "tire", mp);
-    ok.scale = meta_text(m, "scale", mp);
-    ok.speed = meta_number(m, "speed", mp);
-    ok.load = meta_number(m, "load", mp);
-    ok.tire_mass = meta_number(m, "tire_mass", mp);
-    ok.rubber_restitution = meta_number(m, "rubber_restitution", mp);
-    ok.rubber_friction = meta_number(m, "rubber_friction", mp);
-    ok.rubber_rolling_friction = meta_number(m, "rubber_rolling_friction", mp);
-    ok.ramp_time = meta_number(m, "ramp_time", mp);
-    ok.sand_rolling_friction = meta_number(m, "sand_rolling_friction", mp);
-    ok.bin_length = meta_number(m, "bin_length", mp);
-    dem::BinSettings s = settings_of(ok);
-    s.slip = meta_number(m, "slip", mp);
-    const double seed = meta_number(m, "seed", mp);
-    if (!(seed >= 0.0 && seed <= 4e9 && seed == std::floor(seed))) raise_field("seed", num(seed), "must be an integer in [0, 4e9]", mp);
-    dem::validate(s);
-    if (k == 0) {
-      o = ok;
-      base = s;
-    } else if (ok.tire != o.tire || ok.scale != o.scale) {
-      raise_field("tire / scale", fmt::format("{} / {}", ok.tire, ok.scale), fmt::format("must be the first DIR's {} / {}", o.tire, o.scale), mp);
-    }
-    const dem::LiggghtsBinImport im = dem::import_liggghts_bin(s, io.dirs[k], m);
-    particles = im.result.particles;
-    jobs.push_back({s.slip, static_cast<std::uint64_t>(seed)});
-    results.push_back(im.result);
-    rows.push_back(dem::point_row(s.slip, static_cast<std::uint64_t>(seed), im.result));
-    if (std::none_of(slips.begin(), slips.end(), [&](double x) { return dem::same_slip(x, s.slip); })) slips.push_back(s.slip);
-  }
-  std::sort(slips.begin(), slips.end());
-  std::uint64_t lo = jobs[0].seed, hi = lo;
-  for (const dem::SweepJob& j : jobs) lo = std::min(lo, j.seed), hi = std::max(hi, j.seed);
-  const std::vector<Point> points = dem::aggregate_points(rows, slips, lo, static_cast<int>(hi - lo + 1));
+    ok.tire = dem::meta_text(m, "tire", mp);
+    ok.scale = dem::meta_text(m, "scale", mp);
+    ok.speed = dem::meta_number(m, "speed", mp);
+    ok.load = dem::meta_number(m, "load", mp);
+    ok.tire_mass = dem::meta_number(m, "tire_mass", mp);
+    ok.rubber_restitution = dem::meta_number(m, "rubber_restitution", mp);
+    ok.rubber_friction = dem::meta_number(m, "rubber_friction", mp);
+    ok.rubber_rolling_friction = dem::meta_number(m, "rubber_rolling_friction", mp);
+    ok.ramp_time = dem::meta_number(m, "ramp_time", mp);
+    ok.sand_rolling_friction = dem::meta_number(m, "sand_rolling_friction", mp);
+    ok.bin_length = dem::meta_number(m, "bin_length", mp);
+    return dem::LiggghtsRunMeta{settings_of(ok), ok.tire, ok.scale};
+  };
   const std::string csv_path = io.out.empty() ? (fs::path(io.dirs[0]) / "sweep.csv").string() : io.out;
-  runtime::write_durably(csv_path, dem::sweep_csv_text(points));
-  // the point rows as terra dem sweep stores them (points.csv's columns)
-  std::string pts;
-  for (std::size_t c = 0; c < dem::point_columns().size(); ++c) pts += (c ? "," : "") + dem::point_columns()[c];
-  pts += "\n";
-  for (const auto& row : rows) {
-    for (std::size_t c = 0; c < row.size(); ++c) pts += fmt::format("{}{:.10g}", c ? "," : "", row[c]);
-    pts += "\n";
-  }
-  runtime::write_durably((fs::path(csv_path).parent_path().empty() ? fs::path("points.csv") : fs::path(csv_path).parent_path() / "points.csv").string(), pts);
+  const dem::LiggghtsSweepImport im = dem::import_liggghts_sweep(io.dirs, read, csv_path);
+  BinOptions o;
+  o.tire = im.tire;
+  o.scale = im.scale;
+  const std::vector<Point>& points = im.points;
+  const dem::BinSettings& base = im.base;
+  const std::size_t particles = im.particles;
+  const std::vector<dem::SweepJob>& jobs = im.jobs;
+  const std::vector<dem::BinResult>& results = im.results;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (io.json) {
     std::string runs;

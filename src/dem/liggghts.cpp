@@ -856,3 +856,76 @@ auto import_liggghts_repose(const ReposeSettings& s, const std::string& dir) -> 
 }
 
 }  // namespace terra::dem
+
+namespace terra::dem {
+
+auto meta_number(const std::map<std::string, std::string>& m, const std::string& key, const std::string& file) -> double {
+  const auto it = m.find(key);
+  if (it == m.end()) raise_field(key, "missing", "must be given", file);
+  if (it->second == "none") return std::numeric_limits<double>::quiet_NaN();
+  char* end = nullptr;
+  const double v = std::strtod(it->second.c_str(), &end);
+  if (it->second.empty() || end == nullptr || *end != '\0' || !std::isfinite(v)) raise_field(key, it->second, "must be a finite number or none", file);
+  return v;
+}
+
+auto meta_text(const std::map<std::string, std::string>& m, const std::string& key, const std::string& file) -> std::string {
+  const auto it = m.find(key);
+  if (it == m.end()) raise_field(key, "missing", "must be given", file);
+  return it->second;
+}
+
+auto import_liggghts_sweep(const std::vector<std::string>& dirs, const LiggghtsMetaReader& read, const std::string& csv_path)
+    -> LiggghtsSweepImport {
+  LiggghtsSweepImport out;
+  std::vector<std::map<std::string, std::string>> metas;
+  for (const std::string& d : dirs) {
+    if (!fs::is_directory(d)) raise_field("DIR", d, "must be a directory (an exported and run deck)");
+    metas.push_back(read_key_values((fs::path(d) / "terra.meta").string()));
+  }
+  std::vector<double> slips;
+  for (std::size_t k = 0; k < dirs.size(); ++k) {
+    const std::string mp = (fs::path(dirs[k]) / "terra.meta").string();
+    const auto& m = metas[k];
+    if (meta_text(m, "experiment", mp) != "bin") raise_field("experiment", meta_text(m, "experiment", mp), "must be bin (as the first DIR's)", mp);
+    LiggghtsRunMeta run = read(m, mp);
+    BinSettings& s = run.settings;
+    s.slip = meta_number(m, "slip", mp);
+    const double seed = meta_number(m, "seed", mp);
+    if (!(seed >= 0.0 && seed <= 4e9 && seed == std::floor(seed))) raise_field("seed", fmt::format("{}", seed), "must be an integer in [0, 4e9]", mp);
+    validate(s);
+    if (k == 0) {
+      out.tire = run.tire;
+      out.scale = run.scale;
+      out.base = s;
+    } else if (run.tire != out.tire || run.scale != out.scale) {
+      raise_field("tire / scale", fmt::format("{} / {}", run.tire, run.scale), fmt::format("must be the first DIR's {} / {}", out.tire, out.scale), mp);
+    }
+    const LiggghtsBinImport im = import_liggghts_bin(s, dirs[k], m);
+    out.particles = im.result.particles;
+    out.jobs.push_back({s.slip, static_cast<std::uint64_t>(seed)});
+    out.results.push_back(im.result);
+    out.rows.push_back(point_row(s.slip, static_cast<std::uint64_t>(seed), im.result));
+    if (std::none_of(slips.begin(), slips.end(), [&](double x) { return same_slip(x, s.slip); })) slips.push_back(s.slip);
+  }
+  if (out.jobs.empty()) raise_field("DIR", "none", "name at least one exported run's directory");
+  std::sort(slips.begin(), slips.end());
+  std::uint64_t lo = out.jobs[0].seed;
+  std::uint64_t hi = lo;
+  for (const SweepJob& j : out.jobs) lo = std::min(lo, j.seed), hi = std::max(hi, j.seed);
+  out.points = aggregate_points(out.rows, slips, lo, static_cast<int>(hi - lo + 1));
+  runtime::write_durably(csv_path, sweep_csv_text(out.points));
+  // the point rows as terra dem sweep stores them (points.csv's columns)
+  std::string pts;
+  for (std::size_t c = 0; c < point_columns().size(); ++c) pts += (c ? "," : "") + point_columns()[c];
+  pts += "\n";
+  for (const auto& row : out.rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) pts += fmt::format("{}{:.10g}", c ? "," : "", row[c]);
+    pts += "\n";
+  }
+  const fs::path parent = fs::path(csv_path).parent_path();
+  runtime::write_durably((parent.empty() ? fs::path("points.csv") : parent / "points.csv").string(), pts);
+  return out;
+}
+
+}  // namespace terra::dem

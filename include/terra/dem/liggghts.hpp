@@ -23,6 +23,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <map>
 #include <string>
@@ -31,6 +32,7 @@
 #include "terra/dem/bin.hpp"
 #include "terra/dem/mesh.hpp"
 #include "terra/dem/repose.hpp"
+#include "terra/dem/sweep.hpp"
 
 namespace terra::dem {
 
@@ -125,6 +127,43 @@ struct LiggghtsBinImport {
 };
 auto import_liggghts_bin(const BinSettings& s, const std::string& dir, const std::map<std::string, std::string>& meta)
     -> LiggghtsBinImport;
+
+/// One exported run's settings, tire and scale, read from its terra.meta by the caller's rule
+/// (`terra dem import`: the options `terra dem export` wrote there).
+struct LiggghtsRunMeta {
+  BinSettings settings;  ///< without the slip: import_liggghts_sweep reads it
+  std::string tire;
+  std::string scale;
+};
+using LiggghtsMetaReader =
+    std::function<LiggghtsRunMeta(const std::map<std::string, std::string>& meta, const std::string& meta_path)>;
+
+/// What import_liggghts_sweep gathers: every run (in the order of the directories) and the points
+/// per slip over the seeds, as `terra dem sweep` makes them.
+struct LiggghtsSweepImport {
+  std::string tire;
+  std::string scale;
+  BinSettings base;  ///< the first run's settings
+  std::size_t particles = 0;
+  std::vector<SweepJob> jobs;
+  std::vector<BinResult> results;
+  std::vector<std::vector<double>> rows;  ///< point_row of each run
+  std::vector<SweepPoint> points;         ///< ascending slip
+};
+
+/// A number of terra.meta: `none` is NaN; throws bad_input naming `key` and `file` when it is
+/// missing or not a finite number.
+auto meta_number(const std::map<std::string, std::string>& meta, const std::string& key, const std::string& file) -> double;
+/// A text of terra.meta; throws bad_input naming `key` and `file` when it is missing.
+auto meta_text(const std::map<std::string, std::string>& meta, const std::string& key, const std::string& file) -> std::string;
+
+/// Import exported and run bin decks (one directory per slip and seed; each its own run of
+/// LIGGGHTS): each run's result (import_liggghts_bin) and the points per slip over the seeds.
+/// Writes csv_path (sweep_csv_text) and, beside it, points.csv: the runs' rows under the header of
+/// point_columns, as `terra dem sweep` stores them. Throws bad_input naming the file when a run is
+/// not a bin run, its tire or scale differ from the first run's, or its seed is not an integer.
+auto import_liggghts_sweep(const std::vector<std::string>& dirs, const LiggghtsMetaReader& read,
+                           const std::string& csv_path) -> LiggghtsSweepImport;
 
 /// The repose heap of heap.dump (a LIGGGHTS `dump custom` of id x y z radius): the silhouette
 /// angle (silhouette_angle with the settings' grain diameter and fit range). Throws bad_input.
