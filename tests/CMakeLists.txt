@@ -15,6 +15,7 @@ add_executable(terra_tests
   unit/test_dynamics.cpp
   unit/test_domain.cpp
   unit/test_runtime.cpp
+  unit/test_store.cpp
   unit/test_bevameter_fit.cpp
   $<TARGET_OBJECTS:terra_catch_main>)
 target_link_libraries(terra_tests PRIVATE terra_model terra_autodiff terra_reference terra_io terra_diagnose terra_runtime terra_bevameter

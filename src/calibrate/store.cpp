@@ -1,27 +1,20 @@
-// The run store: JSON lines, the header written atomically, records appended by one write + fsync.
+// The run store: JSON lines in a runtime::ResultStore (the header written atomically, records appended
+// by one write + fsync).
 #include "terra/calibrate/store.hpp"
 
-#include <fcntl.h>
 #include <fmt/format.h>
-#include "common/json.hpp"
-#include <unistd.h>
 
-#include <cerrno>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 
+#include "common/json.hpp"
 #include "terra/core/error.hpp"
-#include "terra/runtime/durable.hpp"
+#include "terra/runtime/store.hpp"
 
 namespace terra::calibrate {
 namespace {
-
-namespace fs = std::filesystem;
 
 auto jstr(const std::string& s) -> std::string { return json::quote(s); }
 
@@ -259,84 +252,66 @@ auto store_record_line(const RunRecord& r) -> std::string {
                      jstr(r.key.phase), r.key.index, r.key.replicate, r.key.seed, f, r.value, r.wall_seconds);
 }
 
-auto parse_store(const std::string& text, const std::string& path, const StoreSettings* expected) -> StoreContents {
-  StoreContents c;
-  std::size_t pos = 0;
-  int lineno = 0;
-  while (pos < text.size()) {
-    const std::size_t nl = text.find('\n', pos);
-    const bool complete = nl != std::string::npos;
-    const std::string line = text.substr(pos, complete ? nl - pos : std::string::npos);
-    pos = complete ? nl + 1 : text.size();
-    ++lineno;
-    if (lineno == 1) {
-      // The header is written atomically, so even without its newline it must be a whole header:
-      // anything else is not a store (and is never rewritten).
-      check_header(line, path, expected, c.settings);
-      c.kept += line + "\n";
-      c.dropped_tail = !complete;  // rewritten with its newline
-      continue;
-    }
-    if (!complete) {  // a kill in the middle of an append: this run is run again
-      c.dropped_tail = true;
-      break;
-    }
-    if (line.empty()) continue;
+namespace {
+
+// The store's lines as a runtime::ResultStore reads them: the header (any settings when `expected`
+// is empty), records keyed by (phase, index, replicate), empty lines skipped.
+auto run_format(std::optional<StoreSettings> expected) -> runtime::StoreFormat {
+  runtime::StoreFormat f;
+  f.header = expected ? store_header_line(*expected) + "\n" : std::string("\n");  // one line
+  f.check_header = [expected = std::move(expected)](const std::string& found, const std::string& path) {
+    StoreSettings settings;
+    check_header(found.substr(0, found.find('\n')), path, expected ? &*expected : nullptr, settings);
+  };
+  f.read = [](const std::string& line, const runtime::StoreLine&, std::string& key) -> std::string {
     RunRecord r;
-    if (!parse_record(line, r))
-      raise(errc::io, fmt::format("{}:{}: not a run record of a terra calibration store: {}", path, lineno,
-                                  line.substr(0, 120)));
-    c.records.push_back(std::move(r));
-    c.kept += line + "\n";
-  }
+    if (!parse_record(line, r)) return "not a run record of a terra calibration store: " + line.substr(0, 120);
+    key = fmt::format("{} {} {}", r.key.phase, r.key.index, r.key.replicate);
+    return {};
+  };
+  f.skip_empty_lines = true;
+  return f;
+}
+
+auto record_of(const std::string& line) -> RunRecord {
+  RunRecord r;
+  parse_record(line, r);  // read by the store already
+  return r;
+}
+
+}  // namespace
+
+auto parse_store(const std::string& text, const std::string& path, const StoreSettings* expected) -> StoreContents {
+  const runtime::StoreFormat f = run_format(expected ? std::optional<StoreSettings>(*expected) : std::nullopt);
+  const runtime::StoreText t = runtime::parse_store_text(text, path, f);
+  StoreContents c;
+  if (text.empty()) return c;
+  parse_header(t.header.substr(0, t.header.size() - 1), c.settings);
+  for (const std::string& l : t.lines) c.records.push_back(record_of(l));
+  c.kept = t.kept();
+  c.dropped_tail = t.rewrite;
   return c;
 }
 
-RunStore::RunStore(std::string path, StoreSettings settings, bool restart) : path_(std::move(path)) {
-  const fs::path target(path_);
-  std::error_code ec;
-  if (target.has_parent_path()) {
-    fs::create_directories(target.parent_path(), ec);
-    if (ec) raise(errc::io, fmt::format("{}: cannot create the directory: {}", target.parent_path().string(), ec.message()));
-  }
-  // Stale temporaries of a process killed while rewriting the file.
-  runtime::remove_stale_temporaries(target.parent_path().string(), target.filename().string());
-
-  const std::string header = store_header_line(settings);
-  bool fresh = restart || !fs::exists(target, ec);
-  if (!fresh) {
-    std::ifstream in(target, std::ios::binary);
-    if (!in) raise(errc::io, fmt::format("{}: cannot read the run store", path_));
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    const std::string text = ss.str();
-    if (text.empty()) {
-      fresh = true;  // created but never written: nothing to resume
-    } else {
-      const StoreContents c = parse_store(text, path_, &settings);
-      for (const RunRecord& r : c.records) {
-        const Id id{r.key.phase, r.key.index, r.key.replicate};
-        if (index_.count(id) == 0) {
-          index_[id] = records_.size();
-          records_.push_back(r);
-        }
-      }
-      resumed_ = records_.size();
-      if (c.dropped_tail) runtime::write_durably(path_, c.kept);
+RunStore::RunStore(std::string path, StoreSettings settings, bool restart)
+    : store_(std::make_unique<runtime::ResultStore>(std::move(path), run_format(std::move(settings)), restart)) {
+  for (const std::string& l : store_->lines()) {
+    RunRecord r = record_of(l);
+    const Id id{r.key.phase, r.key.index, r.key.replicate};
+    if (index_.count(id) == 0) {
+      index_[id] = records_.size();
+      records_.push_back(std::move(r));
     }
   }
-  if (fresh) {
-    records_.clear();
-    index_.clear();
-    resumed_ = 0;
-    runtime::write_durably(path_, header + "\n");
-  }
-  fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
-  if (fd_ < 0) raise(errc::io, fmt::format("{}: cannot open the run store for appending: {}", path_, std::strerror(errno)));
+  resumed_ = records_.size();
 }
 
-RunStore::~RunStore() {
-  if (fd_ >= 0) ::close(fd_);
+RunStore::RunStore() = default;
+RunStore::~RunStore() = default;
+
+auto RunStore::path() const -> const std::string& {
+  static const std::string none;
+  return store_ ? store_->path() : none;
 }
 
 auto RunStore::find(const RunKey& key) const -> std::optional<double> {
@@ -345,7 +320,7 @@ auto RunStore::find(const RunKey& key) const -> std::optional<double> {
   if (it == index_.end()) return std::nullopt;
   const RunRecord& r = records_[it->second];
   if (r.key.factors != key.factors || r.key.seed != key.seed)
-    raise_field("--work", path_.empty() ? "(memory)" : path_,
+    raise_field("--work", path().empty() ? "(memory)" : path(),
                 fmt::format("has run {} #{} (replicate {}) at other factor values or another seed than this "
                             "calibration needs: it belongs to another calibration; use --restart",
                             key.phase, key.index + 1, key.replicate));
@@ -353,18 +328,8 @@ auto RunStore::find(const RunKey& key) const -> std::optional<double> {
 }
 
 void RunStore::append(const RunRecord& record) {
-  const std::string line = store_record_line(record) + "\n";
   const std::lock_guard<std::mutex> lock(mutex_);
-  if (fd_ >= 0) {
-    std::size_t done = 0;
-    while (done < line.size()) {  // one write(2) in practice; the loop only guards short writes
-      const ssize_t w = ::write(fd_, line.data() + done, line.size() - done);
-      if (w < 0 && errno == EINTR) continue;
-      if (w <= 0) raise(errc::io, fmt::format("{}: cannot append a run: {}", path_, std::strerror(errno)));
-      done += static_cast<std::size_t>(w);
-    }
-    if (::fsync(fd_) != 0) raise(errc::io, fmt::format("{}: cannot sync a run: {}", path_, std::strerror(errno)));
-  }
+  if (store_) store_->append(store_record_line(record));
   const Id id{record.key.phase, record.key.index, record.key.replicate};
   if (index_.count(id) == 0) {
     index_[id] = records_.size();

@@ -1,20 +1,12 @@
-// The sweep point store (point_store.hpp).
+// The sweep point store (point_store.hpp): a runtime::ResultStore whose records are CSV rows.
 #include "terra/dem/point_store.hpp"
 
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "terra/core/error.hpp"
-#include "terra/runtime/durable.hpp"
 
 namespace terra::dem {
 
@@ -26,90 +18,80 @@ auto join(const std::vector<std::string>& v) -> std::string {
   return s;
 }
 
-// A line of the file as a message shows it: at most 200 bytes, control bytes (a NUL would end the
-// message) as '?'.
-auto shown(const std::string& line) -> std::string {
-  std::string s = line.substr(0, 200);
-  for (char& c : s)
-    if (static_cast<unsigned char>(c) < 0x20) c = '?';
-  return s;
+// A complete row of as many finite numbers as columns; throws terra::error(bad_input) naming the
+// file and the row otherwise.
+auto parse_row(const std::string& line, std::size_t row_number, const std::string& path,
+               const std::vector<std::string>& columns) -> std::vector<double> {
+  std::vector<double> row;
+  const char* p = line.c_str();
+  bool ok = true;
+  for (std::size_t c = 0; c < columns.size() && ok; ++c) {
+    char* end = nullptr;
+    const double v = std::strtod(p, &end);
+    ok = end != p && (c + 1 < columns.size() ? *end == ',' : end == line.c_str() + line.size());
+    if (ok && !std::isfinite(v))  // "nan", "inf", 1e999: never a finished point's value
+      raise_field(fmt::format("point store row {}, column '{}'", row_number, columns[c]),
+                  runtime::shown(std::string(p, static_cast<const char*>(end)), 40), "must be a finite number", path);
+    row.push_back(v);
+    p = end + (c + 1 < columns.size() ? 1 : 0);
+  }
+  if (!ok) raise_field("point store row", runtime::shown(line), fmt::format("must hold {} numbers", columns.size()), path);
+  return row;
+}
+
+// The key line and the header, each checked as the store was before it was a ResultStore: a line
+// without its newline is not one.
+auto point_format(const std::string& key, const std::vector<std::string>& columns) -> runtime::StoreFormat {
+  runtime::StoreFormat f;
+  const std::string key_line = "# key: " + key;
+  const std::string header = join(columns);
+  f.header = key_line + "\n" + header + "\n";
+  f.check_header = [key_line, header](const std::string& found, const std::string& path) {
+    const std::size_t nl = found.find('\n');
+    const std::string first = found.substr(0, nl);
+    if (nl == std::string::npos || first != key_line)
+      raise_field("point store key", runtime::shown(first),
+                  fmt::format("must be '{}': the store was made with other settings (use another --out, or delete it)",
+                              key_line.substr(0, 200)),
+                  path);
+    const std::string second = found.substr(nl + 1);
+    if (second.empty() || second.back() != '\n' || second.substr(0, second.size() - 1) != header)
+      raise_field("point store columns", runtime::shown(second.substr(0, second.find('\n'))), fmt::format("must be '{}'", header),
+                  path);
+  };
+  f.read = [columns](const std::string& line, const runtime::StoreLine& at, std::string& k) {
+    parse_row(line, at.record + 1, at.path, columns);
+    k = line;
+    return std::string();
+  };
+  return f;
 }
 
 }  // namespace
 
 auto parse_point_store(const std::string& text, const std::string& path, const std::string& key,
                        const std::vector<std::string>& columns) -> PointStoreText {
-  const std::string key_line = "# key: " + key;
-  const std::string header = join(columns);
+  const runtime::StoreFormat f = point_format(key, columns);
+  if (text.empty()) f.check_header(text, path);  // a store has its header (an empty file is created afresh)
+  const runtime::StoreText t = runtime::parse_store_text(text, path, f);
   PointStoreText out;
-  std::size_t at = 0;
-  auto next_line = [&](std::string& line) {
-    const std::size_t end = text.find('\n', at);
-    if (end == std::string::npos) return false;  // none, or a half-written last line
-    line = text.substr(at, end - at);
-    at = end + 1;
-    return true;
-  };
-  std::string line;
-  if (!next_line(line) || line != key_line)
-    raise_field("point store key", shown(line),
-                fmt::format("must be '{}': the store was made with other settings (use another --out, or delete it)",
-                            key_line.substr(0, 200)),
-                path);
-  if (!next_line(line) || line != header)
-    raise_field("point store columns", shown(line), fmt::format("must be '{}'", header), path);
-  out.complete = at;
-  while (next_line(line)) {
-    std::vector<double> row;
-    const char* p = line.c_str();
-    bool ok = true;
-    for (std::size_t c = 0; c < columns.size() && ok; ++c) {
-      char* end = nullptr;
-      const double v = std::strtod(p, &end);
-      ok = end != p && (c + 1 < columns.size() ? *end == ',' : end == line.c_str() + line.size());
-      if (ok && !std::isfinite(v))  // "nan", "inf", 1e999: never a finished point's value
-        raise_field(fmt::format("point store row {}, column '{}'", out.rows.size() + 1, columns[c]),
-                    shown(std::string(p, static_cast<const char*>(end))).substr(0, 40), "must be a finite number", path);
-      row.push_back(v);
-      p = end + (c + 1 < columns.size() ? 1 : 0);
-    }
-    if (!ok) raise_field("point store row", shown(line), fmt::format("must hold {} numbers", columns.size()), path);
-    out.rows.push_back(std::move(row));
-    out.complete = at;
-  }
+  for (std::size_t k = 0; k < t.lines.size(); ++k) out.rows.push_back(parse_row(t.lines[k], k + 1, path, columns));
+  out.complete = t.complete;
   return out;
 }
 
 PointStore::PointStore(std::string path, std::string key, std::vector<std::string> columns)
-    : path_(std::move(path)), columns_(std::move(columns)) {
-  std::string kept = "# key: " + key + "\n" + join(columns_) + "\n";
-  if (std::filesystem::exists(path_)) {
-    std::ifstream in(path_, std::ios::binary);
-    if (!in) raise(errc::io, fmt::format("{}: cannot read the point store", path_));
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    const std::string text = ss.str();
-    PointStoreText read = parse_point_store(text, path_, key, columns_);
-    rows_ = std::move(read.rows);
-    kept = text.substr(0, read.complete);
-  }
-  runtime::write_durably(path_, kept);  // drops a half-written last row, or creates the store
-  fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND);
-  if (fd_ < 0) raise(errc::io, fmt::format("{}: cannot open for appending: {}", path_, std::strerror(errno)));
-}
-
-PointStore::~PointStore() {
-  if (fd_ >= 0) ::close(fd_);
+    : columns_(std::move(columns)), store_(std::move(path), point_format(key, columns_)) {
+  const std::vector<std::string> lines = store_.lines();
+  for (std::size_t k = 0; k < lines.size(); ++k) rows_.push_back(parse_row(lines[k], k + 1, store_.path(), columns_));
 }
 
 void PointStore::append(const std::vector<double>& row) {
   if (row.size() != columns_.size())
-    raise_field("point store row", fmt::format("{} values", row.size()), fmt::format("must hold {}", columns_.size()), path_);
+    raise_field("point store row", fmt::format("{} values", row.size()), fmt::format("must hold {}", columns_.size()), store_.path());
   std::string line;
   for (std::size_t c = 0; c < row.size(); ++c) line += fmt::format("{}{:.17g}", c ? "," : "", row[c]);
-  line += '\n';
-  if (::write(fd_, line.data(), line.size()) != static_cast<ssize_t>(line.size()) || ::fsync(fd_) != 0)
-    raise(errc::io, fmt::format("{}: cannot append a point: {}", path_, std::strerror(errno)));
+  store_.append(line);
   rows_.push_back(row);
 }
 

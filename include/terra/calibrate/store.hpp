@@ -8,6 +8,7 @@
 // Numbers are written in the shortest form that reads back to the same double (fmt's "{}"), so a
 // value read back is bit-for-bit the value that was stored.
 //
+// A runtime::ResultStore (terra/runtime/store.hpp) whose records are these JSON lines.
 // Durability: the header is written atomically (a temporary beside the file, then rename). Each
 // record is appended as one complete line by a single write(2) on an O_APPEND descriptor, then
 // fsync(2), before the run counts as done. A process killed mid-append can at worst leave a last
@@ -18,12 +19,17 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <tuple>
 #include <utility>
 #include <vector>
+
+namespace terra::runtime {
+class ResultStore;
+}
 
 namespace terra::calibrate {
 
@@ -52,7 +58,7 @@ struct RunRecord {
 class RunStore {
  public:
   /// In memory only: nothing is written, nothing is checked.
-  RunStore() = default;
+  RunStore();
   /// Open or create the store file at `path` for `settings`. A file written for other settings is
   /// refused (terra::error bad_input naming the first setting that differs and its two values)
   /// unless `restart`, which starts the file afresh. A file that is not a store is refused the
@@ -75,12 +81,11 @@ class RunStore {
   [[nodiscard]] auto records() const -> std::vector<RunRecord>;
   /// Records read back from the file when it was opened.
   [[nodiscard]] auto resumed() const -> std::size_t { return resumed_; }
-  [[nodiscard]] auto path() const -> const std::string& { return path_; }
+  [[nodiscard]] auto path() const -> const std::string&;
 
  private:
   using Id = std::tuple<std::string, std::size_t, std::size_t>;
-  std::string path_;
-  int fd_ = -1;
+  std::unique_ptr<runtime::ResultStore> store_;  // the file (a runtime::ResultStore); none in memory
   std::size_t resumed_ = 0;
   mutable std::mutex mutex_;
   std::vector<RunRecord> records_;

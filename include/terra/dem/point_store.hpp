@@ -3,11 +3,14 @@
 // each appended with one write and fsync(2) before the point counts as done. Reopening resumes:
 // the complete rows are read back, a half-written last row (a killed process) is dropped, and a
 // file made with other settings is refused, so no finished point is lost, doubled or mixed.
+// A runtime::ResultStore (terra/runtime/store.hpp) whose records are the CSV rows.
 #pragma once
 
 #include <cstddef>
 #include <string>
 #include <vector>
+
+#include "terra/runtime/store.hpp"
 
 namespace terra::dem {
 
@@ -32,18 +35,17 @@ class PointStore {
   PointStore(std::string path, std::string key, std::vector<std::string> columns);
   PointStore(const PointStore&) = delete;
   auto operator=(const PointStore&) -> PointStore& = delete;
-  ~PointStore();
 
   [[nodiscard]] auto rows() const noexcept -> const std::vector<std::vector<double>>& { return rows_; }
-  /// Append one finished point (as many values as columns; %.17g, so they read back exactly).
+  /// Append one finished point (as many finite values as columns, else terra::error(bad_input)
+  /// naming the file; %.17g, so they read back exactly).
   void append(const std::vector<double>& row);
-  [[nodiscard]] auto path() const noexcept -> const std::string& { return path_; }
+  [[nodiscard]] auto path() const noexcept -> const std::string& { return store_.path(); }
 
  private:
-  std::string path_;
   std::vector<std::string> columns_;
   std::vector<std::vector<double>> rows_;
-  int fd_ = -1;
+  runtime::ResultStore store_;
 };
 
 }  // namespace terra::dem
