@@ -6,7 +6,7 @@ loads), diagnoses them uninterrupted into directory A, then again into B, which 
 random moments (three kills, each after at least one more file is done; the directory is polled),
 and restarted each time. Checks:
   - no finished result is lost: every result present at a kill is still there, byte for byte;
-  - no half-written file: every result JSON parses and every row is one complete line, no
+  - no half-written file: every result JSON parses and every row is stored in rows.jsonl, no
     temporary is counted, and the stale temporaries are gone after the restart;
   - the restarts rerun nothing that was done (their progress says "done before");
   - the final results equal the uninterrupted ones (every JSON field but the wall time; the
@@ -99,7 +99,19 @@ for attempt in range(3):
         kills += 1
     proc.wait()
     done = results(b)
-    # nothing half-written: every JSON parses, every row is a single complete line
+    # nothing half-written: every JSON parses, every row stored (rows.jsonl) is one complete line
+    # (but for a torn last one, which the restart drops)
+    with open(os.path.join(b, "rows.jsonl")) as f:
+        stored = f.read().split("\n")
+    check("kill %d: rows.jsonl has its key line" % attempt, stored[0].startswith("# key: terra diagnose batch rows v1;"),
+          stored[0])
+    rows = {}
+    for line in stored[1:-1]:
+        try:
+            rec = json.loads(line)
+            rows[rec["name"]] = rec["row"]
+        except (ValueError, KeyError, TypeError):
+            check("kill %d: stored row parses" % attempt, False, line)
     for name, text in done.items():
         try:
             json.loads(text)
@@ -107,12 +119,10 @@ for attempt in range(3):
         except ValueError:
             ok = False
         check("kill %d: %s parses" % (attempt, name), ok)
-        row = os.path.join(b, name[:-5] + ".row")
-        check("kill %d: %s has its row" % (attempt, name), os.path.exists(row))
-        if os.path.exists(row):
-            with open(row) as f:
-                text = f.read()
-            check("kill %d: %s row complete" % (attempt, name), text.endswith("\n") and text.count("\n") == 1, text)
+        check("kill %d: %s has its row" % (attempt, name), name[:-5] in rows, sorted(rows))
+        if name[:-5] in rows:
+            check("kill %d: %s row one line" % (attempt, name), "\n" not in rows[name[:-5]] and rows[name[:-5]].endswith(name),
+                  rows[name[:-5]])
     # a restart keeps every finished result byte for byte and reruns none of them
     saved = dict(done)
     with open(os.path.join(b, ".fake.json.tmp999"), "w") as f:  # a stale temporary, as a kill mid-write leaves
@@ -140,6 +150,26 @@ for name in ref:
 with open(os.path.join(b, "summary.csv")) as f:
     check("final: summary.csv equals the uninterrupted one", f.read() == ref_summary)
 check("at least one kill landed mid-run", kills >= 1, kills)
+
+# a directory of the earlier layout (each row in DIR/NAME.row, no rows.jsonl) resumes: every file
+# done before, the rows moved into rows.jsonl, the same summary
+legacy = os.path.join(tmp, "L")
+os.makedirs(legacy)
+for name, text in final.items():
+    with open(os.path.join(legacy, name), "wb") as f:
+        f.write(text)
+with open(os.path.join(b, "batch.json"), "rb") as src, open(os.path.join(legacy, "batch.json"), "wb") as dst:
+    dst.write(src.read())
+for line in ref_summary.strip().split("\n")[1:]:
+    with open(os.path.join(legacy, line.rsplit(",", 1)[1][:-5] + ".row"), "w") as f:
+        f.write(line + "\n")
+r = subprocess.run(batch(legacy), capture_output=True, text=True, timeout=900)
+check("earlier layout: exit 0", r.returncode == 0, r.stderr[-2000:])
+check("earlier layout: nothing rerun", r.stderr.count("(done before)") == len(files), r.stderr[-1500:])
+with open(os.path.join(legacy, "summary.csv")) as f:
+    check("earlier layout: the same summary", f.read() == ref_summary)
+with open(os.path.join(legacy, "rows.jsonl")) as f:
+    check("earlier layout: rows moved into rows.jsonl", len(f.read().strip().split("\n")) == len(files) + 1)
 
 # another batch's directory is refused, naming the setting; nothing in it changes
 r = subprocess.run(batch(b)[:-len(files)] + files[:2] + ["--alpha", "0.05"], capture_output=True, text=True, timeout=120)

@@ -5,8 +5,12 @@
 // DIR/batch.json    the settings every result depends on (written first; another batch's
 //                   directory is refused, naming the setting that differs)
 // DIR/NAME.toml     the fitted model of one file      NAME = <file stem>-<FNV-1a of its bytes>
-// DIR/NAME.row      its summary row (CSV, batch_columns)
+// DIR/rows.jsonl    its summary row (CSV, batch_columns), a line {"name": NAME, "row": ROW} of the
+//                   batch's result store (runtime::ResultStore: appended and fsync'ed; a torn
+//                   last line dropped on restart)
 // DIR/NAME.json     its diagnosis (MODEL.md §10), written last: a file is done when this exists
+//                   and its row is stored (a directory of an earlier version, with a DIR/NAME.row
+//                   file per row, resumes: those rows are moved into rows.jsonl)
 // DIR/summary.csv   every file's row, in the order given, when all are done
 // Each file is written durably (a temporary beside it, fsync, rename), so a run killed at any
 // moment leaves only whole files; the restart skips every done file and runs the others.
