@@ -12,8 +12,10 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <type_traits>
 
@@ -22,6 +24,7 @@
 #include "terra/dem/point_store.hpp"
 #include "terra/core/error.hpp"
 #include "terra/runtime/durable.hpp"
+#include "terra/runtime/store.hpp"
 #include "terra/runtime/jobs.hpp"
 
 namespace terra::dem {
@@ -687,6 +690,66 @@ auto settings_key(const BevameterSettings& s, std::uint64_t seed) -> std::string
       s.press_speed, s.load_speed, s.hold_time, s.servo_time, s.servo_interval);
 }
 
+// The run store: WORK/bevameter_<FNV-1a of the settings key>.runs, a runtime::ResultStore whose
+// header is `# key: SETTINGS` and whose records are the finished runs, one a line: the run's items
+// ("run of plates: b 0.07 v 0.01 at 0.4 ...", its key), then its text as format_run writes it
+// after the key line, each line ending in "; " instead of a newline (no field holds ';').
+auto run_items(const std::string& record) -> std::string { return record.substr(0, record.find(';')); }
+
+// The record's text as format_run writes it (key line included), or "" when it is no record.
+auto run_text(const std::string& settings, const std::string& record) -> std::string {
+  const std::size_t semi = record.find("; ");
+  if (semi == std::string::npos) return {};
+  std::string text = "# key: " + settings + "; " + record.substr(0, semi) + "\n";
+  for (std::size_t at = semi + 2; at < record.size();) {
+    const std::size_t next = record.find("; ", at);
+    text += record.substr(at, next == std::string::npos ? std::string::npos : next - at) + "\n";
+    at = next == std::string::npos ? record.size() : next + 2;
+  }
+  return text;
+}
+
+// The record of a run's file text (format_run's, whose key is settings + "; " + items).
+auto run_record(const std::string& items, const std::string& text) -> std::string {
+  std::string record = items;
+  for (std::size_t at = text.find('\n') + 1; at < text.size();) {
+    const std::size_t next = text.find('\n', at);
+    record += "; " + text.substr(at, next - at);
+    at = next + 1;
+  }
+  return record;
+}
+
+// How many curves a run's record holds (each begins "; curve ").
+auto curve_count(const std::string& record) -> std::size_t {
+  std::size_t n = 0;
+  for (std::size_t at = record.find("; curve "); at != std::string::npos; at = record.find("; curve ", at + 1)) ++n;
+  return n;
+}
+
+auto run_format(const std::string& settings) -> runtime::StoreFormat {
+  runtime::StoreFormat f;
+  f.header = "# key: " + settings + "\n";
+  f.check_header = [settings](const std::string& found, const std::string& path) {
+    if (found != "# key: " + settings + "\n" && found != "# key: " + settings)
+      raise_field("bevameter run key", runtime::shown(found.substr(0, found.find('\n'))),
+                  "must name this test's settings and bed (delete the file to rerun the runs)", path);
+  };
+  f.read = [settings](const std::string& line, const runtime::StoreLine& at, std::string& key) -> std::string {
+    key = run_items(line);
+    const bool trays = key.rfind("run of trays:", 0) == 0;
+    if (!trays && key.rfind("run of plates:", 0) != 0) return "not a bevameter run (it must begin 'run of trays:' or 'run of plates:')";
+    const std::string where = fmt::format("{}:{}", at.path, at.line);
+    const std::string full = settings + "; " + key;
+    std::vector<ShearCurve> shears;
+    std::vector<SinkageCurve> plates;
+    if (trays) parse_run(run_text(settings, line), true, where, full, curve_count(line), shears, "shear");
+    else parse_run(run_text(settings, line), true, where, full, curve_count(line), plates, "plate");
+    return {};
+  };
+  return f;
+}
+
 // Mohr–Coulomb through the peak strengths, K with τ_max held at them (the model's
 // τ_max = c + σ tan φ is the curve's plateau); the free-asymptote fit is the cross-check.
 void fit_shear(BevameterResult& r) {
@@ -812,31 +875,43 @@ auto run_bevameter(const BevameterSettings& s, std::uint64_t seed, const std::st
   r.runs = jobs.size();
   const int inner = static_cast<int>(runtime::threads_per_job(static_cast<std::size_t>(s.threads), jobs.size()));
   std::atomic<std::size_t> from_store{0};
+  const std::string settings = settings_key(s, seed);
+  std::unique_ptr<runtime::ResultStore> store;
   if (!run_store.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(run_store, ec);
     if (!std::filesystem::is_directory(run_store, ec)) raise_field("run store", run_store, "must be a directory that can be created");
+    store = std::make_unique<runtime::ResultStore>(
+        (std::filesystem::path(run_store) / fmt::format("bevameter_{:016x}.runs", hash::fnv1a(settings))).string(),
+        run_format(settings));
   }
   runtime::for_each_parallel(order.size(), static_cast<std::size_t>(s.threads), [&](std::size_t o) {
     const Job& j = jobs[order[o]];
-    // The run's file in the store: its key names the settings, the bed and the run's items.
+    // The run's record in the store: its key names the run's items (the store's, the settings and the bed).
     const bool trays = items[j.items[0]].kind == 1;
-    std::string key = settings_key(s, seed) + (trays ? "; run of trays:" : "; run of plates:");
+    std::string run = trays ? "run of trays:" : "run of plates:";
     for (std::size_t q = 0; q < j.items.size(); ++q) {
       const Item& it = items[j.items[q]];
-      key += trays ? fmt::format(" sigma {} at {}", s.normal_stresses[it.index], j.x[q])
+      run += trays ? fmt::format(" sigma {} at {}", s.normal_stresses[it.index], j.x[q])
                    : fmt::format(" b {} v {} at {}", s.plate_widths[it.index],
                                  it.kind == 2 ? 0.5 * s.sinkage_speed : s.sinkage_speed, j.x[q]);
     }
-    const std::string file =
+    const std::string key = settings + "; " + run;
+    // Where an earlier version kept the run: a file of its own, read back (and moved into the store).
+    const std::string legacy =
         run_store.empty() ? std::string{}
                           : (std::filesystem::path(run_store) / fmt::format("bevameter_{:016x}.run", hash::fnv1a(key))).string();
     std::vector<ShearCurve> shear_curves;
     std::vector<SinkageCurve> plate_curves;
     bool stored = false;
-    if (!file.empty() && std::filesystem::exists(file)) {
-      if (trays) read_run(file, key, j.items.size(), shear_curves, "shear");
-      else read_run(file, key, j.items.size(), plate_curves, "plate");
+    if (const std::optional<std::string> record = store ? store->find(run) : std::nullopt) {
+      if (trays) parse_run(run_text(settings, *record), true, store->path(), key, j.items.size(), shear_curves, "shear");
+      else parse_run(run_text(settings, *record), true, store->path(), key, j.items.size(), plate_curves, "plate");
+      stored = true;
+    } else if (store && std::filesystem::exists(legacy)) {
+      if (trays) read_run(legacy, key, j.items.size(), shear_curves, "shear");
+      else read_run(legacy, key, j.items.size(), plate_curves, "plate");
+      store->append(run_record(run, format_run(key, shear_curves, plate_curves)));
       stored = true;
     } else if (trays) {
       std::vector<ShearSpec> specs;
@@ -850,9 +925,7 @@ auto run_bevameter(const BevameterSettings& s, std::uint64_t seed, const std::st
       }
       plate_curves = run_plates(s, r.bed, specs, inner, progress);
     }
-    if (!stored && !file.empty()) {
-      runtime::write_durably(file, format_run(key, shear_curves, plate_curves));
-    }
+    if (!stored && store) store->append(run_record(run, format_run(key, shear_curves, plate_curves)));
     if (stored) {
       ++from_store;
       report(progress, trays ? "trays" : "plates", "from the run store", 1.0);

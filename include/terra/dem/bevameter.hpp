@@ -179,13 +179,17 @@ struct BevameterResult {
 using BevameterProgress = std::function<void(std::string_view run, std::string_view stage, double fraction)>;
 
 /// Settle (or reuse) the bed at checkpoint_path (settle_bed), run every test and fit.
-/// run_store (a directory; empty: none) keeps each finished run's curves in a file of its own,
-/// bevameter_<FNV-1a of its key>.run, written durably (runtime::write_durably) as soon as the run ends; its
-/// first line is the key (the settings but the threads, the bed's key, the run's items). A rerun
-/// reads the stored runs back instead of running them again, so an interrupted test loses at most
-/// the runs in progress, and the result equals an uninterrupted one's (the runs are bit-identical).
-/// Throws terra::error(bad_input) for bad settings or a store file that is not this run's (naming
-/// the file), no_convergence when the bed does not settle or the tray cannot reach its normal load.
+/// run_store (a directory; empty: none) keeps each finished run's curves, as soon as the run ends,
+/// in run_store/bevameter_<FNV-1a of the key>.runs: a runtime::ResultStore whose header is the key
+/// (the settings but the threads, the bed's key) and whose records are the runs, one a line (the
+/// run's items, then format_run's lines after its key line, each ending in "; " for a newline). A
+/// rerun reads the stored runs back instead of running them again, so an interrupted test loses at
+/// most the runs in progress, and the result equals an uninterrupted one's (the runs are
+/// bit-identical). A run kept by an earlier version in a file of its own (bevameter_<FNV-1a of the
+/// key and its items>.run, format_run's text) is read back and moved into the store.
+/// Throws terra::error(bad_input) for bad settings or a store that is not this test's, or a damaged
+/// run (naming the file and line), no_convergence when the bed does not settle or the tray cannot
+/// reach its normal load.
 auto run_bevameter(const BevameterSettings& s, std::uint64_t seed, const std::string& checkpoint_path,
                    const BevameterProgress& progress = {}, const std::string& run_store = {}) -> BevameterResult;
 
@@ -208,7 +212,8 @@ auto run_plates(const BevameterSettings& s, const SettledBed& bed, const std::ve
 auto run_shears(const BevameterSettings& s, const SettledBed& bed, const std::vector<ShearSpec>& shears, int threads,
                 const BevameterProgress& progress = {}) -> std::vector<ShearCurve>;
 
-/// The run store's file of one finished run (run_bevameter's `run_store`): the line `# key: KEY`,
+/// The text of one finished run (a line of run_bevameter's store, a newline for each "; ", after
+/// the line `# key: SETTINGS; ITEMS`; an earlier version's file of one run): the line `# key: KEY`,
 /// each curve as `curve shear|plate` and one line per field (its name, then its values), then
 /// `end`. format_run writes it; parse_*_run read `count` curves of one kind back, and throw
 /// terra::error(bad_input) naming `file` when the key differs or the text is not such a file (a
