@@ -787,6 +787,10 @@ auto parse_shear_run(const std::string& text, const std::string& file, const std
   return curves;
 }
 
+auto parse_run_store(const std::string& text, const std::string& file, const std::string& settings) -> runtime::StoreText {
+  return runtime::parse_store_text(text, file, run_format(settings));
+}
+
 auto format_run(const std::string& key, const std::vector<ShearCurve>& shears, const std::vector<SinkageCurve>& plates)
     -> std::string {
   std::string text = "# key: " + key + "\n";

@@ -7,7 +7,7 @@
 # terra::runtime, for the writers beside the readers).
 
 set(_src ${PROJECT_SOURCE_DIR}/src)
-set(TERRA_FUZZ_TARGETS model_toml diagnose_csv diagnose_batch rsm_runs calibrate_store sweep_csv bevameter_csv)
+set(TERRA_FUZZ_TARGETS model_toml diagnose_csv diagnose_batch rsm_runs calibrate_store sweep_csv bevameter_csv runtime_store)
 if(TERRA_BUILD_DEM)
   list(APPEND TERRA_FUZZ_TARGETS dem_lammps dem_checkpoint dem_stl dem_point_store dem_bevameter_run dem_liggghts_monitor)
 endif()
@@ -42,6 +42,7 @@ set(_libs_dem_stl terra_dem)
 set(_libs_diagnose_batch terra_fuzz_read_batch)
 set(_libs_sweep_csv terra_fuzz_read_sweep)
 set(_libs_bevameter_csv terra_bevameter)  # the readers beside the fits (src/bevameter/data.cpp)
+set(_libs_runtime_store terra_runtime)  # the result store's reader (src/runtime/store.cpp)
 set(_libs_dem_point_store terra_fuzz_read_points)
 set(_libs_dem_bevameter_run terra_dem)
 set(_libs_dem_liggghts_monitor terra_dem)

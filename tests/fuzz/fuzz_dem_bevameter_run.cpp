@@ -2,7 +2,9 @@
 // on resume) through terra::dem::parse_plate_run and parse_shear_run with the key "fuzz" and two
 // curves. An accepted run holds two curves whose numbers are finite (the shear curves' two
 // fractions may be NaN, as the run writes them when the tray's body carried no load); written
-// again by format_run it reads back to the same text.
+// again by format_run it reads back to the same text. The same text as a run store (the runs as
+// lines, dem::parse_run_store with the test key "fuzz"): every run's curves read back, and the
+// text it would be rewritten to reads back to the same runs.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -62,6 +64,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const std::string again = dem::format_run("fuzz", shears, {});
       if (dem::format_run("fuzz", dem::parse_shear_run(again, "again.run", "fuzz", 2), {}) != again)
         fz::finding("shear run written back reads differently");
+    });
+  });
+  fz::contract("bevameter_fuzz.runs", [&] {
+    const terra::runtime::StoreText t = dem::parse_run_store(text, "bevameter_fuzz.runs", "fuzz");
+    fz::require(t.lines.size() == t.keys.size(), "a key per run");
+    for (std::size_t k = 0; k < t.lines.size(); ++k)
+      fz::require(t.lines[k].rfind(t.keys[k], 0) == 0 && t.lines[k].find('\n') == std::string::npos, "a run is one line, its items first");
+    fz::must_succeed("the rewritten run store reads back", [&] {
+      const terra::runtime::StoreText again = dem::parse_run_store(t.kept(), "kept.runs", "fuzz");
+      if (again.lines != t.lines || again.keys != t.keys || again.rewrite) fz::finding("the rewritten run store reads back differently");
     });
   });
   return 0;

@@ -4,7 +4,7 @@
 // a few spheres after some steps, so that contact histories are in the file, and stored runs of
 // the virtual bevameter (dem::format_run, the key "fuzz" of fuzz_dem_bevameter_run.cpp).
 //   terra_fuzz_seeds OUTDIR        -> OUTDIR/calibrate_store/*.jsonl
-//   terra_fuzz_seeds_dem OUTDIR    -> OUTDIR/dem_checkpoint/*.bin, OUTDIR/dem_bevameter_run/*.run
+//   terra_fuzz_seeds_dem OUTDIR    -> OUTDIR/dem_checkpoint/*.bin, OUTDIR/dem_bevameter_run/*.run, store.runs
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -84,6 +84,20 @@ void bevameter_runs(const fs::path& dir) {
   }
   std::ofstream(dir / "plates.run", std::ios::binary) << terra::dem::format_run("fuzz", {}, plates);
   std::ofstream(dir / "shears.run", std::ios::binary) << terra::dem::format_run("fuzz", shears, {});
+  // The same runs as lines of a run store (dem::parse_run_store, the test key "fuzz"): the items,
+  // then the run's lines after its key line, each ending in "; " for a newline.
+  auto record = [](std::string items, const std::string& text) {
+    for (std::size_t at = text.find('\n') + 1; at < text.size();) {
+      const std::size_t next = text.find('\n', at);
+      items += "; " + text.substr(at, next - at);
+      at = next + 1;
+    }
+    return items;
+  };
+  std::ofstream(dir / "store.runs", std::ios::binary)
+      << "# key: fuzz\n"
+      << record("run of plates: b 0.05 v 0.05 at 0.3 b 0.1 v 0.05 at 0.7", terra::dem::format_run("fuzz", {}, plates)) << "\n"
+      << record("run of trays: sigma 5000 at 0.4 sigma 10000 at 0.4", terra::dem::format_run("fuzz", shears, {})) << "\n";
 }
 
 #else

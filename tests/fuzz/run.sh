@@ -22,7 +22,7 @@ fixed=0
 # about 20-30 s)
 declare -A fixed_runs=([model_toml]=500000 [diagnose_csv]=600000 [rsm_runs]=300000 [calibrate_store]=500000
                        [dem_lammps]=150000 [dem_checkpoint]=150000 [dem_stl]=800000
-                       [diagnose_batch]=80000 [sweep_csv]=80000 [bevameter_csv]=80000 [dem_point_store]=40000 [dem_bevameter_run]=10000
+                       [diagnose_batch]=80000 [sweep_csv]=80000 [bevameter_csv]=80000 [runtime_store]=200000 [dem_point_store]=40000 [dem_bevameter_run]=10000
                        [dem_liggghts_monitor]=80000)
 jobs=$(nproc)
 build=build-fuzz
@@ -40,7 +40,7 @@ done
 if ((${#targets[@]} == 0)); then
   # every target, except one whose known findings still wait for a fix in a file this project's
   # fuzzing does not own (tests/fuzz/pending/TARGET/; named explicitly, it is fuzzed all the same)
-  for t in model_toml diagnose_csv diagnose_batch rsm_runs calibrate_store sweep_csv bevameter_csv dem_lammps dem_checkpoint dem_stl dem_point_store \
+  for t in model_toml diagnose_csv diagnose_batch rsm_runs calibrate_store sweep_csv bevameter_csv runtime_store dem_lammps dem_checkpoint dem_stl dem_point_store \
            dem_bevameter_run dem_liggghts_monitor; do
     if compgen -G "tests/fuzz/pending/$t/*" >/dev/null; then
       echo "$t: skipped: $(ls tests/fuzz/pending/$t | wc -l) known findings wait for their fix (tests/fuzz/pending/README.md)"

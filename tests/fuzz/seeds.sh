@@ -9,7 +9,7 @@ set -euo pipefail
 out=${1:?usage: seeds.sh OUT [terra_fuzz_seeds terra_fuzz_seeds_dem]}
 shift
 root=$(cd "$(dirname "$0")/../.." && pwd)
-targets=(model_toml diagnose_csv diagnose_batch rsm_runs calibrate_store sweep_csv bevameter_csv dem_lammps dem_checkpoint dem_stl dem_point_store
+targets=(model_toml diagnose_csv diagnose_batch rsm_runs calibrate_store sweep_csv bevameter_csv runtime_store dem_lammps dem_checkpoint dem_stl dem_point_store
          dem_bevameter_run dem_liggghts_monitor)
 
 rm -rf "$out"

@@ -68,6 +68,7 @@
 #include "terra/bevameter/fit.hpp"
 #include "terra/dem/sand_bed.hpp"
 #include "terra/dem/vec3.hpp"
+#include "terra/runtime/store.hpp"
 
 namespace terra::dem {
 
@@ -224,6 +225,11 @@ auto parse_plate_run(const std::string& text, const std::string& file, const std
     -> std::vector<SinkageCurve>;
 auto parse_shear_run(const std::string& text, const std::string& file, const std::string& key, std::size_t count)
     -> std::vector<ShearCurve>;
+/// The text of a run store (run_bevameter's run_store/bevameter_<hash>.runs) of the test whose key
+/// is `settings`, read as opening it does: every complete line a run whose curves read back as
+/// parse_*_run reads them (the records and their items, the runs' keys). Throws
+/// terra::error(bad_input) naming `file` (and the line) for another key or a damaged run.
+auto parse_run_store(const std::string& text, const std::string& file, const std::string& settings) -> runtime::StoreText;
 
 /// The fits of terra/bevameter/fit.hpp on the DEM curves' bins. fit_bekker also sets each curve's
 /// own n and k; fit_janosi names a curve by its target normal stress. Throw
