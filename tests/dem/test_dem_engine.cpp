@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "terra/dem/bed_io.hpp"
+#include "terra/dem/bench.hpp"
 #include "terra/dem/engine.hpp"
 #include "terra/dem/integrator.hpp"
 #include "terra/core/error.hpp"
@@ -406,4 +407,47 @@ TEST_CASE("engine: wrapping into a periodic box keeps any finite position finite
   CHECK(std::remainder(x[5].x - 0.09, 0.05) == Approx(0.0).margin(1e-12));  // an image (at the top edge: rounding)
   CHECK(std::remainder(x[5].y + 0.08, 0.05) == Approx(0.0).margin(1e-12));
   CHECK(x[6].x == 0.015);
+}
+
+TEST_CASE("bench: validate names each bad field, its value and the rule; run_bench calls it first", "[dem][bench]") {
+  terra::dem::BenchSettings good;
+  good.data = "bed.data";
+  CHECK_NOTHROW(terra::dem::validate(good));
+  struct Bad {
+    const char* field;
+    const char* value;
+    void (*set)(terra::dem::BenchSettings&);
+  };
+  const std::vector<Bad> bad{
+      {"data", "(none)", [](terra::dem::BenchSettings& s) { s.data.clear(); }},
+      {"steps", "0", [](terra::dem::BenchSettings& s) { s.steps = 0; }},
+      {"threads", "0", [](terra::dem::BenchSettings& s) { s.threads = 0; }},
+      {"dt", "-1e-06", [](terra::dem::BenchSettings& s) { s.dt = -1e-6; }},
+      {"dt", "nan", [](terra::dem::BenchSettings& s) { s.dt = std::nan(""); }},
+      {"skin", "0", [](terra::dem::BenchSettings& s) { s.skin = 0.0; }},
+      {"replicate x", "0", [](terra::dem::BenchSettings& s) { s.replicate_x = 0; }},
+      {"replicate y", "65", [](terra::dem::BenchSettings& s) { s.replicate_y = 65; }},
+      {"youngs modulus", "inf", [](terra::dem::BenchSettings& s) { s.youngs_modulus = std::numeric_limits<double>::infinity(); }},
+      {"poisson", "0.5", [](terra::dem::BenchSettings& s) { s.poisson = 0.5; }},
+      {"restitution", "0", [](terra::dem::BenchSettings& s) { s.restitution = 0.0; }},
+      {"friction", "-0.1", [](terra::dem::BenchSettings& s) { s.friction = -0.1; }},
+      {"rolling friction", "nan", [](terra::dem::BenchSettings& s) { s.rolling_friction = std::nan(""); }},
+      {"gravity", "inf", [](terra::dem::BenchSettings& s) { s.gravity = std::numeric_limits<double>::infinity(); }},
+      {"vtk", "/no/such/dir/state.vtk", [](terra::dem::BenchSettings& s) { s.vtk = "/no/such/dir/state.vtk"; }},
+  };
+  for (const Bad& b : bad) {
+    terra::dem::BenchSettings s = good;
+    b.set(s);
+    const std::string expected = std::string("field '") + b.field + "' = " + b.value + ": must";
+    CAPTURE(expected);
+    try {
+      terra::dem::validate(s);
+      FAIL("accepted");
+    } catch (const terra::error& e) {
+      CHECK(e.code() == terra::errc::bad_input);
+      CHECK_THAT(e.what(), Catch::Contains(expected));
+    }
+    // run_bench refuses it before reading the (missing) data file
+    CHECK_THROWS_WITH(terra::dem::run_bench(s), Catch::Contains(expected));
+  }
 }

@@ -45,9 +45,17 @@ struct BenchResult {
 /// Called every 64 steps with the steps done, the wall seconds since the first and the spheres.
 using BenchProgress = std::function<void(long long step, double seconds, std::size_t particles)>;
 
-/// Read the bed, build the engine and time `steps` steps. Throws terra::error(bad_input) naming
-/// the data file when two atoms of one type have different densities (and what read_lammps_data
-/// throws); the settings' ranges are the caller's to check (terra dem bench does).
+/// Throws terra::error(bad_input) naming the first field out of its range, its value and the rule:
+/// data empty; steps outside [1, 1e9]; threads outside [1, 1024]; dt, skin, youngs_modulus not
+/// > 0 and finite; replicate_x, replicate_y outside [1, 64]; poisson outside (-1, 0.5);
+/// restitution outside (0, 1]; friction, rolling_friction not >= 0 and finite; gravity not finite;
+/// vtk in a directory that does not exist. (terra dem bench checks the same first, naming its
+/// options.)
+void validate(const BenchSettings& s);
+
+/// validate(s), then read the bed, build the engine and time `steps` steps. Throws
+/// terra::error(bad_input) naming the data file when two atoms of one type have different
+/// densities (and what read_lammps_data throws).
 auto run_bench(const BenchSettings& s, const BenchProgress& progress = {}) -> BenchResult;
 
 }  // namespace terra::dem
