@@ -409,7 +409,7 @@ TEST_CASE("engine: wrapping into a periodic box keeps any finite position finite
   CHECK(x[6].x == 0.015);
 }
 
-TEST_CASE("bench: validate names each bad field, its value and the rule; run_bench calls it first", "[dem][bench]") {
+TEST_CASE("bench: validate names each bad field, its value and the rule, and run_bench calls it first", "[dem][bench]") {
   terra::dem::BenchSettings good;
   good.data = "bed.data";
   CHECK_NOTHROW(terra::dem::validate(good));
