@@ -44,34 +44,6 @@ auto batch_row(const std::string& file, const std::string& name, const Dataset& 
                      se, dg.rmse_before(), dg.rmse_after(), dg.holdout_before(), dg.holdout_after(), csv_field(name + ".json"));
 }
 
-// The rows of the files done: DIR/rows.jsonl, a runtime::ResultStore of {"name": NAME, "row": ROW}
-// lines (JSON, so that a row holding any byte of a file name stays one line), keyed by NAME. Its
-// header names the settings by the hash of batch.json's text (batch.json itself, checked first,
-// names the setting that differs).
-auto rows_format(const batch::Settings& settings) -> runtime::StoreFormat {
-  runtime::StoreFormat f;
-  f.header = fmt::format("# key: terra diagnose batch rows v1; batch.json fnv1a {:016x}\n", hash::fnv1a(batch::header(settings)));
-  f.read = [](const std::string& line, const runtime::StoreLine&, std::string& key) -> std::string {
-    const nlohmann::json j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
-    const auto name = j.is_object() ? j.find("name") : j.end();
-    const auto row = j.is_object() ? j.find("row") : j.end();
-    if (j.is_discarded() || !j.is_object() || j.size() != 2 || name == j.end() || !name->is_string() || row == j.end() ||
-        !row->is_string() || name->get_ref<const std::string&>().empty())
-      return "not a row of a diagnose batch ({\"name\": NAME, \"row\": ROW})";
-    key = name->get<std::string>();
-    return {};
-  };
-  return f;
-}
-
-auto rows_record(const std::string& name, const std::string& row) -> std::string {
-  return fmt::format("{{\"name\": {}, \"row\": {}}}", json::quote(name), json::quote(row));
-}
-
-auto row_of(const std::string& record) -> std::string {
-  return nlohmann::json::parse(record).at("row").get<std::string>();  // read by the store already
-}
-
 }  // namespace
 
 auto batch_file_name(const std::string& path, const std::string& text) -> std::string {
@@ -128,7 +100,7 @@ auto run_batch(const BatchSpec& spec, const BatchProgress& progress) -> BatchRes
     runtime::write_durably(header_path.string(), batch::header(settings));
   }
   runtime::remove_stale_temporaries(dir.string());  // of a killed run
-  runtime::ResultStore store((dir / "rows.jsonl").string(), rows_format(settings));
+  runtime::ResultStore store((dir / "rows.jsonl").string(), batch::rows_format(settings));
 
   BatchResult res;
   const std::size_t n = spec.files.size();
@@ -140,11 +112,11 @@ auto run_batch(const BatchSpec& spec, const BatchProgress& progress) -> BatchRes
     if (fs::exists(json)) {
       std::optional<std::string> r;
       if (const std::optional<std::string> record = store.find(it.name)) {
-        r = row_of(*record);
+        r = batch::row_of(*record);
       } else if (fs::exists(legacy_row)) {
         r = runtime::read_text(legacy_row.string());
         while (!r->empty() && (r->back() == '\n' || r->back() == '\r')) r->pop_back();
-        store.append(rows_record(it.name, *r));
+        store.append(batch::rows_record(it.name, *r));
       }
       if (r) {
         res.rows.push_back(*r);
@@ -158,7 +130,7 @@ auto run_batch(const BatchSpec& spec, const BatchProgress& progress) -> BatchRes
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     runtime::write_durably((dir / (it.name + ".toml")).string(), fitted_model_toml(spec.model, dg, it.path));
     res.rows.push_back(batch_row(it.path, it.name, it.data, dg));
-    store.append(rows_record(it.name, res.rows.back()));
+    store.append(batch::rows_record(it.name, res.rows.back()));
     runtime::write_durably(json.string(), to_json(dg, it.data, seconds) + "\n");  // last: the file is done
     if (progress) progress(k, n, it.path, dg.effect_name(), false, seconds);
   }
