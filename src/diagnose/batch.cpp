@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <set>
 
 #include "common/batch_header.hpp"
@@ -12,6 +13,7 @@
 #include "terra/diagnose/report.hpp"
 #include "terra/core/error.hpp"
 #include "terra/runtime/durable.hpp"
+#include "terra/runtime/store.hpp"
 
 namespace terra::diagnose {
 
@@ -98,28 +100,37 @@ auto run_batch(const BatchSpec& spec, const BatchProgress& progress) -> BatchRes
     runtime::write_durably(header_path.string(), batch::header(settings));
   }
   runtime::remove_stale_temporaries(dir.string());  // of a killed run
+  runtime::ResultStore store((dir / "rows.jsonl").string(), batch::rows_format(settings));
 
   BatchResult res;
   const std::size_t n = spec.files.size();
   for (std::size_t k = 0; k < n; ++k) {
     const BatchFile& it = spec.files[k];
     const fs::path json = dir / (it.name + ".json");
-    const fs::path row = dir / (it.name + ".row");
+    const fs::path legacy_row = dir / (it.name + ".row");  // where a batch kept its rows before rows.jsonl
     res.results.push_back(json.string());
-    if (fs::exists(json) && fs::exists(row)) {
-      std::string r = runtime::read_text(row.string());
-      while (!r.empty() && (r.back() == '\n' || r.back() == '\r')) r.pop_back();
-      res.rows.push_back(r);
-      ++res.resumed;
-      if (progress) progress(k, n, it.path, "", true, 0.0);
-      continue;
+    if (fs::exists(json)) {
+      std::optional<std::string> r;
+      if (const std::optional<std::string> record = store.find(it.name)) {
+        r = batch::row_of(*record);
+      } else if (fs::exists(legacy_row)) {
+        r = runtime::read_text(legacy_row.string());
+        while (!r->empty() && (r->back() == '\n' || r->back() == '\r')) r->pop_back();
+        store.append(batch::rows_record(it.name, *r));
+      }
+      if (r) {
+        res.rows.push_back(*r);
+        ++res.resumed;
+        if (progress) progress(k, n, it.path, "", true, 0.0);
+        continue;
+      }
     }
     const auto t1 = std::chrono::steady_clock::now();
     const Diagnosis dg = diagnose(spec.model.model, it.data, spec.options);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     runtime::write_durably((dir / (it.name + ".toml")).string(), fitted_model_toml(spec.model, dg, it.path));
     res.rows.push_back(batch_row(it.path, it.name, it.data, dg));
-    runtime::write_durably(row.string(), res.rows.back() + "\n");
+    store.append(batch::rows_record(it.name, res.rows.back()));
     runtime::write_durably(json.string(), to_json(dg, it.data, seconds) + "\n");  // last: the file is done
     if (progress) progress(k, n, it.path, dg.effect_name(), false, seconds);
   }
