@@ -238,6 +238,7 @@ struct ReposeOptions {
   double max_time = 0.0;  // 0: the settings' cap
   double youngs_modulus = std::numeric_limits<double>::quiet_NaN();  // NaN: the scale's
   double radius = std::numeric_limits<double>::quiet_NaN();          // NaN: the scale's
+  double fill_height = std::numeric_limits<double>::quiet_NaN();     // NaN: the scale's
   bool progress = false;
 };
 
@@ -265,6 +266,8 @@ void check(const ReposeOptions& o) {
   if (!std::isnan(o.youngs_modulus) && !(o.youngs_modulus >= 1e5 && o.youngs_modulus <= 1e12))
     raise_field("--youngs-modulus", num(o.youngs_modulus), "must satisfy 1e5 <= E <= 1e12 (Pa)");
   if (!std::isnan(o.radius) && !(o.radius > 0.0 && o.radius <= 0.01)) raise_field("--radius", num(o.radius), "must satisfy 0 < R <= 0.01 (m)");
+  if (!std::isnan(o.fill_height) && !(o.fill_height > 0.0 && o.fill_height < 0.25))
+    raise_field("--fill-height", num(o.fill_height), "must satisfy 0 < h < 0.25 (m, below the cylinder's top)");
 }
 
 // Side view: every sphere centre projected onto the x–z plane, and the fitted flank on both sides.
@@ -311,6 +314,7 @@ void run_repose_cli(const ReposeOptions& o) {
   if (o.max_time > 0.0) st.max_time = o.max_time;
   if (!std::isnan(o.youngs_modulus)) st.youngs_modulus = o.youngs_modulus;
   if (!std::isnan(o.radius)) st.radius = o.radius;
+  if (!std::isnan(o.fill_height)) st.fill_height = o.fill_height;
   const std::size_t n = static_cast<std::size_t>(o.seeds);
   Progress line(o.progress);
   dem::ReposeSeries series;
@@ -474,6 +478,8 @@ void setup_dem(CLI::App& app) {
   rc->add_option("--youngs-modulus", r->youngs_modulus,
                  "Sand Young's modulus E, Pa (default: the scale's, 2e8 as the seed's Table 5, 5e6 with --coarse)");
   rc->add_option("--radius", r->radius, "Sphere radius R, m (default: the scale's, 0.002 as the seed's, 0.0025 with --coarse)");
+  rc->add_option("--fill-height", r->fill_height,
+                 "Fill height, m (default: the scale's, 0.150 as the seed's, 0.050 with --coarse; with --fill-settled the settled height)");
   rc->add_flag("--progress", r->progress, "Progress lines on stderr even when it is not a terminal");
   rc->callback([r] { run_repose_cli(*r); });
 }

@@ -75,7 +75,8 @@ for args, option, value in ((["--seeds", "0"], "--seeds", "0"), (["--threads", "
                             (["--plot", os.path.join(tmp, "missing", "x.png")], "--plot", "missing"),
                             (["--monitor", os.path.join(tmp, "missing", "m")], "--monitor", "missing"),
                             (["--youngs-modulus", "10"], "--youngs-modulus", "10"),
-                            (["--radius", "-0.002"], "--radius", "-0.002")):
+                            (["--radius", "-0.002"], "--radius", "-0.002"),
+                            (["--fill-height", "0.3"], "--fill-height", "0.3")):
     r = run("--coarse", *args)
     check("bad %s exit 2" % option, r.returncode == 2, (r.returncode, r.stderr))
     check("bad %s message" % option, option in r.stderr and value in r.stderr and "must" in r.stderr, r.stderr)
