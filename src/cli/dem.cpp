@@ -139,24 +139,14 @@ void check(const BenchOptions& o) {
   std::error_code ec;
   if (o.data.empty() || !std::filesystem::is_regular_file(o.data, ec))
     raise_field("--data", o.data, "must be a readable LAMMPS data file (atom_style sphere)", o.data);
-  if (!(o.steps >= 1 && o.steps <= 1000000000)) raise_field("--steps", num(static_cast<double>(o.steps)), "must satisfy 1 <= steps <= 1e9");
-  if (!(o.threads >= 1 && o.threads <= 1024)) raise_field("--threads", num(o.threads), "must satisfy 1 <= threads <= 1024");
-  if (!(o.dt > 0.0 && std::isfinite(o.dt))) raise_field("--dt", num(o.dt), "must be > 0 (s)");
-  if (!(o.skin > 0.0 && std::isfinite(o.skin))) raise_field("--skin", num(o.skin), "must be > 0 (m)");
   if (o.scheme != "gather" && o.scheme != "buffers") raise_field("--scheme", o.scheme, "must be gather or buffers");
-  if (!(o.youngs_modulus > 0.0 && std::isfinite(o.youngs_modulus)))
-    raise_field("--youngs-modulus", num(o.youngs_modulus), "must be > 0 (Pa)");
-  if (!(o.poisson > -1.0 && o.poisson < 0.5)) raise_field("--poisson", num(o.poisson), "must satisfy -1 < nu < 0.5");
-  if (!(o.restitution > 0.0 && o.restitution <= 1.0)) raise_field("--restitution", num(o.restitution), "must satisfy 0 < e <= 1");
-  if (!(o.friction >= 0.0 && std::isfinite(o.friction))) raise_field("--friction", num(o.friction), "must be >= 0");
-  if (!(o.rolling_friction >= 0.0 && std::isfinite(o.rolling_friction)))
-    raise_field("--rolling-friction", num(o.rolling_friction), "must be >= 0");
-  if (!std::isfinite(o.gravity)) raise_field("--gravity", num(o.gravity), "must be finite (m/s^2)");
-  if (!o.vtk.empty()) {
-    const auto dir = std::filesystem::path(o.vtk).parent_path();
-    if (!dir.empty() && !std::filesystem::is_directory(dir, ec))
-      raise_field("--vtk", o.vtk, "must be a file in an existing directory");
-  }
+}
+
+// The library's field names as this command's options ("youngs modulus": --youngs-modulus).
+auto bench_option(std::string_view field) -> std::string {
+  std::string o = "--";
+  for (const char c : field) o += c == ' ' ? '-' : c;
+  return o;
 }
 
 void run_bench(const BenchOptions& o) {
@@ -176,6 +166,7 @@ void run_bench(const BenchOptions& o) {
   s.friction = o.friction;
   s.rolling_friction = o.rolling_friction;
   s.gravity = o.gravity;
+  dem::validate(s, bench_option);  // the ranges, named by the options
 
   const bool show = o.progress || isatty(fileno(stderr)) != 0;
   const bool tty = isatty(fileno(stderr)) != 0;

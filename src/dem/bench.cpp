@@ -24,26 +24,27 @@ auto num(double v) -> std::string { return fmt::format("{}", v); }
 
 }  // namespace
 
-void validate(const BenchSettings& s) {
-  if (s.data.empty()) raise_field("data", "(none)", "must name a LAMMPS data file (atom_style sphere)");
-  if (!(s.steps >= 1 && s.steps <= 1000000000)) raise_field("steps", num(static_cast<double>(s.steps)), "must satisfy 1 <= steps <= 1e9");
-  if (!(s.threads >= 1 && s.threads <= 1024)) raise_field("threads", num(s.threads), "must satisfy 1 <= threads <= 1024");
-  if (!(s.dt > 0.0 && std::isfinite(s.dt))) raise_field("dt", num(s.dt), "must be > 0 (s)");
-  if (!(s.skin > 0.0 && std::isfinite(s.skin))) raise_field("skin", num(s.skin), "must be > 0 (m)");
-  if (!(s.replicate_x >= 1 && s.replicate_x <= 64)) raise_field("replicate x", num(s.replicate_x), "must satisfy 1 <= NX <= 64");
-  if (!(s.replicate_y >= 1 && s.replicate_y <= 64)) raise_field("replicate y", num(s.replicate_y), "must satisfy 1 <= NY <= 64");
+void validate(const BenchSettings& s, const std::function<std::string(std::string_view)>& name) {
+  auto n = [&](std::string_view f) { return name ? name(f) : std::string(f); };
+  if (s.data.empty()) raise_field(n("data"), "(none)", "must name a LAMMPS data file (atom_style sphere)");
+  if (!(s.steps >= 1 && s.steps <= 1000000000)) raise_field(n("steps"), num(static_cast<double>(s.steps)), "must satisfy 1 <= steps <= 1e9");
+  if (!(s.threads >= 1 && s.threads <= 1024)) raise_field(n("threads"), num(s.threads), "must satisfy 1 <= threads <= 1024");
+  if (!(s.dt > 0.0 && std::isfinite(s.dt))) raise_field(n("dt"), num(s.dt), "must be > 0 (s)");
+  if (!(s.skin > 0.0 && std::isfinite(s.skin))) raise_field(n("skin"), num(s.skin), "must be > 0 (m)");
+  if (!(s.replicate_x >= 1 && s.replicate_x <= 64)) raise_field(n("replicate x"), num(s.replicate_x), "must satisfy 1 <= NX <= 64");
+  if (!(s.replicate_y >= 1 && s.replicate_y <= 64)) raise_field(n("replicate y"), num(s.replicate_y), "must satisfy 1 <= NY <= 64");
   if (!(s.youngs_modulus > 0.0 && std::isfinite(s.youngs_modulus)))
-    raise_field("youngs modulus", num(s.youngs_modulus), "must be > 0 (Pa)");
-  if (!(s.poisson > -1.0 && s.poisson < 0.5)) raise_field("poisson", num(s.poisson), "must satisfy -1 < nu < 0.5");
-  if (!(s.restitution > 0.0 && s.restitution <= 1.0)) raise_field("restitution", num(s.restitution), "must satisfy 0 < e <= 1");
-  if (!(s.friction >= 0.0 && std::isfinite(s.friction))) raise_field("friction", num(s.friction), "must be >= 0");
+    raise_field(n("youngs modulus"), num(s.youngs_modulus), "must be > 0 (Pa)");
+  if (!(s.poisson > -1.0 && s.poisson < 0.5)) raise_field(n("poisson"), num(s.poisson), "must satisfy -1 < nu < 0.5");
+  if (!(s.restitution > 0.0 && s.restitution <= 1.0)) raise_field(n("restitution"), num(s.restitution), "must satisfy 0 < e <= 1");
+  if (!(s.friction >= 0.0 && std::isfinite(s.friction))) raise_field(n("friction"), num(s.friction), "must be >= 0");
   if (!(s.rolling_friction >= 0.0 && std::isfinite(s.rolling_friction)))
-    raise_field("rolling friction", num(s.rolling_friction), "must be >= 0");
-  if (!std::isfinite(s.gravity)) raise_field("gravity", num(s.gravity), "must be finite (m/s^2)");
+    raise_field(n("rolling friction"), num(s.rolling_friction), "must be >= 0");
+  if (!std::isfinite(s.gravity)) raise_field(n("gravity"), num(s.gravity), "must be finite (m/s^2)");
   if (!s.vtk.empty()) {
     std::error_code ec;
     const auto dir = std::filesystem::path(s.vtk).parent_path();
-    if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) raise_field("vtk", s.vtk, "must be a file in an existing directory");
+    if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) raise_field(n("vtk"), s.vtk, "must be a file in an existing directory");
   }
 }
 

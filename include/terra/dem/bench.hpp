@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <functional>
 #include <string>
+#include <string_view>
 
 namespace terra::dem {
 
@@ -49,9 +50,10 @@ using BenchProgress = std::function<void(long long step, double seconds, std::si
 /// data empty; steps outside [1, 1e9]; threads outside [1, 1024]; dt, skin, youngs_modulus not
 /// > 0 and finite; replicate_x, replicate_y outside [1, 64]; poisson outside (-1, 0.5);
 /// restitution outside (0, 1]; friction, rolling_friction not >= 0 and finite; gravity not finite;
-/// vtk in a directory that does not exist. (terra dem bench checks the same first, naming its
-/// options.)
-void validate(const BenchSettings& s);
+/// vtk in a directory that does not exist.
+/// `name` gives the name a field is reported by (a caller's option names: `terra dem bench`
+/// reports "--youngs-modulus" for "youngs modulus"); empty: the field's own name.
+void validate(const BenchSettings& s, const std::function<std::string(std::string_view)>& name = {});
 
 /// validate(s), then read the bed, build the engine and time `steps` steps. Throws
 /// terra::error(bad_input) naming the data file when two atoms of one type have different
