@@ -142,7 +142,7 @@ void write_deck(const fs::path& d, const std::string& experiment, const std::str
   for (const std::string& f : {name, std::string("run.sh"), std::string("job.slurm")}) out.files.push_back(f);
 }
 
-auto meta_text(const std::map<std::string, std::string>& meta) -> std::string {
+auto meta_file_text(const std::map<std::string, std::string>& meta) -> std::string {
   std::string s = "# terra dem export: what terra dem import needs to read this run back\n";
   for (const auto& [k, v] : meta) s += k + " " + v + "\n";
   return s;
@@ -447,7 +447,7 @@ auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, con
   meta["bed_settled_by"] = src.bed != nullptr ? "terra" : "liggghts";
   if (src.bed != nullptr) meta["surface_z_m"] = g17(surface);
   meta["monitor_steps"] = num(static_cast<double>(n_mon));
-  write_file(d / "terra.meta", meta_text(meta));
+  write_file(d / "terra.meta", meta_file_text(meta));
   out.files.push_back("terra.meta");
   return out;
 }
@@ -563,7 +563,7 @@ auto export_liggghts_repose(const ReposeSettings& s, std::uint64_t seed, const s
   meta["particles"] = num(static_cast<double>(count));
   meta["time_step_s"] = g17(dt);
   meta["seed"] = num(static_cast<double>(seed));
-  write_file(d / "terra.meta", meta_text(meta));
+  write_file(d / "terra.meta", meta_file_text(meta));
   out.files.push_back("terra.meta");
   return out;
 }
@@ -863,9 +863,8 @@ auto meta_number(const std::map<std::string, std::string>& m, const std::string&
   const auto it = m.find(key);
   if (it == m.end()) raise_field(key, "missing", "must be given", file);
   if (it->second == "none") return std::numeric_limits<double>::quiet_NaN();
-  char* end = nullptr;
-  const double v = std::strtod(it->second.c_str(), &end);
-  if (it->second.empty() || end == nullptr || *end != '\0' || !std::isfinite(v)) raise_field(key, it->second, "must be a finite number or none", file);
+  double v = 0.0;
+  if (!parse_number(it->second, v)) raise_field(key, it->second, "must be a finite number or none", file);
   return v;
 }
 
