@@ -1,4 +1,4 @@
-// The many-sphere engine (see engine.hpp): force passes, integration, re-sorting, checkpoints.
+// The many-sphere engine (see engine.hpp): force passes, integration, re-sorting (checkpoints: checkpoint.cpp).
 #include "terra/dem/engine.hpp"
 
 #include <fmt/format.h>
@@ -12,6 +12,7 @@
 #include <limits>
 #include <numbers>
 
+#include "terra/dem/geometry.hpp"
 #include "terra/dem/integrator.hpp"
 #include "terra/core/error.hpp"
 #include "terra/runtime/durable.hpp"
@@ -42,33 +43,6 @@ void permute(std::vector<T>& v, std::span<const std::uint32_t> order, std::vecto
   scratch.resize(v.size());
   for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = v[order[k]];
   v.swap(scratch);
-}
-
-// Binary checkpoint I/O (native byte order; the file says which it was written with).
-constexpr char checkpoint_magic[8] = {'T', 'E', 'R', 'R', 'A', 'D', 'E', 'M'};
-// Version 2 adds the cylinders and the walls' current positions and velocities (walls move);
-// version 3 the meshes' poses and motions and the spheres' mesh contacts. Versions 1 (planes
-// only, at rest) and 2 are still read.
-constexpr std::uint32_t checkpoint_version = 3;
-constexpr std::uint32_t endian_mark = 0x01020304u;
-
-template <class T>
-void put(std::ofstream& f, const T& v) {
-  f.write(reinterpret_cast<const char*>(&v), sizeof(T));
-}
-template <class T>
-void put_all(std::ofstream& f, const std::vector<T>& v) {
-  f.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
-}
-template <class T>
-void get(std::ifstream& f, T& v, const std::string& path) {
-  if (!f.read(reinterpret_cast<char*>(&v), sizeof(T))) raise(errc::io, fmt::format("{}: truncated DEM checkpoint", path));
-}
-template <class T>
-void get_all(std::ifstream& f, std::vector<T>& v, std::size_t n, const std::string& path) {
-  v.resize(n);
-  if (!f.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T))))
-    raise(errc::io, fmt::format("{}: truncated DEM checkpoint", path));
 }
 
 }  // namespace
@@ -489,25 +463,11 @@ template <bool Update, class Law, class Sink, class Miss>
     const double rj = D.r[j];
     const double rsum = ri + rj;
     if (!(dist2 < rsum * rsum && dist2 > 0.0)) {  // apart (or coincident centres: no normal)
-      if constexpr (Update) D.xi[k] = Vec3{};    // separation clears the history
+      if constexpr (Update) D.xi[k] = Vec3{};  // separation clears the history
       no_contact(k);
       continue;
     }
-    // The geometry of forces.hpp's sphere_sphere_geometry, with the periodic image.
-    const double dist = std::sqrt(dist2);
-    const double mj = D.m[j];
-    geo.normal = (1.0 / dist) * d;
-    geo.overlap = rsum - dist;
-    const double inv = 1.0 / (rsum * (mi + mj));  // one division for R* = ri rj / (ri + rj) and m*
-    geo.radius_eff = ri * rj * (mi + mj) * inv;
-    geo.mass_eff = mi * mj * rsum * inv;
-    geo.arm_i = ri - 0.5 * geo.overlap;
-    geo.arm_j = rj - 0.5 * geo.overlap;
-    const Vec3 wj = D.w[j];
-    // v_i + ω_i × (−a_i n) − (v_j + ω_j × (a_j n)) = v_i − v_j − (a_i ω_i + a_j ω_j) × n: one cross
-    geo.velocity = (vi - D.v[j]) - cross(geo.arm_i * wi + geo.arm_j * wj, geo.normal);
-    geo.spin_i = wi;
-    geo.spin_j = wj;
+    sphere_sphere_geometry(d, dist2, ri, rj, mi, D.m[j], vi, D.v[j], wi, D.w[j], geo);
     const PairCoefficients& pc = D.single != nullptr ? *D.single : D.mt->pair(D.mat[i], D.mat[j]);
     ContactHistory h{D.xi[k]};
     const ContactForce c = law(geo, pc, h, dt);
@@ -517,13 +477,11 @@ template <bool Update, class Law, class Sink, class Miss>
     sink(k, j, -c.force, c.torque_j);
     ++n_sphere;
   }
-  // Walls: the geometry here, the law as for a plane (R_j, m_j infinite). Each (wall, sphere)
+  // Walls: geometry.hpp's wall geometry, the law as for a plane (R_j, m_j infinite). Each (wall, sphere)
   // slot of wall_f/wall_t gets the force on the wall and its moment about the wall's point,
   // −((x_i − p) × F_i + τ_i) (so that sphere + wall conserve angular momentum).
   // The law on the wall geometry in geo (a wall is not spinning), the history in xi_w, and the
   // wall's monitor slot.
-  geo.spin_i = wi;
-  geo.spin_j = Vec3{};
   auto wall_contact = [&](MaterialId wall_material, const Vec3& wall_point, Vec3& xi_w, std::size_t slot) {
     const PairCoefficients& pc = D.mt->pair(D.mat[i], wall_material);
     ContactHistory h{xi_w};
@@ -546,13 +504,7 @@ template <bool Update, class Law, class Sink, class Miss>
       D.wall_touch[slot] = 0;
       continue;
     }
-    geo.normal = pl.normal;
-    geo.overlap = delta;
-    geo.radius_eff = ri;
-    geo.mass_eff = mi;
-    geo.arm_i = hgt;
-    geo.arm_j = 0.0;
-    geo.velocity = vi + cross(wi, -hgt * pl.normal) - pl.velocity;
+    sphere_wall_geometry(pl.normal, delta, hgt, ri, mi, vi, wi, pl.velocity, geo);
     wall_contact(pl.material, pl.point, pxi, slot);
     ++n_plane;
   }
@@ -560,19 +512,15 @@ template <bool Update, class Law, class Sink, class Miss>
     const CylinderWall& cw = D.cylinders[q];
     Vec3& cxi = D.cyl_xi[q * D.n + i];
     const std::size_t slot = (D.nplanes + q) * D.n + i;
+    Vec3 normal;
     double delta = 0.0;
     double arm = 0.0;
-    if (!sphere_cylinder_contact(xi, ri, cw, geo.normal, delta, arm)) {
+    if (!sphere_cylinder_contact(xi, ri, cw, normal, delta, arm)) {
       if constexpr (Update) cxi = Vec3{};
       D.wall_touch[slot] = 0;
       continue;
     }
-    geo.overlap = delta;
-    geo.radius_eff = ri;  // the tube's curvature is neglected (a wall is flat for the law)
-    geo.mass_eff = mi;
-    geo.arm_i = arm;
-    geo.arm_j = 0.0;
-    geo.velocity = vi + cross(wi, -arm * geo.normal) - cw.velocity;
+    sphere_wall_geometry(normal, delta, arm, ri, mi, vi, wi, cw.velocity, geo);
     wall_contact(cw.material, cw.point, cxi, slot);
     ++n_cyl;
   }
@@ -635,15 +583,9 @@ template <bool Update, class Law, class Sink, class Miss>
       used |= 1U << best;
       hist.tangential_overlap = old[best].xi;
     }
-    geo.normal = H.normal;
-    geo.overlap = ri - H.dist;
-    geo.radius_eff = ri;  // a mesh is flat for the law
-    geo.mass_eff = mi;
-    geo.arm_i = H.dist;
-    geo.arm_j = 0.0;
     const Vec3 contact = xi - H.dist * H.normal;
     const Vec3 wall_velocity = W.velocity + cross(W.angular_velocity, contact - W.point);
-    geo.velocity = vi + cross(wi, -H.dist * H.normal) - wall_velocity;
+    sphere_wall_geometry(H.normal, ri - H.dist, H.dist, ri, mi, vi, wi, wall_velocity, geo);
     const PairCoefficients& pc = D.mt->pair(D.mat[i], W.material);
     const ContactForce c = law(geo, pc, hist, dt);
     fi += c.force;
@@ -656,6 +598,27 @@ template <bool Update, class Law, class Sink, class Miss>
     ++n_mesh;
   }
   if constexpr (Update) std::copy(next.begin(), next.end(), old);
+}
+
+// The last loop of a force pass, inside its parallel region: each sphere's force and torque
+// completed by add(j, f, t) (the scheme's reactions, in a fixed order) and, with Kick, the half
+// kick of velocity Verlet.
+template <bool Kick, class Add>
+[[gnu::always_inline]] inline void complete_and_kick(std::int64_t nn, Vec3* force, Vec3* torque, Vec3* vel, Vec3* omega,
+                                                     const double* inv_m, const double* inv_i, double half, Add&& add) {
+  TERRA_OMP(omp for schedule(static))
+  for (std::int64_t jj = 0; jj < nn; ++jj) {
+    const auto j = static_cast<std::size_t>(jj);
+    Vec3 f = force[j];
+    Vec3 t = torque[j];
+    add(j, f, t);
+    force[j] = f;
+    torque[j] = t;
+    if constexpr (Kick) {
+      vel[j] += (half * inv_m[j]) * f;
+      omega[j] += (half * inv_i[j]) * t;
+    }
+  }
 }
 
 }  // namespace
@@ -736,23 +699,13 @@ template <bool Update, bool Kick>
       torque[i] = ti;
     }
     // Reactions on j, in entry order (fixed: the same sums for any thread count), then the kick.
-    TERRA_OMP(omp for schedule(static))
-    for (std::int64_t jj = 0; jj < nn; ++jj) {
-      const auto j = static_cast<std::size_t>(jj);
-      Vec3 f = force[j];
-      Vec3 t = torque[j];
+    complete_and_kick<Kick>(nn, force, torque, vel, omega, inv_m, inv_i, half, [&](std::size_t j, Vec3& f, Vec3& t) {
       for (std::uint32_t r = rstart[j]; r < rstart[j + 1]; ++r) {
         const std::uint32_t k = rentry[r];
         f += fj[k];
         t += tj[k];
       }
-      force[j] = f;
-      torque[j] = t;
-      if constexpr (Kick) {
-        vel[j] += (half * inv_m[j]) * f;
-        omega[j] += (half * inv_i[j]) * t;
-      }
-    }
+    });
   }
   stats_.sphere_contacts = n_sphere;
   stats_.plane_contacts = n_plane;
@@ -817,22 +770,12 @@ template <bool Update, bool Kick>
       bt[i] += ti;
     }
     // Reduce in thread order, then kick.
-    TERRA_OMP(omp for schedule(static))
-    for (std::int64_t jj = 0; jj < nn; ++jj) {
-      const auto j = static_cast<std::size_t>(jj);
-      Vec3 f = force[j];
-      Vec3 tq = torque[j];
+    complete_and_kick<Kick>(nn, force, torque, vel, omega, inv_m, inv_i, half, [&](std::size_t j, Vec3& f, Vec3& tq) {
       for (std::size_t q = 0; q + 1 < nt; ++q) {
         f += buf_f_[q * n + j];
         tq += buf_t_[q * n + j];
       }
-      force[j] = f;
-      torque[j] = tq;
-      if constexpr (Kick) {
-        vel[j] += (half * inv_m[j]) * f;
-        omega[j] += (half * inv_i[j]) * tq;
-      }
-    }
+    });
   }
   stats_.sphere_contacts = n_sphere;
   stats_.plane_contacts = n_plane;
@@ -958,232 +901,6 @@ auto BasicEngine<Law>::angular_momentum() const noexcept -> Vec3 {
     if (p_.inv_inertia[i] > 0.0) l += (1.0 / p_.inv_inertia[i]) * p_.angular_velocity[i];
   }
   return l;
-}
-
-template <class Law>
-void BasicEngine<Law>::save_checkpoint(const std::string& path) {
-  prepare();
-  rebuild();  // the restarted run re-neighbours on load; do the same here so both continue alike
-  collect_histories();
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) raise(errc::io, fmt::format("{}: cannot write DEM checkpoint", tmp));
-    f.write(checkpoint_magic, sizeof checkpoint_magic);
-    put(f, checkpoint_version);
-    put(f, endian_mark);
-    put(f, static_cast<std::uint64_t>(p_.size()));
-    put(f, static_cast<std::uint64_t>(planes_.size()));
-    put(f, static_cast<std::uint64_t>(carried_.size()));
-    put(f, static_cast<std::uint64_t>(cylinders_.size()));
-    for (const Plane& pl : planes_) {
-      put(f, pl.point);
-      put(f, pl.velocity);
-    }
-    for (const CylinderWall& c : cylinders_) {
-      put(f, c.point);
-      put(f, c.velocity);
-    }
-    put(f, static_cast<std::uint64_t>(meshes_.size()));
-    for (const detail::MeshState& M : meshes_) {
-      put(f, static_cast<std::uint64_t>(M.topology.triangles.size()));
-      put(f, M.wall.point);
-      put(f, M.wall.rotation);
-      put(f, M.wall.velocity);
-      put(f, M.wall.angular_velocity);
-    }
-    put(f, time_);
-    put(f, step_count_);
-    put_all(f, id_);
-    put_all(f, p_.material);
-    put_all(f, p_.radius);
-    put_all(f, p_.position);
-    put_all(f, p_.velocity);
-    put_all(f, p_.angular_velocity);
-    put_all(f, p_.force);
-    put_all(f, p_.torque);
-    put_all(f, plane_xi_);
-    put_all(f, cyl_xi_);
-    for (const detail::MeshSlot& m : mesh_slot_) {  // field by field: no padding bytes in the file
-      put(f, m.point);
-      put(f, m.xi);
-      put(f, m.mesh);
-    }
-    for (const Carried& c : carried_) {
-      put(f, c.a);
-      put(f, c.b);
-      put(f, c.xi);
-    }
-    f.flush();
-    if (!f) raise(errc::io, fmt::format("{}: write failed", tmp));
-  }
-  carried_.clear();
-  runtime::commit_durably(tmp, path);
-}
-
-template <class Law>
-void BasicEngine<Law>::load_checkpoint(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) raise(errc::io, fmt::format("{}: cannot open DEM checkpoint", path));
-  char magic[8] = {};
-  if (!f.read(magic, sizeof magic) || std::memcmp(magic, checkpoint_magic, sizeof magic) != 0)
-    raise(errc::io, fmt::format("{}: not a terra DEM checkpoint", path));
-  std::uint32_t version = 0;
-  std::uint32_t endian = 0;
-  std::uint64_t n = 0;
-  std::uint64_t nplanes = 0;
-  std::uint64_t ncarried = 0;
-  get(f, version, path);
-  get(f, endian, path);
-  if (version < 1 || version > checkpoint_version)
-    raise(errc::io, fmt::format("{}: checkpoint version {} (this build reads 1 to {})", path, version, checkpoint_version));
-  if (endian != endian_mark) raise(errc::io, fmt::format("{}: checkpoint written with another byte order", path));
-  get(f, n, path);
-  get(f, nplanes, path);
-  get(f, ncarried, path);
-  if (nplanes != planes_.size())
-    raise_field("checkpoint planes", fmt::format("{}", nplanes), fmt::format("must equal the engine's {}", planes_.size()), path);
-  std::uint64_t ncyl = 0;
-  if (version >= 2) {
-    get(f, ncyl, path);
-    if (ncyl != cylinders_.size())
-      raise_field("checkpoint cylinders", fmt::format("{}", ncyl), fmt::format("must equal the engine's {}", cylinders_.size()), path);
-    for (Plane& pl : planes_) {
-      get(f, pl.point, path);
-      get(f, pl.velocity, path);
-    }
-    for (CylinderWall& c : cylinders_) {
-      get(f, c.point, path);
-      get(f, c.velocity, path);
-    }
-  } else if (!cylinders_.empty()) {
-    raise_field("checkpoint cylinders", "0 (version 1 file)", fmt::format("must equal the engine's {}", cylinders_.size()), path);
-  }
-  std::uint64_t nmesh = 0;
-  if (version >= 3) get(f, nmesh, path);
-  if (nmesh != meshes_.size())
-    raise_field("checkpoint meshes", fmt::format("{}", nmesh), fmt::format("must equal the engine's {}", meshes_.size()), path);
-  for (detail::MeshState& M : meshes_) {
-    std::uint64_t ntri = 0;
-    get(f, ntri, path);
-    if (ntri != M.topology.triangles.size())
-      raise_field("checkpoint mesh triangles", fmt::format("{}", ntri),
-                  fmt::format("must equal the engine's mesh's {}", M.topology.triangles.size()), path);
-    get(f, M.wall.point, path);
-    get(f, M.wall.rotation, path);
-    get(f, M.wall.velocity, path);
-    get(f, M.wall.angular_velocity, path);
-  }
-  if (n > 0x80000000ull || ncarried > 64 * n + 64) raise(errc::io, fmt::format("{}: implausible checkpoint sizes", path));
-  {
-    // What the header announces must fit in what is left of the file (before anything is allocated).
-    const std::streampos here = f.tellg();
-    f.seekg(0, std::ios::end);
-    const auto left = static_cast<std::uint64_t>(f.tellg() - here);
-    f.seekg(here);
-    // id, material, radius, then position, velocity, spin, force, torque; the wall histories
-    const std::uint64_t per_sphere = 4 + sizeof(MaterialId) + 8 + 5 * sizeof(Vec3) + (nplanes + ncyl) * sizeof(Vec3) +
-                                     (nmesh > 0 ? mesh_slots * (2 * sizeof(Vec3) + 4) : 0);
-    const std::uint64_t need = 16 + n * per_sphere + ncarried * (8 + sizeof(Vec3));
-    if (need > left)
-      raise(errc::io, fmt::format("{}: truncated DEM checkpoint (the header announces {} spheres and {} contacts: {} bytes; "
-                                  "the file holds {})",
-                                  path, n, ncarried, need, left));
-  }
-  ParticleStore q;
-  std::vector<std::uint32_t> ids;
-  get(f, time_, path);
-  get(f, step_count_, path);
-  get_all(f, ids, n, path);
-  get_all(f, q.material, n, path);
-  get_all(f, q.radius, n, path);
-  get_all(f, q.position, n, path);
-  get_all(f, q.velocity, n, path);
-  get_all(f, q.angular_velocity, n, path);
-  get_all(f, q.force, n, path);
-  get_all(f, q.torque, n, path);
-  get_all(f, plane_xi_, n * nplanes, path);
-  get_all(f, cyl_xi_, n * ncyl, path);
-  std::vector<detail::MeshSlot> mesh_slot(nmesh > 0 ? n * mesh_slots : 0);
-  for (detail::MeshSlot& m : mesh_slot) {
-    get(f, m.point, path);
-    get(f, m.xi, path);
-    get(f, m.mesh, path);
-    if (m.mesh != 0xffffffffU && m.mesh >= nmesh)
-      raise_field("checkpoint mesh contact", fmt::format("{}", m.mesh), fmt::format("must name one of {} meshes", nmesh), path);
-  }
-  carried_.resize(ncarried);
-  for (Carried& c : carried_) {
-    get(f, c.a, path);
-    get(f, c.b, path);
-    get(f, c.xi, path);
-  }
-  // Rebuild the store: masses and inertias from radius and density, as add_sphere makes them.
-  listed_ = false;  // add_sphere must not collect from the old list
-  list_ = NeighborList{};
-  p_ = ParticleStore{};
-  id_.clear();
-  index_of_.clear();
-  std::vector<Vec3> plane_xi = std::move(plane_xi_);
-  std::vector<Vec3> cyl_xi = std::move(cyl_xi_);
-  auto finite = [](const Vec3& a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); };
-  if (!std::isfinite(time_)) raise_field("checkpoint time", fmt::format("{}", time_), "must be finite (s)", path);
-  for (const Plane& pl : planes_)
-    if (!finite(pl.point) || !finite(pl.velocity)) raise_field("checkpoint plane", "not finite", "point and velocity must be finite", path);
-  for (const CylinderWall& c : cylinders_)
-    if (!finite(c.point) || !finite(c.velocity))
-      raise_field("checkpoint cylinder", "not finite", "point and velocity must be finite", path);
-  for (const detail::MeshState& M : meshes_) {
-    const MeshWall& w = M.wall;
-    if (!finite(w.point) || !finite(w.velocity) || !finite(w.angular_velocity) || !finite(w.rotation.r0) ||
-        !finite(w.rotation.r1) || !finite(w.rotation.r2))
-      raise_field("checkpoint mesh", "not finite", "pose and motion must be finite", path);
-  }
-  // Ids index a dense table: bound them by the count (a writer numbers its spheres densely).
-  const std::uint64_t id_limit = 16 * n + (1U << 20);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (q.material[i] >= materials_.size())
-      raise_field("checkpoint material", fmt::format("{}", q.material[i]), "must name a material of the table", path);
-    if (ids[i] >= id_limit)
-      raise_field("checkpoint sphere id", fmt::format("{}", ids[i]), fmt::format("must be < 16 N + 2^20 = {}", id_limit), path);
-    if (!finite(q.force[i]) || !finite(q.torque[i]))
-      raise_field("checkpoint force", fmt::format("sphere id {}", ids[i]), "force and torque must be finite", path);
-    try {
-      add_sphere(ids[i], q.position[i], q.radius[i], q.material[i], q.velocity[i], q.angular_velocity[i]);
-    } catch (const error& e) {
-      raise(e.code(), fmt::format("{}: checkpoint sphere id {}: {}", path, ids[i], e.what()));
-    }
-  }
-  p_.force = std::move(q.force);
-  p_.torque = std::move(q.torque);
-  plane_xi_ = std::move(plane_xi);
-  cyl_xi_ = std::move(cyl_xi);
-  mesh_slot_ = std::move(mesh_slot);
-  // The wall loads of the saved state: recomputed (no history advance), then the file's forces
-  // are put back (they are the ones the run that wrote it had). A state the neighbour search
-  // refuses (spheres too big for the periodic box) is refused naming the file.
-  auto naming_the_file = [&](auto&& step) {
-    try {
-      step();
-    } catch (const error& e) {
-      raise(e.code(), fmt::format("{}: checkpoint state: {}", path, e.what()));
-    }
-  };
-  naming_the_file([&] { rebuild(); });  // uses carried_; re-sorts the particles
-  std::vector<Vec3> saved_f = p_.force;
-  std::vector<Vec3> saved_t = p_.torque;
-  naming_the_file([&] { compute_forces(); });
-  // A state of finite but absurd numbers (positions of 1e300 m) can still give non-finite forces.
-  for (std::size_t i = 0; i < p_.size(); ++i)
-    if (!finite(p_.force[i]) || !finite(p_.torque[i]))
-      raise_field("checkpoint state", fmt::format("sphere id {}", id_[i]), "must give finite contact forces", path);
-  for (const auto* loads : {&plane_load_, &cylinder_load_, &mesh_load_})
-    for (const WallLoad& l : *loads)
-      if (!finite(l.force) || !finite(l.torque))
-        raise_field("checkpoint state", "a wall load", "must give finite contact forces", path);
-  p_.force = std::move(saved_f);
-  p_.torque = std::move(saved_t);
-  ready_ = true;  // the forces at t came with the file
 }
 
 auto rayleigh_step(const ParticleStore& p, const MaterialTable& mt, double fraction) -> double {

@@ -6,7 +6,7 @@
 // contact, no state shared between the parts. The order N -> D -> T -> R is part of the contract:
 // the tangential law reads the total normal force (its Coulomb cap), the rolling law the elastic
 // normal force. The laws only compute forces; geometry, neighbour search and integration live in
-// forces.hpp, system.hpp and integrator.hpp.
+// geometry.hpp, neighbor.hpp and integrator.hpp.
 #pragma once
 
 #include <algorithm>

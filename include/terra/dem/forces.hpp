@@ -1,5 +1,6 @@
-// terra::dem force pass: contact geometry, the contact loops over candidate pairs, and a
-// brute-force candidate search (the engine's cell grid will produce the same candidate lists).
+// terra::dem force pass for a few spheres: geometry.hpp's contact geometry on a particle store,
+// the contact loops over candidate pairs, and a brute-force candidate search (the engine's cell
+// grid produces the same candidate lists).
 #pragma once
 
 #include <cstdint>
@@ -7,6 +8,7 @@
 #include <vector>
 
 #include "terra/dem/contact.hpp"
+#include "terra/dem/geometry.hpp"
 #include "terra/dem/history.hpp"
 #include "terra/dem/material.hpp"
 #include "terra/dem/particle.hpp"
@@ -22,42 +24,23 @@ struct ContactRecord {
   Vec3 force;                 ///< on sphere i
 };
 
-/// Geometry of spheres i and j; false when they do not overlap.
+/// Geometry of spheres i and j (geometry.hpp); false when they do not overlap.
 inline auto sphere_sphere_geometry(const ParticleStore& s, std::size_t i, std::size_t j, ContactGeometry& g) -> bool {
   const Vec3 d = s.position[i] - s.position[j];
   const double dist2 = norm2(d);
   const double rsum = s.radius[i] + s.radius[j];
-  if (!(dist2 < rsum * rsum)) return false;
-  const double dist = std::sqrt(dist2);
-  if (!(dist > 0.0)) return false;  // coincident centres: no defined normal
-  g.normal = (1.0 / dist) * d;
-  g.overlap = rsum - dist;
-  g.radius_eff = s.radius[i] * s.radius[j] / rsum;
-  g.mass_eff = s.mass[i] * s.mass[j] / (s.mass[i] + s.mass[j]);
-  g.arm_i = s.radius[i] - 0.5 * g.overlap;
-  g.arm_j = s.radius[j] - 0.5 * g.overlap;
-  const Vec3 vi = s.velocity[i] + cross(s.angular_velocity[i], -g.arm_i * g.normal);
-  const Vec3 vj = s.velocity[j] + cross(s.angular_velocity[j], g.arm_j * g.normal);
-  g.velocity = vi - vj;
-  g.spin_i = s.angular_velocity[i];
-  g.spin_j = s.angular_velocity[j];
+  if (!(dist2 < rsum * rsum && dist2 > 0.0)) return false;  // apart, or coincident centres (no normal)
+  sphere_sphere_geometry(d, dist2, s.radius[i], s.radius[j], s.mass[i], s.mass[j], s.velocity[i], s.velocity[j],
+                         s.angular_velocity[i], s.angular_velocity[j], g);
   return true;
 }
 
-/// Geometry of sphere i on a plane (R_j = ∞, m_j = ∞); false when it does not touch.
+/// Geometry of sphere i on a plane (geometry.hpp's wall); false when it does not touch.
 inline auto sphere_plane_geometry(const ParticleStore& s, std::size_t i, const Plane& w, ContactGeometry& g) -> bool {
   const double h = dot(s.position[i] - w.point, w.normal);  // centre height above the plane
   const double delta = s.radius[i] - h;
   if (!(delta > 0.0)) return false;
-  g.normal = w.normal;
-  g.overlap = delta;
-  g.radius_eff = s.radius[i];
-  g.mass_eff = s.mass[i];
-  g.arm_i = h;
-  g.arm_j = 0.0;
-  g.velocity = s.velocity[i] + cross(s.angular_velocity[i], -h * w.normal) - w.velocity;
-  g.spin_i = s.angular_velocity[i];
-  g.spin_j = Vec3{};
+  sphere_wall_geometry(w.normal, delta, h, s.radius[i], s.mass[i], s.velocity[i], s.angular_velocity[i], w.velocity, g);
   return true;
 }
 
