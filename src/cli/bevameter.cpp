@@ -148,8 +148,8 @@ void write_plots(const std::string& path, const dem::BevameterResult& r, const B
     plot::add_measured_and_fit(tj, static_cast<int>(i) + 2, fmt::format("{:.1f} kPa", 1e-3 * c.normal_stress_Pa),
                                c.displacement_m, c.shear_stress_Pa, "Janosi fit", law.x, law.y, 1e3, 1e-3);
   }
-  plot::Figure fig;
   if (o.plates_only) {
+    plot::Figure fig;
     fig.title = fmt::format("{}, seed {}, plates at {} m/s (max inertial number {:.2g}): n {:.3f}, k_c {:.3g}, k_phi {:.3g}",
                             o.scale, o.seed, r.settings.sinkage_speed, max_inertial_number(r), r.bekker.n, r.bekker.k_c, r.bekker.k_phi);
     fig.xlabel = "sinkage z [mm]";
@@ -160,15 +160,10 @@ void write_plots(const std::string& path, const dem::BevameterResult& r, const B
     plot::write_png(fig, path);
     return;
   }
-  fig.title = fmt::format("{}, seed {}: n {:.3f}, k_c {:.3g}, k_phi {:.3g}; c {:.3g} Pa, phi {:.1f} deg, K {:.1f} mm",
-                          o.scale, o.seed, r.bekker.n, r.bekker.k_c, r.bekker.k_phi, r.coulomb.c, r.coulomb.phi_deg,
-                          1e3 * r.janosi.K);
-  fig.xlabel = "sinkage z (top), shear displacement j (bottom) [mm]";
-  fig.panels = {std::move(pz), std::move(tj)};
-  fig.width_px = 1200;
-  fig.height_px_per_panel = 420;
-  fig.legend_width = 0.22;
-  plot::write_png(fig, path);
+  plot::write_bevameter_png(fmt::format("{}, seed {}: n {:.3f}, k_c {:.3g}, k_phi {:.3g}; c {:.3g} Pa, phi {:.1f} deg, K {:.1f} mm",
+                                        o.scale, o.seed, r.bekker.n, r.bekker.k_c, r.bekker.k_phi, r.coulomb.c,
+                                        r.coulomb.phi_deg, 1e3 * r.janosi.K),
+                            std::move(pz), std::move(tj), path);
 
   // Mohr–Coulomb: τ_max (and the peaks) against σ with the fitted line.
   plot::Series peaks{"peak (fitted)", {}, {}, true};

@@ -57,15 +57,10 @@ void write_plot(const std::string& path, const bevameter::SoilFit& f) {
     plot::add_measured_and_fit(tj, static_cast<int>(i) + 2, fmt::format("{:.4g} kPa", 1e-3 * c.normal_stress_Pa),
                                c.displacement_m, c.shear_stress_Pa, "Janosi fit", law.x, law.y, 1e3, 1e-3);
   }
-  plot::Figure fig;
-  fig.title = fmt::format("n {:.3f}, k_c {:.4g}, k_phi {:.4g}; c {:.4g} Pa, phi {:.2f} deg, K {:.3g} mm", f.bekker.n,
-                          f.bekker.k_c, f.bekker.k_phi, f.coulomb.c, f.coulomb.phi_deg, 1e3 * f.janosi.K);
-  fig.xlabel = "sinkage z (top), shear displacement j (bottom) [mm]";
-  fig.panels = {std::move(pz), std::move(tj)};
-  fig.width_px = 1200;
-  fig.height_px_per_panel = 420;
-  fig.legend_width = 0.22;
-  plot::write_png(fig, path);
+  plot::write_bevameter_png(fmt::format("n {:.3f}, k_c {:.4g}, k_phi {:.4g}; c {:.4g} Pa, phi {:.2f} deg, K {:.3g} mm",
+                                        f.bekker.n, f.bekker.k_c, f.bekker.k_phi, f.coulomb.c, f.coulomb.phi_deg,
+                                        1e3 * f.janosi.K),
+                            std::move(pz), std::move(tj), path);
 }
 
 void print_text(const bevameter::SoilFit& f, const FitOptions& o) {

@@ -66,4 +66,17 @@ inline void add_measured_and_fit(Panel& panel, int colour, std::string label, co
 /// Write the figure as PNG, atomically (temporary file, then rename). Throws terra::error(io).
 void write_png(const Figure& fig, const std::string& path);
 
+/// A bevameter's figure (the DEM's virtual one and real data): the plates' pressure–sinkage
+/// panel above the shear boxes' stress–displacement panel, both against mm.
+inline void write_bevameter_png(std::string title, Panel plates, Panel shears, const std::string& path) {
+  Figure fig;
+  fig.title = std::move(title);
+  fig.xlabel = "sinkage z (top), shear displacement j (bottom) [mm]";
+  fig.panels = {std::move(plates), std::move(shears)};
+  fig.width_px = 1200;
+  fig.height_px_per_panel = 420;
+  fig.legend_width = 0.22;
+  write_png(fig, path);
+}
+
 }  // namespace terra::plot
