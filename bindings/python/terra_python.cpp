@@ -26,6 +26,7 @@
 #include "terra/bevameter/data.hpp"
 #include "terra/bekker/equilibrium.hpp"
 #include "terra/bekker/sweep.hpp"
+#include "terra/io/compare.hpp"
 #include "terra/core/error.hpp"
 #include "terra/io/model_file.hpp"
 #include "terra/runtime/durable.hpp"
@@ -170,6 +171,36 @@ class PyModel {
     py::dict d;
     for (std::size_t k = 0; k < state_keys.size(); ++k) d[py::str(state_keys[k])] = out[k];
     d["ok"] = ok;
+    return d;
+  }
+
+  // A DEM sweep (terra dem sweep's sweep.csv) beside this model, as `terra compare` for one tire.
+  [[nodiscard]] auto compare(const std::string& dem_csv, double load) const -> py::dict {
+    const std::vector<io::SweepPoint> dem = io::read_sweep_csv(dem_csv);
+    io::ModelAtPoints m;
+    {
+      py::gil_scoped_release release;
+      m = io::model_at_points(spec_, dem, load);
+    }
+    static constexpr std::array<const char*, 3> names{"drawbar_pull_N", "torque_Nm", "sinkage_m"};
+    py::list points;
+    for (std::size_t k = 0; k < dem.size(); ++k) {
+      const WheelState<double>& s = m.states[k];
+      const std::array<double, 3> model{s.drawbar_pull, s.torque, s.sinkage};
+      py::dict row;
+      row["slip"] = dem[k].slip;
+      for (std::size_t q = 0; q < names.size(); ++q) {
+        row[py::str(std::string("dem_") + names[q])] = dem[k].v[q];
+        row[py::str(std::string("dem_") + names[q] + "_sd")] = dem[k].sd[q];
+        row[py::str(std::string("model_") + names[q])] = model[q];
+      }
+      points.append(row);
+    }
+    py::dict d;
+    d["load_N"] = load;
+    d["model"] = spec_.description();
+    d["points"] = points;
+    d["failed"] = m.failed;
     return d;
   }
 
@@ -404,6 +435,9 @@ PYBIND11_MODULE(terra, mod) {
            "One operating point: a dict keyed like the CLI's JSON (efficiency None when undefined)")
       .def("sweep", &PyModel::sweep, py::arg("load"), py::arg("slip"),
            "Broadcast load and slip arrays: a dict of numpy arrays with the CLI's keys, plus 'ok'. Releases the GIL.")
+      .def("compare", &PyModel::compare, py::arg("dem"), py::arg("load") = 1000.0,
+           "A DEM sweep CSV (terra dem sweep's sweep.csv) beside this model, as `terra compare`: {'points': [...], "
+           "'failed': [...]}, the model NaN where it failed. Releases the GIL.")
       .def("derivatives", &PyModel::derivatives, py::arg("load"), py::arg("slip"), py::arg("wrt"),
            "Exact derivatives {output: {variable: d output / d variable}} (AutoDiff through the theta1 root)")
       .def("to_toml", &PyModel::to_toml)

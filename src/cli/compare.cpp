@@ -16,9 +16,8 @@
 #include "common.hpp"
 #include "common/json.hpp"
 #include "plot.hpp"
-#include "terra/bekker/sweep.hpp"
 #include "terra/core/error.hpp"
-#include "terra/io/sweep_csv.hpp"
+#include "terra/io/compare.hpp"
 
 namespace terra::cli {
 namespace {
@@ -68,22 +67,9 @@ void run_compare(const CompareOptions& o) {
     Tire t{name, io::read_sweep_csv(file), {}, {}, {}};
     const io::ModelSpec spec = io::load_model({o.soil, wheel, contact}, o.overrides);
     t.description = describe(spec);
-    for (const DemPoint& p : t.dem) spec.check_operating_point(o.load, p.slip);
-    // each point from the cold start, as a single `terra solve` at that slip
-    bekker::sweep(
-        spec.model, t.dem.size(), [&](std::size_t) { return o.load; }, [&](std::size_t k) { return t.dem[k].slip; },
-        [&](std::size_t k, const bekker::Solution<double>& sol) {
-          if (sol.status == bekker::SolveStatus::ok) {
-            t.model.push_back(sol.state);
-          } else {
-            WheelState<double> nan{};
-            nan.slip = t.dem[k].slip;
-            nan.drawbar_pull = nan.torque = nan.sinkage = std::nan("");
-            t.model.push_back(nan);
-            t.failed.push_back(fmt::format("slip {}: {}", t.dem[k].slip, bekker::failure_reason(sol)));
-          }
-        },
-        {.solve = {}, .warm = false});
+    io::ModelAtPoints m = io::model_at_points(spec, t.dem, o.load);
+    t.model = std::move(m.states);
+    t.failed = std::move(m.failed);
     tires.push_back(std::move(t));
   }
 

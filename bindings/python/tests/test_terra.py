@@ -241,3 +241,33 @@ def test_diagnose_batch(dry, tmp_path):
     assert again["resumed"] == 2 and again["rows"] == cli_rows
     with pytest.raises(ValueError, match="alpha"):
         terra.diagnose_batch(dry, files, str(py_dir), fit=["k_phi"], alpha=0.05)
+
+
+def test_compare_is_the_cli_compare(dry, tmp_path):
+    """Model.compare is `terra compare` for one tire: the DEM columns are the file's, the model's
+    equal the CLI's (printed to 8 digits) and a cold solve at each slip; a buried point is NaN
+    and named; a bad file raises naming it."""
+    p = tmp_path / "sweep.csv"
+    p.write_text("slip,seeds,drawbar_pull_N,drawbar_pull_N_sd,vertical_force_N,vertical_force_N_sd,torque_Nm,"
+                 "torque_Nm_sd,sinkage_m,sinkage_m_sd\n0,2,-40,5,1000,20,4,1,0.015,0.001\n"
+                 "0.3,2,80,6,1000,20,60,3,0.018,0.002\n")
+    c = dry.compare(str(p), load=1000.0)
+    assert c["load_N"] == 1000.0 and c["failed"] == [] and len(c["points"]) == 2
+    first = c["points"][1]
+    assert (first["slip"], first["dem_drawbar_pull_N"], first["dem_drawbar_pull_N_sd"], first["dem_sinkage_m_sd"]) == (
+        0.3, 80.0, 6.0, 0.002)
+    for q in c["points"]:
+        s = dry.solve(load=1000.0, slip=q["slip"])
+        for k in ("drawbar_pull_N", "torque_Nm", "sinkage_m"):
+            assert q["model_" + k] == s[k], k
+    cli = cli_json("compare", "--dem", f"slick={p}", "--soil", DRY[0], "--load", "1000", "--no-plot", "--json")
+    for q, r in zip(c["points"], cli["tires"][0]["points"]):
+        assert set(r) == set(q)
+        for k in r:
+            assert q[k] == pytest.approx(r[k], rel=1e-7), k
+    assert cli["tires"][0]["model"] == c["model"]
+    buried = terra.Model.from_files(DRY, set=["soil.k_phi=2e4", "soil.k_c=0"]).compare(str(p), load=1000.0)
+    assert len(buried["failed"]) == 2 and all(np.isnan(q["model_drawbar_pull_N"]) for q in buried["points"])
+    p.write_text("slip,drawbar_pull_N\n0.1,3\n")
+    with pytest.raises(ValueError, match="sweep.csv"):
+        dry.compare(str(p))
