@@ -55,7 +55,7 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)  # JSON read back (Debian nlohmann-json3-dev)
+find_package(nlohmann_json 3 REQUIRED)  # JSON written (src/common/json.hpp) and read back (Debian nlohmann-json3-dev)
 find_package(GSL REQUIRED)
 
 # --- terra::autodiff: the model plus Eigen's AutoDiffScalar helpers (header-only) ----------------

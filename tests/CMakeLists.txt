@@ -17,9 +17,11 @@ add_executable(terra_tests
   unit/test_runtime.cpp
   unit/test_store.cpp
   unit/test_bevameter_fit.cpp
+  unit/test_json.cpp
   $<TARGET_OBJECTS:terra_catch_main>)
 target_link_libraries(terra_tests PRIVATE terra_model terra_autodiff terra_reference terra_io terra_diagnose terra_runtime terra_bevameter
-                                          terra_dynamics Catch2::Catch2 fmt::fmt)
+                                          terra_dynamics Catch2::Catch2 fmt::fmt nlohmann_json::nlohmann_json)
+target_include_directories(terra_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # common/json.hpp
 target_compile_definitions(terra_tests PRIVATE TERRA_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 # --warn NoTests: a ctest entry whose name matches no test case fails instead of passing empty
 # (a case name holding ';' is split by CMake into names that match nothing).

@@ -8,7 +8,7 @@ set_target_properties(terra_calibrate PROPERTIES EXPORT_NAME calibrate POSITION_
 # (common/json.hpp, common/hash.hpp), used by the .cpp files only.
 target_include_directories(terra_calibrate PRIVATE ${PROJECT_SOURCE_DIR}/src)
 find_package(Threads REQUIRED)  # the loop's worker threads
-target_link_libraries(terra_calibrate PUBLIC terra_model Eigen3::Eigen Threads::Threads PRIVATE terra_runtime GSL::gsl fmt::fmt $<BUILD_INTERFACE:terra_warnings>)
+target_link_libraries(terra_calibrate PUBLIC terra_model Eigen3::Eigen Threads::Threads PRIVATE terra_runtime GSL::gsl fmt::fmt nlohmann_json::nlohmann_json $<BUILD_INTERFACE:terra_warnings>)
 
 # terra::calibrate_repose: the DEM repose test as the loop's response (repose.cpp), with the DEM.
 if(TARGET terra_dem)
