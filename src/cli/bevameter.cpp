@@ -42,12 +42,7 @@ struct BevameterOptions {
 };
 
 auto num(double v) -> std::string { return fmt::format("{}", v); }
-auto jnum(double v) -> std::string { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null"; }
-auto jlist(const std::vector<double>& v, double scale = 1.0) -> std::string {
-  std::string s = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) s += fmt::format("{}{}", i ? ", " : "", jnum(scale * v[i]));
-  return s + "]";
-}
+auto dump(const json::Value& j) -> std::string { return json::dump(j, json::Digits::g10); }
 
 void check_output_file(const std::string& option, const std::string& path) {
   std::error_code ec;
@@ -200,13 +195,42 @@ void write_plots(const std::string& path, const dem::BevameterResult& r, const B
   plot::write_png(mc, mc_path);
 }
 
-auto plate_json(const dem::SinkageCurve& c) -> std::string {
-  return fmt::format(
-      "{{\"width_m\": {}, \"length_m\": {}, \"speed_m_s\": {}, \"x_m\": {}, \"run_particles\": {}, \"n\": {}, \"n_se\": {}, \"k\": {}, \"k_se\": {}, "
-      "\"fit_points\": {}, \"max_inertial_number\": {}, \"simulated_s\": {}, \"steps\": {}, \"wall_seconds\": {}, "
-      "\"sinkage_m\": {}, \"pressure_Pa\": {}}}",
-      jnum(c.width_m), jnum(c.length_m), jnum(c.speed_m_s), jnum(c.x_m), c.run_particles, jnum(c.n), jnum(c.n_se), jnum(c.k), jnum(c.k_se), c.fit_points,
-      jnum(c.max_inertial_number), jnum(c.simulated_s), c.steps, jnum(c.wall_seconds), jlist(c.sinkage_m), jlist(c.pressure_Pa));
+auto plate_json(const dem::SinkageCurve& c) -> json::Value {
+  json::Value j;
+  j["width_m"] = c.width_m;
+  j["length_m"] = c.length_m;
+  j["speed_m_s"] = c.speed_m_s;
+  j["x_m"] = c.x_m;
+  j["run_particles"] = c.run_particles;
+  j["n"] = c.n;
+  j["n_se"] = c.n_se;
+  j["k"] = c.k;
+  j["k_se"] = c.k_se;
+  j["fit_points"] = c.fit_points;
+  j["max_inertial_number"] = c.max_inertial_number;
+  j["simulated_s"] = c.simulated_s;
+  j["steps"] = c.steps;
+  j["wall_seconds"] = c.wall_seconds;
+  j["sinkage_m"] = c.sinkage_m;
+  j["pressure_Pa"] = c.pressure_Pa;
+  return j;
+}
+
+auto plates_json(const std::vector<dem::SinkageCurve>& plates) -> json::Value {
+  json::Value list = json::Value::array();
+  for (const dem::SinkageCurve& c : plates) list.push_back(plate_json(c));
+  return list;
+}
+
+// The joint Bekker fit's lines beside n, k_c and k_phi.
+auto bekker_json(const dem::BekkerFit& b) -> json::Value {
+  json::Value j;
+  j["points"] = b.points;
+  j["rms_log_residual"] = b.rms_log_residual;
+  j["r2_log"] = b.r2_log;
+  j["k"] = b.k;
+  j["k_se"] = b.k_se;
+  return j;
 }
 
 // The text table of the plates, and the lines of the joint Bekker fit (both outputs).
@@ -227,17 +251,29 @@ void print_plates_only(const dem::BevameterResult& r, const BevameterOptions& o,
   const dem::BekkerFit& b = r.bekker;
   const double imax = max_inertial_number(r);
   if (o.json) {
-    std::string plates;
-    for (std::size_t i = 0; i < r.plates.size(); ++i) plates += (i ? ", " : "") + plate_json(r.plates[i]);
-    fmt::print("{{\"n\": {}, \"n_se\": {}, \"k_c\": {}, \"k_c_se\": {}, \"k_phi\": {}, \"k_phi_se\": {}, "
-               "\"sinkage_speed_m_s\": {}, \"max_inertial_number\": {}, "
-               "\"bekker\": {{\"points\": {}, \"rms_log_residual\": {}, \"r2_log\": {}, \"k\": {}, \"k_se\": {}}}, "
-               "\"plates\": [{}], \"bed\": {{\"particles\": {}, \"surface_z_m\": {}, \"checkpoint\": {}}}, "
-               "\"scale\": {}, \"seed\": {}, \"runs\": {}, \"runs_from_store\": {}, \"seconds\": {}, \"plot\": {}}}\n",
-               jnum(b.n), jnum(b.n_se), jnum(b.k_c), jnum(b.k_c_se), jnum(b.k_phi), jnum(b.k_phi_se),
-               jnum(r.settings.sinkage_speed), jnum(imax), b.points, jnum(b.rms_log_residual), jnum(b.r2_log), jlist(b.k),
-               jlist(b.k_se), plates, r.bed.particles, jnum(r.bed.surface_z_m), json::quote(bed), json::quote(o.scale), o.seed,
-               r.runs, r.runs_from_store, jnum(r.wall_seconds), o.plot.empty() ? std::string("null") : json::quote(o.plot));
+    json::Value j;
+    j["n"] = b.n;
+    j["n_se"] = b.n_se;
+    j["k_c"] = b.k_c;
+    j["k_c_se"] = b.k_c_se;
+    j["k_phi"] = b.k_phi;
+    j["k_phi_se"] = b.k_phi_se;
+    j["sinkage_speed_m_s"] = r.settings.sinkage_speed;
+    j["max_inertial_number"] = imax;
+    j["bekker"] = bekker_json(b);
+    j["plates"] = plates_json(r.plates);
+    json::Value bj;
+    bj["particles"] = r.bed.particles;
+    bj["surface_z_m"] = r.bed.surface_z_m;
+    bj["checkpoint"] = bed;
+    j["bed"] = std::move(bj);
+    j["scale"] = o.scale;
+    j["seed"] = o.seed;
+    j["runs"] = r.runs;
+    j["runs_from_store"] = r.runs_from_store;
+    j["seconds"] = r.wall_seconds;
+    j["plot"] = o.plot.empty() ? json::Value(nullptr) : json::Value(o.plot);
+    fmt::print("{}\n", dump(j));
     return;
   }
   fmt::print("# dem bevameter --plates-only, {} scale, seed {}: plates at {} m/s (max inertial number {:.2g}); {:.0f} s\n",
@@ -296,59 +332,103 @@ void run_bevameter_cli(const BevameterOptions& o) {
   const dem::BekkerFit& b = r.bekker;
   const dem::CoulombFit& c = r.coulomb;
   auto coulomb_json = [](const dem::CoulombFit& f) {
-    return fmt::format(
-        "{{\"c\": {}, \"c_se\": {}, \"phi_deg\": {}, \"phi_se_deg\": {}, \"c_on_bound\": {}, \"c_free\": {}, "
-        "\"c_free_se\": {}, \"phi_free_deg\": {}, \"phi_free_se_deg\": {}, \"rms_residual_Pa\": {}}}",
-        jnum(f.c), jnum(f.c_se), jnum(f.phi_deg), jnum(f.phi_se_deg), f.c_on_bound, jnum(f.c_free), jnum(f.c_free_se),
-        jnum(f.phi_free_deg), jnum(f.phi_free_se_deg), jnum(f.rms_residual_Pa));
+    json::Value j;
+    j["c"] = f.c;
+    j["c_se"] = f.c_se;
+    j["phi_deg"] = f.phi_deg;
+    j["phi_se_deg"] = f.phi_se_deg;
+    j["c_on_bound"] = f.c_on_bound;
+    j["c_free"] = f.c_free;
+    j["c_free_se"] = f.c_free_se;
+    j["phi_free_deg"] = f.phi_free_deg;
+    j["phi_free_se_deg"] = f.phi_free_se_deg;
+    j["rms_residual_Pa"] = f.rms_residual_Pa;
+    return j;
   };
   auto janosi_json = [](const dem::JanosiFit& f) {
-    return fmt::format(
-        "{{\"K\": {}, \"K_se\": {}, \"fixed_tau_max\": {}, \"tau_max_Pa\": {}, \"tau_max_se_Pa\": {}, \"points\": {}, "
-        "\"rms_residual_Pa\": {}, \"on_bound\": {}}}",
-        jnum(f.K), jnum(f.K_se), f.fixed_tau_max, jlist(f.tau_max), jlist(f.tau_max_se), f.points, jnum(f.rms_residual_Pa),
-        f.on_bound);
+    json::Value j;
+    j["K"] = f.K;
+    j["K_se"] = f.K_se;
+    j["fixed_tau_max"] = f.fixed_tau_max;
+    j["tau_max_Pa"] = f.tau_max;
+    j["tau_max_se_Pa"] = f.tau_max_se;
+    j["points"] = f.points;
+    j["rms_residual_Pa"] = f.rms_residual_Pa;
+    j["on_bound"] = f.on_bound;
+    return j;
   };
   if (o.json) {
-    std::string plates;
-    for (std::size_t i = 0; i < r.plates.size(); ++i) plates += (i ? ", " : "") + plate_json(r.plates[i]);
-    std::string shears;
-    for (std::size_t i = 0; i < r.shears.size(); ++i) {
-      const dem::ShearCurve& h = r.shears[i];
-      shears += fmt::format(
-          "{}{{\"target_normal_stress_Pa\": {}, \"x_m\": {}, \"normal_stress_Pa\": {}, \"peak_shear_stress_Pa\": {}, \"peak_se_Pa\": {}, "
-          "\"peak_displacement_m\": {}, \"tau_max_Pa\": {}, \"tau_max_se_Pa\": {}, \"bulldozing_fraction\": {}, \"side_fraction\": {}, "
-          "\"embedment_m\": {}, \"inertial_number\": {}, \"simulated_s\": {}, \"steps\": {}, \"wall_seconds\": {}, "
-          "\"displacement_m\": {}, \"shear_stress_Pa\": {}, \"normal_stress_series_Pa\": {}, \"rise_m\": {}}}",
-          i ? ", " : "", jnum(h.target_normal_stress_Pa), jnum(h.x_m), jnum(h.normal_stress_Pa), jnum(h.peak_shear_stress_Pa),
-          jnum(h.peak_se_Pa), jnum(h.peak_displacement_m), jnum(h.tau_max_Pa), jnum(h.tau_max_se_Pa),
-          jnum(h.bulldozing_fraction), jnum(h.side_fraction), jnum(h.embedment_m), jnum(h.inertial_number), jnum(h.simulated_s), h.steps,
-          jnum(h.wall_seconds), jlist(h.displacement_m), jlist(h.shear_stress_Pa), jlist(h.normal_stress_series_Pa),
-          jlist(h.rise_m));
+    json::Value shears = json::Value::array();
+    for (const dem::ShearCurve& h : r.shears) {
+      json::Value sj;
+      sj["target_normal_stress_Pa"] = h.target_normal_stress_Pa;
+      sj["x_m"] = h.x_m;
+      sj["normal_stress_Pa"] = h.normal_stress_Pa;
+      sj["peak_shear_stress_Pa"] = h.peak_shear_stress_Pa;
+      sj["peak_se_Pa"] = h.peak_se_Pa;
+      sj["peak_displacement_m"] = h.peak_displacement_m;
+      sj["tau_max_Pa"] = h.tau_max_Pa;
+      sj["tau_max_se_Pa"] = h.tau_max_se_Pa;
+      sj["bulldozing_fraction"] = h.bulldozing_fraction;
+      sj["side_fraction"] = h.side_fraction;
+      sj["embedment_m"] = h.embedment_m;
+      sj["inertial_number"] = h.inertial_number;
+      sj["simulated_s"] = h.simulated_s;
+      sj["steps"] = h.steps;
+      sj["wall_seconds"] = h.wall_seconds;
+      sj["displacement_m"] = h.displacement_m;
+      sj["shear_stress_Pa"] = h.shear_stress_Pa;
+      sj["normal_stress_series_Pa"] = h.normal_stress_series_Pa;
+      sj["rise_m"] = h.rise_m;
+      shears.push_back(std::move(sj));
     }
-    const std::string speed = r.speed_checked
-                                  ? fmt::format("{{\"plate\": {}, \"mean_change\": {}, \"rms_change\": {}}}",
-                                                plate_json(r.half_speed), jnum(r.speed_check_mean_change),
-                                                jnum(r.speed_check_rms_change))
-                                  : "null";
-    fmt::print(
-        "{{\"n\": {}, \"n_se\": {}, \"k_c\": {}, \"k_c_se\": {}, \"k_phi\": {}, \"k_phi_se\": {}, \"c\": {}, \"c_se\": {}, "
-        "\"phi_deg\": {}, \"phi_se_deg\": {}, \"K\": {}, \"K_se\": {}, \"density_kg_m3\": {}, "
-        "\"bekker\": {{\"points\": {}, \"rms_log_residual\": {}, \"r2_log\": {}, \"k\": {}, \"k_se\": {}}}, "
-        "\"janosi\": {}, \"janosi_free\": {}, \"coulomb\": {}, \"coulomb_asymptote\": {}, "
-        "\"plates\": [{}], \"shears\": [{}], \"speed_check\": {}, "
-        "\"bed\": {{\"particles\": {}, \"surface_z_m\": {}, \"time_step_s\": {}, \"settle_time_s\": {}, \"from_cache\": {}, "
-        "\"checkpoint\": {}}}, "
-        "\"scale\": {}, \"seed\": {}, \"threads\": {}, \"runs\": {}, \"runs_from_store\": {}, \"seconds\": {}, \"soil_file\": {}, \"soil_file_valid\": {}, "
-        "\"soil_file_error\": {}, \"plot\": {}}}\n",
-        jnum(b.n), jnum(b.n_se), jnum(b.k_c), jnum(b.k_c_se), jnum(b.k_phi), jnum(b.k_phi_se), jnum(c.c), jnum(c.c_se),
-        jnum(c.phi_deg), jnum(c.phi_se_deg), jnum(r.janosi.K), jnum(r.janosi.K_se), jnum(r.bulk_density_kg_m3), b.points,
-        jnum(b.rms_log_residual), jnum(b.r2_log), jlist(b.k), jlist(b.k_se), janosi_json(r.janosi), janosi_json(r.janosi_free),
-        coulomb_json(c), coulomb_json(r.coulomb_asymptote), plates, shears, speed, r.bed.particles,
-        jnum(r.bed.surface_z_m), jnum(r.bed.time_step_s), jnum(r.bed.settle_time_s), r.bed.from_cache, json::quote(bed),
-        json::quote(o.scale), o.seed, o.threads, r.runs, r.runs_from_store, jnum(r.wall_seconds), json::quote(o.out), model_error.empty(),
-        model_error.empty() ? std::string("null") : json::quote(model_error),
-        o.plot.empty() ? std::string("null") : json::quote(o.plot));
+    json::Value speed(nullptr);
+    if (r.speed_checked) {
+      speed["plate"] = plate_json(r.half_speed);
+      speed["mean_change"] = r.speed_check_mean_change;
+      speed["rms_change"] = r.speed_check_rms_change;
+    }
+    json::Value j;
+    j["n"] = b.n;
+    j["n_se"] = b.n_se;
+    j["k_c"] = b.k_c;
+    j["k_c_se"] = b.k_c_se;
+    j["k_phi"] = b.k_phi;
+    j["k_phi_se"] = b.k_phi_se;
+    j["c"] = c.c;
+    j["c_se"] = c.c_se;
+    j["phi_deg"] = c.phi_deg;
+    j["phi_se_deg"] = c.phi_se_deg;
+    j["K"] = r.janosi.K;
+    j["K_se"] = r.janosi.K_se;
+    j["density_kg_m3"] = r.bulk_density_kg_m3;
+    j["bekker"] = bekker_json(b);
+    j["janosi"] = janosi_json(r.janosi);
+    j["janosi_free"] = janosi_json(r.janosi_free);
+    j["coulomb"] = coulomb_json(c);
+    j["coulomb_asymptote"] = coulomb_json(r.coulomb_asymptote);
+    j["plates"] = plates_json(r.plates);
+    j["shears"] = std::move(shears);
+    j["speed_check"] = std::move(speed);
+    json::Value bj;
+    bj["particles"] = r.bed.particles;
+    bj["surface_z_m"] = r.bed.surface_z_m;
+    bj["time_step_s"] = r.bed.time_step_s;
+    bj["settle_time_s"] = r.bed.settle_time_s;
+    bj["from_cache"] = r.bed.from_cache;
+    bj["checkpoint"] = bed;
+    j["bed"] = std::move(bj);
+    j["scale"] = o.scale;
+    j["seed"] = o.seed;
+    j["threads"] = o.threads;
+    j["runs"] = r.runs;
+    j["runs_from_store"] = r.runs_from_store;
+    j["seconds"] = r.wall_seconds;
+    j["soil_file"] = o.out;
+    j["soil_file_valid"] = model_error.empty();
+    j["soil_file_error"] = model_error.empty() ? json::Value(nullptr) : json::Value(model_error);
+    j["plot"] = o.plot.empty() ? json::Value(nullptr) : json::Value(o.plot);
+    fmt::print("{}\n", dump(j));
   } else {
     fmt::print("# dem bevameter, {} scale, seed {}: {} spheres of R {} mm, surface {:.4f} m; {:.0f} s\n", o.scale, o.seed,
                r.bed.particles, 1e3 * s.bed.radius, r.bed.surface_z_m, r.wall_seconds);

@@ -39,7 +39,7 @@ namespace {
 namespace fs = std::filesystem;
 
 auto num(double v) -> std::string { return fmt::format("{}", v); }
-auto jnum(double v) -> std::string { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null"; }
+auto dump(const json::Value& j) -> std::string { return json::dump(j, json::Digits::g10); }
 
 // --- tire ----------------------------------------------------------------------------------------
 
@@ -90,12 +90,21 @@ void run_tire(const TireOptions& o) {
   dem::write_stl(o.out, m, fmt::format("205/55 R16 {}", o.tread));
   const double v = dem::mesh_volume(m);
   if (o.json) {
-    fmt::print("{{\"tread\": {}, \"out\": {}, \"triangles\": {}, \"vertices\": {}, \"volume_m3\": {}, \"outer_radius_m\": {}, "
-               "\"width_m\": {}, \"grooves\": {}, \"groove_depth_m\": {}, \"groove_width_m\": {}, \"circ_grooves\": {}, "
-               "\"circ_groove_width_m\": {}, \"circ_groove_depth_m\": {}}}\n",
-               json::quote(o.tread), json::quote(o.out), m.triangles.size(), m.vertices.size(), jnum(v), jnum(g.outer_radius),
-               jnum(g.width), g.grooves, jnum(g.groove_depth), jnum(g.groove_width), g.circ_grooves, jnum(g.circ_groove_width),
-               jnum(g.circ_groove_depth));
+    json::Value j;
+    j["tread"] = o.tread;
+    j["out"] = o.out;
+    j["triangles"] = m.triangles.size();
+    j["vertices"] = m.vertices.size();
+    j["volume_m3"] = v;
+    j["outer_radius_m"] = g.outer_radius;
+    j["width_m"] = g.width;
+    j["grooves"] = g.grooves;
+    j["groove_depth_m"] = g.groove_depth;
+    j["groove_width_m"] = g.groove_width;
+    j["circ_grooves"] = g.circ_grooves;
+    j["circ_groove_width_m"] = g.circ_groove_width;
+    j["circ_groove_depth_m"] = g.circ_groove_depth;
+    fmt::print("{}\n", dump(j));
   } else {
     fmt::print("205/55 R16 {}: {} triangles, {} vertices, volume {:.5f} m^3 -> {}\n", o.tread, m.triangles.size(),
                m.vertices.size(), v, o.out);
@@ -360,13 +369,31 @@ void write_run_plots(const std::string& dir, const std::string& title, const dem
 
 using Point = dem::SweepPoint;
 
-auto point_json(const Point& p) -> std::string {
-  return fmt::format("\"slip\": {}, \"seeds\": {}, \"drawbar_pull_N\": {}, \"drawbar_pull_N_sd\": {}, \"vertical_force_N\": {}, "
-                     "\"vertical_force_N_sd\": {}, \"torque_Nm\": {}, \"torque_Nm_sd\": {}, \"sinkage_m\": {}, \"sinkage_m_sd\": {}, "
-                     "\"sinkage_touch_m\": {}, \"sinkage_touch_m_sd\": {}, \"steady\": {}",
-                     jnum(p.slip), p.seeds, jnum(p.drawbar_pull_N), jnum(p.drawbar_pull_sd_N), jnum(p.vertical_force_N),
-                     jnum(p.vertical_force_sd_N), jnum(p.torque_Nm), jnum(p.torque_sd_Nm), jnum(p.sinkage_m), jnum(p.sinkage_sd_m),
-                     jnum(p.sinkage_touch_m), jnum(p.sinkage_touch_sd_m), p.steady ? "true" : "false");
+// The point's keys, added to j (a point of a sweep's list, or the one point's keys beside the run's).
+void add_point(json::Value& j, const Point& p) {
+  j["slip"] = p.slip;
+  j["seeds"] = p.seeds;
+  j["drawbar_pull_N"] = p.drawbar_pull_N;
+  j["drawbar_pull_N_sd"] = p.drawbar_pull_sd_N;
+  j["vertical_force_N"] = p.vertical_force_N;
+  j["vertical_force_N_sd"] = p.vertical_force_sd_N;
+  j["torque_Nm"] = p.torque_Nm;
+  j["torque_Nm_sd"] = p.torque_sd_Nm;
+  j["sinkage_m"] = p.sinkage_m;
+  j["sinkage_m_sd"] = p.sinkage_sd_m;
+  j["sinkage_touch_m"] = p.sinkage_touch_m;
+  j["sinkage_touch_m_sd"] = p.sinkage_touch_sd_m;
+  j["steady"] = p.steady;
+}
+
+auto points_json(const std::vector<Point>& points) -> json::Value {
+  json::Value list = json::Value::array();
+  for (const Point& p : points) {
+    json::Value j;
+    add_point(j, p);
+    list.push_back(std::move(j));
+  }
+  return list;
 }
 
 // The table of points (terra dem sweep, bin and import).
@@ -418,29 +445,55 @@ void write_sweep_plot(const std::vector<Point>& points, const std::string& title
   plot::write_png(f, path);
 }
 
-auto run_json(double slip, std::uint64_t seed, const dem::BinResult& r) -> std::string {
-  return fmt::format("{{\"slip\": {}, \"seed\": {}, \"drawbar_pull_N\": {}, \"vertical_force_N\": {}, \"torque_Nm\": {}, "
-                     "\"sinkage_m\": {}, \"sinkage_touch_m\": {}, \"steady\": {}, \"drawbar_pull_drift_N\": {}, "
-                     "\"drawbar_pull_drift_ci_N\": {}, \"sinkage_drift_m\": {}, \"sinkage_drift_ci_m\": {}, \"steady_samples\": {}, "
-                     "\"lowered_sinkage_m\": {}, \"lowered_sinkage_touch_m\": {}, \"surface_z_m\": {}, \"touch_z_m\": {}, "
-                     "\"omega_rad_s\": {}, \"time_step_s\": {}, \"particles\": {}, \"steps\": {}, \"wall_seconds\": {}}}",
-                     jnum(slip), seed, jnum(r.drawbar_pull_N), jnum(r.vertical_force_N), jnum(r.torque_Nm), jnum(r.sinkage_m),
-                     jnum(r.sinkage_touch_m), r.steady ? "true" : "false", jnum(r.pull_drift.drift), jnum(r.pull_drift.drift_ci),
-                     jnum(r.sinkage_drift.drift), jnum(r.sinkage_drift.drift_ci), r.steady_samples, jnum(r.lowered_sinkage_m),
-                     jnum(r.lowered_sinkage_touch_m), jnum(r.surface_z_m), jnum(r.touch_z_m), jnum(r.omega_rad_s), jnum(r.time_step_s),
-                     r.particles, r.steps, jnum(r.wall_seconds));
+auto run_json(double slip, std::uint64_t seed, const dem::BinResult& r) -> json::Value {
+  json::Value j;
+  j["slip"] = slip;
+  j["seed"] = seed;
+  j["drawbar_pull_N"] = r.drawbar_pull_N;
+  j["vertical_force_N"] = r.vertical_force_N;
+  j["torque_Nm"] = r.torque_Nm;
+  j["sinkage_m"] = r.sinkage_m;
+  j["sinkage_touch_m"] = r.sinkage_touch_m;
+  j["steady"] = r.steady;
+  j["drawbar_pull_drift_N"] = r.pull_drift.drift;
+  j["drawbar_pull_drift_ci_N"] = r.pull_drift.drift_ci;
+  j["sinkage_drift_m"] = r.sinkage_drift.drift;
+  j["sinkage_drift_ci_m"] = r.sinkage_drift.drift_ci;
+  j["steady_samples"] = r.steady_samples;
+  j["lowered_sinkage_m"] = r.lowered_sinkage_m;
+  j["lowered_sinkage_touch_m"] = r.lowered_sinkage_touch_m;
+  j["surface_z_m"] = r.surface_z_m;
+  j["touch_z_m"] = r.touch_z_m;
+  j["omega_rad_s"] = r.omega_rad_s;
+  j["time_step_s"] = r.time_step_s;
+  j["particles"] = r.particles;
+  j["steps"] = r.steps;
+  j["wall_seconds"] = r.wall_seconds;
+  return j;
 }
 
-auto common_json(const BinOptions& o, const dem::BinSettings& base, std::size_t particles, double seconds, const std::string& runs)
-    -> std::string {
-  return fmt::format(
-      "\"tire\": {}, \"scale\": {}, \"load_N\": {}, \"speed_m_s\": {}, \"tire_mass_kg\": {}, \"particles\": {}, "
-      "\"grain_radius_m\": {}, \"bin_m\": [{}, {}, {}], \"steady_from\": {}, \"drive_ramp_time_s\": {}, "
-      "\"rubber\": {{\"restitution\": {}, \"static_friction\": {}, \"rolling_friction\": {}}}, \"seconds\": {}, \"runs\": [{}]",
-      json::quote(o.tire), json::quote(o.scale), jnum(base.load), jnum(base.speed), jnum(base.tire_mass), particles, jnum(base.sand.radius),
-      jnum(base.sand.length), jnum(base.sand.width), jnum(base.sand.depth), jnum(base.steady_from), jnum(base.drive_ramp_time),
-      jnum(base.sand.rubber_restitution), jnum(base.sand.rubber_static_friction), jnum(base.sand.rubber_rolling_friction), jnum(seconds),
-      runs);
+// The keys before the points' (terra dem bin, sweep and import).
+auto common_json(const BinOptions& o, const dem::BinSettings& base, std::size_t particles, double seconds, json::Value runs)
+    -> json::Value {
+  json::Value j;
+  j["tire"] = o.tire;
+  j["scale"] = o.scale;
+  j["load_N"] = base.load;
+  j["speed_m_s"] = base.speed;
+  j["tire_mass_kg"] = base.tire_mass;
+  j["particles"] = particles;
+  j["grain_radius_m"] = base.sand.radius;
+  j["bin_m"] = {base.sand.length, base.sand.width, base.sand.depth};
+  j["steady_from"] = base.steady_from;
+  j["drive_ramp_time_s"] = base.drive_ramp_time;
+  json::Value rubber;
+  rubber["restitution"] = base.sand.rubber_restitution;
+  rubber["static_friction"] = base.sand.rubber_static_friction;
+  rubber["rolling_friction"] = base.sand.rubber_rolling_friction;
+  j["rubber"] = std::move(rubber);
+  j["seconds"] = seconds;
+  j["runs"] = std::move(runs);
+  return j;
 }
 
 void run_bin_cli(const BinOptions& o) {
@@ -497,16 +550,16 @@ void run_bin_cli(const BinOptions& o) {
 
   const double seconds = line.seconds();
   if (o.json) {
-    std::string list;
-    for (std::size_t k = 0; k < runs.size(); ++k) list += (k ? ", " : "") + run_json(runs[k].job.slip, runs[k].job.seed, runs[k].result);
-    const std::string common = common_json(o, base, res.particles, seconds, list);
+    json::Value list = json::Value::array();
+    for (const dem::SweepRun& run : runs) list.push_back(run_json(run.job.slip, run.job.seed, run.result));
+    json::Value j = common_json(o, base, res.particles, seconds, std::move(list));
     if (o.sweep) {
-      std::string pts;
-      for (std::size_t k = 0; k < points.size(); ++k) pts += fmt::format("{}{{{}}}", k ? ", " : "", point_json(points[k]));
-      fmt::print("{{{}, \"resumed_points\": {}, \"points\": [{}]}}\n", common, res.resumed, pts);
+      j["resumed_points"] = res.resumed;
+      j["points"] = points_json(points);
     } else {
-      fmt::print("{{{}, {}}}\n", common, point_json(points[0]));
+      add_point(j, points[0]);
     }
+    fmt::print("{}\n", dump(j));
     return;
   }
   fmt::print("# dem {} (seed 5.1): {}; {} spheres of R {} mm; {} seed{}; {:.0f} s\n", o.sweep ? "sweep" : "bin", title,
@@ -590,12 +643,18 @@ void run_export(ExportOptions& e) {
     if (o.scale == "smoke" || o.scale == "coarse") rs = dem::ReposeSettings::coarse();
     else if (o.scale != "default" && o.scale != "seed") raise_field("--scale", o.scale, "must be smoke or coarse (the CI-sized test), default or seed (the seed's)");
     const dem::LiggghtsExport x = dem::export_liggghts_repose(rs, seed, o.out, {{"scale", o.scale}});
-    if (e.json)
-      fmt::print("{{\"engine\": \"liggghts\", \"experiment\": \"repose\", \"out\": {}, \"particles\": {}, \"time_step_s\": {}}}\n",
-                 json::quote(o.out), x.particles, jnum(x.time_step_s));
-    else
-      fmt::print("LIGGGHTS repose deck: {} spheres, dt {:.4g} s -> {}/in.repose (run: {}/run.sh [RANKS])\n", x.particles, x.time_step_s,
-                 o.out, o.out);
+    if (e.json) {
+      json::Value j;
+      j["engine"] = "liggghts";
+      j["experiment"] = "repose";
+      j["out"] = o.out;
+      j["particles"] = x.particles;
+      j["time_step_s"] = x.time_step_s;
+      fmt::print("{}\n", dump(j));
+    } else {
+      fmt::print("LIGGGHTS repose deck: {} spheres, dt {:.4g} s -> {}/in.repose (run: {}/run.sh [RANKS])\n", x.particles,
+                 x.time_step_s, o.out, o.out);
+    }
     return;
   }
   if (e.experiment != "bin") raise_field("--experiment", e.experiment, "must be bin or repose");
@@ -641,10 +700,18 @@ void run_export(ExportOptions& e) {
               {"bin_length", num_or_none(o.bin_length)}};
   const dem::LiggghtsExport x = dem::export_liggghts_bin(s, src, o.out);
   if (e.json) {
-    fmt::print("{{\"engine\": \"liggghts\", \"experiment\": \"bin\", \"out\": {}, \"tire\": {}, \"scale\": {}, \"slip\": {}, "
-               "\"particles\": {}, \"time_step_s\": {}, \"drive_steps\": {}, \"bed_settled_by\": {}}}\n",
-               json::quote(o.out), json::quote(o.tire), json::quote(o.scale), jnum(s.slip), x.particles, jnum(x.time_step_s),
-               x.drive_steps, src.bed ? "\"terra\"" : "\"liggghts\"");
+    json::Value j;
+    j["engine"] = "liggghts";
+    j["experiment"] = "bin";
+    j["out"] = o.out;
+    j["tire"] = o.tire;
+    j["scale"] = o.scale;
+    j["slip"] = s.slip;
+    j["particles"] = x.particles;
+    j["time_step_s"] = x.time_step_s;
+    j["drive_steps"] = x.drive_steps;
+    j["bed_settled_by"] = src.bed ? "terra" : "liggghts";
+    fmt::print("{}\n", dump(j));
   } else {
     fmt::print("LIGGGHTS soil-bin deck: {} spheres ({}), dt {:.4g} s, {} drive steps -> {}/in.bin (run: {}/run.sh [RANKS])\n",
                x.particles, src.bed ? "terra's settled bed" : "placed and settled by LIGGGHTS", x.time_step_s, x.drive_steps, o.out,
@@ -673,13 +740,20 @@ void run_import(const ImportOptions& io) {
     const std::string sc = dem::meta_text(first, "scale", meta0);
     const dem::ReposeSettings rs = (sc == "smoke" || sc == "coarse") ? dem::ReposeSettings::coarse() : dem::ReposeSettings{};
     const dem::ReposeResult r = dem::import_liggghts_repose(rs, io.dirs[0]);
-    if (io.json)
-      fmt::print("{{\"engine\": \"liggghts\", \"experiment\": \"repose\", \"scale\": {}, \"particles\": {}, \"silhouette_angle_mean_deg\": {}, "
-                 "\"silhouette_angle_sd_deg\": {}, \"wall_seconds\": {}}}\n",
-                 json::quote(sc), r.particles, jnum(r.silhouette_angle_deg), jnum(r.silhouette_angle_sd_deg), jnum(r.wall_seconds));
-    else
+    if (io.json) {
+      json::Value j;
+      j["engine"] = "liggghts";
+      j["experiment"] = "repose";
+      j["scale"] = sc;
+      j["particles"] = r.particles;
+      j["silhouette_angle_mean_deg"] = r.silhouette_angle_deg;
+      j["silhouette_angle_sd_deg"] = r.silhouette_angle_sd_deg;
+      j["wall_seconds"] = r.wall_seconds;
+      fmt::print("{}\n", dump(j));
+    } else {
       fmt::print("LIGGGHTS repose ({} scale): {} spheres, side silhouette {:.3f} +- {:.3f} deg (4 views, 8 flanks)\n", sc, r.particles,
                  r.silhouette_angle_deg, r.silhouette_angle_sd_deg);
+    }
     return;
   }
   if (experiment != "bin") raise_field("experiment", experiment, "must be bin or repose", meta0);
@@ -711,16 +785,16 @@ void run_import(const ImportOptions& io) {
   const std::vector<dem::BinResult>& results = im.results;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (io.json) {
-    std::string runs;
-    for (std::size_t k = 0; k < jobs.size(); ++k) runs += (k ? ", " : "") + run_json(jobs[k].slip, jobs[k].seed, results[k]);
-    const std::string common = common_json(o, base, particles, seconds, runs);
+    json::Value runs = json::Value::array();
+    for (std::size_t k = 0; k < jobs.size(); ++k) runs.push_back(run_json(jobs[k].slip, jobs[k].seed, results[k]));
+    json::Value j = common_json(o, base, particles, seconds, std::move(runs));
     if (points.size() == 1) {
-      fmt::print("{{{}, {}}}\n", common, point_json(points[0]));
+      add_point(j, points[0]);
     } else {
-      std::string list;
-      for (std::size_t k = 0; k < points.size(); ++k) list += fmt::format("{}{{{}}}", k ? ", " : "", point_json(points[k]));
-      fmt::print("{{{}, \"resumed_points\": 0, \"points\": [{}]}}\n", common, list);
+      j["resumed_points"] = 0;
+      j["points"] = points_json(points);
     }
+    fmt::print("{}\n", dump(j));
     return;
   }
   fmt::print("# dem import (LIGGGHTS): 205/55 R16 {} on bin sand ({} scale), {} N; {} spheres\n", o.tire, o.scale, base.load, particles);

@@ -20,6 +20,7 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "common/json.hpp"
 #include "terra/dem/bed_io.hpp"
 #include "terra/dem/bench.hpp"
 #include "terra/dem/collision.hpp"
@@ -58,26 +59,38 @@ void check(const CollideOptions& o) {
     raise_field("--steps", num(s.steps_per_contact), "must satisfy 10 <= steps <= 100000");
 }
 
-auto json_number(double v) -> std::string { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null"; }
+auto dump(const json::Value& j) -> std::string { return json::dump(j, json::Digits::g10); }
 
 void run_collide(const CollideOptions& o) {
   check(o);
   const dem::CollisionResult r = dem::collide(o.s);
   const dem::CollisionSetup& s = o.s;
   if (o.json) {
-    fmt::print(
-        "{{\"geometry\": \"{}\", \"radius_m\": {}, \"youngs_modulus_Pa\": {}, \"poisson\": {}, \"density_kg_m3\": {}, "
-        "\"speed_m_s\": {}, \"angle_deg\": {}, \"restitution_in\": {}, \"friction\": {}, \"rolling_friction\": {}, "
-        "\"spin_in_rad_s\": {}, \"max_overlap_m\": {}, \"max_force_N\": {}, \"contact_time_s\": {}, "
-        "\"restitution_out\": {}, \"tangential_restitution\": {}, \"spin_out_rad_s\": {}, \"tangential_velocity_out_m_s\": {}, \"time_step_s\": {}, "
-        "\"steps\": {}, \"hertz_max_overlap_m\": {}, \"hertz_max_force_N\": {}, \"hertz_contact_time_s\": {}}}\n",
-        s.plane ? "sphere-plane" : "sphere-sphere", json_number(s.radius), json_number(s.youngs_modulus),
-        json_number(s.poisson), json_number(s.density), json_number(s.speed), json_number(s.angle_deg),
-        json_number(s.restitution), json_number(s.friction), json_number(s.rolling_friction), json_number(s.spin),
-        json_number(r.max_overlap), json_number(r.max_force), json_number(r.contact_time), json_number(r.restitution),
-        json_number(r.tangential_restitution), json_number(r.spin_out), json_number(r.tangential_velocity_out),
-        json_number(r.time_step), r.steps,
-        json_number(r.hertz_max_overlap), json_number(r.hertz_max_force), json_number(r.hertz_contact_time));
+    json::Value j;
+    j["geometry"] = s.plane ? "sphere-plane" : "sphere-sphere";
+    j["radius_m"] = s.radius;
+    j["youngs_modulus_Pa"] = s.youngs_modulus;
+    j["poisson"] = s.poisson;
+    j["density_kg_m3"] = s.density;
+    j["speed_m_s"] = s.speed;
+    j["angle_deg"] = s.angle_deg;
+    j["restitution_in"] = s.restitution;
+    j["friction"] = s.friction;
+    j["rolling_friction"] = s.rolling_friction;
+    j["spin_in_rad_s"] = s.spin;
+    j["max_overlap_m"] = r.max_overlap;
+    j["max_force_N"] = r.max_force;
+    j["contact_time_s"] = r.contact_time;
+    j["restitution_out"] = r.restitution;
+    j["tangential_restitution"] = r.tangential_restitution;
+    j["spin_out_rad_s"] = r.spin_out;
+    j["tangential_velocity_out_m_s"] = r.tangential_velocity_out;
+    j["time_step_s"] = r.time_step;
+    j["steps"] = r.steps;
+    j["hertz_max_overlap_m"] = r.hertz_max_overlap;
+    j["hertz_max_force_N"] = r.hertz_max_force;
+    j["hertz_contact_time_s"] = r.hertz_contact_time;
+    fmt::print("{}\n", dump(j));
     return;
   }
   fmt::print("# dem collide: {}, R {} m, E {} Pa, nu {}, rho {} kg/m^3, V {} m/s at {} deg; e {}, mu {}, mu_r {}\n",
@@ -183,16 +196,25 @@ void run_bench(const BenchOptions& o) {
   if (show && tty) fmt::print(stderr, "\r{:80}\r", "");
   const double rate = r.particle_steps_per_second;
   if (o.json) {
-    fmt::print(
-        "{{\"particles\": {}, \"steps\": {}, \"threads\": {}, \"scheme\": \"{}\", \"replicate\": [{}, {}], "
-        "\"dt_s\": {}, \"rayleigh_fraction\": {}, \"seconds\": {}, \"cpu_seconds\": {}, \"setup_seconds\": {}, "
-        "\"particle_steps_per_second\": {}, \"ns_per_particle_step\": {}, \"contacts_per_particle\": {}, "
-        "\"floor_contacts\": {}, \"neighbor_entries_per_particle\": {}, \"neighbor_builds\": {}, "
-        "\"kinetic_energy_J\": {}}}\n",
-        r.particles, o.steps, o.threads, o.scheme, s.replicate_x, s.replicate_y, json_number(o.dt),
-        json_number(o.dt / r.rayleigh_step_s), json_number(r.seconds), json_number(r.cpu_seconds), json_number(r.setup_seconds),
-        json_number(rate), json_number(1e9 / rate), json_number(r.contacts_per_particle), r.floor_contacts,
-        json_number(r.neighbor_entries_per_particle), r.neighbor_builds, json_number(r.kinetic_energy_J));
+    json::Value j;
+    j["particles"] = r.particles;
+    j["steps"] = o.steps;
+    j["threads"] = o.threads;
+    j["scheme"] = o.scheme;
+    j["replicate"] = {s.replicate_x, s.replicate_y};
+    j["dt_s"] = o.dt;
+    j["rayleigh_fraction"] = o.dt / r.rayleigh_step_s;
+    j["seconds"] = r.seconds;
+    j["cpu_seconds"] = r.cpu_seconds;
+    j["setup_seconds"] = r.setup_seconds;
+    j["particle_steps_per_second"] = rate;
+    j["ns_per_particle_step"] = 1e9 / rate;
+    j["contacts_per_particle"] = r.contacts_per_particle;
+    j["floor_contacts"] = r.floor_contacts;
+    j["neighbor_entries_per_particle"] = r.neighbor_entries_per_particle;
+    j["neighbor_builds"] = r.neighbor_builds;
+    j["kinetic_energy_J"] = r.kinetic_energy_J;
+    fmt::print("{}\n", dump(j));
     return;
   }
   fmt::print("# dem bench: {} spheres ({} x {} tiles of {}), {} steps of {} s ({:.3g} of the Rayleigh time), {} thread{}, {} scheme\n",
@@ -340,37 +362,61 @@ void run_repose_cli(const ReposeOptions& o) {
   }
 
   if (o.json) {
-    std::string list;
-    std::string runs;
+    json::Value angles = json::Value::array();
+    json::Value runs = json::Value::array();
     for (std::size_t k = 0; k < n; ++k) {
       const dem::ReposeResult& r = results[k];
-      list += fmt::format("{}{}", k ? ", " : "", json_number(r.angle_deg));
-      runs += fmt::format(
-          "{}{{\"seed\": {}, \"angle_deg\": {}, \"fit_r2\": {}, \"fit_points\": {}, \"heap_height_m\": {}, "
-          "\"heap_radius_m\": {}, \"fill_height_m\": {}, \"first_fill_height_m\": {}, \"particles\": {}, "
-          "\"silhouette_angle_deg\": {}, \"silhouette_angle_sd_deg\": {}, \"simulated_time_s\": {}, \"steps\": {}, "
-          "\"wall_seconds\": {}}}",
-          k ? ", " : "", static_cast<std::uint64_t>(o.first_seed) + k, json_number(r.angle_deg), json_number(r.fit_r2),
-          r.fit_points, json_number(r.heap_height_m), json_number(r.heap_radius_m), json_number(r.fill_height_m),
-          json_number(r.first_fill_height_m), r.particles, json_number(r.silhouette_angle_deg), json_number(r.silhouette_angle_sd_deg),
-          json_number(r.simulated_time_s), r.steps, json_number(r.wall_seconds));
+      angles.push_back(r.angle_deg);
+      json::Value run;
+      run["seed"] = static_cast<std::uint64_t>(o.first_seed) + k;
+      run["angle_deg"] = r.angle_deg;
+      run["fit_r2"] = r.fit_r2;
+      run["fit_points"] = r.fit_points;
+      run["heap_height_m"] = r.heap_height_m;
+      run["heap_radius_m"] = r.heap_radius_m;
+      run["fill_height_m"] = r.fill_height_m;
+      run["first_fill_height_m"] = r.first_fill_height_m;
+      run["particles"] = r.particles;
+      run["silhouette_angle_deg"] = r.silhouette_angle_deg;
+      run["silhouette_angle_sd_deg"] = r.silhouette_angle_sd_deg;
+      run["simulated_time_s"] = r.simulated_time_s;
+      run["steps"] = r.steps;
+      run["wall_seconds"] = r.wall_seconds;
+      runs.push_back(std::move(run));
     }
-    fmt::print(
-        "{{\"angle_mean_deg\": {}, \"angle_sd_deg\": {}, \"angles_deg\": [{}], \"silhouette_angle_mean_deg\": {}, "
-        "\"silhouette_angle_sd_deg\": {}, \"seeds\": {}, \"first_seed\": {}, "
-        "\"settings\": {{\"coarse\": {}, \"fill_from_settled\": {}, \"restitution\": {}, \"static_friction\": {}, \"rolling_friction\": {}, "
-        "\"radius_m\": {}, \"youngs_modulus_Pa\": {}, \"poisson\": {}, \"density_kg_m3\": {}, \"cylinder_diameter_m\": {}, "
-        "\"fill_height_m\": {}, \"lift_speed_m_s\": {}, \"bulk_fraction\": {}, \"rayleigh_fraction\": {}, "
-        "\"settle_energy_ratio\": {}, \"fit_inner\": {}, \"fit_outer\": {}, \"time_step_s\": {}}}, \"particles\": {}, "
-        "\"threads\": {}, \"seconds\": {}, \"runs\": [{}]}}\n",
-        json_number(mean), json_number(sd), list, json_number(sil_mean), json_number(sil_sd), n, o.first_seed, o.coarse ? "true" : "false",
-        st.fill_from_settled ? "true" : "false", json_number(st.restitution),
-        json_number(st.static_friction), json_number(st.rolling_friction), json_number(st.radius),
-        json_number(st.youngs_modulus), json_number(st.poisson), json_number(st.density), json_number(st.cylinder_diameter),
-        json_number(st.fill_height), json_number(st.lift_speed), json_number(st.bulk_fraction),
-        json_number(st.rayleigh_fraction), json_number(st.settle_energy_ratio), json_number(st.fit_inner),
-        json_number(st.fit_outer), json_number(results[0].time_step_s), results[0].particles, o.threads,
-        json_number(seconds), runs);
+    json::Value settings;
+    settings["coarse"] = o.coarse;
+    settings["fill_from_settled"] = st.fill_from_settled;
+    settings["restitution"] = st.restitution;
+    settings["static_friction"] = st.static_friction;
+    settings["rolling_friction"] = st.rolling_friction;
+    settings["radius_m"] = st.radius;
+    settings["youngs_modulus_Pa"] = st.youngs_modulus;
+    settings["poisson"] = st.poisson;
+    settings["density_kg_m3"] = st.density;
+    settings["cylinder_diameter_m"] = st.cylinder_diameter;
+    settings["fill_height_m"] = st.fill_height;
+    settings["lift_speed_m_s"] = st.lift_speed;
+    settings["bulk_fraction"] = st.bulk_fraction;
+    settings["rayleigh_fraction"] = st.rayleigh_fraction;
+    settings["settle_energy_ratio"] = st.settle_energy_ratio;
+    settings["fit_inner"] = st.fit_inner;
+    settings["fit_outer"] = st.fit_outer;
+    settings["time_step_s"] = results[0].time_step_s;
+    json::Value j;
+    j["angle_mean_deg"] = mean;
+    j["angle_sd_deg"] = sd;
+    j["angles_deg"] = std::move(angles);
+    j["silhouette_angle_mean_deg"] = sil_mean;
+    j["silhouette_angle_sd_deg"] = sil_sd;
+    j["seeds"] = n;
+    j["first_seed"] = o.first_seed;
+    j["settings"] = std::move(settings);
+    j["particles"] = results[0].particles;
+    j["threads"] = o.threads;
+    j["seconds"] = seconds;
+    j["runs"] = std::move(runs);
+    fmt::print("{}\n", dump(j));
     return;
   }
   fmt::print("# dem repose (cylinder method, seed 3.3.1){}: e {}, mu_s {}, mu_r {}; {} spheres of R {} mm, "
