@@ -74,9 +74,6 @@ auto number(std::string_view s, double& v) -> bool {
 }
 
 auto num(double v) -> std::string { return fmt::format("{}", v); }  // shortest round trip
-auto jnum(double v) -> std::string { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }
-auto jnum(const std::optional<double>& v) -> std::string { return v ? jnum(*v) : "null"; }
-auto jstr(const std::string& s) -> std::string { return json::quote(s); }
 auto toml_float(double v) -> std::string {  // a TOML float, never an integer
   std::string s = fmt::format("{}", v);
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
@@ -125,82 +122,120 @@ auto result_json(const LoopResult& r, const std::string& response_desc, const Sa
     -> std::string {
   const std::vector<Factor>& f = r.factors;
   auto point = [&](const std::vector<double>& x) {
-    std::string p = "{";
-    for (std::size_t j = 0; j < f.size(); ++j) p += fmt::format("{}{}:{}", j ? "," : "", jstr(f[j].name), jnum(x[j]));
-    return p + "}";
+    json::Value p = json::Value::object();
+    for (std::size_t j = 0; j < f.size(); ++j) p[f[j].name] = x[j];
+    return p;
   };
-  auto list = [](const auto& v) {
-    std::string s = "[";
-    for (std::size_t i = 0; i < v.size(); ++i) s += fmt::format("{}{}", i ? "," : "", v[i]);
-    return s + "]";
-  };
-  std::string j = "{";
-  j += fmt::format("\"command\":\"calibrate repose\",\"response\":{},\"target_deg\":{},", jstr(response_desc),
-                   jnum(r.options.target));
-  j += "\"factors\":[";
-  for (std::size_t i = 0; i < f.size(); ++i)
-    j += fmt::format("{}{{\"name\":{},\"low\":{},\"high\":{}}}", i ? "," : "", jstr(f[i].name), jnum(f[i].low),
-                     jnum(f[i].high));
-  j += fmt::format("],\"levels\":{},\"center_points\":{},\"verify\":{},\"seeds_per_run\":{},\"seed\":{},"
-                   "\"tolerance_deg\":{},\"refine\":{},",
-                   r.options.levels, r.options.centre_points, r.options.verify, r.options.seeds_per_run, r.options.seed,
-                   jnum(r.options.tolerance), r.options.refine ? "true" : "false");
-  j += "\"path\":[";
+  json::Value j;
+  j["command"] = "calibrate repose";
+  j["response"] = response_desc;
+  j["target_deg"] = r.options.target;
+  json::Value factors = json::Value::array();
+  for (const Factor& x : f) {
+    json::Value fj;
+    fj["name"] = x.name;
+    fj["low"] = x.low;
+    fj["high"] = x.high;
+    factors.push_back(std::move(fj));
+  }
+  j["factors"] = std::move(factors);
+  j["levels"] = r.options.levels;
+  j["center_points"] = r.options.centre_points;
+  j["verify"] = r.options.verify;
+  j["seeds_per_run"] = r.options.seeds_per_run;
+  j["seed"] = r.options.seed;
+  j["tolerance_deg"] = r.options.tolerance;
+  j["refine"] = r.options.refine;
+  json::Value path = json::Value::array();
   for (std::size_t l = 0; l < r.path.size(); ++l) {
     const PathLevel& p = r.path[l];
-    j += fmt::format("{}{{\"level\":{},\"factors\":{},\"values_deg\":{},\"mean_deg\":{},\"relative_error_percent\":{}}}",
-                     l ? "," : "", l + 1, point(p.factors), list(p.values), jnum(p.mean), jnum(p.relative_error_percent));
+    json::Value pj;
+    pj["level"] = l + 1;
+    pj["factors"] = point(p.factors);
+    pj["values_deg"] = p.values;
+    pj["mean_deg"] = p.mean;
+    pj["relative_error_percent"] = p.relative_error_percent;
+    path.push_back(std::move(pj));
   }
-  j += fmt::format("],\"path_choice\":{{\"level\":{},\"low_level\":{},\"high_level\":{}}},", r.path_choice + 1,
-                   r.box_low + 1, r.box_high + 1);
-  j += "\"stages\":[";
-  for (std::size_t s = 0; s < r.stages.size(); ++s) {
-    const Stage& st = r.stages[s];
-    j += fmt::format("{}{{\"phase\":{},\"design\":{},\"box\":{{", s ? "," : "", jstr(st.phase), jstr(st.design));
-    for (std::size_t i = 0; i < st.box.size(); ++i)
-      j += fmt::format("{}{}:[{},{}]", i ? "," : "", jstr(st.box[i].name), jnum(st.box[i].low), jnum(st.box[i].high));
-    j += "},\"runs\":[";
+  j["path"] = std::move(path);
+  json::Value choice;
+  choice["level"] = r.path_choice + 1;
+  choice["low_level"] = r.box_low + 1;
+  choice["high_level"] = r.box_high + 1;
+  j["path_choice"] = std::move(choice);
+  json::Value stages = json::Value::array();
+  for (const Stage& st : r.stages) {
+    json::Value sj;
+    sj["phase"] = st.phase;
+    sj["design"] = st.design;
+    json::Value box = json::Value::object();
+    for (const Factor& x : st.box) box[x.name] = {x.low, x.high};
+    sj["box"] = std::move(box);
+    json::Value runs = json::Value::array();
     for (Eigen::Index i = 0; i < st.coded.rows(); ++i) {
       std::vector<double> coded, actual;
       for (Eigen::Index c = 0; c < st.coded.cols(); ++c) {
         coded.push_back(st.coded(i, c));
         actual.push_back(st.actual(i, c));
       }
-      j += fmt::format("{}{{\"std_order\":{},\"coded\":{},\"factors\":{},\"values_deg\":{},\"mean_deg\":{}}}",
-                       i ? "," : "", i + 1, list(coded), point(actual), list(st.values[static_cast<std::size_t>(i)]),
-                       jnum(st.y(i)));
+      json::Value run;
+      run["std_order"] = i + 1;
+      run["coded"] = coded;
+      run["factors"] = point(actual);
+      run["values_deg"] = st.values[static_cast<std::size_t>(i)];
+      run["mean_deg"] = st.y(i);
+      runs.push_back(std::move(run));
     }
+    sj["runs"] = std::move(runs);
     const Surface& sf = st.surface;
     const AnovaRow* lof = sf.row("lack_of_fit");
     const AnovaRow* model = sf.row("model");
-    j += fmt::format("],\"r2\":{},\"r2_adj\":{},\"r2_pred\":{},\"model_p\":{},\"lack_of_fit_p\":{},\"std_dev\":{},",
-                     jnum(sf.r2), jnum(sf.r2_adj), jnum(sf.r2_pred), jnum(model ? model->p : std::nullopt),
-                     jnum(lof ? lof->p : std::nullopt), jnum(sf.std_dev));
-    j += "\"coefficients_coded\":{";
-    for (std::size_t t = 0; t < sf.terms.size(); ++t)
-      j += fmt::format("{}{}:{}", t ? "," : "", jstr(sf.terms[t].name), jnum(sf.coef_coded(static_cast<Eigen::Index>(t))));
+    sj["r2"] = sf.r2;
+    sj["r2_adj"] = sf.r2_adj;
+    sj["r2_pred"] = json::optional(sf.r2_pred);
+    sj["model_p"] = json::optional(model ? model->p : std::nullopt);
+    sj["lack_of_fit_p"] = json::optional(lof ? lof->p : std::nullopt);
+    sj["std_dev"] = sf.std_dev;
+    json::Value coefs = json::Value::object();
+    for (std::size_t t = 0; t < sf.terms.size(); ++t) coefs[sf.terms[t].name] = sf.coef_coded(static_cast<Eigen::Index>(t));
+    sj["coefficients_coded"] = std::move(coefs);
     const Solution& b = st.optimum.best;
-    std::vector<double> bc(b.coded.data(), b.coded.data() + b.coded.size());
-    j += fmt::format("}},\"optimum\":{},\"optimum_coded\":{},\"optimum_predicted_deg\":{},\"target_met\":{},",
-                     point(st.verification.factors), list(bc), jnum(b.predicted), st.optimum.target_met ? "true" : "false");
+    sj["optimum"] = point(st.verification.factors);
+    sj["optimum_coded"] = std::vector<double>(b.coded.data(), b.coded.data() + b.coded.size());
+    sj["optimum_predicted_deg"] = b.predicted;
+    sj["target_met"] = st.optimum.target_met;
     const Verification& v = st.verification;
-    j += fmt::format("\"verification\":{{\"seeds\":{},\"values_deg\":{},\"mean_deg\":{},\"sd_deg\":{},\"se_deg\":{},"
-                     "\"error_deg\":{},\"tolerance_deg\":{},\"converged\":{}}}}}",
-                     list(v.seeds), list(v.values), jnum(v.mean), jnum(v.sd), jnum(v.se), jnum(v.error),
-                     jnum(v.tolerance), v.converged ? "true" : "false");
+    json::Value vj;
+    vj["seeds"] = v.seeds;
+    vj["values_deg"] = v.values;
+    vj["mean_deg"] = v.mean;
+    vj["sd_deg"] = v.sd;
+    vj["se_deg"] = v.se;
+    vj["error_deg"] = v.error;
+    vj["tolerance_deg"] = v.tolerance;
+    vj["converged"] = v.converged;
+    sj["verification"] = std::move(vj);
+    stages.push_back(std::move(sj));
   }
+  j["stages"] = std::move(stages);
   const Verification& v = r.final_stage().verification;
-  j += fmt::format("],\"converged\":{},\"runs\":{},\"calibrated\":{},", r.converged ? "true" : "false", r.runs,
-                   point(v.factors));
-  j += fmt::format("\"verification_mean_deg\":{},\"verification_sd_deg\":{},\"error_deg\":{},\"tolerance_deg_final\":{},",
-                   jnum(v.mean), jnum(v.sd), jnum(v.error), jnum(v.tolerance));
-  j += fmt::format("\"sand\":{{\"radius_m\":{},\"density_kg_m3\":{},\"youngs_modulus_Pa\":{},\"poisson\":{},"
-                   "\"restitution\":{},\"static_friction\":{},\"rolling_friction\":{}}}",
-                   jnum(sand.radius), jnum(sand.density), jnum(sand.youngs_modulus), jnum(sand.poisson),
-                   jnum(factor_value(f, v.factors, "restitution", sand.restitution)),
-                   jnum(factor_value(f, v.factors, "static_friction", sand.static_friction)),
-                   jnum(factor_value(f, v.factors, "rolling_friction", sand.rolling_friction)));
-  return j + "}";
+  j["converged"] = r.converged;
+  j["runs"] = r.runs;
+  j["calibrated"] = point(v.factors);
+  j["verification_mean_deg"] = v.mean;
+  j["verification_sd_deg"] = v.sd;
+  j["error_deg"] = v.error;
+  j["tolerance_deg_final"] = v.tolerance;
+  json::Value sj;
+  sj["radius_m"] = sand.radius;
+  sj["density_kg_m3"] = sand.density;
+  sj["youngs_modulus_Pa"] = sand.youngs_modulus;
+  sj["poisson"] = sand.poisson;
+  sj["restitution"] = factor_value(f, v.factors, "restitution", sand.restitution);
+  sj["static_friction"] = factor_value(f, v.factors, "static_friction", sand.static_friction);
+  sj["rolling_friction"] = factor_value(f, v.factors, "rolling_friction", sand.rolling_friction);
+  j["sand"] = std::move(sj);
+  return json::dump(j, json::Digits::shortest, json::Separators::compact);
 }
 
 // The tables a reader of the seed's §3.3 expects: Table 2, Table 3 and the fit, the optimum, the check.

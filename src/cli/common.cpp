@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "common/json.hpp"
 #include "terra/core/error.hpp"
 
 namespace terra::cli {
@@ -58,13 +59,11 @@ auto csv_row(const WheelState<double>& s) -> std::string {
 auto json_object(const WheelState<double>& s) -> std::string {
   const double v[] = {s.slip,         s.load,   s.theta1, s.theta_m,    s.theta2,   s.sinkage,
                       s.drawbar_pull, s.torque, s.thrust, s.resistance, s.dp_over_w};
-  std::string out = "{";
-  for (std::size_t i = 0; i < std::size(v); ++i) {
-    out += fmt::format("\"{}\": {}, ", state_columns[i], num(v[i]));
-  }
-  out += fmt::format("\"efficiency\": {}, \"load_check_N\": {}}}", s.has_efficiency ? num(s.efficiency) : "null",
-                     num(s.load_check));
-  return out;
+  json::Value j;
+  for (std::size_t i = 0; i < std::size(v); ++i) j[state_columns[i]] = v[i];
+  j["efficiency"] = s.has_efficiency ? json::Value(s.efficiency) : json::Value(nullptr);
+  j["load_check_N"] = s.load_check;
+  return json::dump(j, json::Digits::g12);
 }
 
 namespace {

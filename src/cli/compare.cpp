@@ -142,23 +142,34 @@ void run_compare(const CompareOptions& o) {
     plot::write_png(f, o.plot);
   }
   if (o.json) {
-    std::string list;
-    for (std::size_t ti = 0; ti < tires.size(); ++ti) {
-      const Tire& t = tires[ti];
-      std::string pts;
+    json::Value list = json::Value::array();
+    for (const Tire& t : tires) {
+      json::Value pts = json::Value::array();
       for (std::size_t k = 0; k < t.dem.size(); ++k) {
-        auto j = [](double v) { return std::isfinite(v) ? fmt::format("{:.8g}", v) : std::string("null"); };
-        pts += fmt::format("{}{{\"slip\": {}, \"dem_drawbar_pull_N\": {}, \"dem_drawbar_pull_N_sd\": {}, \"model_drawbar_pull_N\": {}, "
-                           "\"dem_torque_Nm\": {}, \"dem_torque_Nm_sd\": {}, \"model_torque_Nm\": {}, \"dem_sinkage_m\": {}, "
-                           "\"dem_sinkage_m_sd\": {}, \"model_sinkage_m\": {}}}",
-                           k ? ", " : "", j(t.dem[k].slip), j(t.dem[k].v[0]), j(t.dem[k].sd[0]), j(model_value(t.model[k], 0)),
-                           j(t.dem[k].v[1]), j(t.dem[k].sd[1]), j(model_value(t.model[k], 1)), j(t.dem[k].v[2]),
-                           j(t.dem[k].sd[2]), j(model_value(t.model[k], 2)));
+        json::Value p;
+        p["slip"] = t.dem[k].slip;
+        p["dem_drawbar_pull_N"] = t.dem[k].v[0];
+        p["dem_drawbar_pull_N_sd"] = t.dem[k].sd[0];
+        p["model_drawbar_pull_N"] = model_value(t.model[k], 0);
+        p["dem_torque_Nm"] = t.dem[k].v[1];
+        p["dem_torque_Nm_sd"] = t.dem[k].sd[1];
+        p["model_torque_Nm"] = model_value(t.model[k], 1);
+        p["dem_sinkage_m"] = t.dem[k].v[2];
+        p["dem_sinkage_m_sd"] = t.dem[k].sd[2];
+        p["model_sinkage_m"] = model_value(t.model[k], 2);
+        pts.push_back(std::move(p));
       }
-      list += fmt::format("{}{{\"tire\": {}, \"model\": {}, \"points\": [{}]}}", ti ? ", " : "", json::quote(t.name),
-                          json::quote(t.description), pts);
+      json::Value tj;
+      tj["tire"] = t.name;
+      tj["model"] = t.description;
+      tj["points"] = std::move(pts);
+      list.push_back(std::move(tj));
     }
-    fmt::print("{{\"load_N\": {}, \"soil\": {}, \"tires\": [{}]}}\n", o.load, json::quote(o.soil), list);
+    json::Value j;
+    j["load_N"] = json::number(o.load, json::Digits::shortest);  // as given (the points: 8 digits)
+    j["soil"] = o.soil;
+    j["tires"] = std::move(list);
+    fmt::print("{}\n", json::dump(j, json::Digits::g8));
   } else {
     for (const Tire& t : tires) {
       fmt::print("# {}: DEM sweep vs {}\n", t.name, t.description);

@@ -401,10 +401,14 @@ void run_batch(const DiagnoseCli& o) {
   line.clear();
   const double seconds = line.seconds();
   if (o.json) {
-    std::string out = fmt::format("{{\"batch\": {}, \"files\": {}, \"resumed\": {}, \"summary\": {}, \"results\": [",
-                                  json::quote(o.batch), b.files.size(), r.resumed, json::quote(r.summary));
-    for (std::size_t k = 0; k < r.results.size(); ++k) out += fmt::format("{}{}", k ? ", " : "", json::quote(r.results[k]));
-    fmt::print("{}], \"seconds\": {}}}\n", out, seconds);
+    json::Value j;
+    j["batch"] = o.batch;
+    j["files"] = b.files.size();
+    j["resumed"] = r.resumed;
+    j["summary"] = r.summary;
+    j["results"] = r.results;
+    j["seconds"] = seconds;
+    fmt::print("{}\n", json::dump(j, json::Digits::shortest));
     return;
   }
   fmt::print("# terra diagnose --batch {} — {}; {} files, {} done before this run\n", o.batch, describe(b.model),

@@ -53,9 +53,6 @@ auto parse_factors(const std::vector<std::string>& specs) -> std::vector<Factor>
   return f;
 }
 
-auto jnum(double v) -> std::string { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }  // shortest round trip
-auto jnum(const std::optional<double>& v) -> std::string { return v ? jnum(*v) : "null"; }
-auto jstr(const std::string& s) -> std::string { return json::quote(s); }
 
 // Design-Expert's habit: two decimals from 1 up, four significant digits below.
 auto de(double v) -> std::string {
@@ -160,63 +157,81 @@ void run_fit(const FitCli& o) {
   auto idx = [](std::size_t i) { return static_cast<Eigen::Index>(i); };
 
   if (o.json) {
-    std::string j = "{";
-    j += fmt::format("\"data\":{},\"response\":{},\"runs\":{},\"model\":\"quadratic\",", jstr(o.data),
-                     jstr(o.response), s.y.size());
-    j += "\"factors\":[";
-    for (std::size_t i = 0; i < k; ++i)
-      j += fmt::format("{}{{\"letter\":{},\"name\":{},\"low\":{},\"high\":{}}}", i ? "," : "", jstr(factor_letter(i)),
-                       jstr(factors[i].name), jnum(factors[i].low), jnum(factors[i].high));
-    j += "],";
-    auto coefs = [&](const char* key, const Eigen::VectorXd& c) {
-      j += fmt::format("\"{}\":{{", key);
-      for (std::size_t t = 0; t < s.terms.size(); ++t)
-        j += fmt::format("{}{}:{}", t ? "," : "", jstr(s.terms[t].name), jnum(c(idx(t))));
-      j += "},";
-    };
-    coefs("coefficients_coded", s.coef_coded);
-    coefs("coefficients_actual", s.coef_actual);
-    coefs("std_errors_coded", s.std_error);
-    j += fmt::format("\"r2\":{},\"r2_adj\":{},\"r2_pred\":{},\"press\":{},\"cv_percent\":{},\"adeq_precision\":{},"
-                     "\"std_dev\":{},\"mean\":{},",
-                     jnum(s.r2), jnum(s.r2_adj), jnum(s.r2_pred), jnum(s.press), jnum(s.cv_percent),
-                     jnum(s.adeq_precision), jnum(s.std_dev), jnum(s.mean));
-    j += "\"anova\":[";
-    for (std::size_t r = 0; r < s.anova.size(); ++r) {
-      const AnovaRow& a = s.anova[r];
-      j += fmt::format("{}{{\"source\":{},\"ss\":{},\"df\":{},\"ms\":{},\"f\":{},\"p\":{}}}", r ? "," : "",
-                       jstr(a.source), jnum(a.ss), a.df, jnum(a.ms), jnum(a.f), jnum(a.p));
+    json::Value j;
+    j["data"] = o.data;
+    j["response"] = o.response;
+    j["runs"] = s.y.size();
+    j["model"] = "quadratic";
+    json::Value fs = json::Value::array();
+    for (std::size_t i = 0; i < k; ++i) {
+      json::Value f;
+      f["letter"] = factor_letter(i);
+      f["name"] = factors[i].name;
+      f["low"] = factors[i].low;
+      f["high"] = factors[i].high;
+      fs.push_back(std::move(f));
     }
-    j += "]";
+    j["factors"] = std::move(fs);
+    auto coefs = [&](const Eigen::VectorXd& c) {
+      json::Value m = json::Value::object();
+      for (std::size_t t = 0; t < s.terms.size(); ++t) m[s.terms[t].name] = c(idx(t));
+      return m;
+    };
+    j["coefficients_coded"] = coefs(s.coef_coded);
+    j["coefficients_actual"] = coefs(s.coef_actual);
+    j["std_errors_coded"] = coefs(s.std_error);
+    j["r2"] = s.r2;
+    j["r2_adj"] = s.r2_adj;
+    j["r2_pred"] = json::optional(s.r2_pred);
+    j["press"] = json::optional(s.press);
+    j["cv_percent"] = s.cv_percent;
+    j["adeq_precision"] = s.adeq_precision;
+    j["std_dev"] = s.std_dev;
+    j["mean"] = s.mean;
+    json::Value anova = json::Value::array();
+    for (const AnovaRow& a : s.anova) {
+      json::Value row;
+      row["source"] = a.source;
+      row["ss"] = a.ss;
+      row["df"] = a.df;
+      row["ms"] = a.ms;
+      row["f"] = json::optional(a.f);
+      row["p"] = json::optional(a.p);
+      anova.push_back(std::move(row));
+    }
+    j["anova"] = std::move(anova);
     if (opt) {
       auto point = [&](const Eigen::VectorXd& v, bool coded) {
-        std::string p = "{";
-        for (std::size_t i = 0; i < k; ++i)
-          p += fmt::format("{}{}:{}", i ? "," : "", jstr(coded ? factor_letter(i) : factors[i].name), jnum(v(idx(i))));
-        return p + "}";
+        json::Value p = json::Value::object();
+        for (std::size_t i = 0; i < k; ++i) p[coded ? factor_letter(i) : factors[i].name] = v(idx(i));
+        return p;
       };
-      j += fmt::format(",\"target\":{},\"desirability_limits\":[{},{}],\"tolerance\":{},\"target_met\":{},", jnum(oo.target),
-                       jnum(oo.lower), jnum(oo.upper), jnum(oo.tolerance > 0 ? oo.tolerance : 1e-6 * (oo.upper - oo.lower)),
-                       opt->target_met ? "true" : "false");
-      j += fmt::format("\"optimum\":{},\"optimum_coded\":{},\"optimum_predicted\":{},\"optimum_desirability\":{},"
-                       "\"optimum_distance_coded\":{},\"solutions_found\":{},",
-                       point(opt->best.actual, false), point(opt->best.coded, true), jnum(opt->best.predicted),
-                       jnum(opt->best.desirability), jnum(opt->best.distance), opt->solutions_found);
-      j += "\"solutions\":[";
-      for (std::size_t i = 0; i < opt->solutions.size(); ++i) {
-        const Solution& q = opt->solutions[i];
-        j += fmt::format("{}{{\"actual\":{},\"coded\":{},\"predicted\":{},\"desirability\":{},\"distance_coded\":{}}}",
-                         i ? "," : "", point(q.actual, false), point(q.coded, true), jnum(q.predicted),
-                         jnum(q.desirability), jnum(q.distance));
+      j["target"] = oo.target;
+      j["desirability_limits"] = {oo.lower, oo.upper};
+      j["tolerance"] = oo.tolerance > 0 ? oo.tolerance : 1e-6 * (oo.upper - oo.lower);
+      j["target_met"] = opt->target_met;
+      j["optimum"] = point(opt->best.actual, false);
+      j["optimum_coded"] = point(opt->best.coded, true);
+      j["optimum_predicted"] = opt->best.predicted;
+      j["optimum_desirability"] = opt->best.desirability;
+      j["optimum_distance_coded"] = opt->best.distance;
+      j["solutions_found"] = opt->solutions_found;
+      json::Value list = json::Value::array();
+      for (const Solution& q : opt->solutions) {
+        json::Value sol;
+        sol["actual"] = point(q.actual, false);
+        sol["coded"] = point(q.coded, true);
+        sol["predicted"] = q.predicted;
+        sol["desirability"] = q.desirability;
+        sol["distance_coded"] = q.distance;
+        list.push_back(std::move(sol));
       }
-      j += "],\"solution_ranges\":{";
-      for (std::size_t i = 0; i < k; ++i)
-        j += fmt::format("{}{}:[{},{}]", i ? "," : "", jstr(factors[i].name), jnum(opt->range_low(idx(i))),
-                         jnum(opt->range_high(idx(i))));
-      j += "}";
+      j["solutions"] = std::move(list);
+      json::Value ranges = json::Value::object();
+      for (std::size_t i = 0; i < k; ++i) ranges[factors[i].name] = {opt->range_low(idx(i)), opt->range_high(idx(i))};
+      j["solution_ranges"] = std::move(ranges);
     }
-    j += "}";
-    fmt::print("{}\n", j);
+    fmt::print("{}\n", json::dump(j, json::Digits::shortest, json::Separators::compact));
     return;
   }
 
