@@ -16,7 +16,6 @@
 namespace terra::calibrate {
 namespace {
 
-auto jstr(const std::string& s) -> std::string { return json::quote(s); }
 
 // A minimal JSON reader for the store's own lines: objects, arrays, strings, numbers (kept as their
 // text, so integers and doubles are converted exactly by the caller), true/false/null.
@@ -238,18 +237,24 @@ void check_header(const std::string& line, const std::string& path, const StoreS
 }  // namespace
 
 auto store_header_line(const StoreSettings& settings) -> std::string {
-  std::string s = "{\"terra_calibrate_store\":1,\"settings\":{";
-  for (std::size_t i = 0; i < settings.size(); ++i)
-    s += fmt::format("{}{}:{}", i ? "," : "", jstr(settings[i].first), jstr(settings[i].second));
-  return s + "}}";
+  json::Value values = json::Value::object();
+  for (const auto& [key, value] : settings) json::append(values, key, value);  // a repeated key kept
+  json::Value j;
+  j["terra_calibrate_store"] = 1;
+  j["settings"] = std::move(values);
+  return json::dump(j, json::Digits::shortest, json::Separators::compact);
 }
 
 auto store_record_line(const RunRecord& r) -> std::string {
-  std::string f;
-  for (std::size_t i = 0; i < r.key.factors.size(); ++i) f += fmt::format("{}{}", i ? "," : "", r.key.factors[i]);
-  return fmt::format("{{\"phase\":{},\"index\":{},\"replicate\":{},\"seed\":{},\"factors\":[{}],\"value\":{},"
-                     "\"wall_s\":{:.3f}}}",
-                     jstr(r.key.phase), r.key.index, r.key.replicate, r.key.seed, f, r.value, r.wall_seconds);
+  json::Value j;
+  j["phase"] = r.key.phase;
+  j["index"] = r.key.index;
+  j["replicate"] = r.key.replicate;
+  j["seed"] = r.key.seed;
+  j["factors"] = r.key.factors;
+  j["value"] = r.value;
+  j["wall_s"] = json::number(r.wall_seconds, json::Digits::fixed3);
+  return json::dump(j, json::Digits::shortest, json::Separators::compact);
 }
 
 namespace {

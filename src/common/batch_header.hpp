@@ -23,9 +23,10 @@ using Settings = std::vector<std::pair<std::string, std::string>>;
 
 /// The header's text: {"terra_diagnose_batch": 1, then one "key": "value" line per setting}.
 inline auto header(const Settings& settings) -> std::string {
-  std::string h = "{\"terra_diagnose_batch\": 1";
-  for (const auto& [k, v] : settings) h += fmt::format(",\n {}: {}", json::quote(k), json::quote(v));
-  return h + "}\n";
+  json::Value j;
+  j["terra_diagnose_batch"] = 1;
+  for (const auto& [k, v] : settings) json::append(j, k, v);
+  return json::dump(j, json::Digits::shortest, json::Separators::lines) + "\n";
 }
 
 /// Why a stored header `there` is not the header of `settings`, in words ("setting 'alpha' is
@@ -70,7 +71,10 @@ inline auto rows_format(const Settings& settings) -> runtime::StoreFormat {
 
 /// A line of DIR/rows.jsonl.
 inline auto rows_record(const std::string& name, const std::string& row) -> std::string {
-  return fmt::format("{{\"name\": {}, \"row\": {}}}", json::quote(name), json::quote(row));
+  json::Value j;
+  j["name"] = name;
+  j["row"] = row;
+  return json::dump(j, json::Digits::shortest);
 }
 
 /// The row of a line that rows_format's reader has accepted.

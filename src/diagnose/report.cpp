@@ -8,118 +8,147 @@
 namespace terra::diagnose {
 namespace {
 
-auto jnum(double v) -> std::string { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null"; }
-auto jstr(const std::string& s) -> std::string { return json::quote(s); }
+using json::Value;
 
-auto json_summary(const std::vector<ChannelSummary>& v) -> std::string {
-  std::string s = "[";
-  for (std::size_t k = 0; k < v.size(); ++k) {
-    const ChannelSummary& c = v[k];
-    s += fmt::format("{}{{\"channel\": {}, \"cells\": {}, \"rmse\": {}, \"bias\": {}, \"slip_trend\": {}, "
-                     "\"load_trend\": {}, \"text\": {}}}",
-                     k ? ", " : "", jstr(channel_columns[static_cast<std::size_t>(c.channel)]), c.cells, jnum(c.rmse),
-                     jnum(c.bias), jnum(c.slip_trend), jnum(c.load_trend), jstr(c.text));
+auto json_summary(const std::vector<ChannelSummary>& v) -> Value {
+  Value list = Value::array();
+  for (const ChannelSummary& c : v) {
+    Value j;
+    j["channel"] = channel_columns[static_cast<std::size_t>(c.channel)];
+    j["cells"] = c.cells;
+    j["rmse"] = c.rmse;
+    j["bias"] = c.bias;
+    j["slip_trend"] = c.slip_trend;
+    j["load_trend"] = c.load_trend;
+    j["text"] = c.text;
+    list.push_back(std::move(j));
   }
-  return s + "]";
+  return list;
 }
 
-auto json_candidates(const std::vector<Candidate>& v) -> std::string {
-  std::string cands = "[";
-  for (std::size_t k = 0; k < v.size(); ++k) {
-    const Candidate& c = v[k];
-    cands += fmt::format(
-        "{}{{\"name\": {}, \"kind\": {}, \"holdout_rmse\": {}, \"holdout_current\": {}, \"gain\": {}, \"rmse\": {}, "
-        "\"aicc\": {}, \"f_statistic\": {}, \"p_value\": {}, \"identifiable\": {}, \"significant\": {}, \"practical\": {}, "
-        "\"improves_holdout\": {}, \"value\": {}, \"se\": {}, \"at_bound\": {}}}",
-        k ? ", " : "", jstr(info(c.effect).name), jstr(info(c.effect).effect ? "effect" : "base parameter"),
-        jnum(c.scored.holdout_rmse), jnum(c.holdout_current), jnum(c.gain),
-        jnum(std::sqrt(c.scored.fit.misfit.rss / static_cast<double>(std::max<std::size_t>(c.scored.fit.misfit.cells, 1)))),
-        jnum(c.scored.aicc), jnum(c.f_statistic), jnum(c.p_value), c.identifiable, c.significant, c.practical,
-        c.gain > 0.0,
-        jnum(c.value()), jnum(c.se()), c.at_bound());
+auto json_candidates(const std::vector<Candidate>& v) -> Value {
+  Value list = Value::array();
+  for (const Candidate& c : v) {
+    Value j;
+    j["name"] = info(c.effect).name;
+    j["kind"] = info(c.effect).effect ? "effect" : "base parameter";
+    j["holdout_rmse"] = c.scored.holdout_rmse;
+    j["holdout_current"] = c.holdout_current;
+    j["gain"] = c.gain;
+    j["rmse"] = std::sqrt(c.scored.fit.misfit.rss / static_cast<double>(std::max<std::size_t>(c.scored.fit.misfit.cells, 1)));
+    j["aicc"] = c.scored.aicc;
+    j["f_statistic"] = c.f_statistic;
+    j["p_value"] = c.p_value;
+    j["identifiable"] = c.identifiable;
+    j["significant"] = c.significant;
+    j["practical"] = c.practical;
+    j["improves_holdout"] = c.gain > 0.0;
+    j["value"] = c.value();
+    j["se"] = c.se();
+    j["at_bound"] = c.at_bound();
+    list.push_back(std::move(j));
   }
-  return cands + "]";
+  return list;
 }
 
-auto json_names(const std::vector<Param>& v) -> std::string {
-  std::string s = "[";
-  for (std::size_t k = 0; k < v.size(); ++k) s += (k ? ", " : "") + jstr(info(v[k]).name);
-  return s + "]";
-}
-
-auto json_strings(const std::vector<std::string>& v) -> std::string {
-  std::string s = "[";
-  for (std::size_t k = 0; k < v.size(); ++k) s += (k ? ", " : "") + jstr(v[k]);
-  return s + "]";
+auto json_names(const std::vector<Param>& v) -> Value {
+  Value list = Value::array();
+  for (Param p : v) list.push_back(info(p).name);
+  return list;
 }
 
 }  // namespace
 
 auto to_json(const Diagnosis& dg, const Dataset& data, double seconds) -> std::string {
   const Scored& fin = dg.final_model();
-  std::string params = "{", ses = "{";
+  Value params = Value::object(), ses = Value::object();
   for (std::size_t k = 0; k < fin.params.size(); ++k) {
-    params += fmt::format("{}{}: {}", k ? ", " : "", jstr(info(fin.params[k].id).name), jnum(fin.fit.value[k]));
-    ses += fmt::format("{}{}: {}", k ? ", " : "", jstr(info(fin.params[k].id).name), jnum(fin.fit.se[k]));
+    params[info(fin.params[k].id).name] = fin.fit.value[k];
+    ses[info(fin.params[k].id).name] = fin.fit.se[k];
   }
-  params += "}";
-  ses += "}";
-  std::string noise = "{";
+  Value noise = Value::object();
   for (std::size_t c = 0; c < channel_count; ++c) {
     const NoiseSource src = dg.noise.source[c];
     if (src == NoiseSource::absent) continue;
-    noise += fmt::format("{}{}: {{\"source\": {}, \"sigma\": {}}}", noise.size() > 1 ? ", " : "",
-                         jstr(channel_columns[c]), jstr(to_string(src)),
-                         src == NoiseSource::column ? std::string("null") : jnum(dg.noise.scales.channel[c]));
+    Value n;
+    n["source"] = to_string(src);
+    n["sigma"] = src == NoiseSource::column ? Value(nullptr) : Value(dg.noise.scales.channel[c]);
+    noise[channel_columns[c]] = std::move(n);
   }
-  noise += "}";
-  std::string chi2 = "[";
-  for (std::size_t k = 0; k < dg.chi2.size(); ++k) {
-    const ChannelChi2& x = dg.chi2[k];
-    chi2 += fmt::format("{}{{\"channel\": {}, \"cells\": {}, \"given\": {}, \"base\": {}, \"final\": {}, "
-                        "\"p_given\": {}}}",
-                        k ? ", " : "", jstr(channel_columns[static_cast<std::size_t>(x.channel)]), x.cells,
-                        jnum(x.given), jnum(x.base), jnum(x.final), jnum(x.p_given));
+  Value chi2 = Value::array();
+  for (const ChannelChi2& x : dg.chi2) {
+    Value j;
+    j["channel"] = channel_columns[static_cast<std::size_t>(x.channel)];
+    j["cells"] = x.cells;
+    j["given"] = x.given;
+    j["base"] = x.base;
+    j["final"] = x.final;
+    j["p_given"] = x.p_given;
+    chi2.push_back(std::move(j));
   }
-  chi2 += "]";
-  std::string held = "[";
-  for (std::size_t k = 0; k < dg.held.size(); ++k)
-    held += fmt::format("{}{{\"name\": {}, \"fitted_value\": {}, \"se\": {}, \"reason\": {}}}", k ? ", " : "",
-                        jstr(info(dg.held[k].param).name), jnum(dg.held[k].value), jnum(dg.held[k].se),
-                        jstr(dg.held[k].reason));
-  held += "]";
-  std::string steps = "[";
+  Value held = Value::array();
+  for (const auto& h : dg.held) {
+    Value j;
+    j["name"] = info(h.param).name;
+    j["fitted_value"] = h.value;
+    j["se"] = h.se;
+    j["reason"] = h.reason;
+    held.push_back(std::move(j));
+  }
+  Value steps = Value::array();
   std::vector<std::string> skipped;
   for (std::size_t k = 0; k < dg.steps.size(); ++k) {
     const Step& st = dg.steps[k];
     const Candidate* c = st.chosen ? &st.candidates[*st.chosen] : nullptr;
-    steps += fmt::format("{}{{\"step\": {}, \"family\": {}, \"p_threshold\": {}, \"chosen\": {}, \"gain\": {}, "
-                         "\"p_value\": {}, \"candidates\": {}}}",
-                         k ? ", " : "", k + 1, st.family, jnum(st.p_threshold), c ? jstr(info(c->effect).name) : "null",
-                         c ? jnum(c->gain) : "null", c ? jnum(c->p_value) : "null", json_candidates(st.candidates));
+    Value j;
+    j["step"] = k + 1;
+    j["family"] = st.family;
+    j["p_threshold"] = st.p_threshold;
+    j["chosen"] = c ? Value(info(c->effect).name) : Value(nullptr);
+    j["gain"] = c ? Value(c->gain) : Value(nullptr);
+    j["p_value"] = c ? Value(c->p_value) : Value(nullptr);
+    j["candidates"] = json_candidates(st.candidates);
+    steps.push_back(std::move(j));
     skipped.insert(skipped.end(), st.skipped.begin(), st.skipped.end());
   }
-  steps += "]";
   std::string suggested;
   for (Param p : dg.suggested_fit()) suggested += suggested.empty() ? std::string(info(p).name) : std::string(",") + info(p).name;
   std::vector<std::string> notes = dg.remarks;
   notes.insert(notes.end(), dg.base.notes.begin(), dg.base.notes.end());
   if (&fin != &dg.base) notes.insert(notes.end(), fin.notes.begin(), fin.notes.end());
-  const std::string first = dg.steps.empty() ? "[]" : json_candidates(dg.steps.front().candidates);
-  return fmt::format(
-      "{{\"effect\": {}, \"effects\": {}, \"refits\": {}, \"suggested_fit\": {}, \"held\": {}, \"parameters\": {}, "
-      "\"standard_errors\": {}, \"rmse_before\": {}, \"rmse_after\": {}, \"holdout_rmse_before\": {}, "
-      "\"holdout_rmse_after\": {}, \"rmse_given\": {}, \"noise\": {}, \"chi2\": {}, \"steps\": {}, \"candidates\": {}, "
-      "\"ranking\": \"F among the candidates that qualify\", \"test\": \"weighted F (1 extra parameter; residual dof "
-      "less one per estimated variance beyond the first), Bonferroni over the step's identifiable candidates, and "
-      "held-out gain >= min_gain\", "
-      "\"alpha\": {}, \"min_gain\": {}, \"p_threshold\": {}, \"folds\": {}, \"fold_count\": {}, \"cells\": {}, "
-      "\"notes\": {}, \"summary_before\": {}, \"summary_after\": {}, \"skipped\": {}, \"seconds\": {}}}",
-      jstr(dg.effect_name()), json_names(dg.effects()), json_names(dg.refits()), jstr(suggested), held, params, ses,
-      jnum(dg.rmse_before()), jnum(dg.rmse_after()), jnum(dg.holdout_before()), jnum(dg.holdout_after()),
-      jnum(dg.rmse_given()), noise, chi2, steps, first, jnum(dg.alpha), jnum(dg.min_gain),
-      jnum(dg.steps.empty() ? dg.alpha : dg.steps.front().p_threshold), jstr(dg.folds), dg.fold_count, data.cells(),
-      json_strings(notes), json_summary(dg.before), json_summary(dg.after), json_strings(skipped), jnum(seconds));
+  Value j;
+  j["effect"] = dg.effect_name();
+  j["effects"] = json_names(dg.effects());
+  j["refits"] = json_names(dg.refits());
+  j["suggested_fit"] = suggested;
+  j["held"] = std::move(held);
+  j["parameters"] = std::move(params);
+  j["standard_errors"] = std::move(ses);
+  j["rmse_before"] = dg.rmse_before();
+  j["rmse_after"] = dg.rmse_after();
+  j["holdout_rmse_before"] = dg.holdout_before();
+  j["holdout_rmse_after"] = dg.holdout_after();
+  j["rmse_given"] = dg.rmse_given();
+  j["noise"] = std::move(noise);
+  j["chi2"] = std::move(chi2);
+  j["steps"] = std::move(steps);
+  j["candidates"] = dg.steps.empty() ? Value::array() : json_candidates(dg.steps.front().candidates);
+  j["ranking"] = "F among the candidates that qualify";
+  j["test"] =
+      "weighted F (1 extra parameter; residual dof less one per estimated variance beyond the first), Bonferroni over the "
+      "step's identifiable candidates, and held-out gain >= min_gain";
+  j["alpha"] = dg.alpha;
+  j["min_gain"] = dg.min_gain;
+  j["p_threshold"] = dg.steps.empty() ? dg.alpha : dg.steps.front().p_threshold;
+  j["folds"] = dg.folds;
+  j["fold_count"] = dg.fold_count;
+  j["cells"] = data.cells();
+  j["notes"] = notes;
+  j["summary_before"] = json_summary(dg.before);
+  j["summary_after"] = json_summary(dg.after);
+  j["skipped"] = skipped;
+  j["seconds"] = seconds;
+  return json::dump(j, json::Digits::g10);
 }
 
 }  // namespace terra::diagnose
