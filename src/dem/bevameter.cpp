@@ -9,13 +9,10 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <memory>
-#include <mutex>
-#include <numbers>
 #include <optional>
 #include <sstream>
 #include <type_traits>
