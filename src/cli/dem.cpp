@@ -252,6 +252,10 @@ struct ReposeOptions {
   double youngs_modulus = std::numeric_limits<double>::quiet_NaN();  // NaN: the scale's
   double radius = std::numeric_limits<double>::quiet_NaN();          // NaN: the scale's
   double fill_height = std::numeric_limits<double>::quiet_NaN();     // NaN: the scale's
+  double lift_speed = dem::ReposeSettings{}.lift_speed;
+  double cylinder_friction = dem::seed::sand_steel_static_friction;
+  double floor_friction = dem::seed::sand_steel_static_friction;
+  double floor_rolling_friction = dem::seed::sand_steel_rolling_friction;
   bool progress = false;
 };
 
@@ -281,6 +285,13 @@ void check(const ReposeOptions& o) {
   if (!std::isnan(o.radius) && !(o.radius > 0.0 && o.radius <= 0.01)) raise_field("--radius", num(o.radius), "must satisfy 0 < R <= 0.01 (m)");
   if (!std::isnan(o.fill_height) && !(o.fill_height > 0.0 && o.fill_height < 0.25))
     raise_field("--fill-height", num(o.fill_height), "must satisfy 0 < h < 0.25 (m, below the cylinder's top)");
+  if (!(o.lift_speed >= 0.01 && o.lift_speed <= 10.0)) raise_field("--lift-speed", num(o.lift_speed), "must satisfy 0.01 <= v <= 10 (m/s)");
+  if (!(o.cylinder_friction >= 0.0 && std::isfinite(o.cylinder_friction)))
+    raise_field("--cylinder-friction", num(o.cylinder_friction), "must be >= 0");
+  if (!(o.floor_friction >= 0.0 && std::isfinite(o.floor_friction)))
+    raise_field("--floor-friction", num(o.floor_friction), "must be >= 0");
+  if (!(o.floor_rolling_friction >= 0.0 && std::isfinite(o.floor_rolling_friction)))
+    raise_field("--floor-rolling-friction", num(o.floor_rolling_friction), "must be >= 0");
 }
 
 // Side view: every sphere centre projected onto the x–z plane, and the fitted flank on both sides.
@@ -328,6 +339,10 @@ void run_repose_cli(const ReposeOptions& o) {
   if (!std::isnan(o.youngs_modulus)) st.youngs_modulus = o.youngs_modulus;
   if (!std::isnan(o.radius)) st.radius = o.radius;
   if (!std::isnan(o.fill_height)) st.fill_height = o.fill_height;
+  st.lift_speed = o.lift_speed;
+  st.wall_static_friction = o.cylinder_friction;
+  st.floor_static_friction = o.floor_friction;
+  st.floor_rolling_friction = o.floor_rolling_friction;
   const std::size_t n = static_cast<std::size_t>(o.seeds);
   Progress line(o.progress);
   dem::ReposeSeries series;
@@ -397,6 +412,9 @@ void run_repose_cli(const ReposeOptions& o) {
     settings["cylinder_diameter_m"] = st.cylinder_diameter;
     settings["fill_height_m"] = st.fill_height;
     settings["lift_speed_m_s"] = st.lift_speed;
+    settings["cylinder_static_friction"] = st.wall_static_friction;
+    settings["floor_static_friction"] = st.floor_static_friction;
+    settings["floor_rolling_friction"] = st.floor_rolling_friction;
     settings["bulk_fraction"] = st.bulk_fraction;
     settings["rayleigh_fraction"] = st.rayleigh_fraction;
     settings["settle_energy_ratio"] = st.settle_energy_ratio;
@@ -517,6 +535,15 @@ void setup_dem(CLI::App& app) {
   rc->add_option("--radius", r->radius, "Sphere radius R, m (default: the scale's, 0.002 as the seed's, 0.0025 with --coarse)");
   rc->add_option("--fill-height", r->fill_height,
                  "Fill height, m (default: the scale's, 0.150 as the seed's, 0.050 with --coarse; with --fill-settled the settled height)");
+  rc->add_option("--lift-speed", r->lift_speed, "Speed the cylinder is lifted at, m/s (the seed's simulation: 0.5)")
+      ->capture_default_str();
+  rc->add_option("--cylinder-friction", r->cylinder_friction, "Sand-cylinder static friction mu_s (steel, the seed's sand-steel)")
+      ->capture_default_str();
+  rc->add_option("--floor-friction", r->floor_friction,
+                 "Sand-floor static friction mu_s (the seed does not name the floor; default steel's)")
+      ->capture_default_str();
+  rc->add_option("--floor-rolling-friction", r->floor_rolling_friction, "Sand-floor rolling friction mu_r (default steel's)")
+      ->capture_default_str();
   rc->add_flag("--progress", r->progress, "Progress lines on stderr even when it is not a terminal");
   rc->callback([r] { run_repose_cli(*r); });
 }

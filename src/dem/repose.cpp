@@ -310,6 +310,9 @@ void validate(const ReposeSettings& s) {
   require(finite_nonnegative(s.wall_static_friction), "wall_static_friction", s.wall_static_friction, "must be >= 0");
   require(finite_nonnegative(s.wall_rolling_friction), "wall_rolling_friction", s.wall_rolling_friction,
           "must be >= 0");
+  require(finite_nonnegative(s.floor_static_friction), "floor_static_friction", s.floor_static_friction, "must be >= 0");
+  require(finite_nonnegative(s.floor_rolling_friction), "floor_rolling_friction", s.floor_rolling_friction,
+          "must be >= 0");
   require(s.wall_youngs_modulus > 0.0, "wall_youngs_modulus", s.wall_youngs_modulus, "must be > 0 (Pa)");
   require(s.wall_poisson > -1.0 && s.wall_poisson < 0.5, "wall_poisson", s.wall_poisson, "must satisfy -1 < nu < 0.5");
   require(finite_positive(s.wall_density), "wall_density", s.wall_density, "must be > 0 (kg/m^3)");
@@ -367,6 +370,10 @@ auto run_repose_count(const ReposeSettings& s, std::uint64_t seed, const ReposeP
   mt.set_pair(sand, sand, {s.restitution, s.static_friction, s.rolling_friction});
   mt.set_pair(sand, steel, {s.wall_restitution, s.wall_static_friction, s.wall_rolling_friction});
   mt.set_pair(steel, steel, {s.wall_restitution, s.wall_static_friction, s.wall_rolling_friction});  // unused
+  const MaterialId floor = mt.add({s.wall_youngs_modulus, s.wall_poisson, s.wall_density});
+  mt.set_pair(sand, floor, {s.wall_restitution, s.floor_static_friction, s.floor_rolling_friction});
+  mt.set_pair(steel, floor, {s.wall_restitution, s.wall_static_friction, s.wall_rolling_friction});  // unused
+  mt.set_pair(floor, floor, {s.wall_restitution, s.wall_static_friction, s.wall_rolling_friction});  // unused
 
   EngineSettings es;
   es.gravity = {0.0, 0.0, -gravity};
@@ -375,7 +382,7 @@ auto run_repose_count(const ReposeSettings& s, std::uint64_t seed, const ReposeP
   Engine eng(mt, es);
   for (std::size_t k = 0; k < fill.size(); ++k)
     eng.add_sphere(static_cast<std::uint32_t>(k), fill[k].x, fill[k].radius, sand);
-  eng.add_plane({0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}, steel);  // the floor
+  eng.add_plane({0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}, floor);
   CylinderWall tube;
   tube.point = {0.0, 0.0, 0.0};
   tube.axis = {0.0, 0.0, 1.0};

@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -110,6 +111,12 @@ TEST_CASE("repose: bad settings name their field", "[dem][repose]") {
   s = {};
   s.threads = 0;
   CHECK(message(s).find("threads") != std::string::npos);
+  s = {};
+  s.floor_static_friction = -0.5;
+  CHECK(message(s).find("floor_static_friction") != std::string::npos);
+  s = {};
+  s.floor_rolling_friction = std::numeric_limits<double>::quiet_NaN();
+  CHECK(message(s).find("floor_rolling_friction") != std::string::npos);
   CHECK(message(dem::ReposeSettings{}).empty());
   s = {};
   s.max_time = 0.01;  // not at rest by then: no_convergence, never a silent answer

@@ -47,6 +47,23 @@ check("angle rises clearly 2 -> 6 (> 3 deg)", angles[2] - angles[0] > 3.0, angle
 r = run("--coarse", "--seeds", "1", "--no-plot")
 check("table", r.returncode == 0 and "angle of repose" in r.stdout and "seed" in r.stdout, r.stdout + r.stderr)
 
+# The floor is a setting (the seed names no material for it): a floor with the sand's own friction
+# holds the heap's foot, and the heap stands steeper than on steel (coarse, 2 seeds: 31.2 against
+# 33.6 deg when written, with the lift and cylinder settings changed as well).
+steel = run("--coarse", "--seeds", "2", "--threads", "2", "--no-plot", "--json")
+sandy = run("--coarse", "--seeds", "2", "--threads", "2", "--no-plot", "--json", "--floor-friction", "1.89",
+            "--floor-rolling-friction", "0.283", "--lift-speed", "0.4", "--cylinder-friction", "0.3")
+check("floor runs exit 0", steel.returncode == 0 and sandy.returncode == 0, steel.stderr + sandy.stderr)
+if steel.returncode == 0 and sandy.returncode == 0:
+    a, b = json.loads(steel.stdout), json.loads(sandy.stdout)
+    st = b["settings"]
+    check("floor settings echo", (st["floor_static_friction"], st["floor_rolling_friction"], st["lift_speed_m_s"],
+                                  st["cylinder_static_friction"]) == (1.89, 0.283, 0.4, 0.3), st)
+    check("default floor is steel", (a["settings"]["floor_static_friction"], a["settings"]["floor_rolling_friction"])
+          == (0.5, 0.05), a["settings"])
+    check("a sand-like floor holds a steeper heap (> 1 deg)", b["angle_mean_deg"] > a["angle_mean_deg"] + 1.0,
+          (a["angles_deg"], b["angles_deg"]))
+
 # The CSV monitor: every 0.01 s the floor and cylinder loads; at rest the floor carries the sand.
 prefix = os.path.join(tmp, "mon")
 r = run("--coarse", "--seeds", "1", "--first-seed", "3", "--no-plot", "--json", "--monitor", prefix)
@@ -76,7 +93,11 @@ for args, option, value in ((["--seeds", "0"], "--seeds", "0"), (["--threads", "
                             (["--monitor", os.path.join(tmp, "missing", "m")], "--monitor", "missing"),
                             (["--youngs-modulus", "10"], "--youngs-modulus", "10"),
                             (["--radius", "-0.002"], "--radius", "-0.002"),
-                            (["--fill-height", "0.3"], "--fill-height", "0.3")):
+                            (["--fill-height", "0.3"], "--fill-height", "0.3"),
+                            (["--lift-speed", "0"], "--lift-speed", "0"),
+                            (["--cylinder-friction", "-0.5"], "--cylinder-friction", "-0.5"),
+                            (["--floor-friction", "-1"], "--floor-friction", "-1"),
+                            (["--floor-rolling-friction", "-0.1"], "--floor-rolling-friction", "-0.1")):
     r = run("--coarse", *args)
     check("bad %s exit 2" % option, r.returncode == 2, (r.returncode, r.stderr))
     check("bad %s message" % option, option in r.stderr and value in r.stderr and "must" in r.stderr, r.stderr)

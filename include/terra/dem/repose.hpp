@@ -46,6 +46,10 @@ struct ReposeSettings {
   double wall_youngs_modulus = seed::steel_youngs_modulus;  ///< steel, seed Table 6, Pa
   double wall_poisson = seed::steel_poisson;                ///< steel, seed Table 6
   double wall_density = seed::steel_density;                ///< steel, seed Table 6, kg/m³
+  // The floor: steel like the cylinder unless set (the seed names the cylinder's material, not the
+  // floor's); a floor with the sand's own friction stands for a sand-covered base.
+  double floor_static_friction = seed::sand_steel_static_friction;    ///< sand–floor μs, >= 0
+  double floor_rolling_friction = seed::sand_steel_rolling_friction;  ///< sand–floor μr, >= 0
 
   // Fill (repose.cpp): N = π r² h φ ρ / m (seed: "ρ_bulk / m", ρ_bulk = φ ρ) spheres inserted at
   // random without overlap, at solid fraction insert_fraction of the space their centres may
