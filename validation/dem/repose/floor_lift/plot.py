@@ -67,18 +67,20 @@ ax1.legend(fontsize=8)
 # Right: Table 2's levels, steel floor and the sand-friction floor.
 lv = sorted(SEED_LEVELS)
 ax2.errorbar(lv, [SEED_LEVELS[k] for k in lv], yerr=[3] * len(lv), fmt="k_", capsize=4, label="seed +- 3 deg")
-for sub, prefix, colour, label in ((settled, "level", "C0", "steel floor (../settled)"),
-                                   (d, "floor_sand_level", "C2", "floor with the sand's friction")):
+steel = lambda k: [os.path.join(settled, "level%d.json" % k), os.path.join(d, "steel_level%d_seed2.json" % k)]  # noqa: E731
+sand = lambda k: [os.path.join(d, "floor_sand_level%d.json" % k), os.path.join(d, "floor_sand_level%d_seed2.json" % k)]  # noqa: E731
+for paths, colour, label in ((steel, "C0", "steel floor"), (sand, "C2", "floor with the sand's friction")):
     xs, ys = [], []
     for k in lv:
-        p = os.path.join(sub, "%s%d.json" % (prefix, k))
-        if os.path.exists(p):
+        angles = [a for p in paths(k) if os.path.exists(p) for a in load(p)["angles_deg"]]
+        if angles:
+            ax2.plot([k] * len(angles), angles, "o", color=colour, alpha=0.4, ms=4)
             xs.append(k)
-            ys.append(load(p)["angle_mean_deg"])
-    ax2.plot(xs, ys, "o-", color=colour, label=label)
+            ys.append(mean(angles))
+    ax2.plot(xs, ys, "o-", color=colour, label=label + " (mean over seeds)")
 ax2.set_xlabel("Table 2 level")
 ax2.set_ylabel("angle of repose, surface fit [deg]")
-ax2.set_title("steepest-ascent levels, full size, 0.5 m/s, one seed each")
+ax2.set_title("steepest-ascent levels, full size, 0.5 m/s")
 ax2.legend(fontsize=8)
 fig.tight_layout()
 out = os.path.join(d, "floor_lift.png")
