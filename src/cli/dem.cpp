@@ -253,9 +253,9 @@ struct ReposeOptions {
   double radius = std::numeric_limits<double>::quiet_NaN();          // NaN: the scale's
   double fill_height = std::numeric_limits<double>::quiet_NaN();     // NaN: the scale's
   double lift_speed = dem::ReposeSettings{}.lift_speed;
-  double cylinder_friction = dem::seed::sand_steel_static_friction;
-  double floor_friction = dem::seed::sand_steel_static_friction;
-  double floor_rolling_friction = dem::seed::sand_steel_rolling_friction;
+  double cylinder_friction = dem::ReposeSettings{}.wall_static_friction;
+  double floor_friction = dem::ReposeSettings{}.floor_static_friction;
+  double floor_rolling_friction = dem::ReposeSettings{}.floor_rolling_friction;
   bool progress = false;
 };
 
@@ -268,10 +268,11 @@ void check_output_file(const std::string& option, const std::string& path) {
 
 void check(const ReposeOptions& o) {
   if (!(o.restitution > 0.0 && o.restitution <= 1.0)) raise_field("--restitution", num(o.restitution), "must satisfy 0 < e <= 1");
-  if (!(o.static_friction >= 0.0 && std::isfinite(o.static_friction)))
-    raise_field("--static-friction", num(o.static_friction), "must be >= 0");
-  if (!(o.rolling_friction >= 0.0 && std::isfinite(o.rolling_friction)))
-    raise_field("--rolling-friction", num(o.rolling_friction), "must be >= 0");
+  auto nonnegative = [](const char* option, double v) {
+    if (!(v >= 0.0 && std::isfinite(v))) raise_field(option, num(v), "must be >= 0");
+  };
+  nonnegative("--static-friction", o.static_friction);
+  nonnegative("--rolling-friction", o.rolling_friction);
   if (!(o.seeds >= 1 && o.seeds <= 1000)) raise_field("--seeds", num(o.seeds), "must satisfy 1 <= seeds <= 1000");
   if (!(o.first_seed >= 0 && o.first_seed <= 4000000000LL))
     raise_field("--first-seed", num(static_cast<double>(o.first_seed)), "must satisfy 0 <= seed <= 4e9");
@@ -286,12 +287,9 @@ void check(const ReposeOptions& o) {
   if (!std::isnan(o.fill_height) && !(o.fill_height > 0.0 && o.fill_height < 0.25))
     raise_field("--fill-height", num(o.fill_height), "must satisfy 0 < h < 0.25 (m, below the cylinder's top)");
   if (!(o.lift_speed >= 0.01 && o.lift_speed <= 10.0)) raise_field("--lift-speed", num(o.lift_speed), "must satisfy 0.01 <= v <= 10 (m/s)");
-  if (!(o.cylinder_friction >= 0.0 && std::isfinite(o.cylinder_friction)))
-    raise_field("--cylinder-friction", num(o.cylinder_friction), "must be >= 0");
-  if (!(o.floor_friction >= 0.0 && std::isfinite(o.floor_friction)))
-    raise_field("--floor-friction", num(o.floor_friction), "must be >= 0");
-  if (!(o.floor_rolling_friction >= 0.0 && std::isfinite(o.floor_rolling_friction)))
-    raise_field("--floor-rolling-friction", num(o.floor_rolling_friction), "must be >= 0");
+  nonnegative("--cylinder-friction", o.cylinder_friction);
+  nonnegative("--floor-friction", o.floor_friction);
+  nonnegative("--floor-rolling-friction", o.floor_rolling_friction);
 }
 
 // Side view: every sphere centre projected onto the x–z plane, and the fitted flank on both sides.

@@ -370,10 +370,8 @@ auto run_repose_count(const ReposeSettings& s, std::uint64_t seed, const ReposeP
   mt.set_pair(sand, sand, {s.restitution, s.static_friction, s.rolling_friction});
   mt.set_pair(sand, steel, {s.wall_restitution, s.wall_static_friction, s.wall_rolling_friction});
   mt.set_pair(steel, steel, {s.wall_restitution, s.wall_static_friction, s.wall_rolling_friction});  // unused
-  const MaterialId floor = mt.add({s.wall_youngs_modulus, s.wall_poisson, s.wall_density});
+  const MaterialId floor = mt.add({s.wall_youngs_modulus, s.wall_poisson, s.wall_density});  // steel, its own friction
   mt.set_pair(sand, floor, {s.wall_restitution, s.floor_static_friction, s.floor_rolling_friction});
-  mt.set_pair(steel, floor, {s.wall_restitution, s.wall_static_friction, s.wall_rolling_friction});  // unused
-  mt.set_pair(floor, floor, {s.wall_restitution, s.wall_static_friction, s.wall_rolling_friction});  // unused
 
   EngineSettings es;
   es.gravity = {0.0, 0.0, -gravity};

@@ -46,8 +46,8 @@ struct ReposeSettings {
   double wall_youngs_modulus = seed::steel_youngs_modulus;  ///< steel, seed Table 6, Pa
   double wall_poisson = seed::steel_poisson;                ///< steel, seed Table 6
   double wall_density = seed::steel_density;                ///< steel, seed Table 6, kg/m³
-  // The floor: steel like the cylinder unless set (the seed names the cylinder's material, not the
-  // floor's); a floor with the sand's own friction stands for a sand-covered base.
+  // The floor: steel like the cylinder, with friction of its own (the seed names no material for
+  // either); a floor with the sand's own friction stands for a base as rough as the sand.
   double floor_static_friction = seed::sand_steel_static_friction;    ///< sand–floor μs, >= 0
   double floor_rolling_friction = seed::sand_steel_rolling_friction;  ///< sand–floor μr, >= 0
 
