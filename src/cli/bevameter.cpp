@@ -41,8 +41,6 @@ struct BevameterOptions {
   bool plates_only = false;
 };
 
-auto num(double v) -> std::string { return fmt::format("{}", v); }
-auto dump(const json::Value& j) -> std::string { return json::dump(j, json::Digits::g10); }
 
 void check_output_file(const std::string& option, const std::string& path) {
   std::error_code ec;

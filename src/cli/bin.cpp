@@ -38,8 +38,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-auto num(double v) -> std::string { return fmt::format("{}", v); }
-auto dump(const json::Value& j) -> std::string { return json::dump(j, json::Digits::g10); }
 
 // --- tire ----------------------------------------------------------------------------------------
 

@@ -73,7 +73,6 @@ auto number(std::string_view s, double& v) -> bool {
   return r.ec == std::errc() && r.ptr == s.data() + s.size() && std::isfinite(v);
 }
 
-auto num(double v) -> std::string { return fmt::format("{}", v); }  // shortest round trip
 auto toml_float(double v) -> std::string {  // a TOML float, never an integer
   std::string s = fmt::format("{}", v);
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";

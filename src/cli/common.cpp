@@ -47,13 +47,13 @@ auto load(const ModelOptions& o) -> io::ModelSpec {
 }
 
 namespace {
-auto num(double v) -> std::string { return fmt::format("{:.12g}", v); }
+auto g12(double v) -> std::string { return fmt::format("{:.12g}", v); }  // a CSV cell
 }  // namespace
 
 auto csv_row(const WheelState<double>& s) -> std::string {
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}", num(s.slip), num(s.load), num(s.theta1), num(s.theta_m),
-                     num(s.theta2), num(s.sinkage), num(s.drawbar_pull), num(s.torque), num(s.thrust),
-                     num(s.resistance), num(s.dp_over_w), s.has_efficiency ? num(s.efficiency) : std::string());
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}", g12(s.slip), g12(s.load), g12(s.theta1), g12(s.theta_m),
+                     g12(s.theta2), g12(s.sinkage), g12(s.drawbar_pull), g12(s.torque), g12(s.thrust),
+                     g12(s.resistance), g12(s.dp_over_w), s.has_efficiency ? g12(s.efficiency) : std::string());
 }
 
 auto json_object(const WheelState<double>& s) -> std::string {

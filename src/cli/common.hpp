@@ -2,6 +2,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
 #include <chrono>
 #include <mutex>
@@ -10,10 +11,17 @@
 #include <vector>
 
 #include "terra/core/params.hpp"
+#include "common/json.hpp"
 #include "terra/io/model_file.hpp"
 #include "terra/runtime/durable.hpp"  // runtime::write_durably: every file the CLI writes
 
 namespace terra::cli {
+
+/// A number in an error message or a settings echo: the shortest text that reads back to it.
+inline auto num(double v) -> std::string { return fmt::format("{}", v); }
+
+/// A JSON document as the DEM commands print it (10 significant digits).
+inline auto dump(const json::Value& j) -> std::string { return json::dump(j, json::Digits::g10); }
 
 /// --model FILE... and --set KEY=VALUE, shared by every command that takes a model.
 struct ModelOptions {

@@ -37,7 +37,6 @@ struct CollideOptions {
   bool json = false;
 };
 
-auto num(double v) -> std::string { return fmt::format("{}", v); }
 
 void check(const CollideOptions& o) {
   const dem::CollisionSetup& s = o.s;
@@ -59,7 +58,6 @@ void check(const CollideOptions& o) {
     raise_field("--steps", num(s.steps_per_contact), "must satisfy 10 <= steps <= 100000");
 }
 
-auto dump(const json::Value& j) -> std::string { return json::dump(j, json::Digits::g10); }
 
 void run_collide(const CollideOptions& o) {
   check(o);
