@@ -254,6 +254,8 @@ struct ReposeOptions {
   double cylinder_friction = dem::ReposeSettings{}.wall_static_friction;
   double floor_friction = dem::ReposeSettings{}.floor_static_friction;
   double floor_rolling_friction = dem::ReposeSettings{}.floor_rolling_friction;
+  double radius_spread = dem::ReposeSettings{}.radius_spread;
+  double time_step_fraction = dem::ReposeSettings{}.rayleigh_fraction;
   bool progress = false;
 };
 
@@ -288,6 +290,10 @@ void check(const ReposeOptions& o) {
   nonnegative("--cylinder-friction", o.cylinder_friction);
   nonnegative("--floor-friction", o.floor_friction);
   nonnegative("--floor-rolling-friction", o.floor_rolling_friction);
+  if (!(o.radius_spread >= 0.0 && o.radius_spread < 0.5))
+    raise_field("--radius-spread", num(o.radius_spread), "must satisfy 0 <= s < 0.5 (radii uniform in R (1 +- s))");
+  if (!(o.time_step_fraction > 0.0 && o.time_step_fraction <= 0.5))
+    raise_field("--time-step-fraction", num(o.time_step_fraction), "must satisfy 0 < f <= 0.5 (of the Rayleigh time)");
 }
 
 // Side view: every sphere centre projected onto the x–z plane, and the fitted flank on both sides.
@@ -339,6 +345,8 @@ void run_repose_cli(const ReposeOptions& o) {
   st.wall_static_friction = o.cylinder_friction;
   st.floor_static_friction = o.floor_friction;
   st.floor_rolling_friction = o.floor_rolling_friction;
+  st.radius_spread = o.radius_spread;
+  st.rayleigh_fraction = o.time_step_fraction;
   const std::size_t n = static_cast<std::size_t>(o.seeds);
   Progress line(o.progress);
   dem::ReposeSeries series;
@@ -402,6 +410,7 @@ void run_repose_cli(const ReposeOptions& o) {
     settings["static_friction"] = st.static_friction;
     settings["rolling_friction"] = st.rolling_friction;
     settings["radius_m"] = st.radius;
+    settings["radius_spread"] = st.radius_spread;
     settings["youngs_modulus_Pa"] = st.youngs_modulus;
     settings["poisson"] = st.poisson;
     settings["density_kg_m3"] = st.density;
@@ -539,6 +548,11 @@ void setup_dem(CLI::App& app) {
                  "Sand-floor static friction mu_s (the seed does not name the floor; default steel's)")
       ->capture_default_str();
   rc->add_option("--floor-rolling-friction", r->floor_rolling_friction, "Sand-floor rolling friction mu_r (default steel's)")
+      ->capture_default_str();
+  rc->add_option("--radius-spread", r->radius_spread,
+                 "Radii uniform in R (1 +- s); the count fills the same volume (0: one size, as the seed's)")
+      ->capture_default_str();
+  rc->add_option("--time-step-fraction", r->time_step_fraction, "Time step as a fraction of the smallest sphere's Rayleigh time")
       ->capture_default_str();
   rc->add_flag("--progress", r->progress, "Progress lines on stderr even when it is not a terminal");
   rc->callback([r] { run_repose_cli(*r); });

@@ -64,6 +64,17 @@ if steel.returncode == 0 and sandy.returncode == 0:
     check("a sand-like floor holds a steeper heap (> 1 deg)", b["angle_mean_deg"] > a["angle_mean_deg"] + 1.0,
           (a["angles_deg"], b["angles_deg"]))
 
+# Sizes and time step are settings: radii uniform in R (1 +- 0.2) and a tenth of the Rayleigh time of
+# the smallest sphere (about 0.8 R of ~870), so the step is 0.1 / 0.2 x 0.8 = 0.40 of the default's.
+fine = run("--coarse", "--seeds", "1", "--no-plot", "--json", "--radius-spread", "0.2", "--time-step-fraction", "0.1")
+check("spread run exit 0", fine.returncode == 0 and steel.returncode == 0, fine.stderr)
+if fine.returncode == 0 and steel.returncode == 0:
+    c, a = json.loads(fine.stdout), json.loads(steel.stdout)
+    check("spread and step echo", (c["settings"]["radius_spread"], c["settings"]["rayleigh_fraction"]) == (0.2, 0.1)
+          and (a["settings"]["radius_spread"], a["settings"]["rayleigh_fraction"]) == (0.0, 0.2), c["settings"])
+    ratio = c["settings"]["time_step_s"] / a["settings"]["time_step_s"]
+    check("the step follows the smallest sphere (0.400 to 0.405 of the default's)", 0.400 <= ratio <= 0.405, ratio)
+
 # The CSV monitor: every 0.01 s the floor and cylinder loads; at rest the floor carries the sand.
 prefix = os.path.join(tmp, "mon")
 r = run("--coarse", "--seeds", "1", "--first-seed", "3", "--no-plot", "--json", "--monitor", prefix)
@@ -97,7 +108,9 @@ for args, option, value in ((["--seeds", "0"], "--seeds", "0"), (["--threads", "
                             (["--lift-speed", "0"], "--lift-speed", "0"),
                             (["--cylinder-friction", "-0.5"], "--cylinder-friction", "-0.5"),
                             (["--floor-friction", "-1"], "--floor-friction", "-1"),
-                            (["--floor-rolling-friction", "-0.1"], "--floor-rolling-friction", "-0.1")):
+                            (["--floor-rolling-friction", "-0.1"], "--floor-rolling-friction", "-0.1"),
+                            (["--radius-spread", "0.5"], "--radius-spread", "0.5"),
+                            (["--time-step-fraction", "0.7"], "--time-step-fraction", "0.7")):
     r = run("--coarse", *args)
     check("bad %s exit 2" % option, r.returncode == 2, (r.returncode, r.stderr))
     check("bad %s message" % option, option in r.stderr and value in r.stderr and "must" in r.stderr, r.stderr)
