@@ -398,6 +398,13 @@ void run_repose_cli(const ReposeOptions& o) {
       run["particles"] = r.particles;
       run["silhouette_angle_deg"] = r.silhouette_angle_deg;
       run["silhouette_angle_sd_deg"] = r.silhouette_angle_sd_deg;
+      json::Value pr = json::Value::array(), pz = json::Value::array();
+      for (std::size_t i = 0; i < r.profile_r_m.size(); ++i) {
+        pr.push_back(r.profile_r_m[i]);
+        pz.push_back(r.profile_z_m[i]);
+      }
+      run["profile_r_m"] = std::move(pr);
+      run["profile_z_m"] = std::move(pz);
       run["simulated_time_s"] = r.simulated_time_s;
       run["steps"] = r.steps;
       run["wall_seconds"] = r.wall_seconds;

@@ -76,6 +76,8 @@ struct HeapFit {
   double foot = 0.0;
   std::vector<double> surface_r;
   std::vector<double> surface_z;
+  std::vector<double> profile_r;
+  std::vector<double> profile_z;
 };
 
 // The free surface on a square grid of cell edge d (one mean diameter) centred on the axis:
@@ -127,6 +129,11 @@ auto measure_heap(const ParticleStore& p, const ReposeSettings& s) -> HeapFit {
       if (c.z > 0.0) sum[k] += c.z;
     }
   HeapFit h;
+  for (std::size_t k = 0; k < rings; ++k)
+    if (cnt[k] > 0.0) {
+      h.profile_r.push_back(d * (static_cast<double>(k) + 0.5));
+      h.profile_z.push_back(sum[k] / cnt[k]);
+    }
   // The foot: the first ring past the profile's highest ring whose mean is below one diameter
   // (a flat, low-friction heap can leave the axis itself bare or low).
   std::size_t k_peak = 0;
@@ -459,6 +466,8 @@ auto run_repose_count(const ReposeSettings& s, std::uint64_t seed, const ReposeP
   res.time_step_s = dt;
   res.surface_r = std::move(h.surface_r);
   res.surface_z = std::move(h.surface_z);
+  res.profile_r_m = std::move(h.profile_r);
+  res.profile_z_m = std::move(h.profile_z);
   const ParticleStore& p = eng.particles();
   // In id order (= fill order): the same for any thread count and independent of the re-sorting.
   res.positions.resize(3 * p.size());

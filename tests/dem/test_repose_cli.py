@@ -72,6 +72,16 @@ if fine.returncode == 0 and steel.returncode == 0:
     c, a = json.loads(fine.stdout), json.loads(steel.stdout)
     check("spread and step echo", (c["settings"]["radius_spread"], c["settings"]["rayleigh_fraction"]) == (0.2, 0.1)
           and (a["settings"]["radius_spread"], a["settings"]["rayleigh_fraction"]) == (0.0, 0.2), c["settings"])
+    # The ring profile: rings one diameter wide, none above the heap's top, and the foot the first
+    # ring past the peak whose mean is below one diameter.
+    run0, dia = a["runs"][0], 2.0 * a["settings"]["radius_m"]
+    pr, pz = run0["profile_r_m"], run0["profile_z_m"]
+    check("profile rings", len(pr) == len(pz) > 5 and all(abs(b - a_ - dia) < 1e-9 for a_, b in zip(pr, pr[1:])), pr[:4])
+    check("profile below the heap's top", max(pz) <= run0["heap_height_m"] + 1e-12, (max(pz), run0["heap_height_m"]))
+    k_peak = pz.index(max(pz))
+    k_foot = next(k for k in range(k_peak + 1, len(pz)) if pz[k] < dia)
+    check("profile foot is the heap's radius", abs(pr[k_foot] - 0.5 * dia - run0["heap_radius_m"]) < 1e-9,
+          (pr[k_foot], run0["heap_radius_m"]))
     ratio = c["settings"]["time_step_s"] / a["settings"]["time_step_s"]
     check("the step follows the smallest sphere (0.400 to 0.405 of the default's)", 0.400 <= ratio <= 0.405, ratio)
 

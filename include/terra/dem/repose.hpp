@@ -100,6 +100,10 @@ struct ReposeResult {
   /// The free-surface profile used by the fit: (r, z) pairs, m (for the side-view plot).
   std::vector<double> surface_r;
   std::vector<double> surface_z;
+  /// The azimuthal mean of the free surface in rings one diameter wide (empty cells count 0):
+  /// ring centres and mean heights, m — what the foot is found on, for other readings of the angle.
+  std::vector<double> profile_r_m;
+  std::vector<double> profile_z_m;
   /// Final particle positions (x, y, z interleaved) and radii (for the PNG side view and VTK).
   std::vector<double> positions;
   std::vector<double> radii;
