@@ -204,8 +204,13 @@ auto silhouette_angle(const std::vector<double>& positions, const std::vector<do
   SilhouetteAngle out;
   const std::size_t n = radii.size();
   if (n == 0 || positions.size() != 3 * n || !(d > 0.0) || views < 1) return out;
-  double reach = 0.0;
-  for (std::size_t i = 0; i < n; ++i) reach = std::max(reach, std::hypot(positions[3 * i], positions[3 * i + 1]) + radii[i]);
+  double reach = 0.0, r_max = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    reach = std::max(reach, std::hypot(positions[3 * i], positions[3 * i + 1]) + radii[i]);
+    r_max = std::max(r_max, radii[i]);
+  }
+  // A grain lying on the floor is not heap: the flank ends below the largest grain's diameter.
+  const double layer = std::max(d, 2.0 * r_max);
   const int half = static_cast<int>(std::ceil(reach / d)) + 1;
   const int bins = 2 * half + 1;  // bin j centred at s = (j − half) d
   std::vector<double> angles;
@@ -225,10 +230,10 @@ auto silhouette_angle(const std::vector<double>& positions, const std::vector<do
       }
     }
     const auto peak = static_cast<int>(std::max_element(top.begin(), top.end()) - top.begin());
-    if (top[static_cast<std::size_t>(peak)] < d) continue;  // spread flat: no flank
+    if (top[static_cast<std::size_t>(peak)] < layer) continue;  // spread flat: no flank
     for (const int dir : {-1, 1}) {
       int foot = peak;
-      while (foot + dir >= 0 && foot + dir < bins && top[static_cast<std::size_t>(foot)] >= d) foot += dir;
+      while (foot + dir >= 0 && foot + dir < bins && top[static_cast<std::size_t>(foot)] >= layer) foot += dir;
       const double foot_s = std::abs((foot - half) * d);
       double ms = 0.0, mz = 0.0;
       std::vector<std::pair<double, double>> pts;

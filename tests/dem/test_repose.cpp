@@ -154,6 +154,31 @@ TEST_CASE("repose: the side silhouette of a packed cone gives its angle", "[dem]
     CHECK(s.flanks == 8);
     CHECK(std::abs(s.mean_deg - alpha) < 0.75);
   }
+  // Grains lying on the floor are not heap, however large: a row of spheres 10 % larger than the
+  // bin's diameter (a polydisperse sand's run-out) from the 25-degree cone's foot out to twice its
+  // radius, along x, must leave the angle within 0.75 degrees (the foot is where the silhouette
+  // drops below the largest grain's diameter, not below the bin's).
+  {
+    const double t = std::tan(25.0 * std::numbers::pi / 180.0);
+    std::vector<double> pos, rad;
+    const int m = static_cast<int>(a / d) + 1;
+    for (int i = -m; i <= m; ++i)
+      for (int j = -m; j <= m; ++j)
+        for (int k = 0; k * d < a * t; ++k) {
+          const double x = i * d, y = j * d, z = R + k * d;
+          if (z + R > t * (a - std::hypot(x, y))) continue;
+          pos.insert(pos.end(), {x, y, z});
+          rad.push_back(R);
+        }
+    for (double x = a - 2.0 * d; x < 2.0 * a; x += 1.2 * R) {
+      pos.insert(pos.end(), {x, 0.0, 1.1 * R});
+      rad.push_back(1.1 * R);
+    }
+    const dem::SilhouetteAngle s = dem::silhouette_angle(pos, rad, d, 0.3, 0.85);
+    CAPTURE(s.mean_deg, s.sd_deg, s.flanks);
+    CHECK(s.flanks == 8);
+    CHECK(std::abs(s.mean_deg - 25.0) < 0.75);
+  }
   // Nothing, or a single layer: no flank.
   CHECK(dem::silhouette_angle({}, {}, d, 0.3, 0.85).flanks == 0);
   CHECK(dem::silhouette_angle({0.0, 0.0, 0.5 * R}, {0.5 * R}, d, 0.3, 0.85).flanks == 0);

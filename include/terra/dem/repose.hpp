@@ -113,7 +113,8 @@ struct ReposeResult {
 /// horizontal view directions ψ_k = k π / views, every sphere (centres x, y, z interleaved, the
 /// heap's axis at x = y = 0) is projected onto the plane across the view, s = x cos ψ + y sin ψ;
 /// the silhouette over bins of width d (one grain diameter) is the highest point of the projected
-/// discs at the bin's centre; on each side of the highest bin the foot is the first bin below d;
+/// discs at the bin's centre; on each side of the highest bin the foot is the first bin below
+/// max(d, the largest sphere's diameter) (a grain lying on the floor is not heap);
 /// z = a − b |s| is fitted over |s| in [fit_inner, fit_outer] × that side's foot, angle atan b.
 /// Returns the mean and the sample sd over the 2 × views flanks (flanks of fewer than 3 bins are
 /// left out; none: 0, 0).
