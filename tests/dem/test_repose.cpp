@@ -137,9 +137,8 @@ TEST_CASE("repose: the side silhouette of a packed cone gives its angle", "[dem]
   // angle over 4 views must be the cone's within 0.75 degrees at a = 30 diameters (the lattice's
   // steps are one diameter: at a = 15 diameters the 25-degree cone reads 27.0).
   const double R = 0.002, d = 2.0 * R, a = 0.12;
-  for (const double alpha : {25.0, 35.0}) {
+  auto packed_cone = [&](double alpha, std::vector<double>& pos, std::vector<double>& rad) {
     const double t = std::tan(alpha * std::numbers::pi / 180.0);
-    std::vector<double> pos, rad;
     const int m = static_cast<int>(a / d) + 1;
     for (int i = -m; i <= m; ++i)
       for (int j = -m; j <= m; ++j)
@@ -149,6 +148,10 @@ TEST_CASE("repose: the side silhouette of a packed cone gives its angle", "[dem]
           pos.insert(pos.end(), {x, y, z});
           rad.push_back(R);
         }
+  };
+  for (const double alpha : {25.0, 35.0}) {
+    std::vector<double> pos, rad;
+    packed_cone(alpha, pos, rad);
     const dem::SilhouetteAngle s = dem::silhouette_angle(pos, rad, d, 0.3, 0.85);
     CAPTURE(alpha, s.mean_deg, s.sd_deg, s.flanks, rad.size());
     CHECK(s.flanks == 8);
@@ -159,17 +162,8 @@ TEST_CASE("repose: the side silhouette of a packed cone gives its angle", "[dem]
   // radius, along x, must leave the angle within 0.75 degrees (the foot is where the silhouette
   // drops below the largest grain's diameter, not below the bin's).
   {
-    const double t = std::tan(25.0 * std::numbers::pi / 180.0);
     std::vector<double> pos, rad;
-    const int m = static_cast<int>(a / d) + 1;
-    for (int i = -m; i <= m; ++i)
-      for (int j = -m; j <= m; ++j)
-        for (int k = 0; k * d < a * t; ++k) {
-          const double x = i * d, y = j * d, z = R + k * d;
-          if (z + R > t * (a - std::hypot(x, y))) continue;
-          pos.insert(pos.end(), {x, y, z});
-          rad.push_back(R);
-        }
+    packed_cone(25.0, pos, rad);
     for (double x = a - 2.0 * d; x < 2.0 * a; x += 1.2 * R) {
       pos.insert(pos.end(), {x, 0.0, 1.1 * R});
       rad.push_back(1.1 * R);

@@ -12,9 +12,11 @@ import os
 import statistics
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from analysis import SEED, against_seed, save_png  # noqa: E402
+
 d = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
 settled = os.path.join(d, "..", "settled")
-SEED = {"1": 9.41, "2": 12.05, "3": 17.45, "4": 23.17, "5": 29.85, "6": 34.1, "calibrated": 31.95}
 FILES = {"steel": lambda p: ([os.path.join(settled, "calibrated.json")] if p == "calibrated" else
                              [os.path.join(settled, "level%s.json" % p), os.path.join(d, "steel_level%s_seed2.json" % p)]),
          "sand-friction": lambda p: ([os.path.join(d, "floor_sand.json")] if p == "calibrated" else
@@ -37,15 +39,11 @@ for floor, files in FILES.items():
     for key, label in (("angle_deg", "surface fit"), ("silhouette_angle_deg", "silhouette")):
         terra = [statistics.mean(angles(files(p), key)) for p in SEED]
         seed = list(SEED.values())
-        off = [t - s for t, s in zip(terra, seed)]
-        ms, mt = statistics.mean(seed), statistics.mean(terra)
-        b = sum((s - ms) * (t - mt) for s, t in zip(seed, terra)) / sum((s - ms) ** 2 for s in seed)
-        a = mt - b * ms
-        res = [t - a - b * s for s, t in zip(seed, terra)]
-        rms = (sum(r * r for r in res) / (len(res) - 2)) ** 0.5
+        c = against_seed(terra, seed)
+        a, b = c["a"], c["b"]
         points[(floor, label)] = (seed, terra, a, b)
         print("| %s | %s | %s | %+.2f ± %.2f | a %+.2f, b %.3f (residual sd %.2f) |" % (
-            floor, label, " | ".join("%+.2f" % o for o in off), statistics.mean(off), statistics.stdev(off), a, b, rms))
+            floor, label, " | ".join("%+.2f" % o for o in c["offsets"]), c["mean"], c["sd"], a, b, c["residual_sd"]))
 
 import matplotlib  # noqa: E402
 
@@ -67,7 +65,4 @@ ax.set_ylabel("terra, full size, surface fit (mean of the seeds) [deg]")
 ax.set_title("Repose at full size: Table 2's levels and the calibrated point (star)", fontsize=10)
 ax.grid(alpha=0.3)
 ax.legend(fontsize=8)
-fig.tight_layout()
-out = os.path.join(d, "offsets.png")
-fig.savefig(out + ".tmp.png", dpi=110)
-os.replace(out + ".tmp.png", out)
+save_png(fig, os.path.join(d, "offsets.png"))

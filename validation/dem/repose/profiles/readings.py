@@ -17,8 +17,10 @@ import os
 import statistics
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from analysis import SEED, against_seed, save_png  # noqa: E402
+
 d = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
-SEED = {"1": 9.41, "2": 12.05, "3": 17.45, "4": 23.17, "5": 29.85, "6": 34.1, "calibrated": 31.95}
 
 
 def line(r, z):
@@ -71,14 +73,10 @@ table = {}
 seed = list(SEED.values())
 for name, read in READINGS:
     terra = [read(runs[p]) for p in SEED]
-    off = [t - s for t, s in zip(terra, seed)]
-    b = line(seed, terra)
-    a = statistics.mean(terra) - b * statistics.mean(seed)
-    res = [t - a - b * s for s, t in zip(seed, terra)]
-    rms = (sum(x * x for x in res) / (len(res) - 2)) ** 0.5
+    c = against_seed(terra, seed)
     table[name] = terra
     print("| %s | %s | %+.2f ± %.2f | a %+.2f, b %.3f (residual sd %.2f) |" % (
-        name, " | ".join("%.2f" % t for t in terra), statistics.mean(off), statistics.stdev(off), a, b, rms))
+        name, " | ".join("%.2f" % t for t in terra), c["mean"], c["sd"], c["a"], c["b"], c["residual_sd"]))
 print("| seed (EDEM) | %s | | |" % " | ".join("%.2f" % s for s in seed))
 
 import matplotlib  # noqa: E402
@@ -105,7 +103,4 @@ ax2.set_ylabel("terra's reading [deg]")
 ax2.set_title("Readings of the same heaps against the seed's angles", fontsize=10)
 ax2.grid(alpha=0.3)
 ax2.legend(fontsize=7)
-fig.tight_layout()
-out = os.path.join(d, "readings.png")
-fig.savefig(out + ".tmp.png", dpi=110)
-os.replace(out + ".tmp.png", out)
+save_png(fig, os.path.join(d, "readings.png"))
