@@ -17,8 +17,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 d = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
 settled = os.path.join(d, "..", "settled")
-SEED_LEVELS = {1: 9.41, 2: 12.05, 3: 17.45, 4: 23.17, 5: 29.85, 6: 34.1}
-SEED_CAL = 31.95
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from analysis import SEED  # noqa: E402
+
+SEED_LEVELS = {int(k): v for k, v in SEED.items() if k != "calibrated"}
+SEED_CAL = SEED["calibrated"]
 
 
 def load(path):
