@@ -41,7 +41,6 @@ struct BevameterOptions {
   bool plates_only = false;
 };
 
-
 void check_output_file(const std::string& option, const std::string& path) {
   std::error_code ec;
   if (path.empty()) raise_field(option, "''", "must name a file");

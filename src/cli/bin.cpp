@@ -38,7 +38,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-
 // --- tire ----------------------------------------------------------------------------------------
 
 // The tread's fields as given: unset (NaN, -1) keeps the tread's own value (slick() or treaded()).

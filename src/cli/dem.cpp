@@ -37,7 +37,6 @@ struct CollideOptions {
   bool json = false;
 };
 
-
 void check(const CollideOptions& o) {
   const dem::CollisionSetup& s = o.s;
   if (!(s.radius > 0.0 && std::isfinite(s.radius))) raise_field("--radius", num(s.radius), "must be > 0 (m)");
@@ -57,7 +56,6 @@ void check(const CollideOptions& o) {
   if (!(s.steps_per_contact >= 10 && s.steps_per_contact <= 100000))
     raise_field("--steps", num(s.steps_per_contact), "must satisfy 10 <= steps <= 100000");
 }
-
 
 void run_collide(const CollideOptions& o) {
   check(o);

@@ -7,13 +7,18 @@ import statistics
 SEED = {"1": 9.41, "2": 12.05, "3": 17.45, "4": 23.17, "5": 29.85, "6": 34.1, "calibrated": 31.95}
 
 
+def slope(x, y):
+    """Least-squares slope of y on x."""
+    mx, my = statistics.mean(x), statistics.mean(y)
+    return sum((a - mx) * (b - my) for a, b in zip(x, y)) / sum((a - mx) ** 2 for a in x)
+
+
 def against_seed(terra, seed):
     """Offsets terra - seed (mean, sd) and the least-squares line terra = a + b seed with its
     residual sd (dof n - 2)."""
     off = [t - s for t, s in zip(terra, seed)]
-    ms, mt = statistics.mean(seed), statistics.mean(terra)
-    b = sum((s - ms) * (t - mt) for s, t in zip(seed, terra)) / sum((s - ms) ** 2 for s in seed)
-    a = mt - b * ms
+    b = slope(seed, terra)
+    a = statistics.mean(terra) - b * statistics.mean(seed)
     rms = (sum((t - a - b * s) ** 2 for s, t in zip(seed, terra)) / (len(seed) - 2)) ** 0.5
     return {"offsets": off, "mean": statistics.mean(off), "sd": statistics.stdev(off), "a": a, "b": b, "residual_sd": rms}
 

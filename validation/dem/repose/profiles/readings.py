@@ -14,26 +14,19 @@ usage: readings.py [DIR]      (DIR: this folder, profile_<point>.json; prints a 
 import json
 import math
 import os
-import statistics
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from analysis import SEED, against_seed, save_png  # noqa: E402
+from analysis import SEED, against_seed, save_png, slope  # noqa: E402
 
 d = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
-
-
-def line(r, z):
-    mr, mz = statistics.mean(r), statistics.mean(z)
-    b = sum((x - mr) * (y - mz) for x, y in zip(r, z)) / sum((x - mr) ** 2 for x in r)
-    return b
 
 
 def window(lo, hi):
     def read(run):
         r, z, foot = run["profile_r_m"], run["profile_z_m"], run["heap_radius_m"]
         pts = [(x, y) for x, y in zip(r, z) if lo * foot <= x <= hi * foot]
-        return math.degrees(math.atan(-line([p[0] for p in pts], [p[1] for p in pts])))
+        return math.degrees(math.atan(-slope([p[0] for p in pts], [p[1] for p in pts])))
     return read
 
 
