@@ -36,8 +36,16 @@ auto repose_store_settings(const dem::ReposeSettings& s) -> StoreSettings {
           {"repose.wall_restitution", num(s.wall_restitution)},
           {"repose.wall_static_friction", num(s.wall_static_friction)},
           {"repose.wall_rolling_friction", num(s.wall_rolling_friction)},
+          {"repose.floor_static_friction", num(s.floor_static_friction)},
+          {"repose.floor_rolling_friction", num(s.floor_rolling_friction)},
+          {"repose.bulk_fraction", num(s.bulk_fraction)},
+          {"repose.insert_fraction", num(s.insert_fraction)},
+          {"repose.fill_from_settled", s.fill_from_settled ? "true" : "false"},
+          {"repose.fit_inner", num(s.fit_inner)},
+          {"repose.fit_outer", num(s.fit_outer)},
           {"repose.rayleigh_fraction", num(s.rayleigh_fraction)},
           {"repose.settle_energy_ratio", num(s.settle_energy_ratio)},
+          {"repose.lift_energy_ratio", num(s.lift_energy_ratio)},
           {"repose.max_time", num(s.max_time)}};
 }
 

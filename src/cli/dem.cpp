@@ -254,6 +254,7 @@ struct ReposeOptions {
   double floor_rolling_friction = dem::ReposeSettings{}.floor_rolling_friction;
   double radius_spread = dem::ReposeSettings{}.radius_spread;
   double time_step_fraction = dem::ReposeSettings{}.rayleigh_fraction;
+  double lift_energy_ratio = dem::ReposeSettings{}.lift_energy_ratio;
   bool progress = false;
 };
 
@@ -292,6 +293,8 @@ void check(const ReposeOptions& o) {
     raise_field("--radius-spread", num(o.radius_spread), "must satisfy 0 <= s < 0.5 (radii uniform in R (1 +- s))");
   if (!(o.time_step_fraction > 0.0 && o.time_step_fraction <= 0.5))
     raise_field("--time-step-fraction", num(o.time_step_fraction), "must satisfy 0 < f <= 0.5 (of the Rayleigh time)");
+  if (!(o.lift_energy_ratio > 0.0 && o.lift_energy_ratio <= 1e3))
+    raise_field("--lift-energy-ratio", num(o.lift_energy_ratio), "must satisfy 0 < r <= 1000 (kinetic energy per sphere / (m g R))");
 }
 
 // Side view: every sphere centre projected onto the x–z plane, and the fitted flank on both sides.
@@ -345,6 +348,7 @@ void run_repose_cli(const ReposeOptions& o) {
   st.floor_rolling_friction = o.floor_rolling_friction;
   st.radius_spread = o.radius_spread;
   st.rayleigh_fraction = o.time_step_fraction;
+  st.lift_energy_ratio = o.lift_energy_ratio;
   const std::size_t n = static_cast<std::size_t>(o.seeds);
   Progress line(o.progress);
   dem::ReposeSeries series;
@@ -392,6 +396,8 @@ void run_repose_cli(const ReposeOptions& o) {
       run["heap_height_m"] = r.heap_height_m;
       run["heap_radius_m"] = r.heap_radius_m;
       run["fill_height_m"] = r.fill_height_m;
+      run["lift_start_s"] = r.lift_start_s;
+      run["lift_energy_ratio"] = r.lift_energy_ratio;
       run["first_fill_height_m"] = r.first_fill_height_m;
       run["particles"] = r.particles;
       run["silhouette_angle_deg"] = r.silhouette_angle_deg;
@@ -428,6 +434,7 @@ void run_repose_cli(const ReposeOptions& o) {
     settings["bulk_fraction"] = st.bulk_fraction;
     settings["rayleigh_fraction"] = st.rayleigh_fraction;
     settings["settle_energy_ratio"] = st.settle_energy_ratio;
+    settings["lift_energy_ratio"] = st.lift_energy_ratio;
     settings["fit_inner"] = st.fit_inner;
     settings["fit_outer"] = st.fit_outer;
     settings["time_step_s"] = results[0].time_step_s;
@@ -558,6 +565,10 @@ void setup_dem(CLI::App& app) {
                  "Radii uniform in R (1 +- s); the count fills the same volume (0: one size, as the seed's)")
       ->capture_default_str();
   rc->add_option("--time-step-fraction", r->time_step_fraction, "Time step as a fraction of the smallest sphere's Rayleigh time")
+      ->capture_default_str();
+  rc->add_option("--lift-energy-ratio", r->lift_energy_ratio,
+                 "Lift once the kinetic energy per sphere < ratio x m g R (above the rest criterion 1e-4: before the "
+                 "column has come to rest)")
       ->capture_default_str();
   rc->add_flag("--progress", r->progress, "Progress lines on stderr even when it is not a terminal");
   rc->callback([r] { run_repose_cli(*r); });

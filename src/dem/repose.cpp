@@ -8,11 +8,14 @@
 //     the poured sand), and the cylinder wall is extended to the top of that column for the fill
 //     (the 250 mm of the real cylinder only matter if sand reaches them; it does not).
 //  2. Settle under gravity until the kinetic-energy criterion holds (seed Fig. 9: the energy
-//     rises as the column falls, decays, and levels off near zero): KE / N < settle_energy_ratio ×
+//     rises as the column falls, decays, and levels off near zero): KE / N < lift_energy_ratio ×
 //     m̄ g R̄, checked every millisecond of simulated time once the column's top could have
 //     fallen its height (t >= √(2 H / g); before that the energy is still rising from zero).
+//     (The first fill of fill_from_settled, which only measures the settled height, uses
+//     settle_energy_ratio.)
 //  3. Lift the cylinder at lift_speed until its bottom rim is above every sphere's top, then stop
-//     it; let the heap come to rest by the same criterion (and at least √(2 h / g) after the lift).
+//     it; let the heap come to rest (KE / N < settle_energy_ratio × m̄ g R̄, and at least √(2 h / g)
+//     after the lift).
 //  4. Measure (measure_heap below): the free surface is the highest sphere top in each cell of a
 //     square grid over the floor (cell edge one mean diameter), each cell giving the point
 //     (r, z) of its highest sphere, r its centre's distance from the cylinder axis. The heap's
@@ -337,6 +340,7 @@ void validate(const ReposeSettings& s) {
   require(s.rayleigh_fraction > 0.0 && s.rayleigh_fraction <= 1.0, "rayleigh_fraction", s.rayleigh_fraction,
           "must satisfy 0 < fraction <= 1");
   require(finite_positive(s.settle_energy_ratio), "settle_energy_ratio", s.settle_energy_ratio, "must be > 0");
+  require(finite_positive(s.lift_energy_ratio), "lift_energy_ratio", s.lift_energy_ratio, "must be > 0");
   require(finite_positive(s.max_time), "max_time", s.max_time, "must be > 0 (s)");
   require(s.threads >= 1 && s.threads <= 1024, "threads", s.threads, "must satisfy 1 <= threads <= 1024");
 }
@@ -405,6 +409,7 @@ auto run_repose_count(const ReposeSettings& s, std::uint64_t seed, const ReposeP
   const auto check_every = static_cast<std::uint64_t>(std::max(1.0, std::round(1e-3 / dt)));
   const double m_mean = s.density * mean_volume(s);
   const double ke_limit = s.settle_energy_ratio * m_mean * gravity * s.radius * static_cast<double>(count);
+  const double ke_lift = settle_only ? ke_limit : s.lift_energy_ratio * m_mean * gravity * s.radius * static_cast<double>(count);
   auto limit = [&](std::string_view stage) {
     if (eng.time() > s.max_time)
       raise(errc::no_convergence,
@@ -436,9 +441,11 @@ auto run_repose_count(const ReposeSettings& s, std::uint64_t seed, const ReposeP
   // 2. Settle.
   eng.prepare();
   const double t_fall = std::sqrt(2.0 * column / gravity);
-  run_until("settle", [&] { return eng.time() >= t_fall && eng.kinetic_energy() < ke_limit; });
+  run_until("settle", [&] { return eng.time() >= t_fall && eng.kinetic_energy() < ke_lift; });
   ReposeResult res;
   res.fill_height_m = fill_level(eng.particles(), s);
+  res.lift_start_s = eng.time();
+  res.lift_energy_ratio = eng.kinetic_energy() / (m_mean * gravity * s.radius * static_cast<double>(count));
   if (settle_only) return res;
 
   // 3. Lift until the rim is above every sphere's top, then rest.

@@ -85,6 +85,18 @@ if fine.returncode == 0 and steel.returncode == 0:
     ratio = c["settings"]["time_step_s"] / a["settings"]["time_step_s"]
     check("the step follows the smallest sphere (0.400 to 0.405 of the default's)", 0.400 <= ratio <= 0.405, ratio)
 
+# The lift criterion: by default the column is lifted at rest (kinetic energy per sphere below
+# 1e-4 m g R); with --lift-energy-ratio 100 as soon as it has fallen, so earlier and with more energy.
+early = run("--coarse", "--seeds", "1", "--no-plot", "--json", "--lift-energy-ratio", "100")
+check("early lift exit 0", early.returncode == 0 and steel.returncode == 0, early.stderr)
+if early.returncode == 0 and steel.returncode == 0:
+    e, a = json.loads(early.stdout)["runs"][0], json.loads(steel.stdout)["runs"][0]
+    check("lift ratio echo", (json.loads(early.stdout)["settings"]["lift_energy_ratio"],
+                               json.loads(steel.stdout)["settings"]["lift_energy_ratio"]) == (100, 1e-4), e)
+    check("default lift at rest", 0 < a["lift_energy_ratio"] < 1e-4 and a["lift_start_s"] > 0.1, a)
+    check("early lift is earlier and less at rest", e["lift_start_s"] < a["lift_start_s"]
+          and e["lift_energy_ratio"] > 1e-4, (e["lift_start_s"], a["lift_start_s"], e["lift_energy_ratio"]))
+
 # The CSV monitor: every 0.01 s the floor and cylinder loads; at rest the floor carries the sand.
 prefix = os.path.join(tmp, "mon")
 r = run("--coarse", "--seeds", "1", "--first-seed", "3", "--no-plot", "--json", "--monitor", prefix)
@@ -120,7 +132,8 @@ for args, option, value in ((["--seeds", "0"], "--seeds", "0"), (["--threads", "
                             (["--floor-friction", "-1"], "--floor-friction", "-1"),
                             (["--floor-rolling-friction", "-0.1"], "--floor-rolling-friction", "-0.1"),
                             (["--radius-spread", "0.5"], "--radius-spread", "0.5"),
-                            (["--time-step-fraction", "0.7"], "--time-step-fraction", "0.7")):
+                            (["--time-step-fraction", "0.7"], "--time-step-fraction", "0.7"),
+                            (["--lift-energy-ratio", "0"], "--lift-energy-ratio", "0")):
     r = run("--coarse", *args)
     check("bad %s exit 2" % option, r.returncode == 2, (r.returncode, r.stderr))
     check("bad %s message" % option, option in r.stderr and value in r.stderr and "must" in r.stderr, r.stderr)

@@ -69,6 +69,10 @@ struct ReposeSettings {
   // Numerics.
   double rayleigh_fraction = 0.2;    ///< dt = fraction × Rayleigh time of the smallest sphere
   double settle_energy_ratio = 1e-4; ///< rest when the kinetic energy per particle < ratio × m g R
+  /// The lift starts when the kinetic energy per particle < ratio × m g R (and t >= √(2 H / g));
+  /// above settle_energy_ratio the column is lifted before it has come to rest, as EDEM lifts
+  /// "after the particle generation is finished" (the seed states no settling).
+  double lift_energy_ratio = 1e-4;
   double max_time = 5.0;             ///< simulated-time cap, s (past it the run fails, never a silent answer)
   int threads = 1;                   ///< OpenMP threads inside one run
 
@@ -85,6 +89,8 @@ struct ReposeResult {
   double fit_r_max_m = 0.0;
   std::size_t fit_points = 0;       ///< surface cells in that range
   double fill_height_m = 0.0;       ///< settled fill: mean surface height inside the cylinder before the lift
+  double lift_start_s = 0.0;        ///< simulated time at which the lift started
+  double lift_energy_ratio = 0.0;   ///< kinetic energy per sphere / (m̄ g R̄) then (< the settings' lift_energy_ratio)
   double time_step_s = 0.0;
   double heap_height_m = 0.0;       ///< highest surface point above the floor
   double heap_radius_m = 0.0;       ///< radius of the heap's foot
