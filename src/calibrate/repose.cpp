@@ -46,6 +46,7 @@ auto repose_store_settings(const dem::ReposeSettings& s) -> StoreSettings {
           {"repose.rayleigh_fraction", num(s.rayleigh_fraction)},
           {"repose.settle_energy_ratio", num(s.settle_energy_ratio)},
           {"repose.lift_energy_ratio", num(s.lift_energy_ratio)},
+          {"repose.lift_time", num(s.lift_time)},
           {"repose.max_time", num(s.max_time)}};
 }
 

@@ -255,6 +255,7 @@ struct ReposeOptions {
   double radius_spread = dem::ReposeSettings{}.radius_spread;
   double time_step_fraction = dem::ReposeSettings{}.rayleigh_fraction;
   double lift_energy_ratio = dem::ReposeSettings{}.lift_energy_ratio;
+  double lift_time = dem::ReposeSettings{}.lift_time;
   bool progress = false;
 };
 
@@ -295,6 +296,10 @@ void check(const ReposeOptions& o) {
     raise_field("--time-step-fraction", num(o.time_step_fraction), "must satisfy 0 < f <= 0.5 (of the Rayleigh time)");
   if (!(o.lift_energy_ratio > 0.0 && o.lift_energy_ratio <= 1e3))
     raise_field("--lift-energy-ratio", num(o.lift_energy_ratio), "must satisfy 0 < r <= 1000 (kinetic energy per sphere / (m g R))");
+  const double cap = o.max_time > 0.0 ? o.max_time : (o.coarse ? dem::ReposeSettings::coarse() : dem::ReposeSettings{}).max_time;
+  if (!(std::isfinite(o.lift_time) && o.lift_time < cap))
+    raise_field("--lift-time", num(o.lift_time),
+                fmt::format("must be below the time cap {} s (simulated; < 0: by --lift-energy-ratio)", num(cap)));
 }
 
 // Side view: every sphere centre projected onto the x–z plane, and the fitted flank on both sides.
@@ -349,6 +354,7 @@ void run_repose_cli(const ReposeOptions& o) {
   st.radius_spread = o.radius_spread;
   st.rayleigh_fraction = o.time_step_fraction;
   st.lift_energy_ratio = o.lift_energy_ratio;
+  st.lift_time = o.lift_time;
   const std::size_t n = static_cast<std::size_t>(o.seeds);
   Progress line(o.progress);
   dem::ReposeSeries series;
@@ -435,6 +441,7 @@ void run_repose_cli(const ReposeOptions& o) {
     settings["rayleigh_fraction"] = st.rayleigh_fraction;
     settings["settle_energy_ratio"] = st.settle_energy_ratio;
     settings["lift_energy_ratio"] = st.lift_energy_ratio;
+    settings["lift_time_s"] = st.lift_time;
     settings["fit_inner"] = st.fit_inner;
     settings["fit_outer"] = st.fit_outer;
     settings["time_step_s"] = results[0].time_step_s;
@@ -569,6 +576,10 @@ void setup_dem(CLI::App& app) {
   rc->add_option("--lift-energy-ratio", r->lift_energy_ratio,
                  "Lift once the kinetic energy per sphere < ratio x m g R (above the rest criterion 1e-4: before the "
                  "column has come to rest)")
+      ->capture_default_str();
+  rc->add_option("--lift-time", r->lift_time,
+                 "Lift at this simulated time whatever the column's state (0: at once, still falling; < 0: by "
+                 "--lift-energy-ratio)")
       ->capture_default_str();
   rc->add_flag("--progress", r->progress, "Progress lines on stderr even when it is not a terminal");
   rc->callback([r] { run_repose_cli(*r); });

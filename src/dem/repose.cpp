@@ -12,7 +12,8 @@
 //     m̄ g R̄, checked every millisecond of simulated time once the column's top could have
 //     fallen its height (t >= √(2 H / g); before that the energy is still rising from zero).
 //     (The first fill of fill_from_settled, which only measures the settled height, uses
-//     settle_energy_ratio.)
+//     settle_energy_ratio.) With lift_time >= 0 the lift starts at that time instead (to the
+//     millisecond check; 0: at once, the column still falling).
 //  3. Lift the cylinder at lift_speed until its bottom rim is above every sphere's top, then stop
 //     it; let the heap come to rest (KE / N < settle_energy_ratio × m̄ g R̄, and at least √(2 h / g)
 //     after the lift).
@@ -341,6 +342,8 @@ void validate(const ReposeSettings& s) {
           "must satisfy 0 < fraction <= 1");
   require(finite_positive(s.settle_energy_ratio), "settle_energy_ratio", s.settle_energy_ratio, "must be > 0");
   require(finite_positive(s.lift_energy_ratio), "lift_energy_ratio", s.lift_energy_ratio, "must be > 0");
+  require(std::isfinite(s.lift_time) && s.lift_time < s.max_time, "lift_time", s.lift_time,
+          "must be < max_time (s; < 0: by lift_energy_ratio)");
   require(finite_positive(s.max_time), "max_time", s.max_time, "must be > 0 (s)");
   require(s.threads >= 1 && s.threads <= 1024, "threads", s.threads, "must satisfy 1 <= threads <= 1024");
 }
@@ -441,7 +444,11 @@ auto run_repose_count(const ReposeSettings& s, std::uint64_t seed, const ReposeP
   // 2. Settle.
   eng.prepare();
   const double t_fall = std::sqrt(2.0 * column / gravity);
-  run_until("settle", [&] { return eng.time() >= t_fall && eng.kinetic_energy() < ke_lift; });
+  if (!settle_only && s.lift_time >= 0.0) {
+    if (s.lift_time > 0.0) run_until("settle", [&] { return eng.time() >= s.lift_time; });
+  } else {
+    run_until("settle", [&] { return eng.time() >= t_fall && eng.kinetic_energy() < ke_lift; });
+  }
   ReposeResult res;
   res.fill_height_m = fill_level(eng.particles(), s);
   res.lift_start_s = eng.time();

@@ -117,6 +117,14 @@ TEST_CASE("repose: bad settings name their field", "[dem][repose]") {
   s = {};
   s.floor_rolling_friction = std::numeric_limits<double>::quiet_NaN();
   CHECK(message(s).find("floor_rolling_friction") != std::string::npos);
+  s = {};
+  s.lift_energy_ratio = 0.0;
+  CHECK(message(s).find("lift_energy_ratio") != std::string::npos);
+  s = {};
+  s.lift_time = s.max_time;  // the lift must start before the cap
+  CHECK(message(s).find("lift_time") != std::string::npos);
+  s.lift_time = 0.0;
+  CHECK(message(s).empty());
   CHECK(message(dem::ReposeSettings{}).empty());
   s = {};
   s.max_time = 0.01;  // not at rest by then: no_convergence, never a silent answer

@@ -97,6 +97,16 @@ if early.returncode == 0 and steel.returncode == 0:
     check("early lift is earlier and less at rest", e["lift_start_s"] < a["lift_start_s"]
           and e["lift_energy_ratio"] > 1e-4, (e["lift_start_s"], a["lift_start_s"], e["lift_energy_ratio"]))
 
+# --lift-time 0: the lift starts at once, the column still falling from its insertion.
+now = run("--coarse", "--seeds", "1", "--no-plot", "--json", "--lift-time", "0")
+check("lift at once exit 0", now.returncode == 0, now.stderr)
+if now.returncode == 0:
+    n = json.loads(now.stdout)
+    check("lift time echo", n["settings"]["lift_time_s"] == 0 and json.loads(steel.stdout)["settings"]["lift_time_s"] == -1,
+          n["settings"])
+    check("lift at once starts at t 0 and still makes a heap", n["runs"][0]["lift_start_s"] == 0
+          and n["angle_mean_deg"] > 5, (n["runs"][0]["lift_start_s"], n["angle_mean_deg"]))
+
 # The CSV monitor: every 0.01 s the floor and cylinder loads; at rest the floor carries the sand.
 prefix = os.path.join(tmp, "mon")
 r = run("--coarse", "--seeds", "1", "--first-seed", "3", "--no-plot", "--json", "--monitor", prefix)
@@ -133,7 +143,8 @@ for args, option, value in ((["--seeds", "0"], "--seeds", "0"), (["--threads", "
                             (["--floor-rolling-friction", "-0.1"], "--floor-rolling-friction", "-0.1"),
                             (["--radius-spread", "0.5"], "--radius-spread", "0.5"),
                             (["--time-step-fraction", "0.7"], "--time-step-fraction", "0.7"),
-                            (["--lift-energy-ratio", "0"], "--lift-energy-ratio", "0")):
+                            (["--lift-energy-ratio", "0"], "--lift-energy-ratio", "0"),
+                            (["--lift-time", "9"], "--lift-time", "9")):
     r = run("--coarse", *args)
     check("bad %s exit 2" % option, r.returncode == 2, (r.returncode, r.stderr))
     check("bad %s message" % option, option in r.stderr and value in r.stderr and "must" in r.stderr, r.stderr)

@@ -73,6 +73,10 @@ struct ReposeSettings {
   /// above settle_energy_ratio the column is lifted before it has come to rest, as EDEM lifts
   /// "after the particle generation is finished" (the seed states no settling).
   double lift_energy_ratio = 1e-4;
+  /// >= 0: the lift starts at this simulated time instead, whatever the column's state (0: at once,
+  /// the spheres still falling from their insertion, as a factory's last grains are when its
+  /// generation finishes); < 0: by lift_energy_ratio.
+  double lift_time = -1.0;
   double max_time = 5.0;             ///< simulated-time cap, s (past it the run fails, never a silent answer)
   int threads = 1;                   ///< OpenMP threads inside one run
 
