@@ -225,6 +225,15 @@ void write_png(const Figure& fig, const std::string& path) {
   plvpor(0.02, 0.98, top, top + 0.01);
   plwind(0.0, 1.0, 0.0, 1.0);
   plcol0(ink);
+  {  // a title wider than the page is set smaller until it fits (never cut at the edges); PLplot
+     // 5.15 has no string-length query, so the width is estimated at 0.6 character heights a glyph
+    PLFLT x0 = 0.0, x1 = 0.0, y0 = 0.0, y1 = 0.0, def = 0.0, ht = 0.0;
+    plgspa(&x0, &x1, &y0, &y1);
+    plgchr(&def, &ht);
+    const PLFLT width = 0.96 * (x1 - x0);  // mm, the viewport above
+    const PLFLT len = 0.6 * ht * static_cast<PLFLT>(fig.title.size());
+    if (len > width && def > 0.0) plschr(0.0, ht / def * width / len);
+  }
   plmtex("t", 1.5, 0.5, 0.5, fig.title.c_str());
   plend();
   runtime::commit_durably(tmp, path);
