@@ -536,8 +536,16 @@ auto export_liggghts_repose(const ReposeSettings& s, std::uint64_t seed, const s
   o += "run 0\nif \"${probe} > 0\" then \"run ${probe}\" \"print 'terra: probe done' append stages.txt\" \"jump SELF finish\"\n";
   const double t_fall = std::sqrt(2.0 * column / gravity);
   const double t_rest = std::sqrt(2.0 * s.fill_height / gravity);
-  o += fmt::format("# Settle: once t >= sqrt(2 H / g) = {:.6g} s and the kinetic energy < {:.6g} J\n", t_fall, ke_limit);
-  o += fmt::format("variable settled equal \"(v_tnow>={})&&(v_kin<{})\"\n", g17(t_fall), g17(ke_limit));
+  // The lift starts as in repose.cpp: by its own energy criterion, or at a stated time.
+  const double ke_lift = s.lift_energy_ratio * m_mean * gravity * s.radius * static_cast<double>(count);
+  if (s.lift_time >= 0.0) {
+    o += fmt::format("# Settle until t = {:.6g} s (the lift starts then, whatever the column's state)\n", s.lift_time);
+    o += fmt::format("variable settled equal \"v_tnow>={}\"\n", g17(s.lift_time));
+    if (s.lift_time == 0.0) o += "jump SELF settled\n";
+  } else {
+    o += fmt::format("# Settle: once t >= sqrt(2 H / g) = {:.6g} s and the kinetic energy < {:.6g} J\n", t_fall, ke_lift);
+    o += fmt::format("variable settled equal \"(v_tnow>={})&&(v_kin<{})\"\n", g17(t_fall), g17(ke_lift));
+  }
   o += loop_guard("ns", max_checks);
   o += fmt::format("label settle\nrun {} pre no post no\nif \"${{settled}} == 1\" then \"jump SELF settled\"\nnext ns\njump SELF settle\n", check);
   o += fmt::format("print \"failed not at rest by max time {} s (settle)\" append stages.txt\njump SELF finish\n", s.max_time);

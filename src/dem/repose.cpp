@@ -342,9 +342,9 @@ void validate(const ReposeSettings& s) {
           "must satisfy 0 < fraction <= 1");
   require(finite_positive(s.settle_energy_ratio), "settle_energy_ratio", s.settle_energy_ratio, "must be > 0");
   require(finite_positive(s.lift_energy_ratio), "lift_energy_ratio", s.lift_energy_ratio, "must be > 0");
+  require(finite_positive(s.max_time), "max_time", s.max_time, "must be > 0 (s)");
   require(std::isfinite(s.lift_time) && s.lift_time < s.max_time, "lift_time", s.lift_time,
           "must be < max_time (s; < 0: by lift_energy_ratio)");
-  require(finite_positive(s.max_time), "max_time", s.max_time, "must be > 0 (s)");
   require(s.threads >= 1 && s.threads <= 1024, "threads", s.threads, "must satisfy 1 <= threads <= 1024");
 }
 

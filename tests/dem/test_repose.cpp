@@ -4,14 +4,20 @@
 // settings name their field. The angle's rise with rolling friction is tested on the command
 // line (test_repose_cli.py).
 #include <catch2/catch.hpp>
+#include <fmt/format.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "terra/dem/fill.hpp"
+#include "terra/dem/liggghts.hpp"
 #include "terra/dem/repose.hpp"
 #include "terra/core/error.hpp"
 
@@ -198,4 +204,36 @@ TEST_CASE("repose: counted from the settled height, the coarse fill settles to i
   CHECK(std::abs(r.fill_height_m - s.fill_height) < 2.0 * s.radius);
   CHECK(r.angle_deg > 15.0);
   CHECK(r.angle_deg < 45.0);
+}
+
+TEST_CASE("repose: the LIGGGHTS deck starts the lift as the run does", "[dem][repose]") {
+  // At rest by the lift's own energy criterion by default, at a stated time with lift_time >= 0,
+  // and at once (no settling loop entered) with lift_time = 0.
+  const auto dir = std::filesystem::temp_directory_path() / fmt::format("terra_repose_deck_{}", ::getpid());
+  auto deck = [&](const dem::ReposeSettings& s) {
+    std::filesystem::remove_all(dir);
+    (void)dem::export_liggghts_repose(s, 1, dir.string());
+    std::ifstream in(dir / "in.repose");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+  };
+  dem::ReposeSettings s = dem::ReposeSettings::coarse();
+  const std::string rest = deck(s);
+  CHECK(rest.find("variable settled equal \"(v_tnow>=") != std::string::npos);
+  s.lift_energy_ratio = 1e-2;  // 100 x the rest criterion: the settle threshold is 100 x higher
+  const std::string loose = deck(s);
+  auto threshold = [](const std::string& d) {
+    const auto at = d.find("&&(v_kin<");
+    REQUIRE(at != std::string::npos);
+    return std::stod(d.substr(at + 9));
+  };
+  CHECK(threshold(loose) == Approx(100.0 * threshold(rest)).epsilon(1e-9));
+  s.lift_time = 0.1;
+  const std::string timed = deck(s);
+  CHECK(timed.find("variable settled equal \"v_tnow>=0.1") != std::string::npos);
+  CHECK(timed.find("jump SELF settled\n") == std::string::npos);
+  s.lift_time = 0.0;
+  CHECK(deck(s).find("jump SELF settled\n") != std::string::npos);
+  std::filesystem::remove_all(dir);
 }

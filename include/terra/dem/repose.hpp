@@ -94,7 +94,7 @@ struct ReposeResult {
   std::size_t fit_points = 0;       ///< surface cells in that range
   double fill_height_m = 0.0;       ///< settled fill: mean surface height inside the cylinder before the lift
   double lift_start_s = 0.0;        ///< simulated time at which the lift started
-  double lift_energy_ratio = 0.0;   ///< kinetic energy per sphere / (m̄ g R̄) then (< the settings' lift_energy_ratio)
+  double lift_energy_ratio = 0.0;   ///< kinetic energy per sphere / (m̄ g R̄) then (< the settings' ratio unless lift_time set the start)
   double time_step_s = 0.0;
   double heap_height_m = 0.0;       ///< highest surface point above the floor
   double heap_radius_m = 0.0;       ///< radius of the heap's foot
