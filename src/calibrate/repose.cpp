@@ -41,6 +41,8 @@ auto repose_store_settings(const dem::ReposeSettings& s) -> StoreSettings {
           {"repose.bulk_fraction", num(s.bulk_fraction)},
           {"repose.insert_fraction", num(s.insert_fraction)},
           {"repose.fill_from_settled", s.fill_from_settled ? "true" : "false"},
+          {"repose.fill_static_friction", num(s.fill_static_friction)},
+          {"repose.fill_rolling_friction", num(s.fill_rolling_friction)},
           {"repose.fit_inner", num(s.fit_inner)},
           {"repose.fit_outer", num(s.fit_outer)},
           {"repose.rayleigh_fraction", num(s.rayleigh_fraction)},

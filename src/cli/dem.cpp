@@ -256,6 +256,8 @@ struct ReposeOptions {
   double time_step_fraction = dem::ReposeSettings{}.rayleigh_fraction;
   double lift_energy_ratio = dem::ReposeSettings{}.lift_energy_ratio;
   double lift_time = dem::ReposeSettings{}.lift_time;
+  double fill_friction = dem::ReposeSettings{}.fill_static_friction;
+  double fill_rolling_friction = dem::ReposeSettings{}.fill_rolling_friction;
   bool progress = false;
 };
 
@@ -300,6 +302,12 @@ void check(const ReposeOptions& o) {
   if (!(std::isfinite(o.lift_time) && o.lift_time < cap))
     raise_field("--lift-time", num(o.lift_time),
                 fmt::format("must be below the time cap {} s (simulated; < 0: by --lift-energy-ratio)", num(cap)));
+  auto fill = [](const char* option, double v) {
+    if (!(std::isfinite(v) && (v >= 0.0 || v == -1.0)))
+      raise_field(option, num(v), "must be >= 0 (or -1: the sand's own)");
+  };
+  fill("--fill-friction", o.fill_friction);
+  fill("--fill-rolling-friction", o.fill_rolling_friction);
 }
 
 // Side view: every sphere centre projected onto the x–z plane, and the fitted flank on both sides.
@@ -355,6 +363,8 @@ void run_repose_cli(const ReposeOptions& o) {
   st.rayleigh_fraction = o.time_step_fraction;
   st.lift_energy_ratio = o.lift_energy_ratio;
   st.lift_time = o.lift_time;
+  st.fill_static_friction = o.fill_friction;
+  st.fill_rolling_friction = o.fill_rolling_friction;
   const std::size_t n = static_cast<std::size_t>(o.seeds);
   Progress line(o.progress);
   dem::ReposeSeries series;
@@ -442,6 +452,8 @@ void run_repose_cli(const ReposeOptions& o) {
     settings["settle_energy_ratio"] = st.settle_energy_ratio;
     settings["lift_energy_ratio"] = st.lift_energy_ratio;
     settings["lift_time_s"] = st.lift_time;
+    settings["fill_static_friction"] = st.fill_static_friction;
+    settings["fill_rolling_friction"] = st.fill_rolling_friction;
     settings["fit_inner"] = st.fit_inner;
     settings["fit_outer"] = st.fit_outer;
     settings["time_step_s"] = results[0].time_step_s;
@@ -580,6 +592,13 @@ void setup_dem(CLI::App& app) {
   rc->add_option("--lift-time", r->lift_time,
                  "Lift at this simulated time whatever the column's state (0: at once, still falling; < 0: by "
                  "--lift-energy-ratio)")
+      ->capture_default_str();
+  rc->add_option("--fill-friction", r->fill_friction,
+                 "Sand-sand static friction while the column fills and settles, the sand's own from the lift on (a "
+                 "denser column; -1: the sand's own)")
+      ->capture_default_str();
+  rc->add_option("--fill-rolling-friction", r->fill_rolling_friction,
+                 "Sand-sand rolling friction while the column fills and settles (-1: the sand's own)")
       ->capture_default_str();
   rc->add_flag("--progress", r->progress, "Progress lines on stderr even when it is not a terminal");
   rc->callback([r] { run_repose_cli(*r); });

@@ -456,6 +456,9 @@ auto export_liggghts_repose(const ReposeSettings& s, std::uint64_t seed, const s
     -> LiggghtsExport {
   validate(s);
   if (s.fill_from_settled) raise_field("fill from settled", "true", "is not exported (the count would come from a first LIGGGHTS run)");
+  if (s.fill_static_friction >= 0.0 || s.fill_rolling_friction >= 0.0)
+    raise_field("fill friction", num(std::max(s.fill_static_friction, s.fill_rolling_friction)),
+                "is not exported (the deck prepares the column with the sand's own friction)");
   make_dir(dir);
   const fs::path d(dir);
   LiggghtsExport out;

@@ -7,6 +7,8 @@
 //     their centres may take; the column is taller than fill_height (the insertion is looser than
 //     the poured sand), and the cylinder wall is extended to the top of that column for the fill
 //     (the 250 mm of the real cylinder only matter if sand reaches them; it does not).
+//     With fill_static_friction / fill_rolling_friction >= 0 the sand–sand pair has that
+//     friction until the lift (a denser preparation), the sand's own from then on.
 //  2. Settle under gravity until the kinetic-energy criterion holds (seed Fig. 9: the energy
 //     rises as the column falls, decays, and levels off near zero): KE / N < lift_energy_ratio ×
 //     m̄ g R̄, checked every millisecond of simulated time once the column's top could have
@@ -342,6 +344,10 @@ void validate(const ReposeSettings& s) {
           "must satisfy 0 < fraction <= 1");
   require(finite_positive(s.settle_energy_ratio), "settle_energy_ratio", s.settle_energy_ratio, "must be > 0");
   require(finite_positive(s.lift_energy_ratio), "lift_energy_ratio", s.lift_energy_ratio, "must be > 0");
+  require(std::isfinite(s.fill_static_friction), "fill_static_friction", s.fill_static_friction,
+          "must be finite (< 0: the sand's own)");
+  require(std::isfinite(s.fill_rolling_friction), "fill_rolling_friction", s.fill_rolling_friction,
+          "must be finite (< 0: the sand's own)");
   require(finite_positive(s.max_time), "max_time", s.max_time, "must be > 0 (s)");
   require(std::isfinite(s.lift_time) && s.lift_time < s.max_time, "lift_time", s.lift_time,
           "must be < max_time (s; < 0: by lift_energy_ratio)");
@@ -386,7 +392,10 @@ auto run_repose_count(const ReposeSettings& s, std::uint64_t seed, const ReposeP
   MaterialTable mt;
   const MaterialId sand = mt.add({s.youngs_modulus, s.poisson, s.density});
   const MaterialId steel = mt.add({s.wall_youngs_modulus, s.wall_poisson, s.wall_density});
-  mt.set_pair(sand, sand, {s.restitution, s.static_friction, s.rolling_friction});
+  const PairProperties sand_pair{s.restitution, s.static_friction, s.rolling_friction};
+  const PairProperties fill_pair{s.restitution, s.fill_static_friction >= 0.0 ? s.fill_static_friction : s.static_friction,
+                                 s.fill_rolling_friction >= 0.0 ? s.fill_rolling_friction : s.rolling_friction};
+  mt.set_pair(sand, sand, fill_pair);  // the preparation's friction; the sand's own from the lift on
   mt.set_pair(sand, steel, {s.wall_restitution, s.wall_static_friction, s.wall_rolling_friction});
   mt.set_pair(steel, steel, {s.wall_restitution, s.wall_static_friction, s.wall_rolling_friction});  // unused
   const MaterialId floor = mt.add({s.wall_youngs_modulus, s.wall_poisson, s.wall_density});  // steel, its own friction
@@ -451,6 +460,7 @@ auto run_repose_count(const ReposeSettings& s, std::uint64_t seed, const ReposeP
   }
   ReposeResult res;
   res.fill_height_m = fill_level(eng.particles(), s);
+  eng.set_pair(sand, sand, sand_pair);
   res.lift_start_s = eng.time();
   res.lift_energy_ratio = eng.kinetic_energy() / (m_mean * gravity * s.radius * static_cast<double>(count));
   if (settle_only) return res;

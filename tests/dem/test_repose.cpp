@@ -206,6 +206,30 @@ TEST_CASE("repose: counted from the settled height, the coarse fill settles to i
   CHECK(r.angle_deg < 45.0);
 }
 
+TEST_CASE("repose: a column prepared with less friction packs denser", "[dem][repose]") {
+  // Filled and settled with mu_s 0.3 and no rolling friction, then lifted with the sand's own:
+  // counted from the settled height the column holds more spheres (708 -> ~850 at the coarse
+  // scale, seed 1) in the same 50 mm. The sand's own values given explicitly change nothing.
+  dem::ReposeSettings s = dem::ReposeSettings::coarse();
+  s.fill_from_settled = true;
+  const dem::ReposeResult own = dem::run_repose(s, 1);
+  dem::ReposeSettings same = s;
+  same.fill_static_friction = s.static_friction;
+  same.fill_rolling_friction = s.rolling_friction;
+  CHECK(dem::run_repose(same, 1).angle_deg == own.angle_deg);
+  dem::ReposeSettings dense = s;
+  dense.fill_static_friction = 0.3;
+  dense.fill_rolling_friction = 0.0;
+  const dem::ReposeResult r = dem::run_repose(dense, 1);
+  CAPTURE(own.particles, r.particles, r.fill_height_m, r.angle_deg);
+  CHECK(static_cast<double>(r.particles) > 1.1 * static_cast<double>(own.particles));
+  CHECK(std::abs(r.fill_height_m - s.fill_height) < 2.0 * s.radius);
+  CHECK(r.angle_deg > 15.0);
+  dense.fill_from_settled = false;  // the LIGGGHTS deck prepares with the sand's own friction only
+  CHECK_THROWS_AS(dem::export_liggghts_repose(dense, 1, (std::filesystem::temp_directory_path() / "terra_no_deck").string()),
+                  terra::error);
+}
+
 TEST_CASE("repose: the LIGGGHTS deck starts the lift as the run does", "[dem][repose]") {
   // At rest by the lift's own energy criterion by default, at a stated time with lift_time >= 0,
   // and at once (no settling loop entered) with lift_time = 0.

@@ -104,6 +104,9 @@ if now.returncode == 0:
     n = json.loads(now.stdout)
     check("lift time echo", n["settings"]["lift_time_s"] == 0 and json.loads(steel.stdout)["settings"]["lift_time_s"] == -1,
           n["settings"])
+    check("fill friction echo (default: the sand's own, -1)",
+          (json.loads(steel.stdout)["settings"]["fill_static_friction"], json.loads(steel.stdout)["settings"]["fill_rolling_friction"])
+          == (-1, -1), json.loads(steel.stdout)["settings"])
     check("lift at once starts at t 0 and still makes a heap", n["runs"][0]["lift_start_s"] == 0
           and n["angle_mean_deg"] > 5, (n["runs"][0]["lift_start_s"], n["angle_mean_deg"]))
 
@@ -144,7 +147,9 @@ for args, option, value in ((["--seeds", "0"], "--seeds", "0"), (["--threads", "
                             (["--radius-spread", "0.5"], "--radius-spread", "0.5"),
                             (["--time-step-fraction", "0.7"], "--time-step-fraction", "0.7"),
                             (["--lift-energy-ratio", "0"], "--lift-energy-ratio", "0"),
-                            (["--lift-time", "9"], "--lift-time", "9")):
+                            (["--lift-time", "9"], "--lift-time", "9"),
+                            (["--fill-friction", "-0.5"], "--fill-friction", "-0.5"),
+                            (["--fill-rolling-friction", "-2"], "--fill-rolling-friction", "-2")):
     r = run("--coarse", *args)
     check("bad %s exit 2" % option, r.returncode == 2, (r.returncode, r.stderr))
     check("bad %s message" % option, option in r.stderr and value in r.stderr and "must" in r.stderr, r.stderr)

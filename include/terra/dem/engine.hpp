@@ -176,6 +176,9 @@ class BasicEngine {
   [[nodiscard]] auto mesh_load(std::size_t m) const -> const WallLoad& { return mesh_load_.at(m); }
   [[nodiscard]] auto settings() const noexcept -> const EngineSettings& { return settings_; }
   [[nodiscard]] auto materials() const noexcept -> const MaterialTable& { return materials_; }
+  /// Change a pair's contact properties between steps (a preparation protocol: a column filled
+  /// with one friction and tested with another); every contact uses them from the next step on.
+  void set_pair(MaterialId a, MaterialId b, const PairProperties& p) { materials_.set_pair(a, b, p); }
   [[nodiscard]] auto stats() const noexcept -> const EngineStats& { return stats_; }
   [[nodiscard]] auto time() const noexcept -> double { return time_; }
   [[nodiscard]] auto steps() const noexcept -> std::uint64_t { return step_count_; }

@@ -60,6 +60,12 @@ struct ReposeSettings {
   /// a first fill of N spheres settles to h₁; the run is then made with N · fill_height / h₁
   /// spheres (their settled height is reported as fill_height_m; one settle more of CPU).
   bool fill_from_settled = false;
+  /// The column's preparation: sand–sand static and rolling friction while it fills and settles
+  /// (< 0: the sand's own), switched to the sand's own before the lift. A lower friction packs
+  /// the column denser, as grains rained in from a factory above pack denser than a loose column
+  /// settling at once; the fill height counted by fill_from_settled is the one so prepared.
+  double fill_static_friction = -1.0;
+  double fill_rolling_friction = -1.0;
 
   // Angle measurement (repose.cpp): the line z(r) is fitted over r in [fit_inner, fit_outer] ×
   // the heap's foot radius.
