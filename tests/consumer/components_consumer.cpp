@@ -18,6 +18,7 @@
 #include <terra/reference.hpp>
 #include <terra/terra.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -83,7 +84,13 @@ int main(int argc, char** argv) {
   {
     const terra::dem::ReposeSettings coarse = terra::dem::ReposeSettings::coarse();
     const terra::calibrate::StoreSettings key = terra::calibrate::repose_store_settings(coarse);
-    check(key.size() == 18 && key.front().first == "repose.restitution", "calibrate_repose store settings");
+    // every setting a run depends on, the floor, the fill and the lift's start among them
+    auto names = [&](const char* k) {
+      return std::any_of(key.begin(), key.end(), [&](const auto& kv) { return kv.first == k; });
+    };
+    check(key.size() == 29 && key.front().first == "repose.restitution" && names("repose.floor_static_friction") &&
+              names("repose.fill_static_friction") && names("repose.lift_time"),
+          "calibrate_repose store settings");
     const std::vector<terra::calibrate::Factor> f{{"static_friction", 0.4, 2.5}, {"rolling_friction", 0.05, 0.3}};
     check(terra::calibrate::factor_value(f, {1.5, 0.2}, "rolling_friction", 9.0) == 0.2 &&
               terra::calibrate::factor_value(f, {1.5, 0.2}, "restitution", 0.6) == 0.6,
