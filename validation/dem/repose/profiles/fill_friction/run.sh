@@ -6,15 +6,8 @@
 # about a minute a set of 4); with "full" also full size (2 seeds, 5-10 min of one core a run).
 # usage: run.sh [TERRA_BINARY] [full]
 set -euo pipefail
-here="$(cd "$(dirname "$0")" && pwd)"
-terra="${1:-$here/../../../../../build/terra}"
-cd "$here"
-run() {  # out.json, then the options
-  local out="$1"; shift
-  [ -s "$out" ] && return 0
-  nice -n 8 "$terra" dem repose --fill-settled --json --no-plot "$@" > "$out.tmp"
-  mv "$out.tmp" "$out"
-}
+cd "$(dirname "$0")"
+source ../common.sh "${1:-}"
 run coarse_own.json --coarse --seeds 4
 run coarse_fill0.3.json --coarse --seeds 4 --fill-friction 0.3 --fill-rolling-friction 0
 run coarse_fill0.1.json --coarse --seeds 4 --fill-friction 0.1 --fill-rolling-friction 0

@@ -6,18 +6,11 @@
 # --lift-energy-ratio 1). About 25 min of one core: 9 runs of 1.5-3 CPU minutes.
 # usage: run.sh [TERRA_BINARY]
 set -euo pipefail
-here="$(cd "$(dirname "$0")" && pwd)"
-terra="${1:-$here/../../../../../build/terra}"
-cd "$here"
-run() {  # out.json, then the options
-  local out="$1"; shift
-  [ -s "$out" ] && return 0
-  nice -n 8 "$terra" dem repose --threads 1 --fill-settled --json --no-plot "$@" > "$out.tmp"
-  mv "$out.tmp" "$out"
-}
-run calibrated_at_fall_seeds12.json --seeds 2 --first-seed 1 --lift-energy-ratio 1
-run calibrated_t0.1_seeds12.json --seeds 2 --first-seed 1 --lift-time 0.1
-run calibrated_t0.1_seeds34.json --seeds 2 --first-seed 3 --lift-time 0.1
-run level1_t0.1.json --seeds 1 --first-seed 1 --lift-time 0.1 --restitution 0.15 --static-friction 0.44 --rolling-friction 0.05
-run level4_t0.1.json --seeds 1 --first-seed 1 --lift-time 0.1 --restitution 0.51 --static-friction 1.676 --rolling-friction 0.2
-run level6_t0.1.json --seeds 1 --first-seed 1 --lift-time 0.1 --restitution 0.75 --static-friction 2.5 --rolling-friction 0.3
+cd "$(dirname "$0")"
+source ../common.sh "${1:-}"
+run calibrated_at_fall_seeds12.json --threads 1 --seeds 2 --first-seed 1 --lift-energy-ratio 1
+run calibrated_t0.1_seeds12.json --threads 1 --seeds 2 --first-seed 1 --lift-time 0.1
+run calibrated_t0.1_seeds34.json --threads 1 --seeds 2 --first-seed 3 --lift-time 0.1
+run level1_t0.1.json --threads 1 --seeds 1 --first-seed 1 --lift-time 0.1 --restitution 0.15 --static-friction 0.44 --rolling-friction 0.05
+run level4_t0.1.json --threads 1 --seeds 1 --first-seed 1 --lift-time 0.1 --restitution 0.51 --static-friction 1.676 --rolling-friction 0.2
+run level6_t0.1.json --threads 1 --seeds 1 --first-seed 1 --lift-time 0.1 --restitution 0.75 --static-friction 2.5 --rolling-friction 0.3
