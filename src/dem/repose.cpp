@@ -419,9 +419,9 @@ auto run_repose_count(const ReposeSettings& s, std::uint64_t seed, const ReposeP
 
   const double dt = rayleigh_step(eng.particles(), mt, s.rayleigh_fraction);
   const auto check_every = static_cast<std::uint64_t>(std::max(1.0, std::round(1e-3 / dt)));
-  const double m_mean = s.density * mean_volume(s);
-  const double ke_limit = s.settle_energy_ratio * m_mean * gravity * s.radius * static_cast<double>(count);
-  const double ke_lift = settle_only ? ke_limit : s.lift_energy_ratio * m_mean * gravity * s.radius * static_cast<double>(count);
+  const double ke_unit = s.density * mean_volume(s) * gravity * s.radius * static_cast<double>(count);  // N m̄ g R̄
+  const double ke_limit = s.settle_energy_ratio * ke_unit;
+  const double ke_lift = settle_only ? ke_limit : s.lift_energy_ratio * ke_unit;
   auto limit = [&](std::string_view stage) {
     if (eng.time() > s.max_time)
       raise(errc::no_convergence,
@@ -462,7 +462,7 @@ auto run_repose_count(const ReposeSettings& s, std::uint64_t seed, const ReposeP
   res.fill_height_m = fill_level(eng.particles(), s);
   eng.set_pair(sand, sand, sand_pair);
   res.lift_start_s = eng.time();
-  res.lift_energy_ratio = eng.kinetic_energy() / (m_mean * gravity * s.radius * static_cast<double>(count));
+  res.lift_energy_ratio = eng.kinetic_energy() / ke_unit;
   if (settle_only) return res;
 
   // 3. Lift until the rim is above every sphere's top, then rest.
