@@ -38,6 +38,7 @@ auto repose_store_settings(const dem::ReposeSettings& s) -> StoreSettings {
           {"repose.wall_rolling_friction", num(s.wall_rolling_friction)},
           {"repose.floor_static_friction", num(s.floor_static_friction)},
           {"repose.floor_rolling_friction", num(s.floor_rolling_friction)},
+          {"repose.floor_contact", std::string(dem::floor_name(s.floor_contact))},
           {"repose.bulk_fraction", num(s.bulk_fraction)},
           {"repose.insert_fraction", num(s.insert_fraction)},
           {"repose.fill_from_settled", s.fill_from_settled ? "true" : "false"},

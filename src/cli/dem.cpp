@@ -252,6 +252,8 @@ struct ReposeOptions {
   double cylinder_friction = dem::ReposeSettings{}.wall_static_friction;
   double floor_friction = dem::ReposeSettings{}.floor_static_friction;
   double floor_rolling_friction = dem::ReposeSettings{}.floor_rolling_friction;
+  std::string floor = std::string(dem::floor_name(dem::ReposeSettings{}.floor_contact));
+  bool floor_friction_given = false;  // --floor-friction or --floor-rolling-friction on the command line
   double radius_spread = dem::ReposeSettings{}.radius_spread;
   double time_step_fraction = dem::ReposeSettings{}.rayleigh_fraction;
   double lift_energy_ratio = dem::ReposeSettings{}.lift_energy_ratio;
@@ -292,6 +294,10 @@ void check(const ReposeOptions& o) {
   nonnegative("--cylinder-friction", o.cylinder_friction);
   nonnegative("--floor-friction", o.floor_friction);
   nonnegative("--floor-rolling-friction", o.floor_rolling_friction);
+  if (o.floor != "steel" && o.floor != "sand") raise_field("--floor", o.floor, "must be steel or sand");
+  if (o.floor == "sand" && o.floor_friction_given)
+    raise_field("--floor", o.floor,
+                "must not be given with --floor-friction or --floor-rolling-friction (a sand floor has the sand's own contact)");
   if (!(o.radius_spread >= 0.0 && o.radius_spread < 0.5))
     raise_field("--radius-spread", num(o.radius_spread), "must satisfy 0 <= s < 0.5 (radii uniform in R (1 +- s))");
   if (!(o.time_step_fraction > 0.0 && o.time_step_fraction <= 0.5))
@@ -359,6 +365,7 @@ void run_repose_cli(const ReposeOptions& o) {
   st.wall_static_friction = o.cylinder_friction;
   st.floor_static_friction = o.floor_friction;
   st.floor_rolling_friction = o.floor_rolling_friction;
+  st.floor_contact = o.floor == "sand" ? dem::ReposeSettings::Floor::sand : dem::ReposeSettings::Floor::steel;
   st.radius_spread = o.radius_spread;
   st.rayleigh_fraction = o.time_step_fraction;
   st.lift_energy_ratio = o.lift_energy_ratio;
@@ -445,8 +452,13 @@ void run_repose_cli(const ReposeOptions& o) {
     settings["fill_height_m"] = st.fill_height;
     settings["lift_speed_m_s"] = st.lift_speed;
     settings["cylinder_static_friction"] = st.wall_static_friction;
-    settings["floor_static_friction"] = st.floor_static_friction;
-    settings["floor_rolling_friction"] = st.floor_rolling_friction;
+    {
+      const dem::FloorPair fp = dem::repose_floor_pair(st);  // the floor's contact as run
+      settings["floor"] = std::string(dem::floor_name(st.floor_contact));
+      settings["floor_restitution"] = fp.restitution;
+      settings["floor_static_friction"] = fp.static_friction;
+      settings["floor_rolling_friction"] = fp.rolling_friction;
+    }
     settings["bulk_fraction"] = st.bulk_fraction;
     settings["rayleigh_fraction"] = st.rayleigh_fraction;
     settings["settle_energy_ratio"] = st.settle_energy_ratio;
@@ -575,11 +587,14 @@ void setup_dem(CLI::App& app) {
       ->capture_default_str();
   rc->add_option("--cylinder-friction", r->cylinder_friction, "Sand-cylinder static friction mu_s (steel, the seed's sand-steel)")
       ->capture_default_str();
-  rc->add_option("--floor-friction", r->floor_friction,
-                 "Sand-floor static friction mu_s (the seed does not name the floor; default steel's)")
+  rc->add_option("--floor", r->floor,
+                 "What the heap lies on: steel (the floor frictions below, steel's restitution) or sand (a base covered "
+                 "with the same sand: the sand's own e, mu_s, mu_r; the seed does not name the floor)")
       ->capture_default_str();
-  rc->add_option("--floor-rolling-friction", r->floor_rolling_friction, "Sand-floor rolling friction mu_r (default steel's)")
-      ->capture_default_str();
+  auto* ff = rc->add_option("--floor-friction", r->floor_friction, "Sand-floor static friction mu_s of the steel floor")
+                 ->capture_default_str();
+  auto* fr = rc->add_option("--floor-rolling-friction", r->floor_rolling_friction, "Sand-floor rolling friction mu_r of the steel floor")
+                 ->capture_default_str();
   rc->add_option("--radius-spread", r->radius_spread,
                  "Radii uniform in R (1 +- s); the count fills the same volume (0: one size, as the seed's)")
       ->capture_default_str();
@@ -601,7 +616,10 @@ void setup_dem(CLI::App& app) {
                  "Sand-sand rolling friction while the column fills and settles (-1: the sand's own)")
       ->capture_default_str();
   rc->add_flag("--progress", r->progress, "Progress lines on stderr even when it is not a terminal");
-  rc->callback([r] { run_repose_cli(*r); });
+  rc->callback([r, ff, fr] {
+    r->floor_friction_given = ff->count() > 0 || fr->count() > 0;
+    run_repose_cli(*r);
+  });
 }
 
 }  // namespace terra::cli

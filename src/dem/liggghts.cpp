@@ -494,7 +494,7 @@ auto export_liggghts_repose(const ReposeSettings& s, std::uint64_t seed, const s
   write_ascii_stl((d / "cylinder.stl").string(), tube, "cylinder");
   out.files.push_back("cylinder.stl");
 
-  std::string data = fmt::format("LIGGGHTS data file: terra's repose fill (seed {}, {} spheres; atom_style granular)\n\n{} atoms\n2 atom types\n\n",
+  std::string data = fmt::format("LIGGGHTS data file: terra's repose fill (seed {}, {} spheres; atom_style granular)\n\n{} atoms\n3 atom types\n\n",
                                  seed, fill.size(), fill.size());
   data += fmt::format("{} {} xlo xhi\n{} {} ylo yhi\n0 {} zlo zhi\n\nAtoms\n\n", g17(-spread), g17(spread), g17(-spread), g17(spread),
                       g17(tube_length + lift_top));
@@ -519,17 +519,25 @@ auto export_liggghts_repose(const ReposeSettings& s, std::uint64_t seed, const s
        "communicate single vel yes\nunits si\n# E outside LIGGGHTS' SI range 5e6..1e9 Pa (the steel, the coarse sand): checks off\n"
        "soft_particles yes\nhard_particles yes\nread_data fill.data\n";
   o += fmt::format("neighbor {} bin\nneigh_modify delay 0\n", g17(0.2 * s.radius));
-  o += "# Materials (atom types): 1 sand, 2 steel (cylinder, floor)\n";
-  o += fmt::format("fix m1 all property/global youngsModulus peratomtype {} {}\n", num(s.youngs_modulus), num(s.wall_youngs_modulus));
-  o += fmt::format("fix m2 all property/global poissonsRatio peratomtype {} {}\n", num(s.poisson), num(s.wall_poisson));
-  auto pm = [](double ss, double sw) { return fmt::format(" {} {} {} {}", num(ss), num(sw), num(sw), num(sw)); };
-  o += "fix m3 all property/global coefficientRestitution peratomtypepair 2" + pm(s.restitution, s.wall_restitution) + "\n";
-  o += "fix m4 all property/global coefficientFriction peratomtypepair 2" + pm(s.static_friction, s.wall_static_friction) + "\n";
-  o += "fix m5 all property/global coefficientRollingFriction peratomtypepair 2" + pm(s.rolling_friction, s.wall_rolling_friction) + "\n";
+  const FloorPair fp = repose_floor_pair(s);
+  o += fmt::format("# Materials (atom types): 1 sand, 2 steel (the cylinder), 3 the floor (steel; its contact with the\n"
+                   "# sand: {})\n",
+                   s.floor_contact == ReposeSettings::Floor::sand ? "the sand's own, a base covered with the same sand" : "the floor's own");
+  o += fmt::format("fix m1 all property/global youngsModulus peratomtype {} {} {}\n", num(s.youngs_modulus), num(s.wall_youngs_modulus),
+                   num(s.wall_youngs_modulus));
+  o += fmt::format("fix m2 all property/global poissonsRatio peratomtype {} {} {}\n", num(s.poisson), num(s.wall_poisson), num(s.wall_poisson));
+  // the 3 x 3 pair matrix, row by row: sand-sand, sand-steel, sand-floor; steel-steel and steel-floor are never in contact
+  auto pm = [](double ss, double sw, double sf) {
+    return fmt::format(" {0} {1} {2} {1} {1} {1} {2} {1} {1}", num(ss), num(sw), num(sf));
+  };
+  o += "fix m3 all property/global coefficientRestitution peratomtypepair 3" + pm(s.restitution, s.wall_restitution, fp.restitution) + "\n";
+  o += "fix m4 all property/global coefficientFriction peratomtypepair 3" + pm(s.static_friction, s.wall_static_friction, fp.static_friction) + "\n";
+  o += "fix m5 all property/global coefficientRollingFriction peratomtypepair 3" +
+       pm(s.rolling_friction, s.wall_rolling_friction, fp.rolling_friction) + "\n";
   o += rolling_note;
   o += "pair_style gran model hertz tangential history rolling_friction cdt torsionTorque on\npair_coeff * *\n";
   o += fmt::format("timestep {}\n", g17(dt));
-  o += "fix floor all wall/gran model hertz tangential history rolling_friction cdt primitive type 2 zplane 0.0 torsionTorque on\n";
+  o += "fix floor all wall/gran model hertz tangential history rolling_friction cdt primitive type 3 zplane 0.0 torsionTorque on\n";
   o += "fix cyl all mesh/surface file cylinder.stl type 2\n";
   o += "fix cylwall all wall/gran model hertz tangential history rolling_friction cdt mesh n_meshes 1 meshes cyl torsionTorque on\n";
   o += fmt::format("fix grav all gravity {} vector 0.0 0.0 -1.0\nfix integ all nve/sphere\n", gravity);

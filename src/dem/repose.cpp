@@ -331,6 +331,8 @@ void validate(const ReposeSettings& s) {
   require(finite_nonnegative(s.floor_static_friction), "floor_static_friction", s.floor_static_friction, "must be >= 0");
   require(finite_nonnegative(s.floor_rolling_friction), "floor_rolling_friction", s.floor_rolling_friction,
           "must be >= 0");
+  require(s.floor_contact == ReposeSettings::Floor::steel || s.floor_contact == ReposeSettings::Floor::sand, "floor_contact",
+          static_cast<double>(static_cast<int>(s.floor_contact)), "must be steel or sand");
   require(s.wall_youngs_modulus > 0.0, "wall_youngs_modulus", s.wall_youngs_modulus, "must be > 0 (Pa)");
   require(s.wall_poisson > -1.0 && s.wall_poisson < 0.5, "wall_poisson", s.wall_poisson, "must satisfy -1 < nu < 0.5");
   require(finite_positive(s.wall_density), "wall_density", s.wall_density, "must be > 0 (kg/m^3)");
@@ -399,7 +401,8 @@ auto run_repose_count(const ReposeSettings& s, std::uint64_t seed, const ReposeP
   mt.set_pair(sand, steel, {s.wall_restitution, s.wall_static_friction, s.wall_rolling_friction});
   mt.set_pair(steel, steel, {s.wall_restitution, s.wall_static_friction, s.wall_rolling_friction});  // unused
   const MaterialId floor = mt.add({s.wall_youngs_modulus, s.wall_poisson, s.wall_density});  // steel, its own friction
-  mt.set_pair(sand, floor, {s.wall_restitution, s.floor_static_friction, s.floor_rolling_friction});
+  const FloorPair fp = repose_floor_pair(s);
+  mt.set_pair(sand, floor, {fp.restitution, fp.static_friction, fp.rolling_friction});
 
   EngineSettings es;
   es.gravity = {0.0, 0.0, -gravity};

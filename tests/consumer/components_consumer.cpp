@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
     auto names = [&](const char* k) {
       return std::any_of(key.begin(), key.end(), [&](const auto& kv) { return kv.first == k; });
     };
-    check(key.size() == 29 && key.front().first == "repose.restitution" && names("repose.floor_static_friction") &&
+    check(key.size() == 30 && key.front().first == "repose.restitution" && names("repose.floor_static_friction") && names("repose.floor_contact") &&
               names("repose.fill_static_friction") && names("repose.lift_time"),
           "calibrate_repose store settings");
     const std::vector<terra::calibrate::Factor> f{{"static_friction", 0.4, 2.5}, {"rolling_friction", 0.05, 0.3}};

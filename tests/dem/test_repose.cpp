@@ -261,3 +261,46 @@ TEST_CASE("repose: the LIGGGHTS deck starts the lift as the run does", "[dem][re
   CHECK(deck(s).find("jump SELF settled\n") != std::string::npos);
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("repose: a floor of the same sand has the sand's own contact, in the run and the deck", "[dem][repose]") {
+  // Floor::sand is a steel floor whose sand contact is the sand's own e, mu_s, mu_r: with the
+  // sand's restitution set to the wall's (so that only the floor's frictions can differ), it is the
+  // steel floor given the sand's two frictions, bit for bit.
+  dem::ReposeSettings s = dem::ReposeSettings::coarse();
+  s.restitution = s.wall_restitution;
+  dem::ReposeSettings sand = s;
+  sand.floor_contact = dem::ReposeSettings::Floor::sand;
+  dem::ReposeSettings stated = s;
+  stated.floor_static_friction = s.static_friction;
+  stated.floor_rolling_friction = s.rolling_friction;
+  const dem::FloorPair fp = dem::repose_floor_pair(sand);
+  CHECK(fp.restitution == s.restitution);
+  CHECK(fp.static_friction == s.static_friction);
+  CHECK(fp.rolling_friction == s.rolling_friction);
+  CHECK(dem::repose_floor_pair(s).static_friction == s.floor_static_friction);
+  CHECK(dem::run_repose(sand, 1).angle_deg == dem::run_repose(stated, 1).angle_deg);
+
+  // The LIGGGHTS deck: the floor is its own atom type 3, with the sand-floor pair in the matrices.
+  const auto dir = std::filesystem::temp_directory_path() / fmt::format("terra_repose_floor_{}", ::getpid());
+  auto deck = [&](const dem::ReposeSettings& d) {
+    std::filesystem::remove_all(dir);
+    (void)dem::export_liggghts_repose(d, 1, dir.string());
+    std::ifstream in(dir / "in.repose");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+  };
+  dem::ReposeSettings calibrated = dem::ReposeSettings::coarse();
+  calibrated.floor_contact = dem::ReposeSettings::Floor::sand;
+  const std::string text = deck(calibrated);
+  CHECK(text.find("primitive type 3 zplane 0.0") != std::string::npos);
+  CHECK(text.find("coefficientFriction peratomtypepair 3 1.89 0.5 1.89 0.5 0.5 0.5 1.89 0.5 0.5\n") != std::string::npos);
+  CHECK(text.find("coefficientRestitution peratomtypepair 3 0.638 0.6 0.638 ") != std::string::npos);
+  const std::string steel = deck(dem::ReposeSettings::coarse());
+  CHECK(steel.find("coefficientFriction peratomtypepair 3 1.89 0.5 0.5 0.5 0.5 0.5 0.5 0.5 0.5\n") != std::string::npos);
+  std::filesystem::remove_all(dir);
+
+  dem::ReposeSettings bad = dem::ReposeSettings::coarse();
+  bad.floor_contact = static_cast<dem::ReposeSettings::Floor>(7);
+  CHECK_THROWS_WITH(dem::validate(bad), Catch::Contains("floor_contact"));
+}

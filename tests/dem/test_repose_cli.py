@@ -64,6 +64,20 @@ if steel.returncode == 0 and sandy.returncode == 0:
     check("a sand-like floor holds a steeper heap (> 1 deg)", b["angle_mean_deg"] > a["angle_mean_deg"] + 1.0,
           (a["angles_deg"], b["angles_deg"]))
 
+# --floor sand: a base covered with the same sand, the sand-floor contact the sand's own (whatever
+# the level), echoed as run; the heap stands steeper than on steel (coarse, 2 seeds: 31.2 against
+# 33.1 deg when written).
+own = run("--coarse", "--seeds", "2", "--threads", "2", "--no-plot", "--json", "--floor", "sand")
+check("floor sand exit 0", own.returncode == 0, own.stderr)
+if own.returncode == 0 and steel.returncode == 0:
+    a, c = json.loads(steel.stdout), json.loads(own.stdout)
+    st = c["settings"]
+    check("floor sand echo", (st["floor"], st["floor_restitution"], st["floor_static_friction"], st["floor_rolling_friction"])
+          == ("sand", st["restitution"], st["static_friction"], st["rolling_friction"]), st)
+    check("default floor echo", (a["settings"]["floor"], a["settings"]["floor_restitution"]) == ("steel", 0.6), a["settings"])
+    check("a floor of the same sand holds a steeper heap (> 1 deg)", c["angle_mean_deg"] > a["angle_mean_deg"] + 1.0,
+          (a["angles_deg"], c["angles_deg"]))
+
 # Sizes and time step are settings: radii uniform in R (1 +- 0.2) and a tenth of the Rayleigh time of
 # the smallest sphere (about 0.8 R of ~870), so the step is 0.1 / 0.2 x 0.8 = 0.40 of the default's.
 fine = run("--coarse", "--seeds", "1", "--no-plot", "--json", "--radius-spread", "0.2", "--time-step-fraction", "0.1")
@@ -144,6 +158,8 @@ for args, option, value in ((["--seeds", "0"], "--seeds", "0"), (["--threads", "
                             (["--cylinder-friction", "-0.5"], "--cylinder-friction", "-0.5"),
                             (["--floor-friction", "-1"], "--floor-friction", "-1"),
                             (["--floor-rolling-friction", "-0.1"], "--floor-rolling-friction", "-0.1"),
+                            (["--floor", "wood"], "--floor", "wood"),
+                            (["--floor", "sand", "--floor-friction", "1"], "--floor", "sand"),
                             (["--radius-spread", "0.5"], "--radius-spread", "0.5"),
                             (["--time-step-fraction", "0.7"], "--time-step-fraction", "0.7"),
                             (["--lift-energy-ratio", "0"], "--lift-energy-ratio", "0"),

@@ -50,6 +50,12 @@ struct ReposeSettings {
   // either); a floor with the sand's own friction stands for a base as rough as the sand.
   double floor_static_friction = seed::sand_steel_static_friction;    ///< sand–floor μs, >= 0
   double floor_rolling_friction = seed::sand_steel_rolling_friction;  ///< sand–floor μr, >= 0
+  /// What the heap lies on. `steel`: the wall's restitution with floor_static_friction and
+  /// floor_rolling_friction. `sand`: a base covered with the same sand, so the sand–floor contact
+  /// is the sand's own (restitution, static_friction, rolling_friction, whatever they are: it moves
+  /// with a calibration's factors); the floor_* frictions are then unused.
+  enum class Floor { steel, sand };
+  Floor floor_contact = Floor::steel;
 
   // Fill (repose.cpp): N = π r² h φ ρ / m (seed: "ρ_bulk / m", ρ_bulk = φ ρ) spheres inserted at
   // random without overlap, at solid fraction insert_fraction of the space their centres may
@@ -150,6 +156,19 @@ auto repose_particle_count(const ReposeSettings& settings) -> std::size_t;
 /// spheres placed in it (fill_cylinder seeded with `seed`; the cylinder's axis at x = y = 0).
 auto repose_fill_column(const ReposeSettings& settings, std::size_t count) -> double;
 auto repose_fill(const ReposeSettings& settings, std::uint64_t seed, std::size_t count) -> std::vector<FillSphere>;
+/// The sand–floor pair a run uses (restitution, static, rolling friction), by floor_contact.
+struct FloorPair {
+  double restitution = 0.0;
+  double static_friction = 0.0;
+  double rolling_friction = 0.0;
+};
+constexpr auto repose_floor_pair(const ReposeSettings& s) -> FloorPair {
+  if (s.floor_contact == ReposeSettings::Floor::sand) return {s.restitution, s.static_friction, s.rolling_friction};
+  return {s.wall_restitution, s.floor_static_friction, s.floor_rolling_friction};
+}
+/// "steel" or "sand".
+constexpr auto floor_name(ReposeSettings::Floor f) -> std::string_view { return f == ReposeSettings::Floor::sand ? "sand" : "steel"; }
+
 /// Check every field of the settings; throws terra::error(bad_input) naming the first bad one.
 void validate(const ReposeSettings& settings);
 
