@@ -55,7 +55,7 @@ struct CalibrateCli {
   double tolerance = 1.0;
   bool no_refine = false;
   bool coarse = false;
-  std::string floor = "steel";
+  std::string floor;  // empty: the scale's
   int jobs = 0;
   std::string work = "calibrate_repose";
   std::string out;
@@ -385,7 +385,7 @@ void run_calibrate_repose(const CalibrateCli& o) {
     raise_field("--tolerance", num(o.tolerance), "must be a finite number > 0 (degrees)");
   if (o.jobs < 0 || o.jobs > 1024) raise_field("--jobs", std::to_string(o.jobs), "must be 1 to 1024 (0: the number of cores)");
   if (o.work.empty()) raise_field("--work", "(empty)", "must name a directory");
-  if (o.floor != "steel" && o.floor != "sand") raise_field("--floor", o.floor, "must be steel or sand");
+  if (!o.floor.empty() && o.floor != "steel" && o.floor != "sand") raise_field("--floor", o.floor, "must be steel or sand");
   if (!(o.noise >= 0.0) || !std::isfinite(o.noise)) raise_field("--noise", num(o.noise), "must be >= 0 (degrees)");
   if (!(o.delay >= 0.0 && o.delay <= 60.0)) raise_field("--delay", num(o.delay), "must satisfy 0 <= delay <= 60 (s)");
 
@@ -408,7 +408,7 @@ void run_calibrate_repose(const CalibrateCli& o) {
 #ifdef TERRA_HAVE_REPOSE
     dem::ReposeSettings base = o.coarse ? dem::ReposeSettings::coarse() : dem::ReposeSettings{};
     base.threads = 1;  // one run per job; a one-thread run is bit-for-bit repeatable
-    if (o.floor == "sand") base.floor_contact = dem::ReposeSettings::Floor::sand;
+    if (!o.floor.empty()) base.floor_contact = o.floor == "sand" ? dem::ReposeSettings::Floor::sand : dem::ReposeSettings::Floor::steel;
     sand = {base.radius, base.density, base.youngs_modulus, base.poisson, base.restitution, base.static_friction,
             base.rolling_friction};
     extra.emplace_back("response", "dem");
@@ -511,8 +511,8 @@ void setup_calibrate(CLI::App& app) {
                 "Give up at once when not converged (default: one refinement, a second design with halved ranges)");
   rep->add_flag("--coarse", o->coarse, "The CI-sized repose test (ReposeSettings::coarse())");
   rep->add_option("--floor", o->floor,
-                  "What the heaps lie on: steel, or sand (the sand's own contact, moving with the factors)")
-      ->capture_default_str();
+                  "What the heaps lie on: steel, or sand (the sand's own contact, moving with the factors; default: the "
+                  "scale's, sand at full size, steel with --coarse)");
   rep->add_option("--jobs", o->jobs, "DEM runs in parallel, one thread each (default: the number of cores)");
   rep->add_option("--work", o->work, "Directory of the run store (runs.jsonl), result.json, report.txt")
       ->capture_default_str();

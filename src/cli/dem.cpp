@@ -252,8 +252,9 @@ struct ReposeOptions {
   double cylinder_friction = dem::ReposeSettings{}.wall_static_friction;
   double floor_friction = dem::ReposeSettings{}.floor_static_friction;
   double floor_rolling_friction = dem::ReposeSettings{}.floor_rolling_friction;
-  std::string floor = std::string(dem::floor_name(dem::ReposeSettings{}.floor_contact));
-  bool floor_friction_given = false;  // --floor-friction or --floor-rolling-friction on the command line
+  std::string floor;  // empty: the scale's (sand at full size, steel with --coarse)
+  bool floor_friction_given = false;  // --floor-friction on the command line
+  bool floor_rolling_given = false;   // --floor-rolling-friction on the command line
   double radius_spread = dem::ReposeSettings{}.radius_spread;
   double time_step_fraction = dem::ReposeSettings{}.rayleigh_fraction;
   double lift_energy_ratio = dem::ReposeSettings{}.lift_energy_ratio;
@@ -294,10 +295,14 @@ void check(const ReposeOptions& o) {
   nonnegative("--cylinder-friction", o.cylinder_friction);
   nonnegative("--floor-friction", o.floor_friction);
   nonnegative("--floor-rolling-friction", o.floor_rolling_friction);
-  if (o.floor != "steel" && o.floor != "sand") raise_field("--floor", o.floor, "must be steel or sand");
-  if (o.floor == "sand" && o.floor_friction_given)
+  if (!o.floor.empty() && o.floor != "steel" && o.floor != "sand") raise_field("--floor", o.floor, "must be steel or sand");
+  if (o.floor == "sand" && (o.floor_friction_given || o.floor_rolling_given))
     raise_field("--floor", o.floor,
                 "must not be given with --floor-friction or --floor-rolling-friction (a sand floor has the sand's own contact)");
+  if (o.floor.empty() && (o.floor_friction_given || o.floor_rolling_given) && !o.coarse)
+    raise_field(o.floor_friction_given ? "--floor-friction" : "--floor-rolling-friction",
+                num(o.floor_friction_given ? o.floor_friction : o.floor_rolling_friction),
+                "must come with --floor steel (at full size the default floor is of the same sand, whose contact is the sand's own)");
   if (!(o.radius_spread >= 0.0 && o.radius_spread < 0.5))
     raise_field("--radius-spread", num(o.radius_spread), "must satisfy 0 <= s < 0.5 (radii uniform in R (1 +- s))");
   if (!(o.time_step_fraction > 0.0 && o.time_step_fraction <= 0.5))
@@ -365,7 +370,7 @@ void run_repose_cli(const ReposeOptions& o) {
   st.wall_static_friction = o.cylinder_friction;
   st.floor_static_friction = o.floor_friction;
   st.floor_rolling_friction = o.floor_rolling_friction;
-  st.floor_contact = o.floor == "sand" ? dem::ReposeSettings::Floor::sand : dem::ReposeSettings::Floor::steel;
+  if (!o.floor.empty()) st.floor_contact = o.floor == "sand" ? dem::ReposeSettings::Floor::sand : dem::ReposeSettings::Floor::steel;
   st.radius_spread = o.radius_spread;
   st.rayleigh_fraction = o.time_step_fraction;
   st.lift_energy_ratio = o.lift_energy_ratio;
@@ -589,8 +594,8 @@ void setup_dem(CLI::App& app) {
       ->capture_default_str();
   rc->add_option("--floor", r->floor,
                  "What the heap lies on: steel (the floor frictions below, steel's restitution) or sand (a base covered "
-                 "with the same sand: the sand's own e, mu_s, mu_r; the seed does not name the floor)")
-      ->capture_default_str();
+                 "with the same sand: the sand's own e, mu_s, mu_r); the seed names none (default: the scale's, sand at "
+                 "full size, steel with --coarse: the nearer the seed's Table 2 at each)");
   auto* ff = rc->add_option("--floor-friction", r->floor_friction, "Sand-floor static friction mu_s of the steel floor")
                  ->capture_default_str();
   auto* fr = rc->add_option("--floor-rolling-friction", r->floor_rolling_friction, "Sand-floor rolling friction mu_r of the steel floor")
@@ -617,7 +622,8 @@ void setup_dem(CLI::App& app) {
       ->capture_default_str();
   rc->add_flag("--progress", r->progress, "Progress lines on stderr even when it is not a terminal");
   rc->callback([r, ff, fr] {
-    r->floor_friction_given = ff->count() > 0 || fr->count() > 0;
+    r->floor_friction_given = ff->count() > 0;
+    r->floor_rolling_given = fr->count() > 0;
     run_repose_cli(*r);
   });
 }

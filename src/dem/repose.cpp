@@ -303,6 +303,9 @@ auto ReposeSettings::coarse() -> ReposeSettings {
   s.cylinder_height = 0.100;
   s.fill_height = 0.050;
   s.youngs_modulus = 5e6;
+  // On steel the coarse test's Table 2 lies nearer the seed's than on a floor of the same sand
+  // (rms 3.3° against 5.1°, 4 seeds a point; validation/dem/repose, "A floor of the same sand").
+  s.floor_contact = Floor::steel;
   return s;
 }
 

@@ -300,6 +300,9 @@ TEST_CASE("repose: a floor of the same sand has the sand's own contact, in the r
   CHECK(steel.find("coefficientFriction peratomtypepair 3 1.89 0.5 0.5 0.5 0.5 0.5 0.5 0.5 0.5\n") != std::string::npos);
   std::filesystem::remove_all(dir);
 
+  // Each scale's floor is the one whose Table 2 lies nearer the seed's (validation/dem/repose).
+  CHECK(dem::ReposeSettings{}.floor_contact == dem::ReposeSettings::Floor::sand);
+  CHECK(dem::ReposeSettings::coarse().floor_contact == dem::ReposeSettings::Floor::steel);
   dem::ReposeSettings bad = dem::ReposeSettings::coarse();
   bad.floor_contact = static_cast<dem::ReposeSettings::Floor>(7);
   CHECK_THROWS_WITH(dem::validate(bad), Catch::Contains("floor_contact"));

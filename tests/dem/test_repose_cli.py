@@ -77,6 +77,10 @@ if own.returncode == 0 and steel.returncode == 0:
     check("default floor echo", (a["settings"]["floor"], a["settings"]["floor_restitution"]) == ("steel", 0.6), a["settings"])
     check("a floor of the same sand holds a steeper heap (> 1 deg)", c["angle_mean_deg"] > a["angle_mean_deg"] + 1.0,
           (a["angles_deg"], c["angles_deg"]))
+# At full size the default floor is of the same sand: its frictions come only with --floor steel.
+r = run("--floor-friction", "1.2", "--no-plot")
+check("full size: --floor-friction without --floor steel exits 2", r.returncode == 2 and "--floor-friction" in r.stderr
+      and "1.2" in r.stderr and "--floor steel" in r.stderr, (r.returncode, r.stderr))
 
 # Sizes and time step are settings: radii uniform in R (1 +- 0.2) and a tenth of the Rayleigh time of
 # the smallest sphere (about 0.8 R of ~870), so the step is 0.1 / 0.2 x 0.8 = 0.40 of the default's.

@@ -1,5 +1,6 @@
 // terra::dem angle of repose by the cylinder method (seed §3.3.1, Fig. 6): a steel cylinder of
-// 50 mm inner diameter and 250 mm height standing on a steel floor is filled with sand to 150 mm
+// 50 mm inner diameter and 250 mm height standing on a floor (of the same sand, or steel: the seed
+// names none; ReposeSettings::floor_contact) is filled with sand to 150 mm
 // by random insertion, the sand settles (kinetic-energy criterion, seed Fig. 9), the cylinder is
 // lifted at 0.5 m/s, the heap is left to come to rest, and the angle is measured from the heap's
 // free surface.
@@ -35,7 +36,7 @@ struct ReposeSettings {
   double youngs_modulus = seed::sand_youngs_modulus;    ///< E, Pa
   double poisson = seed::sand_poisson;                  ///< ν
 
-  // Cylinder and floor: steel (sand–steel contact per the seed: e 0.6, μs 0.5, μr 0.05).
+  // Cylinder: steel (sand–steel contact per the seed: e 0.6, μs 0.5, μr 0.05).
   double cylinder_diameter = 0.050;  ///< inner diameter, m
   double cylinder_height = 0.250;    ///< m
   double fill_height = 0.150;        ///< m
@@ -53,9 +54,12 @@ struct ReposeSettings {
   /// What the heap lies on. `steel`: the wall's restitution with floor_static_friction and
   /// floor_rolling_friction. `sand`: a base covered with the same sand, so the sand–floor contact
   /// is the sand's own (restitution, static_friction, rolling_friction, whatever they are: it moves
-  /// with a calibration's factors); the floor_* frictions are then unused.
+  /// with a calibration's factors); the floor_* frictions are then unused. The seed names no floor;
+  /// each scale takes the one of the two whose Table 2 levels and calibrated point lie nearer the
+  /// seed's (rms over the seven points, validation/dem/repose, "A floor of the same sand"): sand at
+  /// full size (2.6° against steel's 4.8°), steel in coarse() (3.3° against sand's 5.1°).
   enum class Floor { steel, sand };
-  Floor floor_contact = Floor::steel;
+  Floor floor_contact = Floor::sand;
 
   // Fill (repose.cpp): N = π r² h φ ρ / m (seed: "ρ_bulk / m", ρ_bulk = φ ρ) spheres inserted at
   // random without overlap, at solid fraction insert_fraction of the space their centres may

@@ -2,6 +2,7 @@
 # Regenerates validation/dem/repose: the full-size seed test (R = 2 mm, 50 mm cylinder filled to
 # 150 mm, lifted at 0.5 m/s; seed 3.3.1) at the seed's Table 2 levels 1-6 and at its calibrated
 # point (0.638, 1.89, 0.283), with `terra dem repose`, then table.md from the JSON files.
+# On the steel floor (the full-size default before session 16; now a floor of the same sand).
 # usage: run.sh [TERRA_BINARY] [SEEDS_CALIBRATED] [SEEDS_PER_LEVEL] [THREADS]
 # One full-size run takes ~3 CPU minutes (5100 spheres, ~290 000 steps).
 set -euo pipefail
@@ -11,11 +12,11 @@ seeds_cal="${2:-2}"
 seeds_lvl="${3:-1}"
 threads="${4:-1}"
 cd "$here"
-"$terra" dem repose --restitution 0.638 --static-friction 1.89 --rolling-friction 0.283 --seeds "$seeds_cal" \
+"$terra" dem repose --floor steel --restitution 0.638 --static-friction 1.89 --rolling-friction 0.283 --seeds "$seeds_cal" \
   --threads "$threads" --json --plot calibrated.png --progress > calibrated.json.tmp && mv calibrated.json.tmp calibrated.json
 # Table 2 (steepest ascent) levels: No. A (e) B (mu_s) C (mu_r) seed angle
 while read -r no a b c seed_angle; do
-  "$terra" dem repose --restitution "$a" --static-friction "$b" --rolling-friction "$c" --seeds "$seeds_lvl" \
+  "$terra" dem repose --floor steel --restitution "$a" --static-friction "$b" --rolling-friction "$c" --seeds "$seeds_lvl" \
     --threads "$threads" --json --no-plot --progress > "level$no.json.tmp" && mv "level$no.json.tmp" "level$no.json"
 done <<'LEVELS'
 2 0.27 0.852 0.1 12.05

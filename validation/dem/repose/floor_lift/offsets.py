@@ -21,7 +21,9 @@ FILES = {"steel": lambda p: ([os.path.join(settled, "calibrated.json")] if p == 
                              [os.path.join(settled, "level%s.json" % p), os.path.join(d, "steel_level%s_seed2.json" % p)]),
          "sand-friction": lambda p: ([os.path.join(d, "floor_sand.json")] if p == "calibrated" else
                                      [os.path.join(d, "floor_sand_level%s.json" % p),
-                                      os.path.join(d, "floor_sand_level%s_seed2.json" % p)])}
+                                      os.path.join(d, "floor_sand_level%s_seed2.json" % p)]),
+         # --floor sand (session 16): each run's floor has that run's own e, mu_s, mu_r
+         "same sand": lambda p: [os.path.join(d, "own_sand", "level%s.json" % p)]}
 
 
 def angles(paths, key):
@@ -33,8 +35,8 @@ def angles(paths, key):
 
 
 points = {}
-print("| floor | measure | " + " | ".join(SEED) + " | mean ± sd of the offset | terra = a + b · seed |")
-print("|---" * (len(SEED) + 4) + "|")
+print("| floor | measure | " + " | ".join(SEED) + " | mean ± sd of the offset | rms | terra = a + b · seed |")
+print("|---" * (len(SEED) + 5) + "|")
 for floor, files in FILES.items():
     for key, label in (("angle_deg", "surface fit"), ("silhouette_angle_deg", "silhouette")):
         terra = [statistics.mean(angles(files(p), key)) for p in SEED]
@@ -42,8 +44,9 @@ for floor, files in FILES.items():
         c = against_seed(terra, seed)
         a, b = c["a"], c["b"]
         points[(floor, label)] = (seed, terra, a, b)
-        print("| %s | %s | %s | %+.2f ± %.2f | a %+.2f, b %.3f (residual sd %.2f) |" % (
-            floor, label, " | ".join("%+.2f" % o for o in c["offsets"]), c["mean"], c["sd"], a, b, c["residual_sd"]))
+        rms = (sum(o * o for o in c["offsets"]) / len(c["offsets"])) ** 0.5
+        print("| %s | %s | %s | %+.2f ± %.2f | %.2f | a %+.2f, b %.3f (residual sd %.2f) |" % (
+            floor, label, " | ".join("%+.2f" % o for o in c["offsets"]), c["mean"], c["sd"], rms, a, b, c["residual_sd"]))
 
 import matplotlib  # noqa: E402
 
@@ -54,7 +57,7 @@ fig, ax = plt.subplots(figsize=(6.4, 6))
 for (floor, label), (seed, terra, a, b) in points.items():
     if label != "surface fit":
         continue
-    colour = "tab:grey" if floor == "steel" else "tab:brown"
+    colour = {"steel": "tab:grey", "sand-friction": "tab:brown", "same sand": "tab:green"}[floor]
     ax.plot(seed, terra, "o", color=colour, label="%s floor: terra = %+.2f + %.3f seed" % (floor, a, b))
     ax.plot([5, 37], [a + b * 5, a + b * 37], "-", color=colour, lw=1)
     ax.plot([seed[-1]], [terra[-1]], "*", ms=14, color=colour)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The full-size repose test against the settings the seed leaves open or that govern the collapse
-# (issue 15): the floor's friction (the seed names no floor material; steel is terra's default)
+# (issue 15): the floor's friction (the seed names no floor material; these runs are on steel, the default
+# until session 16, with its friction changed)
 # and the cylinder's lift speed (the seed's 0.5 m/s). Counted from the settled height, as
 # ../settled/. Writes NAME.json / NAME.png here, skips those already written, then floor_lift.png.
 # usage: run.sh [TERRA_BINARY]     (about an hour of both cores: 25 runs of 2-8 CPU minutes each)
@@ -12,7 +13,7 @@ one() {
   local name=$1
   shift
   [ -s "$name.json" ] && return 0
-  nice -n 8 "$terra" dem repose --fill-settled --json --plot "$name.png" --progress "$@" > "$name.json.tmp"
+  nice -n 8 "$terra" dem repose --floor steel --fill-settled --json --plot "$name.png" --progress "$@" > "$name.json.tmp"
   mv "$name.json.tmp" "$name.json"
 }
 sand_floor=(--floor-friction 1.89 --floor-rolling-friction 0.283)  # the calibrated sand's own mu_s and mu_r

@@ -9,7 +9,7 @@ terra="${1:-$here/../../../../build/terra}"
 cd "$here"
 while read -r no a b c; do
   [ -s "profile_$no.json" ] && continue
-  nice -n 8 "$terra" dem repose --seeds 1 --first-seed 1 --threads 1 --fill-settled --restitution "$a" \
+  nice -n 8 "$terra" dem repose --floor steel --seeds 1 --first-seed 1 --threads 1 --fill-settled --restitution "$a" \
     --static-friction "$b" --rolling-friction "$c" --json --no-plot > "profile_$no.json.tmp"
   mv "profile_$no.json.tmp" "profile_$no.json"
 done <<'LEVELS'
