@@ -33,6 +33,16 @@ auto small() -> dem::ReposeSettings {
   return s;
 }
 
+// The text of the LIGGGHTS repose deck (in.repose) exported for `s` into `dir` (emptied first).
+auto repose_deck(const dem::ReposeSettings& s, const std::filesystem::path& dir) -> std::string {
+  std::filesystem::remove_all(dir);
+  (void)dem::export_liggghts_repose(s, 1, dir.string());
+  std::ifstream in(dir / "in.repose");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 }  // namespace
 
 TEST_CASE("repose: the fill holds the seed's N = pi r^2 h rho_bulk / m spheres, without overlap",
@@ -234,14 +244,7 @@ TEST_CASE("repose: the LIGGGHTS deck starts the lift as the run does", "[dem][re
   // At rest by the lift's own energy criterion by default, at a stated time with lift_time >= 0,
   // and at once (no settling loop entered) with lift_time = 0.
   const auto dir = std::filesystem::temp_directory_path() / fmt::format("terra_repose_deck_{}", ::getpid());
-  auto deck = [&](const dem::ReposeSettings& s) {
-    std::filesystem::remove_all(dir);
-    (void)dem::export_liggghts_repose(s, 1, dir.string());
-    std::ifstream in(dir / "in.repose");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-  };
+  auto deck = [&](const dem::ReposeSettings& settings) { return repose_deck(settings, dir); };
   dem::ReposeSettings s = dem::ReposeSettings::coarse();
   const std::string rest = deck(s);
   CHECK(rest.find("variable settled equal \"(v_tnow>=") != std::string::npos);
@@ -282,14 +285,7 @@ TEST_CASE("repose: a floor of the same sand has the sand's own contact, in the r
 
   // The LIGGGHTS deck: the floor is its own atom type 3, with the sand-floor pair in the matrices.
   const auto dir = std::filesystem::temp_directory_path() / fmt::format("terra_repose_floor_{}", ::getpid());
-  auto deck = [&](const dem::ReposeSettings& d) {
-    std::filesystem::remove_all(dir);
-    (void)dem::export_liggghts_repose(d, 1, dir.string());
-    std::ifstream in(dir / "in.repose");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-  };
+  auto deck = [&](const dem::ReposeSettings& settings) { return repose_deck(settings, dir); };
   dem::ReposeSettings calibrated = dem::ReposeSettings::coarse();
   calibrated.floor_contact = dem::ReposeSettings::Floor::sand;
   const std::string text = deck(calibrated);
