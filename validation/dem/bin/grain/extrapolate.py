@@ -5,7 +5,9 @@ against the grain radius R, fitted by a line in R and extrapolated to the seed's
 Inputs (the sweep stores' points.csv, one row per bed):
   R 6 mm:   ../calibrated/{slick,treaded}/points_30.csv (bed 1) and ../calibrated/beds23/{tire}/points.csv
             (beds 2, 3: only for the bed-to-bed spread)
-  R < 6 mm: {tire}_R{R}mm_points.csv in this folder (bed 1), whatever sizes are present.
+  R < 6 mm: {tire}_R{R}mm_points.csv in this folder (bed 1), whatever sizes are present; where a
+            longer bin's point {tire}_R{R}mm_bin{L}_points.csv is present and steady it is taken
+            instead (the 1.5 m bin's window is too short at some sizes to pass the steady test).
 
 Each size's value carries sigma^2 = SE^2 + s_bed^2: SE the standard error of the steady window's mean
 (sd / sqrt(samples); the samples are correlated, so this is a lower bound) and s_bed the sample sd over
@@ -53,6 +55,11 @@ def study(tire):
     for path in glob.glob(os.path.join(HERE, "%s_R*mm_points.csv" % tire)):
         radius = float(re.search(r"_R([0-9.]+)mm_points", path).group(1))
         sizes[radius] = rows(path)[0]
+    for path in sorted(glob.glob(os.path.join(HERE, "%s_R*mm_bin*_points.csv" % tire))):
+        radius = float(re.search(r"_R([0-9.]+)mm_bin", path).group(1))
+        row = rows(path)[0]
+        if row.get("steady", "").strip().lower() in ("true", "1", "yes"):
+            sizes[radius] = row
     beds = [sizes[6.0]] + rows(os.path.join(HERE, "..", "calibrated", "beds23", tire, "points.csv"))
     return dict(sorted(sizes.items(), reverse=True)), beds
 
