@@ -458,10 +458,10 @@ void run_repose_cli(const ReposeOptions& o) {
     settings["lift_speed_m_s"] = st.lift_speed;
     settings["cylinder_static_friction"] = st.wall_static_friction;
     {
-      const dem::FloorPair fp = dem::repose_floor_pair(st);  // the floor's contact as run
+      const dem::PairProperties fp = dem::repose_floor_pair(st);  // the floor's contact as run
       settings["floor"] = std::string(dem::floor_name(st.floor_contact));
       settings["floor_restitution"] = fp.restitution;
-      settings["floor_static_friction"] = fp.static_friction;
+      settings["floor_static_friction"] = fp.friction;
       settings["floor_rolling_friction"] = fp.rolling_friction;
     }
     settings["bulk_fraction"] = st.bulk_fraction;

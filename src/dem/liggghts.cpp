@@ -519,7 +519,7 @@ auto export_liggghts_repose(const ReposeSettings& s, std::uint64_t seed, const s
        "communicate single vel yes\nunits si\n# E outside LIGGGHTS' SI range 5e6..1e9 Pa (the steel, the coarse sand): checks off\n"
        "soft_particles yes\nhard_particles yes\nread_data fill.data\n";
   o += fmt::format("neighbor {} bin\nneigh_modify delay 0\n", g17(0.2 * s.radius));
-  const FloorPair fp = repose_floor_pair(s);
+  const PairProperties fp = repose_floor_pair(s);
   o += fmt::format("# Materials (atom types): 1 sand, 2 steel (the cylinder), 3 the floor (steel; its contact with the\n"
                    "# sand: {})\n",
                    s.floor_contact == ReposeSettings::Floor::sand ? "the sand's own, a base covered with the same sand" : "the floor's own");
@@ -531,7 +531,7 @@ auto export_liggghts_repose(const ReposeSettings& s, std::uint64_t seed, const s
     return fmt::format(" {0} {1} {2} {1} {1} {1} {2} {1} {1}", num(ss), num(sw), num(sf));
   };
   o += "fix m3 all property/global coefficientRestitution peratomtypepair 3" + pm(s.restitution, s.wall_restitution, fp.restitution) + "\n";
-  o += "fix m4 all property/global coefficientFriction peratomtypepair 3" + pm(s.static_friction, s.wall_static_friction, fp.static_friction) + "\n";
+  o += "fix m4 all property/global coefficientFriction peratomtypepair 3" + pm(s.static_friction, s.wall_static_friction, fp.friction) + "\n";
   o += "fix m5 all property/global coefficientRollingFriction peratomtypepair 3" +
        pm(s.rolling_friction, s.wall_rolling_friction, fp.rolling_friction) + "\n";
   o += rolling_note;

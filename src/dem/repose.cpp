@@ -404,8 +404,7 @@ auto run_repose_count(const ReposeSettings& s, std::uint64_t seed, const ReposeP
   mt.set_pair(sand, steel, {s.wall_restitution, s.wall_static_friction, s.wall_rolling_friction});
   mt.set_pair(steel, steel, {s.wall_restitution, s.wall_static_friction, s.wall_rolling_friction});  // unused
   const MaterialId floor = mt.add({s.wall_youngs_modulus, s.wall_poisson, s.wall_density});  // steel, its own friction
-  const FloorPair fp = repose_floor_pair(s);
-  mt.set_pair(sand, floor, {fp.restitution, fp.static_friction, fp.rolling_friction});
+  mt.set_pair(sand, floor, repose_floor_pair(s));
 
   EngineSettings es;
   es.gravity = {0.0, 0.0, -gravity};

@@ -276,11 +276,11 @@ TEST_CASE("repose: a floor of the same sand has the sand's own contact, in the r
   dem::ReposeSettings stated = s;
   stated.floor_static_friction = s.static_friction;
   stated.floor_rolling_friction = s.rolling_friction;
-  const dem::FloorPair fp = dem::repose_floor_pair(sand);
+  const dem::PairProperties fp = dem::repose_floor_pair(sand);
   CHECK(fp.restitution == s.restitution);
-  CHECK(fp.static_friction == s.static_friction);
+  CHECK(fp.friction == s.static_friction);
   CHECK(fp.rolling_friction == s.rolling_friction);
-  CHECK(dem::repose_floor_pair(s).static_friction == s.floor_static_friction);
+  CHECK(dem::repose_floor_pair(s).friction == s.floor_static_friction);
   CHECK(dem::run_repose(sand, 1).angle_deg == dem::run_repose(stated, 1).angle_deg);
 
   // The LIGGGHTS deck: the floor is its own atom type 3, with the sand-floor pair in the matrices.

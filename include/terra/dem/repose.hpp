@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "terra/dem/fill.hpp"
+#include "terra/dem/material.hpp"
 #include "terra/dem/seed_materials.hpp"
 
 namespace terra::dem {
@@ -161,12 +162,7 @@ auto repose_particle_count(const ReposeSettings& settings) -> std::size_t;
 auto repose_fill_column(const ReposeSettings& settings, std::size_t count) -> double;
 auto repose_fill(const ReposeSettings& settings, std::uint64_t seed, std::size_t count) -> std::vector<FillSphere>;
 /// The sand–floor pair a run uses (restitution, static, rolling friction), by floor_contact.
-struct FloorPair {
-  double restitution = 0.0;
-  double static_friction = 0.0;
-  double rolling_friction = 0.0;
-};
-constexpr auto repose_floor_pair(const ReposeSettings& s) -> FloorPair {
+constexpr auto repose_floor_pair(const ReposeSettings& s) -> PairProperties {
   if (s.floor_contact == ReposeSettings::Floor::sand) return {s.restitution, s.static_friction, s.rolling_friction};
   return {s.wall_restitution, s.floor_static_friction, s.floor_rolling_friction};
 }
