@@ -30,7 +30,8 @@ extern "C" {
 #define TERRA_API
 #endif
 
-#define TERRA_API_VERSION 2 /* 2: terra_effects carries every effect, terra_params the speed */
+#define TERRA_API_VERSION 3 /* 3: slip conventions and the locked wheel (terra_solve_slip), the braked shear's timing,
+                               the skid-side effects and rim_friction; 2: every effect, the speed */
 #define TERRA_MESSAGE_SIZE 512 /* a buffer this size holds any message */
 
 typedef enum terra_status {
@@ -63,10 +64,23 @@ typedef struct terra_wheel {
   double equivalence_coefficient; /* k in [0, 1] */
 } terra_wheel;
 
+/* MODEL.md §3: how a braked wheel's shear displacement is timed (the same when driving). */
+typedef enum terra_braked_shear {
+  TERRA_BRAKED_JANOSI = 0, /* by the rim's turn: full mobilisation at the locked wheel */
+  TERRA_BRAKED_WONG = 1    /* by the travel (Wong's braked wheel): finite at the lock */
+} terra_braked_shear;
+
 /* MODEL.md §1: theta_m = (a + b i) theta1, theta2 = -c theta1. */
 typedef struct terra_contact {
   double a, b, c;
+  int braked_shear; /* terra_braked_shear */
 } terra_contact;
+
+/* MODEL.md §1: the two slip conventions. */
+typedef enum terra_slip_convention {
+  TERRA_SLIP_TERRA = 0, /* i = 1 - v/(omega r), i <= 1 (a locked wheel is i = -inf) */
+  TERRA_SLIP_SKID = 1   /* s = (omega r - v)/max(v, omega r), -1 (locked) <= s <= 1 (spinning in place) */
+} terra_slip_convention;
 
 /* MODEL.md §7; zero means off. */
 typedef struct terra_effects {
@@ -74,6 +88,10 @@ typedef struct terra_effects {
   double slip_shear_modulus; /* k_K: K(i) = K (1 + k_K i) */
   double rate;               /* k_v: moduli times 1 + k_v v / (1 m/s), v = speed_m_s */
   double lug_thrust;         /* k_g: the lugs' passive thrust (needs lug_height > 0) */
+  double two_sided_sinkage;  /* n2: n + n2 |s| (s in the skid convention) */
+  double skid_sinkage;       /* n_s: n + n_s i_s, i_s = 1 - omega r / v when braking */
+  double skid_bulldozing;    /* k_s, N/m^3: R_s = k_s i_s b z0^2 */
+  double rim_friction;       /* tan of the rim-soil friction angle (0: off) */
 } terra_effects;
 
 typedef struct terra_params {
@@ -86,7 +104,8 @@ typedef struct terra_params {
 
 /* Every output of a solve (MODEL.md §6), named like the CLI's JSON keys without units. */
 typedef struct terra_state {
-  double slip, load;                 /* as asked, -, N */
+  double slip, load;                 /* terra's i (-inf at a locked wheel), -; load as asked, N */
+  double skid;                       /* the same slip in the skid convention, -1 ... 1 */
   double theta1, theta_m, theta2;    /* rad */
   double sinkage;                    /* z0, m */
   double drawbar_pull, torque;       /* N, N m */
@@ -128,6 +147,16 @@ TERRA_API terra_status terra_model_params(const terra_model* model, terra_params
  * allocation-free. */
 TERRA_API terra_status terra_solve(const terra_model* model, double load, double slip, double theta1_guess, terra_state* state,
                          char* message, size_t message_size);
+
+/* terra_solve at a slip in either convention (terra_slip_convention): the locked wheel is slip -1 in
+ * TERRA_SLIP_SKID. Thread-safe, allocation-free. */
+TERRA_API terra_status terra_solve_slip(const terra_model* model, double load, double slip, int convention,
+                                        double theta1_guess, terra_state* state, char* message, size_t message_size);
+
+/* The conversions of MODEL.md §1: s = i / (1 - i) when braking (i when driving), -1 at i = -inf;
+ * and back, i = s / (1 + s) when braking, -inf at s = -1. */
+TERRA_API double terra_skid_from_terra(double i);
+TERRA_API double terra_terra_from_skid(double s);
 
 #ifdef __cplusplus
 }

@@ -86,7 +86,9 @@ constexpr auto effect_fields = c_fields<terra::Effects<double>, terra_effects>(
     TERRA_C_FIELD(terra_effects, slip_sinkage), TERRA_C_FIELD(terra_effects, stress_peak_shift),
     TERRA_C_FIELD(terra_effects, exit_rebound), TERRA_C_FIELD(terra_effects, bulldozing),
     TERRA_C_FIELD(terra_effects, tread_radius), TERRA_C_FIELD(terra_effects, slip_shear_modulus),
-    TERRA_C_FIELD(terra_effects, rate), TERRA_C_FIELD(terra_effects, lug_thrust));
+    TERRA_C_FIELD(terra_effects, rate), TERRA_C_FIELD(terra_effects, lug_thrust),
+    TERRA_C_FIELD(terra_effects, two_sided_sinkage), TERRA_C_FIELD(terra_effects, skid_sinkage),
+    TERRA_C_FIELD(terra_effects, skid_bulldozing), TERRA_C_FIELD(terra_effects, rim_friction));
 #undef TERRA_C_FIELD
 
 template <class C, class S, std::size_t N>
@@ -102,7 +104,7 @@ constexpr auto matches(const CFields<C, S, N>& l, std::size_t untabled = 0) -> b
 }
 static_assert(matches(soil_fields, 1), "terra_soil and FieldTable<Soil> differ");
 static_assert(matches(wheel_fields), "terra_wheel and FieldTable<Wheel> differ");
-static_assert(matches(contact_fields), "terra_contact and FieldTable<Contact> differ");
+static_assert(matches(contact_fields, 1), "terra_contact and FieldTable<Contact> differ");
 static_assert(matches(effect_fields), "terra_effects and FieldTable<Effects> differ");
 
 template <class C, class S, std::size_t N>
@@ -126,6 +128,7 @@ auto to_model(const terra_params& p) -> terra::Model<double> {
   from_c(soil_fields, p.soil, m.soil);
   from_c(wheel_fields, p.wheel, m.wheel);
   from_c(contact_fields, p.contact, m.contact);
+  m.contact.braked_shear = p.contact.braked_shear == TERRA_BRAKED_WONG ? terra::BrakedShear::wong : terra::BrakedShear::janosi;
   from_c(effect_fields, p.effects, m.effects);
   m.speed = p.speed_m_s;
   return m;
@@ -137,6 +140,7 @@ auto to_params(const terra::Model<double>& m) -> terra_params {
   to_c(soil_fields, m.soil, p.soil);
   to_c(wheel_fields, m.wheel, p.wheel);
   to_c(contact_fields, m.contact, p.contact);
+  p.contact.braked_shear = m.contact.braked_shear == terra::BrakedShear::wong ? TERRA_BRAKED_WONG : TERRA_BRAKED_JANOSI;
   to_c(effect_fields, m.effects, p.effects);
   p.speed_m_s = m.speed;
   return p;
@@ -169,6 +173,12 @@ terra_status terra_model_from_params(const terra_params* params, terra_model** m
   if (params == nullptr) return fail(TERRA_BAD_INPUT, message, message_size, "params: must not be NULL");
   return guarded(message, message_size, [&] {
     const terra::Model<double> m = to_model(*params);
+    if (params->contact.braked_shear != TERRA_BRAKED_JANOSI && params->contact.braked_shear != TERRA_BRAKED_WONG) {
+      if (message != nullptr && message_size > 0)
+        std::snprintf(message, message_size, "field 'contact.braked_shear' = %d: must be TERRA_BRAKED_JANOSI (0) or "
+                      "TERRA_BRAKED_WONG (1)", params->contact.braked_shear);
+      return TERRA_BAD_INPUT;
+    }
     if (const auto v = terra::check_model(m)) return violation(*v, message, message_size);
     return make(m, model);
   });
@@ -210,13 +220,26 @@ terra_status terra_model_params(const terra_model* model, terra_params* params) 
 
 terra_status terra_solve(const terra_model* model, double load, double slip, double theta1_guess, terra_state* state,
                          char* message, std::size_t message_size) {
+  return terra_solve_slip(model, load, slip, TERRA_SLIP_TERRA, theta1_guess, state, message, message_size);
+}
+
+terra_status terra_solve_slip(const terra_model* model, double load, double slip, int convention, double theta1_guess,
+                              terra_state* state, char* message, std::size_t message_size) {
   if (model == nullptr) return fail(TERRA_BAD_INPUT, message, message_size, "model: must not be NULL");
   if (state == nullptr) return fail(TERRA_BAD_INPUT, message, message_size, "state: must not be NULL");
+  if (convention != TERRA_SLIP_TERRA && convention != TERRA_SLIP_SKID) {
+    if (message != nullptr && message_size > 0)
+      std::snprintf(message, message_size, "field 'convention' = %d: must be TERRA_SLIP_TERRA (0) or TERRA_SLIP_SKID (1)",
+                    convention);
+    return TERRA_BAD_INPUT;
+  }
   // Everything below is noexcept in practice (the checks and the solve neither throw nor
   // allocate); the guard is there so that nothing can ever cross the boundary.
   return guarded(message, message_size, [&] {
     const terra::Model<double>& m = model->model;
-    if (const auto v = terra::check_operating_point(m, load, slip)) return violation(*v, message, message_size);
+    const terra::Slip sl = terra::Slip::from(
+        convention == TERRA_SLIP_SKID ? terra::SlipConvention::skid : terra::SlipConvention::terra, slip);
+    if (const auto v = terra::check_operating_point(m, load, sl)) return violation(*v, message, message_size);
     if (!(theta1_guess >= 0.0 && theta1_guess <= terra::bekker::theta1_max)) {
       if (message != nullptr && message_size > 0)
         std::snprintf(message, message_size, "field 'theta1_guess' = %.10g: must satisfy 0 <= theta1_guess <= pi/2 "
@@ -225,7 +248,7 @@ terra_status terra_solve(const terra_model* model, double load, double slip, dou
     }
     terra::bekker::SolveOptions o;
     o.theta1_guess = theta1_guess;
-    const terra::bekker::Solution<double> sol = terra::bekker::solve_status(terra::bekker::at_slip(m, slip), load, o);
+    const terra::bekker::Solution<double> sol = terra::bekker::solve_status(terra::bekker::at_slip(m, sl), load, o);
     if (sol.status == terra::bekker::SolveStatus::wheel_buried) {
       if (message != nullptr && message_size > 0)
         std::snprintf(message, message_size,
@@ -240,12 +263,15 @@ terra_status terra_solve(const terra_model* model, double load, double slip, dou
       return TERRA_NO_CONVERGENCE;
     }
     const terra::WheelState<double>& s = sol.state;
-    *state = terra_state{s.slip,    s.load,         s.theta1,    s.theta_m,    s.theta2,
+    *state = terra_state{s.slip,    s.load,         s.skid,      s.theta1,    s.theta_m,  s.theta2,
                          s.sinkage, s.drawbar_pull, s.torque,    s.thrust,     s.resistance,
                          s.load_check, s.dp_over_w, s.efficiency, s.has_efficiency ? 1 : 0, s.iterations};
     if (message != nullptr && message_size > 0) message[0] = '\0';
     return TERRA_OK;
   });
 }
+
+double terra_skid_from_terra(double i) { return terra::skid_from_terra(i); }
+double terra_terra_from_skid(double s) { return terra::terra_from_skid(s); }
 
 }  // extern "C"

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -43,16 +44,23 @@ const std::vector<std::string> state_keys{"slip",           "load_N",    "theta1
                                           "dp_over_w",      "efficiency", "load_check_N"};
 
 constexpr std::size_t state_count = 13;
-auto values(const WheelState<double>& s) -> std::array<double, state_count> {
-  return {s.slip,       s.load,       s.theta1,    s.theta_m,
+auto values(const WheelState<double>& s, SlipConvention c = SlipConvention::terra) -> std::array<double, state_count> {
+  return {c == SlipConvention::skid ? s.skid : s.slip, s.load,       s.theta1,    s.theta_m,
           s.theta2,     s.sinkage,    s.drawbar_pull, s.torque,
           s.thrust,     s.resistance, s.dp_over_w, s.has_efficiency ? s.efficiency : std::nan(""),
           s.load_check};
 }
 
-auto state_dict(const WheelState<double>& s) -> py::dict {
+// "terra" or "skid" (MODEL.md §1), else ValueError naming the keyword.
+auto convention_of(const std::string& c) -> SlipConvention {
+  const auto v = parse_slip_convention(c);
+  if (!v) raise_field("slip_convention", c, "must be \"terra\" (i = 1 - v/(omega r)) or \"skid\" ((omega r - v)/max(v, omega r))");
+  return *v;
+}
+
+auto state_dict(const WheelState<double>& s, SlipConvention c = SlipConvention::terra) -> py::dict {
   py::dict d;
-  const auto v = values(s);
+  const auto v = values(s, c);
   for (std::size_t k = 0; k < state_keys.size(); ++k) {
     if (state_keys[k] == "efficiency" && !s.has_efficiency) {
       d[py::str(state_keys[k])] = py::none();
@@ -61,6 +69,7 @@ auto state_dict(const WheelState<double>& s) -> py::dict {
     }
   }
   d["iterations"] = s.iterations;
+  d["slip_convention"] = to_string(c);
   return d;
 }
 
@@ -123,19 +132,24 @@ class PyModel {
     return PyModel(io::parse_model(t, "keyword arguments"));
   }
 
-  [[nodiscard]] auto solve(double load, double slip, double theta1_guess) const -> py::dict {
-    spec_.check_operating_point(load, slip);
+  [[nodiscard]] auto solve(double load, double slip, double theta1_guess, const std::string& convention) const
+      -> py::dict {
+    const SlipConvention c = convention_of(convention);
+    const Slip sl = Slip::from(c, slip);
+    spec_.check_operating_point(load, sl);
     bekker::SolveOptions o;
     o.theta1_guess = theta1_guess;
-    const bekker::Solution<double> sol = bekker::solve_status(bekker::at_slip(spec_.model, slip), load, o);
-    bekker::throw_if_failed(sol, load, slip);
-    return state_dict(sol.state);
+    const bekker::Solution<double> sol = bekker::solve_status(bekker::at_slip(spec_.model, sl), load, o);
+    bekker::throw_if_failed(sol, load, sl.i);
+    return state_dict(sol.state, c);
   }
 
   // Broadcast load and slip; each point warm-started from the previous one at the same load.
   // Points that cannot be solved (buried) are NaN with ok = False; invalid inputs raise.
   [[nodiscard]] auto sweep(const py::array_t<double, py::array::forcecast>& load,
-                           const py::array_t<double, py::array::forcecast>& slip) const -> py::dict {
+                           const py::array_t<double, py::array::forcecast>& slip, const std::string& convention) const
+      -> py::dict {
+    const SlipConvention conv = convention_of(convention);
     py::module_ np = py::module_::import("numpy");
     py::tuple b = np.attr("broadcast_arrays")(load, slip);
     const py::array_t<double, py::array::c_style | py::array::forcecast> L(b[0]);
@@ -143,7 +157,7 @@ class PyModel {
     const auto n = static_cast<std::size_t>(L.size());
     const double* lp = L.data();
     const double* sp = S.data();
-    for (std::size_t k = 0; k < n; ++k) spec_.check_operating_point(lp[k], sp[k]);
+    for (std::size_t k = 0; k < n; ++k) spec_.check_operating_point(lp[k], Slip::from(conv, sp[k]));
     std::vector<py::array_t<double>> out;
     std::vector<double*> ptr;
     for (std::size_t k = 0; k < state_keys.size(); ++k) {
@@ -155,11 +169,11 @@ class PyModel {
     {
       py::gil_scoped_release release;
       bekker::sweep(
-          spec_.model, n, [&](std::size_t k) { return lp[k]; }, [&](std::size_t k) { return sp[k]; },
+          spec_.model, n, [&](std::size_t k) { return lp[k]; }, [&](std::size_t k) { return Slip::from(conv, sp[k]); },
           [&](std::size_t k, const bekker::Solution<double>& sol) {
             okp[k] = sol.status == bekker::SolveStatus::ok;
             if (okp[k]) {
-              const auto v = values(sol.state);
+              const auto v = values(sol.state, conv);
               for (std::size_t c = 0; c < v.size(); ++c) ptr[c][k] = v[c];
             } else {
               for (std::size_t c = 0; c < state_keys.size(); ++c) ptr[c][k] = std::nan("");
@@ -171,6 +185,7 @@ class PyModel {
     py::dict d;
     for (std::size_t k = 0; k < state_keys.size(); ++k) d[py::str(state_keys[k])] = out[k];
     d["ok"] = ok;
+    d["slip_convention"] = to_string(conv);
     return d;
   }
 
@@ -205,21 +220,29 @@ class PyModel {
   }
 
   // d(output)/d(variable) at (load, slip), exact: AutoDiff through the theta1 root.
-  [[nodiscard]] auto derivatives(double load, double slip, const std::vector<std::string>& wrt) const -> py::dict {
+  // d/ds in the skid convention is d/di di/ds (di/ds = 1 / (1 + s)² when braking); at the locked
+  // wheel terra's i is −∞ and the slip derivative is not defined there.
+  [[nodiscard]] auto derivatives(double load, double slip, const std::vector<std::string>& wrt,
+                                 const std::string& convention) const -> py::dict {
     constexpr int N = 8;
     if (wrt.empty() || wrt.size() > static_cast<std::size_t>(N))
       raise(errc::bad_input, "wrt: name 1 to 8 variables (load, slip or model parameters such as soil.k_phi)");
-    spec_.check_operating_point(load, slip);
+    const SlipConvention c = convention_of(convention);
+    const Slip sl = Slip::from(c, slip);
+    spec_.check_operating_point(load, sl);
+    if (sl.locked() && std::find(wrt.begin(), wrt.end(), "slip") != wrt.end())
+      raise_field("wrt", "slip", "the slip derivative is not defined at the locked wheel (terra's i = -inf)");
+    const double di_dslip = c == SlipConvention::skid && sl.s < 0.0 ? 1.0 / ((1.0 + sl.s) * (1.0 + sl.s)) : 1.0;
     using G = Gradient<N>;
     Model<G> m = to_gradient<N>(spec_.model);
     G L = constant<N>(load);
-    G S = constant<N>(slip);
+    G S = constant<N>(sl.i);
     for (std::size_t k = 0; k < wrt.size(); ++k) {
       const auto slot = static_cast<Eigen::Index>(k);
       if (wrt[k] == "load" || wrt[k] == "load_N") {
         L.derivatives()[slot] = 1.0;
       } else if (wrt[k] == "slip") {
-        S.derivatives()[slot] = 1.0;
+        S.derivatives()[slot] = di_dslip;
       } else if (const auto p = diagnose::find_parameter(wrt[k])) {
         G& f = diagnose::field(m, *p);
         f.derivatives()[slot] = diagnose::info(*p).to_model;  // per unit of the file's value (deg for angles)
@@ -228,7 +251,7 @@ class PyModel {
                                    "effects.slip_sinkage, ...)");
       }
     }
-    const WheelState<G> s = bekker::solve(m, L, S);
+    const WheelState<G> s = sl.locked() ? bekker::solve(m, L, sl) : bekker::solve(m, L, S);
     const std::vector<std::pair<const char*, const G*>> outs{
         {"theta1_rad", &s.theta1},       {"sinkage_m", &s.sinkage},   {"drawbar_pull_N", &s.drawbar_pull},
         {"torque_Nm", &s.torque},        {"thrust_N", &s.thrust},     {"resistance_N", &s.resistance},
@@ -251,7 +274,9 @@ class PyModel {
     py::dict d;
     d["soil"] = table_dict(m.soil, soil);
     d["wheel"] = table_dict(m.wheel);
-    d["contact"] = table_dict(m.contact);
+    py::dict contact;
+    contact["braked_shear"] = to_string(m.contact.braked_shear);
+    d["contact"] = table_dict(m.contact, contact);
     d["effects"] = table_dict(m.effects);
     return d;
   }
@@ -432,17 +457,24 @@ PYBIND11_MODULE(terra, mod) {
           py::arg("set") = std::vector<std::string>{},
           "The CLI's default: dry sand (LLL), 205/55 R16 slick, the seed paper's contact rule")
       .def("solve", &PyModel::solve, py::arg("load"), py::arg("slip"), py::arg("theta1_guess") = 0.0,
-           "One operating point: a dict keyed like the CLI's JSON (efficiency None when undefined)")
-      .def("sweep", &PyModel::sweep, py::arg("load"), py::arg("slip"),
+           py::arg("slip_convention") = "terra",
+           "One operating point: a dict keyed like the CLI's JSON (efficiency None when undefined); slip in "
+           "slip_convention, 'terra' (i = 1 - v/(omega r)) or 'skid' ((omega r - v)/max(v, omega r), -1 locked)")
+      .def("sweep", &PyModel::sweep, py::arg("load"), py::arg("slip"), py::arg("slip_convention") = "terra",
            "Broadcast load and slip arrays: a dict of numpy arrays with the CLI's keys, plus 'ok'. Releases the GIL.")
       .def("compare", &PyModel::compare, py::arg("dem"), py::arg("load") = 1000.0,
            "A DEM sweep CSV (terra dem sweep's sweep.csv) beside this model, as `terra compare`: {'points': [...], "
            "'failed': [...]}, the model NaN where it failed. Releases the GIL.")
       .def("derivatives", &PyModel::derivatives, py::arg("load"), py::arg("slip"), py::arg("wrt"),
+           py::arg("slip_convention") = "terra",
            "Exact derivatives {output: {variable: d output / d variable}} (AutoDiff through the theta1 root)")
       .def("to_toml", &PyModel::to_toml)
       .def_property_readonly("params", &PyModel::params)
       .def("__repr__", [](const PyModel& m) { return "<terra.Model " + m.describe() + ">"; });
+  mod.def("skid_from_terra", &skid_from_terra, py::arg("i"),
+          "The skid-convention slip (omega r - v)/max(v, omega r) of terra's i = 1 - v/(omega r) (MODEL.md §1)");
+  mod.def("terra_from_skid", &terra_from_skid, py::arg("s"),
+          "terra's i = 1 - v/(omega r) of a skid-convention slip (-inf at s = -1, the locked wheel)");
   mod.def("diagnose", &run_diagnose, py::arg("model"), py::arg("data") = py::none(), py::arg("data_text") = py::none(),
           py::arg("fit") = std::vector<std::string>{}, py::arg("alpha") = 0.01, py::arg("min_gain") = 0.10,
           py::arg("max_steps") = 3, py::arg("folds") = 5, py::arg("sigma") = std::map<std::string, double>{},

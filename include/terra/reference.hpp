@@ -17,6 +17,7 @@
 
 #include "terra/bekker/wheel.hpp"
 #include "terra/core/params.hpp"
+#include "terra/core/slip.hpp"
 
 namespace terra::reference {
 
@@ -26,15 +27,20 @@ struct Options {
   double xtol = 1e-14;    ///< Brent: relative tolerance on theta1
 };
 
-/// W, H, R (compaction), T at entry angle theta1 and slip.
+/// W, H, R (compaction), T at entry angle theta1 and slip (terra's i, or a Slip in either convention).
 auto resultants(const Model<double>& m, double theta1, double slip, const Options& o = {})
+    -> bekker::Resultants<double>;
+auto resultants(const Model<double>& m, double theta1, const Slip& slip, const Options& o = {})
     -> bekker::Resultants<double>;
 
 /// The wheel state at theta1 (no solve).
 auto state_at(const Model<double>& m, double theta1, double slip, double load, const Options& o = {})
     -> WheelState<double>;
+auto state_at(const Model<double>& m, double theta1, const Slip& slip, double load, const Options& o = {})
+    -> WheelState<double>;
 
 /// theta1 for the load by Brent's method on (0, pi/2]; throws terra::error(wheel_buried).
 auto solve(const Model<double>& m, double load, double slip, const Options& o = {}) -> WheelState<double>;
+auto solve(const Model<double>& m, double load, const Slip& slip, const Options& o = {}) -> WheelState<double>;
 
 }  // namespace terra::reference

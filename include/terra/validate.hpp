@@ -13,6 +13,7 @@
 #include "terra/core/error.hpp"
 #include "terra/core/params.hpp"
 #include "terra/core/scalar.hpp"
+#include "terra/core/slip.hpp"
 
 namespace terra {
 
@@ -95,23 +96,48 @@ inline auto check_model(const Model<double>& m) noexcept -> std::optional<Violat
   return std::nullopt;
 }
 
-/// Check an operating point against a (valid) model.
-inline auto check_operating_point(const Model<double>& m, double load, double slip) noexcept
+/// Check an operating point against a (valid) model: the load, the slip's domain in the convention
+/// it was given in (terra/core/slip.hpp) and the slip-dependent rules of MODEL.md §1 and §7. A rule
+/// written in terra's i with a slip term (contact.b, the effects slip_sinkage, stress_peak_shift and
+/// slip_shear_modulus) is not defined at the locked wheel, where i = −∞.
+inline auto check_operating_point(const Model<double>& m, double load, const Slip& slip) noexcept
     -> std::optional<Violation> {
   using detail::finite;
   if (!(finite(load) && load > 0.0)) return Violation{"load_N", load, "must be > 0 (N)"};
-  if (!(finite(slip) && slip > -1.0 && slip < 1.0)) return Violation{"slip", slip, "must satisfy -1 < slip < 1"};
-  const double peak = m.contact.a + (m.contact.b + m.effects.stress_peak_shift) * slip;
+  const SlipConvention given = slip.given_skid ? SlipConvention::skid : SlipConvention::terra;
+  if (!slip_in_domain(given, slip.in(given)) || !(slip.s >= -1.0 && slip.s <= 1.0))
+    return Violation{"slip", slip.in(given), slip_rule(given)};
+  const Effects<double>& e = m.effects;
+  if (slip.locked()) {
+    constexpr const char* why = "must be 0 at a locked wheel (skid -1): the rule is written in terra's slip i "
+                                "(MODEL.md §1), which is -inf there";
+    if (m.contact.b + e.stress_peak_shift != 0.0)
+      return Violation{"contact.b + effects.stress_peak_shift", m.contact.b + e.stress_peak_shift, why};
+    if (e.slip_sinkage != 0.0) return Violation{"effects.slip_sinkage", e.slip_sinkage, why};
+    if (e.slip_shear_modulus != 0.0) return Violation{"effects.slip_shear_modulus", e.slip_shear_modulus, why};
+  }
+  const double i = slip.i;
+  const double peak = slip.locked() ? m.contact.a : m.contact.a + (m.contact.b + e.stress_peak_shift) * i;
   if (!(peak >= 0.0 && peak <= 1.0))
     return Violation{"contact.a + (contact.b + effects.stress_peak_shift) * slip", peak,
                      "must lie in [0, 1] (theta_m between 0 and theta1)"};
-  const double n = m.soil.n + m.effects.slip_sinkage * slip;
+  double n = slip.locked() ? m.soil.n : m.soil.n + e.slip_sinkage * i;
+  const bool skid_terms = e.two_sided_sinkage != 0.0 || e.skid_sinkage != 0.0;
+  if (skid_terms) n += e.two_sided_sinkage * std::abs(slip.s) + e.skid_sinkage * slip.skid_magnitude();
   if (!(n > 0.0 && n <= 3.0))
-    return Violation{"soil.n + effects.slip_sinkage * slip", n, "must satisfy 0 < n(i) <= 3"};
-  const double k = 1.0 + m.effects.slip_shear_modulus * slip;
+    return Violation{skid_terms ? "soil.n + slip_sinkage i + two_sided_sinkage |s| + skid_sinkage i_s (effects)"
+                                : "soil.n + effects.slip_sinkage * slip",
+                     n, "must satisfy 0 < n(i) <= 3"};
+  const double k = slip.locked() ? 1.0 : 1.0 + e.slip_shear_modulus * i;
   if (!(k > 0.0))
     return Violation{"1 + effects.slip_shear_modulus * slip", k, "must be > 0 (the shear modulus K(i) > 0)"};
   return std::nullopt;
+}
+
+/// The same at terra's slip i.
+inline auto check_operating_point(const Model<double>& m, double load, double slip) noexcept
+    -> std::optional<Violation> {
+  return check_operating_point(m, load, Slip::from_terra(slip));
 }
 
 /// "field 'soil.n' = -1: must satisfy 0 < n <= 3", optionally prefixed by "FILE: ".
@@ -129,6 +155,10 @@ inline void validate(const Model<double>& m, std::string_view file = {}) {
   if (const auto v = check_model(m)) raise(errc::bad_input, describe(*v, file));
 }
 inline void validate(const Model<double>& m, double load, double slip) {
+  if (const auto v = check_model(m)) raise(errc::bad_input, describe(*v));
+  if (const auto v = check_operating_point(m, load, slip)) raise(errc::bad_input, describe(*v));
+}
+inline void validate(const Model<double>& m, double load, const Slip& slip) {
   if (const auto v = check_model(m)) raise(errc::bad_input, describe(*v));
   if (const auto v = check_operating_point(m, load, slip)) raise(errc::bad_input, describe(*v));
 }

@@ -50,20 +50,46 @@ namespace {
 auto g12(double v) -> std::string { return fmt::format("{:.12g}", v); }  // a CSV cell
 }  // namespace
 
-auto csv_row(const WheelState<double>& s) -> std::string {
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}", g12(s.slip), g12(s.load), g12(s.theta1), g12(s.theta_m),
+auto csv_row(const WheelState<double>& s, SlipConvention c) -> std::string {
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}", g12(slip_of(s, c)), g12(s.load), g12(s.theta1), g12(s.theta_m),
                      g12(s.theta2), g12(s.sinkage), g12(s.drawbar_pull), g12(s.torque), g12(s.thrust),
                      g12(s.resistance), g12(s.dp_over_w), s.has_efficiency ? g12(s.efficiency) : std::string());
 }
 
-auto json_object(const WheelState<double>& s) -> std::string {
-  const double v[] = {s.slip,         s.load,   s.theta1, s.theta_m,    s.theta2,   s.sinkage,
+auto json_object(const WheelState<double>& s, SlipConvention c) -> std::string {
+  const double v[] = {slip_of(s, c),  s.load,   s.theta1, s.theta_m,    s.theta2,   s.sinkage,
                       s.drawbar_pull, s.torque, s.thrust, s.resistance, s.dp_over_w};
   json::Value j;
   for (std::size_t i = 0; i < std::size(v); ++i) j[state_columns[i]] = v[i];
   j["efficiency"] = s.has_efficiency ? json::Value(s.efficiency) : json::Value(nullptr);
   j["load_check_N"] = s.load_check;
+  j["slip_convention"] = to_string(c);
   return json::dump(j, json::Digits::g12);
+}
+
+auto slip_convention_comment(SlipConvention c) -> std::string {
+  return c == SlipConvention::skid ? "# slip_convention: skid (slip = (omega r - v)/max(v, omega r): -1 locked, 1 spinning)"
+                                   : "# slip_convention: terra (slip = 1 - v/(omega r))";
+}
+
+void add_slip_convention(CLI::App& app, SlipConvention& c) {
+  app.add_option_function<std::string>(
+         "--slip-convention",
+         [&c](const std::string& v) {
+           const auto p = parse_slip_convention(v);
+           if (!p)
+             raise(errc::bad_input, fmt::format("field '--slip-convention' = \"{}\": must be terra (i = 1 - v/(omega r)) "
+                                                "or skid ((omega r - v)/max(v, omega r), -1 locked)",
+                                                v));
+           c = *p;
+         },
+         "Slip convention of every slip read and written: terra (i = 1 - v/(omega r), the default) or skid "
+         "((omega r - v)/max(v, omega r): -1 a locked wheel, 1 spinning in place)")
+      ->type_name("terra|skid");
+}
+
+auto slip_label(SlipConvention c) -> std::string {
+  return c == SlipConvention::skid ? "slip s = (omega r - v)/max(v, omega r) [-]" : "slip i [-]";
 }
 
 namespace {

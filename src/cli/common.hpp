@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "terra/core/params.hpp"
+#include "terra/core/slip.hpp"
 #include "common/json.hpp"
 #include "terra/io/model_file.hpp"
 #include "terra/runtime/durable.hpp"  // runtime::write_durably: every file the CLI writes
@@ -44,9 +45,24 @@ inline const std::vector<std::string> state_columns{
     "slip",        "load_N",    "theta1_rad", "theta_m_rad", "theta2_rad", "sinkage_m", "drawbar_pull_N",
     "torque_Nm",   "thrust_N",  "resistance_N", "dp_over_w", "efficiency"};
 
-/// The values of state_columns for one state; efficiency is "" (CSV) or null (JSON) when undefined.
-auto csv_row(const WheelState<double>& s) -> std::string;
-auto json_object(const WheelState<double>& s) -> std::string;
+/// The values of state_columns for one state, its slip in convention `c`; efficiency is "" (CSV) or
+/// null (JSON) when undefined. The JSON object also names the convention (`slip_convention`).
+auto csv_row(const WheelState<double>& s, SlipConvention c = SlipConvention::terra) -> std::string;
+auto json_object(const WheelState<double>& s, SlipConvention c = SlipConvention::terra) -> std::string;
+
+/// A state's slip in convention c.
+inline auto slip_of(const WheelState<double>& s, SlipConvention c) -> double {
+  return c == SlipConvention::skid ? s.skid : s.slip;
+}
+
+/// The comment line that opens a CSV whose slips are in convention c (MODEL.md §1, §8).
+auto slip_convention_comment(SlipConvention c) -> std::string;
+
+/// Register --slip-convention terra|skid (default terra) on a subcommand.
+void add_slip_convention(CLI::App& app, SlipConvention& c);
+
+/// The axis label of a slip in convention c.
+auto slip_label(SlipConvention c) -> std::string;
 
 /// Parse "START:STOP:STEP" (inclusive of STOP) and "N[,N...]". Throw terra::error(bad_input).
 auto parse_range(const std::string& spec, const char* field) -> std::vector<double>;

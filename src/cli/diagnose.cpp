@@ -13,7 +13,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -47,6 +49,7 @@ struct DiagnoseCli {
   std::string sigma;
   std::string speed;  ///< --speed V, m/s: every row's forward speed (data without a speed_m_s column)
   bool json = false;
+  std::optional<SlipConvention> convention;  ///< --slip-convention (else the file's, else terra)
 };
 
 // The data at --speed when it is given.
@@ -103,20 +106,22 @@ auto parse_params(const std::string& spec) -> std::vector<Param> {
   return out;
 }
 
-// Solve a model along a dense slip grid at a load (for the plot's lines).
-auto curve(const Model<double>& m, double load, double lo, double hi, std::size_t c) -> plot::Series {
+// Solve a model along a dense slip grid (lo..hi in convention `conv`) at a load (the plot's lines).
+auto curve(const Model<double>& m, double load, double lo, double hi, std::size_t c, SlipConvention conv)
+    -> plot::Series {
   plot::Series s;
   Dataset grid;
+  grid.convention = conv;
   for (int k = 0; k <= 60; ++k) {
     Row r;
-    r.slip = lo + (hi - lo) * k / 60.0;
+    r.slip = Slip::from(conv, lo + (hi - lo) * k / 60.0);
     r.load = load;
     grid.rows.push_back(r);
   }
   const auto states = predict(m, grid, all_rows(grid));
   for (std::size_t k = 0; k < states.size(); ++k) {
     if (!states[k]) continue;
-    s.x.push_back(grid.rows[k].slip);
+    s.x.push_back(grid.slip_of(grid.rows[k]));
     s.y.push_back(channel_value(*states[k], c) * (c == static_cast<std::size_t>(Channel::sinkage) ? 1e3 : 1.0));
   }
   return s;
@@ -138,22 +143,23 @@ void write_plots(const Diagnosis& dg, const Dataset& d, const std::string& title
   const Model<double>& after = dg.final_model().fit.model;
   const Scales& s = dg.noise.scales;
   const char* labels[] = {"drawbar pull DP [N]", "torque T [N m]", "sinkage z0 [mm]"};
-  double lo = 1.0, hi = -1.0;
+  double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
   for (const Row& r : d.rows) {
-    lo = std::min(lo, r.slip);
-    hi = std::max(hi, r.slip);
+    lo = std::min(lo, d.slip_of(r));
+    hi = std::max(hi, d.slip_of(r));
   }
-  const std::vector<double> loads = d.loads();
+  const Groups groups = group_rows(d);
+  const std::vector<double>& loads = groups.level_load;  // one series per load level
   const std::string effect = chosen_names(dg);
   // the legend has room for one name; a longer set is in the title
   const std::string added = effect.size() <= 18 ? "+ " + effect : "final model";
 
   plot::Figure fit;
   fit.title = title;
-  fit.xlabel = "slip i [-]";
+  fit.xlabel = slip_label(d.convention);
   plot::Figure res;
   res.title = "normalised residuals (measured − model) / s";
-  res.xlabel = "slip i [-]";
+  res.xlabel = slip_label(d.convention);
   for (std::size_t c = 0; c < channel_count; ++c) {
     if (d.count(static_cast<Channel>(c)) == 0) continue;
     const double unit = c == static_cast<std::size_t>(Channel::sinkage) ? 1e3 : 1.0;
@@ -169,31 +175,32 @@ void write_plots(const Diagnosis& dg, const Dataset& d, const std::string& title
       rb.colour = colour;
       ra.colour = colour + 4;
       Dataset one;
-      for (const Row& r : d.rows)
-        if (r.load == w && r.has[c]) one.rows.push_back(r);
+      one.convention = d.convention;
+      for (std::size_t k = 0; k < d.rows.size(); ++k)
+        if (groups.level_of[k] == l && d.rows[k].has[c]) one.rows.push_back(d.rows[k]);
       const auto sb = predict(before, one, all_rows(one));
       const auto sa = predict(after, one, all_rows(one));
       for (std::size_t k = 0; k < one.rows.size(); ++k) {
         const Row& r = one.rows[k];
-        meas.x.push_back(r.slip);
+        meas.x.push_back(d.slip_of(r));
         meas.y.push_back(r.value[c] * unit);
         if (sb[k]) {
-          rb.x.push_back(r.slip);
+          rb.x.push_back(d.slip_of(r));
           rb.y.push_back((r.value[c] - channel_value(*sb[k], c)) / s.of(r, c));
         }
         if (sa[k]) {
-          ra.x.push_back(r.slip);
+          ra.x.push_back(d.slip_of(r));
           ra.y.push_back((r.value[c] - channel_value(*sa[k], c)) / s.of(r, c));
         }
       }
-      plot::Series cb = curve(before, w, lo, hi, c);
+      plot::Series cb = curve(before, w, lo, hi, c, d.convention);
       cb.label = fmt::format("W {:g} N: base model", w);
       cb.colour = colour;
       cb.line_style = 2;
       pf.series.push_back(meas);
       pf.series.push_back(cb);
       if (!dg.chosen().empty()) {
-        plot::Series ca = curve(after, w, lo, hi, c);
+        plot::Series ca = curve(after, w, lo, hi, c, d.convention);
         ca.label = fmt::format("W {:g} N: {}", w, added);
         ca.colour = colour;
         pf.series.push_back(ca);
@@ -262,7 +269,7 @@ void run_diagnose(const DiagnoseCli& o) {
   const std::string& data_path = o.data.front();
   const auto t0 = std::chrono::steady_clock::now();
   const io::ModelSpec spec = load(o.model);
-  const Dataset data = apply_speed(read_dataset(data_path), o.speed);
+  const Dataset data = apply_speed(read_dataset(data_path, o.convention), o.speed);
   const DiagnoseOptions opt = diagnose_options(o);
   const Diagnosis dg = diagnose::diagnose(spec.model, data, opt);
   const Scored& fin = dg.final_model();
@@ -287,13 +294,13 @@ void run_diagnose(const DiagnoseCli& o) {
              o.fit.empty() ? "nothing" : o.fit);
   fmt::print("# held out: {}; test: weighted F at alpha {} / candidates of the step, and a held-out gain >= {:.0f} %\n",
              dg.folds, dg.alpha, 100.0 * dg.min_gain);
-  fmt::print("\nNoise model (1 sigma per channel; every figure below is normalised by it):\n");
+  fmt::print("# slips in the {} convention\n", to_string(data.convention));
+  fmt::print("\nNoise model (1 sigma per channel, never from the model being judged; every figure below is "
+             "normalised by it):\n");
   for (std::size_t c = 0; c < channel_count; ++c) {
     const NoiseSource src = dg.noise.source[c];
     if (src == NoiseSource::absent) continue;
-    const char* how = src == NoiseSource::column  ? "the sigma column of each row"
-                      : src == NoiseSource::stated ? "stated (--sigma)"
-                                                   : "estimated from the final model's residuals (profile likelihood)";
+    const std::string how = describe_noise(src, dg.noise.dof[c]);
     if (src == NoiseSource::column) fmt::print("  - {}: {}\n", channel_names[c], how);
     else fmt::print("  - {}: {:.4g} ({})\n", channel_names[c], dg.noise.scales.channel[c], how);
   }
@@ -318,10 +325,11 @@ void run_diagnose(const DiagnoseCli& o) {
                st.family, st.p_threshold);
     fmt::print("  {:<24} {:>26} {:>9} {:>9} {:>9} {:>9}\n", "candidate", "fitted value", "held out", "gain", "F", "p");
     for (const Candidate& c : st.candidates) {
-      const char* why = c.significant && c.practical ? ""
-                        : c.significant              ? "  (held-out gain too small)"
-                        : !c.identifiable            ? "  (not identifiable: outside the family)"
-                                                     : "  (not significant)";
+      const std::string why = !c.plausible && c.identifiable ? "  (implausible: " + c.implausible + ")"
+                              : c.significant && c.practical ? ""
+                              : c.significant                ? "  (held-out gain too small)"
+                              : !c.identifiable              ? "  (not identifiable: outside the family)"
+                                                             : "  (not significant)";
       const std::string ho = std::isfinite(c.scored.holdout_rmse) ? fmt::format("{:.4g}", c.scored.holdout_rmse) : "-";
       const std::string gain = std::isfinite(c.gain) ? fmt::format("{:.1f}%", 100.0 * c.gain) : "-";
       fmt::print("  {:<24} {:>26} {:>9} {:>9} {:>9.3g} {:>9.2g}{}\n",
@@ -334,7 +342,7 @@ void run_diagnose(const DiagnoseCli& o) {
       fmt::print("  -> taken: {} = {}{} (p = {:.2g}; held-out error {:.1f} % lower)\n", info(c.effect).name,
                  value_with_se(c.value(), c.se(), c.at_bound()), unit_of(c.effect), c.p_value, 100.0 * c.gain);
     } else {
-      fmt::print("  -> none taken (no candidate is both significant and {:.0f} % better held out)\n",
+      fmt::print("  -> none taken (no candidate is significant, plausible and {:.0f} % better held out)\n",
                  100.0 * dg.min_gain);
     }
   }
@@ -383,12 +391,13 @@ void run_batch(const DiagnoseCli& o) {
                 {"max_steps", fmt::format("{}", o.max_steps)},
                 {"sigma", o.sigma},
                 {"speed", o.speed},
-                {"folds", fmt::format("{}", o.folds)}};
+                {"folds", fmt::format("{}", o.folds)},
+                {"slip_convention", o.convention ? to_string(*o.convention) : ""}};
   b.dir = o.batch;
   // Every file read and checked before any work: bad input stops the batch before it starts.
   for (const std::string& path : o.data) {
     const std::string text = runtime::read_text(path);
-    BatchFile f{path, batch_file_name(path, text), apply_speed(parse_dataset(text, path), o.speed)};
+    BatchFile f{path, batch_file_name(path, text), apply_speed(parse_dataset(text, path, o.convention), o.speed)};
     for (const BatchFile& e : b.files)
       if (e.name == f.name) raise_field("--data", path, "is given twice (the same file name and bytes as an earlier --data)");
     b.files.push_back(std::move(f));
@@ -430,6 +439,9 @@ struct SynthCli {
   std::string speeds;
   bool no_sigma = false;
   std::string out;
+  SlipConvention convention = SlipConvention::terra;
+  int replicates = 1;
+  double load_scatter = 0.0;
 };
 
 void run_synth(const SynthCli& o) {
@@ -439,8 +451,9 @@ void run_synth(const SynthCli& o) {
     const std::string name = e.substr(0, eq);
     const auto p = find_parameter(name);
     if (eq == std::string::npos || !p || !info(*p).effect)
-      raise_field("--effect", e, "must be NAME=VALUE with NAME one of slip_sinkage, stress_peak_shift, exit_rebound, "
-                                 "bulldozing, tread_radius, slip_shear_modulus, rate, lug_thrust");
+      raise_field("--effect", e, "must be NAME=VALUE with NAME one of the effects of MODEL.md §7 (slip_sinkage, "
+                                 "stress_peak_shift, exit_rebound, bulldozing, tread_radius, slip_shear_modulus, rate, "
+                                 "lug_thrust, two_sided_sinkage, skid_sinkage, skid_bulldozing, rim_friction)");
     mo.overrides.push_back(fmt::format("effects.{}", e));
   }
   const io::ModelSpec spec = load(mo);
@@ -452,6 +465,9 @@ void run_synth(const SynthCli& o) {
   so.missing = o.missing;
   if (!o.speeds.empty()) so.speeds = parse_list(o.speeds, "--speed");
   so.write_sigma = !o.no_sigma;
+  so.convention = o.convention;
+  so.replicates = o.replicates;
+  so.load_scatter = o.load_scatter;
   std::vector<std::string> names;
   for (std::size_t pos = 0; pos <= o.channels.size();) {
     const std::size_t comma = std::min(o.channels.find(',', pos), o.channels.size());
@@ -466,8 +482,11 @@ void run_synth(const SynthCli& o) {
     const Param p = diagnose::candidates[k];
     if (get(spec.model, p) != 0.0) effects += fmt::format(" {}={}", info(p).name, get(spec.model, p));
   }
-  d.comments.push_back(fmt::format("effects:{}; noise {} of each channel's RMS (1 sigma), seed {}, missing {}",
-                                   effects.empty() ? " none" : effects, o.noise, o.seed, o.missing));
+  d.comments.push_back(fmt::format("effects:{}; noise {} of each channel's RMS (1 sigma), seed {}, missing {}{}",
+                                   effects.empty() ? " none" : effects, o.noise, o.seed, o.missing,
+                                   o.replicates > 1 || o.load_scatter > 0.0
+                                       ? fmt::format(", {} trials per point, load scatter {}", o.replicates, o.load_scatter)
+                                       : std::string()));
   const std::string csv = to_csv(d);
   if (o.out.empty()) {
     fmt::print("{}", csv);
@@ -504,6 +523,15 @@ void setup_diagnose(CLI::App& app) {
   sub->add_option("--folds", o->folds, "Slip folds for cross-validation when the data hold fewer than 3 loads")
       ->capture_default_str();
   sub->add_flag("--json", o->json, "Print one JSON object (fields of MODEL.md §10)");
+  sub->add_option_function<std::string>(
+         "--slip-convention",
+         [o](const std::string& v) {
+           const auto c = parse_slip_convention(v);
+           if (!c) raise_field("--slip-convention", v, "must be terra (i = 1 - v/(omega r)) or skid ((omega r - v)/max(v, omega r))");
+           o->convention = *c;
+         },
+         "Convention of the data's slip column: terra or skid (default: the file's '# slip_convention:' line, else terra)")
+      ->type_name("terra|skid");
   sub->callback([o] { run_diagnose(*o); });
 }
 
@@ -521,6 +549,12 @@ void setup_synth(CLI::App& app) {
   sub->add_option("--missing", o->missing, "Probability that a cell is left empty")->capture_default_str();
   sub->add_option("--speed", o->speeds, "Forward speed(s), m/s: V or V,V,... (writes a speed_m_s column)");
   sub->add_flag("--no-sigma", o->no_sigma, "Do not write the sigma_* columns");
+  add_slip_convention(*sub, o->convention);
+  sub->add_option("--replicates", o->replicates, "Trials per operating point, each with its own noise")
+      ->capture_default_str();
+  sub->add_option("--load-scatter", o->load_scatter,
+                  "1-sigma scatter of each trial's load, a fraction of the nominal (a rig that does not hold it)")
+      ->capture_default_str();
   sub->add_option("--out", o->out, "Write the CSV here (default: standard output)");
   sub->callback([o] { run_synth(*o); });
 }

@@ -18,19 +18,26 @@ struct SolveOptions {
   double slip = 0.2;
   bool json = false;
   bool reference = false;
+  SlipConvention convention = SlipConvention::terra;
 };
 
 void run_solve(const SolveOptions& o) {
   const io::ModelSpec spec = load(o.model);
-  spec.check_operating_point(o.load, o.slip);
-  const WheelState<double> s = o.reference ? reference::solve(spec.model, o.load, o.slip)
-                                           : bekker::solve(spec.model, o.load, o.slip);
+  const Slip slip = Slip::from(o.convention, o.slip);
+  spec.check_operating_point(o.load, slip);
+  const WheelState<double> s = o.reference ? reference::solve(spec.model, o.load, slip)
+                                           : bekker::solve(spec.model, o.load, slip);
   if (o.json) {
-    fmt::print("{}\n", json_object(s));
+    fmt::print("{}\n", json_object(s, o.convention));
     return;
   }
   constexpr double deg = 180.0 / pi;
-  fmt::print("{} at load {} N, slip {}\n", describe(spec), o.load, o.slip);
+  if (o.convention == SlipConvention::skid) {
+    fmt::print("{} at load {} N, slip {} (skid convention; terra's i = {})\n", describe(spec), o.load, o.slip,
+               slip.i);
+  } else {
+    fmt::print("{} at load {} N, slip {}\n", describe(spec), o.load, o.slip);
+  }
   fmt::print("  entry angle      theta1   {:>12.6f} rad  ({:.3f} deg)\n", s.theta1, s.theta1 * deg);
   fmt::print("  peak-stress angle theta_m {:>12.6f} rad  ({:.3f} deg)\n", s.theta_m, s.theta_m * deg);
   fmt::print("  exit angle       theta2   {:>12.6f} rad  ({:.3f} deg)\n", s.theta2, s.theta2 * deg);
@@ -45,7 +52,7 @@ void run_solve(const SolveOptions& o) {
   if (s.has_efficiency) {
     fmt::print("  tractive efficiency       {:>12.4f}\n", s.efficiency);
   } else {
-    fmt::print("  tractive efficiency       {:>12}  (defined for driving, 0 <= slip < 1)\n", "-");
+    fmt::print("  tractive efficiency       {:>12}  (defined for driving, 0 <= slip <= 1)\n", "-");
   }
 }
 
@@ -56,7 +63,11 @@ void setup_solve(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("solve", "Solve one operating point: theta1 for the load, then DP, torque, sinkage");
   add_model_options(*sub, o->model);
   sub->add_option("--load", o->load, "Vertical load per wheel W, N")->required();
-  sub->add_option("--slip", o->slip, "Slip i = 1 - v/(omega r), -1 < i < 1 (negative: skid)")->required();
+  sub->add_option("--slip", o->slip,
+                  "Slip: i = 1 - v/(omega r) <= 1 (negative: braking), or with --slip-convention skid "
+                  "(omega r - v)/max(v, omega r) in [-1, 1] (-1: locked)")
+      ->required();
+  add_slip_convention(*sub, o->convention);
   sub->add_flag("--json", o->json, "Print one JSON object keyed like the sweep's CSV columns");
   sub->add_flag("--reference", o->reference,
                 "Use the slow reference path (GSL adaptive quadrature and Brent) instead of the fast one");

@@ -77,9 +77,83 @@ auto Dataset::loads() const -> std::vector<double> {
   return l;
 }
 
-auto parse_dataset(std::string_view text, std::string_view name) -> Dataset {
+auto Dataset::has_braking() const -> bool {
+  return std::any_of(rows.begin(), rows.end(), [](const Row& r) { return r.slip.s < 0.0; });
+}
+
+auto Dataset::has_locked() const -> bool {
+  return std::any_of(rows.begin(), rows.end(), [](const Row& r) { return r.slip.locked(); });
+}
+
+auto Groups::replicated() const -> std::size_t {
+  return static_cast<std::size_t>(
+      std::count_if(points.begin(), points.end(), [](const std::vector<std::size_t>& p) { return p.size() > 1; }));
+}
+
+auto group_rows(const Dataset& d) -> Groups {
+  Groups g;
+  const std::size_t n = d.rows.size();
+  g.level_of.assign(n, 0);
+  g.point_of.assign(n, 0);
+  if (n == 0) return g;
+  std::vector<std::size_t> by_load(n);
+  for (std::size_t k = 0; k < n; ++k) by_load[k] = k;
+  std::stable_sort(by_load.begin(), by_load.end(), [&](std::size_t a, std::size_t b) { return d.rows[a].load < d.rows[b].load; });
+  std::vector<std::vector<std::size_t>> levels(1);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t r = by_load[k];
+    if (k > 0 && d.rows[r].load > (1.0 + load_gap) * d.rows[by_load[k - 1]].load) levels.emplace_back();
+    levels.back().push_back(r);
+  }
+  for (std::size_t l = 0; l < levels.size(); ++l) {
+    const std::vector<std::size_t>& rows = levels[l];  // ascending load
+    const std::size_t m = rows.size();
+    g.level_load.push_back(m % 2 ? d.rows[rows[m / 2]].load : 0.5 * (d.rows[rows[m / 2 - 1]].load + d.rows[rows[m / 2]].load));
+    std::vector<std::size_t> by_slip = rows;
+    std::stable_sort(by_slip.begin(), by_slip.end(), [&](std::size_t a, std::size_t b) {
+      return d.rows[a].slip.s < d.rows[b].slip.s;
+    });
+    double first = 0.0;
+    for (std::size_t k = 0; k < by_slip.size(); ++k) {
+      const std::size_t r = by_slip[k];
+      g.level_of[r] = l;
+      if (k == 0 || d.rows[r].slip.s - first > slip_tolerance) {
+        g.points.emplace_back();
+        first = d.rows[r].slip.s;
+      }
+      g.points.back().push_back(r);
+      g.point_of[r] = g.points.size() - 1;
+    }
+  }
+  return g;
+}
+
+auto parse_dataset(std::string_view text, std::string_view name, std::optional<SlipConvention> convention) -> Dataset {
   Dataset d;
   d.file = std::string(name);
+  // The convention first: a comment line anywhere before the data says it.
+  std::optional<SlipConvention> declared;
+  {
+    CsvLines scan(text);
+    std::string_view l;
+    while (scan.next(l)) {
+      if (l.empty() || l.front() != '#') continue;
+      const std::string_view body = csv_trim(l.substr(1));
+      constexpr std::string_view key = "slip_convention:";
+      if (body.substr(0, key.size()) != key) continue;
+      std::string_view v = csv_trim(body.substr(key.size()));
+      v = v.substr(0, v.find_first_of(" \t("));
+      const auto c = parse_slip_convention(v);
+      if (!c) fail(name, scan.number(), "slip_convention", v, "must be terra or skid");
+      if (declared && *declared != *c)
+        fail(name, scan.number(), "slip_convention", v, "contradicts an earlier slip_convention line");
+      declared = c;
+    }
+  }
+  if (declared && convention && *declared != *convention)
+    raise_field("--slip-convention", to_string(*convention),
+                fmt::format("differs from the file's own '# slip_convention: {}'", to_string(*declared)), name);
+  d.convention = declared ? *declared : convention.value_or(SlipConvention::terra);
   enum Col : int { slip = 0, load = 1, value0 = 2, sigma0 = 2 + 3, source = 8, ignored = 9, speed = 10 };
   std::vector<int> cols;
   std::array<bool, 11> seen{};
@@ -90,7 +164,8 @@ auto parse_dataset(std::string_view text, std::string_view name) -> Dataset {
     const int lineno = lines.number();
     if (line.empty()) continue;
     if (line.front() == '#') {
-      d.comments.emplace_back(csv_trim(line.substr(1)));
+      const std::string_view body = csv_trim(line.substr(1));
+      if (body.substr(0, 16) != "slip_convention:") d.comments.emplace_back(body);
       continue;
     }
     const std::vector<std::string> f = csv_split(line);
@@ -149,8 +224,8 @@ auto parse_dataset(std::string_view text, std::string_view name) -> Dataset {
                                         : sigma_columns[static_cast<std::size_t>(c - sigma0)];
       if (!x) fail(name, lineno, column, v, "must be a finite number");
       if (c == slip) {
-        if (!(*x > -1.0 && *x < 1.0)) fail(name, lineno, column, v, "must satisfy -1 < slip < 1");
-        r.slip = *x;
+        if (!slip_in_domain(d.convention, *x)) fail(name, lineno, column, v, slip_rule(d.convention));
+        r.slip = Slip::from(d.convention, *x);
         have_slip = true;
       } else if (c == load) {
         if (!(*x > 0.0)) fail(name, lineno, column, v, "must be > 0 (N)");
@@ -193,16 +268,16 @@ auto with_speed(Dataset d, double v, const char* option) -> Dataset {
   return d;
 }
 
-auto read_dataset(const std::string& path) -> Dataset {
+auto read_dataset(const std::string& path, std::optional<SlipConvention> convention) -> Dataset {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream text;
   if (in) text << in.rdbuf();
   if (!in) raise(errc::io, fmt::format("{}: cannot read data file: {}", path, std::strerror(errno)));
-  return parse_dataset(text.str(), path);
+  return parse_dataset(text.str(), path, convention);
 }
 
 auto to_csv(const Dataset& d) -> std::string {
-  std::string s;
+  std::string s = fmt::format("# slip_convention: {}\n", to_string(d.convention));
   for (const std::string& c : d.comments) s += "# " + c + "\n";
   std::array<bool, channel_count> value{}, sigma{};
   bool source = false;
@@ -222,7 +297,7 @@ auto to_csv(const Dataset& d) -> std::string {
   if (source) s += ",source";
   s += "\n";
   for (const Row& r : d.rows) {
-    s += fmt::format("{:.12g},{:.12g}", r.slip, r.load);
+    s += fmt::format("{:.12g},{:.12g}", d.slip_of(r), r.load);
     if (speed) s += fmt::format(",{:.12g}", r.speed);
     for (std::size_t c = 0; c < channel_count; ++c)
       if (value[c]) s += r.has[c] ? fmt::format(",{:.10g}", r.value[c]) : std::string(",");

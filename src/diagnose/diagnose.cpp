@@ -33,6 +33,10 @@ auto typical_scale(Param p, const Model<double>& m, const Dataset& d) -> double 
     case Param::slip_shear_modulus: return 1.0;
     case Param::rate: return 1.0;
     case Param::lug_thrust: return 0.2;
+    case Param::two_sided_sinkage:
+    case Param::skid_sinkage: return 0.5;
+    case Param::rim_friction: return 0.1;
+    case Param::skid_bulldozing:
     case Param::bulldozing: {
       // k_b such that R_b = k_b b z0^2 is a tenth of the load at the model's mean sinkage
       const auto states = predict(m, d, all_rows(d));
@@ -74,43 +78,50 @@ auto aicc(double rss, std::size_t cells, std::size_t k) -> double {
   return m - p - 1.0 > 0.0 ? base + 2.0 * p * (p + 1.0) / (m - p - 1.0) : inf;
 }
 
-// Fold of each row: its load's index when there are three loads or more, otherwise the row's rank
-// in slip modulo k (interleaved slip bands).
+// Fold of each row: its load level's index when there are three levels or more, otherwise its
+// operating point's rank in slip within its level modulo k (interleaved slip bands; every trial of
+// a set point in the same fold).
 struct Folds {
   std::vector<std::size_t> of;
   std::size_t count = 0;
   std::string text;
 };
 
-auto make_folds(const Dataset& d, int k) -> Folds {
+auto make_folds(const Dataset& d, const Groups& g, int k) -> Folds {
   Folds f;
   f.of.assign(d.rows.size(), 0);
-  const std::vector<double> loads = d.loads();
-  if (loads.size() >= 3) {
-    for (std::size_t r = 0; r < d.rows.size(); ++r)
-      f.of[r] = static_cast<std::size_t>(std::lower_bound(loads.begin(), loads.end(), d.rows[r].load) - loads.begin());
-    f.count = loads.size();
-    f.text = fmt::format("leave one load out ({} loads)", loads.size());
+  if (g.level_load.size() >= 3) {
+    f.of = g.level_of;
+    f.count = g.level_load.size();
+    f.text = fmt::format("leave one load level out ({} levels)", g.level_load.size());
     return f;
   }
-  std::vector<std::size_t> order = all_rows(d);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return d.rows[a].slip < d.rows[b].slip; });
-  f.count = std::min<std::size_t>(static_cast<std::size_t>(std::max(k, 2)), d.rows.size());
+  // the points are ordered by level, then slip: each point's rank within its level
+  std::vector<std::size_t> rank(g.points.size(), 0);
+  std::size_t most = 0;
+  for (std::size_t p = 0; p < g.points.size(); ++p) {
+    rank[p] = p > 0 && g.level_of[g.points[p].front()] == g.level_of[g.points[p - 1].front()] ? rank[p - 1] + 1 : 0;
+    most = std::max(most, rank[p] + 1);
+  }
+  f.count = std::min<std::size_t>(static_cast<std::size_t>(std::max(k, 2)), most);
   if (f.count < 2) {
     f.count = 0;
-    f.text = "none (one row: nothing to cross-validate)";
+    f.text = "none (one operating point: nothing to cross-validate)";
     return f;
   }
-  for (std::size_t r = 0; r < order.size(); ++r) f.of[order[r]] = r % f.count;
-  f.text = fmt::format("{} interleaved slip folds (every {}th point in slip order held out)", f.count, f.count);
+  for (std::size_t r = 0; r < d.rows.size(); ++r) f.of[r] = rank[g.point_of[r]] % f.count;
+  const std::size_t reps = g.replicated();
+  f.text = fmt::format("{} interleaved slip folds over {} operating points (every {}th in slip order held out{})", f.count,
+                       g.points.size(), f.count, reps > 0 ? ", all trials of a point together" : "");
   return f;
 }
 
 // The noise model before any fit: the sigma columns, the stated sigmas, and the channels to
-// estimate (starting from the channel's RMS).
+// estimate (held at the channel's RMS until the pilot's residuals are known: `pilot`).
 auto initial_noise(const Dataset& d, const std::array<double, channel_count>& stated) -> NoiseModel {
   NoiseModel n;
   n.scales = channel_scales(d);
+  n.dof.fill(inf);
   for (std::size_t c = 0; c < channel_count; ++c) {
     std::size_t cells = 0, with_sigma = 0;
     for (const Row& r : d.rows) {
@@ -124,7 +135,8 @@ auto initial_noise(const Dataset& d, const std::array<double, channel_count>& st
       n.source[c] = NoiseSource::stated;
       n.scales.channel[c] = stated[c];
     } else {
-      n.source[c] = NoiseSource::estimated;
+      n.source[c] = NoiseSource::pilot;
+      n.dof[c] = 0.0;
     }
   }
   return n;
@@ -146,33 +158,99 @@ auto residual_cells(const Model<double>& m, const Dataset& d, const std::vector<
   return out;
 }
 
-// The profile-likelihood variance of each estimated channel given a fit's residuals: its residual
-// sum of squares over its share of the residual degrees of freedom, m_c (1 − p / N). Cells with a
-// row sigma keep it. Floored at 1e-3 of the channel's RMS (a channel fitted exactly by chance must
-// not take all the weight).
-auto reestimate(const NoiseModel& n, const std::vector<Cell>& cells, const Dataset& d, std::size_t params,
-                const Scales& rms) -> NoiseModel {
+// Each channel still to estimate (source `pilot`), from the pilot's residuals `cells` (the base
+// model, fitted with `params` parameters): the pure error of the replicated operating points where
+// they give two degrees of freedom or more; else Gasser–Sroka–Jennen-Steinmetz pseudo-residuals of
+// consecutive slips within each load level (at least one triple); else the pilot's residual RMS.
+// Cells with a row sigma keep it and are left out. Floored at 1e-3 of the channel's RMS.
+auto estimate_noise(const NoiseModel& n, const std::vector<Cell>& cells, const Dataset& d, const Groups& g,
+                    std::size_t params) -> NoiseModel {
   NoiseModel out = n;
-  const auto total = static_cast<double>(cells.size());
+  const Scales rms = channel_scales(d);
   for (std::size_t c = 0; c < channel_count; ++c) {
-    if (n.source[c] != NoiseSource::estimated) continue;
-    double ss = 0.0;
+    if (n.source[c] != NoiseSource::pilot) continue;
+    std::vector<double> e(d.rows.size(), 0.0);
+    std::vector<bool> has(d.rows.size(), false);
     std::size_t m = 0;
+    double ss_all = 0.0;
     for (const Cell& x : cells) {
       if (x.channel != c || d.rows[x.row].sigma[c] > 0.0) continue;
-      ss += x.residual * x.residual;
+      e[x.row] = x.residual;
+      has[x.row] = true;
+      ss_all += x.residual * x.residual;
       ++m;
     }
     if (m == 0) continue;
-    const double share = std::max(static_cast<double>(m) * (1.0 - static_cast<double>(params) / total), 1.0);
-    out.scales.channel[c] = std::max(std::sqrt(ss / share), 1e-3 * rms.channel[c]);
+    // pure error
+    double ss = 0.0, df = 0.0;
+    for (const std::vector<std::size_t>& point : g.points) {
+      double sum = 0.0;
+      std::size_t k = 0;
+      for (std::size_t r : point)
+        if (has[r]) {
+          sum += e[r];
+          ++k;
+        }
+      if (k < 2) continue;
+      const double mean = sum / static_cast<double>(k);
+      for (std::size_t r : point)
+        if (has[r]) ss += (e[r] - mean) * (e[r] - mean);
+      df += static_cast<double>(k - 1);
+    }
+    double sigma2 = 0.0;
+    if (df >= 2.0) {
+      sigma2 = ss / df;
+      out.source[c] = NoiseSource::replicates;
+    } else {
+      // differences over slip, one value per operating point (the mean of its trials), per level
+      ss = 0.0;
+      df = 0.0;
+      for (std::size_t l = 0; l < g.level_load.size(); ++l) {
+        std::vector<std::pair<double, double>> xy;  // (slip, residual)
+        for (const std::vector<std::size_t>& point : g.points) {
+          if (g.level_of[point.front()] != l) continue;
+          double sx = 0.0, sy = 0.0;
+          std::size_t k = 0;
+          for (std::size_t r : point)
+            if (has[r]) {
+              sx += d.rows[r].slip.s;
+              sy += e[r];
+              ++k;
+            }
+          if (k > 0) xy.emplace_back(sx / static_cast<double>(k), sy / static_cast<double>(k));
+        }
+        for (std::size_t k = 1; k + 1 < xy.size(); ++k) {
+          const double h = xy[k + 1].first - xy[k - 1].first;
+          if (!(h > 0.0)) continue;
+          const double a = (xy[k + 1].first - xy[k].first) / h;
+          const double b = 1.0 - a;
+          const double pseudo = a * xy[k - 1].second + b * xy[k + 1].second - xy[k].second;
+          ss += pseudo * pseudo / (a * a + b * b + 1.0);
+          df += 1.0;
+        }
+      }
+      if (df >= 1.0) {
+        sigma2 = ss / df;
+        out.source[c] = NoiseSource::differences;
+        // consecutive pseudo-residuals share points (correlation -2/3, then 1/6): the estimate has
+        // the variance of a chi^2 with 18/35 of a degree of freedom per pseudo-residual (GSJ 1986)
+        df *= 18.0 / 35.0;
+      } else {
+        const double share = std::max(static_cast<double>(m) * (1.0 - static_cast<double>(params) /
+                                                                          static_cast<double>(cells.size())), 1.0);
+        sigma2 = ss_all / share;
+        df = share;
+        out.source[c] = NoiseSource::pilot;
+      }
+    }
+    out.scales.channel[c] = std::max(std::sqrt(sigma2), 1e-3 * rms.channel[c]);
+    out.dof[c] = df;
   }
   return out;
 }
 
-// Fit `params` from `start` with the noise model re-estimated from the fit's own residuals until the
-// weights settle (iterated reweighting: the profile likelihood with one variance per channel).
-// `multistart`: the last parameter is also started from the best point of a small grid over its box.
+// A fit of `params` from `start` under a fixed noise model; `multistart`: the last parameter is
+// also started from the best point of a small grid over its box.
 struct NoiseFit {
   FitResult fit;
   NoiseModel noise;
@@ -192,52 +270,40 @@ auto start_grid(const FitParam& p, double at) -> std::vector<double> {
   return v;
 }
 
-auto fit_noise(const Model<double>& start, const std::vector<FitParam>& params, const Dataset& d, NoiseModel noise,
+auto fit_noise(const Model<double>& start, const std::vector<FitParam>& params, const Dataset& d, const NoiseModel& noise,
                const FitOptions& o, bool multistart) -> NoiseFit {
-  const Scales rms = channel_scales(d);
   const std::vector<std::size_t> rows = all_rows(d);
-  Model<double> from = start;
-  NoiseFit out;
-  for (int it = 0; it < 5; ++it) {
-    FitResult f = fit(from, params, d, noise.scales, rows, o);
-    if (it == 0 && multistart && !params.empty()) {
-      // a second start from the best point of a grid over the last parameter's box, when that
-      // point alone (the others at the current optimum) already fits better than the first fit
-      const FitParam& p = params.back();
-      double best = f.misfit.rss;
-      std::optional<Model<double>> best_start;
-      for (double x : start_grid(p, get(from, p.id))) {
-        Model<double> m = from;
-        set(m, p.id, x);
-        const Misfit e = misfit(m, d, noise.scales, rows);
-        if (e.ok && e.rss < best) {
-          best = e.rss;
-          best_start = m;
-        }
-      }
-      if (best_start) {
-        try {
-          FitResult g = fit(*best_start, params, d, noise.scales, rows, o);
-          if (g.misfit.rss < f.misfit.rss) f = std::move(g);
-        } catch (const terra::error&) {
-          // that start could not be fitted: the start at the current optimum stands
-        }
+  FitResult f = fit(start, params, d, noise.scales, rows, o);
+  if (multistart && !params.empty()) {
+    // a second start from the best point of a grid over the last parameter's box, when that
+    // point alone (the others at the current optimum) already fits better than the first fit
+    const FitParam& p = params.back();
+    double best = f.misfit.rss;
+    std::optional<Model<double>> best_start;
+    for (double x : start_grid(p, get(start, p.id))) {
+      Model<double> m = start;
+      set(m, p.id, x);
+      const Misfit e = misfit(m, d, noise.scales, rows);
+      if (e.ok && e.rss < best) {
+        best = e.rss;
+        best_start = m;
       }
     }
-    auto cells = residual_cells(f.model, d, rows);
-    if (!cells) raise(errc::bad_input, "the fitted model cannot be solved at every row");
-    out.fit = std::move(f);
-    out.noise = noise;
-    out.cells = std::move(*cells);
-    if (noise.estimated() == 0) break;
-    const NoiseModel next = reestimate(noise, out.cells, d, params.size(), rms);
-    double change = 0.0;
-    for (std::size_t c = 0; c < channel_count; ++c)
-      change = std::max(change, std::abs(next.scales.channel[c] / noise.scales.channel[c] - 1.0));
-    if (change < 0.05) break;  // the weights settled to 5 %: the fit under them stands
-    noise = next;
-    from = out.fit.model;
+    if (best_start) {
+      try {
+        FitResult g = fit(*best_start, params, d, noise.scales, rows, o);
+        if (g.misfit.rss < f.misfit.rss) f = std::move(g);
+      } catch (const terra::error&) {
+        // that start could not be fitted: the start at the current optimum stands
+      }
+    }
   }
+  auto cells = residual_cells(f.model, d, rows);
+  if (!cells) raise(errc::bad_input, "the fitted model cannot be solved at every row");
+  NoiseFit out;
+  out.fit = std::move(f);
+  out.noise = noise;
+  out.cells = std::move(*cells);
   return out;
 }
 
@@ -315,10 +381,28 @@ auto describe_channel(const ChannelSummary& c) -> std::string {
     const char* var = slip ? "slip" : "load";
     t = fmt::format("{}: no offset on average, but {}-predicted at high {} and {}-predicted at low {}", name,
                     r > 0.0 ? "under" : "over", var, r > 0.0 ? "over" : "under", var);
-  } else {
+  } else if (c.consistent) {
     t = fmt::format("{}: no structure in the residuals", name);
+  } else {
+    t = fmt::format("{}: no offset or trend in slip or load, but a misfit beyond the noise", name);
   }
-  return t + fmt::format(" (normalised RMSE {:.3g})", c.rmse);
+  const std::string fit = fmt::format("chi^2 {:.3g} for {:.3g} dof, p = {:.2g}: {}", c.chi2, c.dof, c.p_fit,
+                                      c.consistent ? "consistent with the noise" : "not consistent with the noise");
+  return t + fmt::format(" (normalised RMSE {:.3g}; {})", c.rmse, fit);
+}
+
+// Every fitted value of a scored model within its physical range; `why` names the first that is not.
+auto plausible(const Scored& sc, const Model<double>& m, std::string& why) -> bool {
+  for (std::size_t k = 0; k < sc.params.size(); ++k) {
+    const Param p = sc.params[k].id;
+    const Bounds b = physical_range(p, m);
+    const double v = sc.fit.value[k];
+    if (v < b.lo || v > b.hi) {
+      why = fmt::format("{} = {:.4g} lies outside its physical range [{:.4g}, {:.4g}]", info(p).name, v, b.lo, b.hi);
+      return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace
@@ -345,6 +429,14 @@ auto fit_param(Param p, const Model<double>& m, const Dataset& d) -> FitParam {
   return f;
 }
 
+auto physical_range(Param p, const Model<double>& m) -> Bounds {
+  if (p == Param::tread_radius) {
+    const double most = m.wheel.lug_height > 0.0 ? m.wheel.lug_height : 0.05 * m.wheel.equivalent_radius();
+    return {-most, most};
+  }
+  return {info(p).physical_lo, info(p).physical_hi};
+}
+
 auto default_candidates() -> std::vector<Param> {
   std::vector<Param> v(candidates.begin(), candidates.end());
   v.insert(v.end(), base_candidates.begin(), base_candidates.end());
@@ -356,13 +448,28 @@ auto to_string(NoiseSource s) -> const char* {
     case NoiseSource::absent: return "absent";
     case NoiseSource::column: return "column";
     case NoiseSource::stated: return "stated";
-    case NoiseSource::estimated: return "estimated";
+    case NoiseSource::replicates: return "replicates";
+    case NoiseSource::differences: return "differences";
+    case NoiseSource::pilot: return "pilot";
   }
   return "absent";
 }
 
-auto NoiseModel::estimated() const -> std::size_t {
-  return static_cast<std::size_t>(std::count(source.begin(), source.end(), NoiseSource::estimated));
+auto describe_noise(NoiseSource s, double dof) -> std::string {
+  switch (s) {
+    case NoiseSource::absent: return "not measured";
+    case NoiseSource::column: return "the sigma column of each row";
+    case NoiseSource::stated: return "stated (--sigma)";
+    case NoiseSource::replicates:
+      return fmt::format("the pure error of the replicated operating points ({:.0f} dof)", dof);
+    case NoiseSource::differences:
+      return fmt::format("differences over slip (Gasser, Sroka and Jennen-Steinmetz 1986) of the base model's residuals "
+                         "({:.3g} dof)", dof);
+    case NoiseSource::pilot:
+      return fmt::format("the base model's residual RMS ({:.3g} dof): too few slips per load for differences and no "
+                         "replicates", dof);
+  }
+  return "";
 }
 
 auto normalised_rmse(const std::vector<Cell>& cells, const Dataset& d, const Scales& s) -> double {
@@ -414,9 +521,12 @@ auto Diagnosis::final_model() const -> const Scored& {
 }
 
 
-auto summarise(const Model<double>& m, const Dataset& d, const Scales& s) -> std::vector<ChannelSummary> {
+auto summarise(const Model<double>& m, const Dataset& d, const NoiseModel& noise, std::size_t params)
+    -> std::vector<ChannelSummary> {
   std::vector<ChannelSummary> out;
+  const Scales& s = noise.scales;
   const auto states = predict(m, d, all_rows(d));
+  const auto total = static_cast<double>(d.cells());
   for (std::size_t c = 0; c < channel_count; ++c) {
     std::vector<double> res, slip, load;
     double ss = 0.0, e2 = 0.0;
@@ -424,7 +534,7 @@ auto summarise(const Model<double>& m, const Dataset& d, const Scales& s) -> std
       const Row& row = d.rows[r];
       if (!row.has[c] || !states[r]) continue;
       res.push_back(row.value[c] - channel_value(*states[r], c));
-      slip.push_back(row.slip);
+      slip.push_back(row.slip.s);
       load.push_back(row.load);
       ss += row.value[c] * row.value[c];
       const double e = res.back() / s.of(row, c);
@@ -436,6 +546,12 @@ auto summarise(const Model<double>& m, const Dataset& d, const Scales& s) -> std
     cs.cells = res.size();
     const auto n = static_cast<double>(res.size());
     cs.rmse = std::sqrt(e2 / n);
+    cs.chi2 = e2;
+    cs.dof = std::max(n - static_cast<double>(params) * n / std::max(total, 1.0), 1.0);
+    const double noise_dof = noise.dof[c];
+    cs.p_fit = std::isfinite(noise_dof) ? (noise_dof > 0.0 ? gsl_cdf_fdist_Q(e2 / cs.dof, cs.dof, noise_dof) : 1.0)
+                                        : gsl_cdf_chisq_Q(e2, cs.dof);
+    cs.consistent = cs.p_fit >= 0.01;
     const double rms = std::sqrt(ss / n);
     const double mean = std::accumulate(res.begin(), res.end(), 0.0) / n;
     double var = 0.0;
@@ -471,7 +587,8 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
   Diagnosis out;
   out.alpha = o.alpha;
   out.min_gain = o.min_gain;
-  const Folds folds = make_folds(d, o.folds);
+  const Groups groups = group_rows(d);
+  const Folds folds = make_folds(d, groups, o.folds);
   out.folds = folds.text;
   out.fold_count = folds.count;
   const NoiseModel noise0 = initial_noise(d, o.sigma);
@@ -506,9 +623,13 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
       const double v = nf.fit.value[k], se = nf.fit.se[k];
       double b = 0.0;
       std::string why;
+      const Bounds phys = physical_range(params[k].id, m);
       if (nf.fit.at_bound[k]) {
         b = inf;
         why = fmt::format("the fit ends on its bound ({:.4g})", v);
+      } else if (v < phys.lo || v > phys.hi) {
+        b = inf;
+        why = fmt::format("the fit takes it to {:.4g}, outside its physical range [{:.4g}, {:.4g}]", v, phys.lo, phys.hi);
       } else if (!(se <= std::abs(v))) {
         b = std::isfinite(se) ? se / std::max(std::abs(v), 1e-300) : inf;
         why = std::isfinite(se) ? fmt::format("its standard error {:.2g} exceeds its value {:.4g}", se, v)
@@ -527,10 +648,15 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
                                     info(p).unit == std::string("-") ? "" : std::string(" ") + info(p).unit, reason)});
     fitset.erase(std::find(fitset.begin(), fitset.end(), p));
   }
+  // The noise: from the replicates, else by differences over slip, of the base model's residuals
+  // (the pilot: fitted under the channels' RMS first), then the base scored again under it.
+  NoiseModel noise = noise0;
   {
     std::vector<FitParam> params;
     for (Param p : fitset) params.push_back(fit_param(p, m, d));
-    out.base = score(m, params, d, noise0, folds, o.fit_options, false);
+    const NoiseFit pilot = fit_noise(m, params, d, noise0, o.fit_options, false);
+    noise = estimate_noise(noise0, pilot.cells, d, groups, params.size());
+    out.base = score(m, params, d, noise, folds, o.fit_options, false);
   }
 
   // Forward selection.
@@ -540,6 +666,10 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
     pool.push_back(p);
   }
   const Scored* current = &out.base;
+  // the noise's degrees of freedom for the tests: the fewest of any measured channel's (inf: exact)
+  double noise_dof = inf;
+  for (std::size_t c = 0; c < channel_count; ++c)
+    if (noise.source[c] != NoiseSource::absent) noise_dof = std::min(noise_dof, std::max(noise.dof[c], 1.0));
   for (int step = 0; step < steps && !pool.empty(); ++step) {
     Step st;
     const Model<double>& mc = current->fit.model;
@@ -558,6 +688,18 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
         why[i] = "lug_thrust: the wheel has no lugs (wheel.tread.lug_height 0)";
         return;
       }
+      if ((e == Param::two_sided_sinkage || e == Param::skid_sinkage || e == Param::skid_bulldozing) &&
+          !d.has_braking()) {
+        why[i] = fmt::format("{}: the data hold no braked row (slip < 0), where it differs from {}", info(e).name,
+                             e == Param::skid_bulldozing ? "the base model" : "slip_sinkage");
+        return;
+      }
+      if ((e == Param::slip_sinkage || e == Param::stress_peak_shift || e == Param::slip_shear_modulus) &&
+          d.has_locked()) {
+        why[i] = fmt::format("{}: written in terra's slip i (MODEL.md §1), it is not defined at the locked rows "
+                             "(i = -inf)", info(e).name);
+        return;
+      }
       std::vector<FitParam> params = current->params;
       params.push_back(fit_param(e, mc, d));
       Candidate c;
@@ -565,37 +707,23 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
       try {
         // reweighting starts from the data's noise model, not the current model's: a channel the
         // current model gave up on (a large estimated variance) must get its weight back to be fitted
-        c.scored = score(mc, params, d, noise0, folds, o.fit_options, true, false);
+        c.scored = score(mc, params, d, noise, folds, o.fit_options, true, false);
       } catch (const terra::error& err) {
         why[i] = fmt::format("{}: {}", info(e).name, err.what());
         return;
       }
       const Scales& w = c.scored.noise.scales;
-      // the current model refitted under the candidate's weights: the weighted F-test's null
-      double rss0 = misfit(mc, d, w, all_rows(d)).rss;
-      bool same_weights = true;
-      for (std::size_t ch = 0; ch < channel_count; ++ch)
-        same_weights = same_weights && w.channel[ch] == current->noise.scales.channel[ch];
-      if (!current->params.empty() && !same_weights) {
-        try {
-          rss0 = std::min(rss0, fit(mc, current->params, d, w, all_rows(d), o.fit_options).misfit.rss);
-        } catch (const terra::error&) {
-          // the current model stands as its own refit
-        }
-      }
+      // the current model under the same (fixed) noise model: the extra-sum-of-squares F-test's null
+      const double rss0 = misfit(mc, d, w, all_rows(d)).rss;
       const double rss1 = c.scored.fit.misfit.rss;
-      // the F ratio's denominator estimates one scale itself: each further estimated variance costs a dof
-      const double extra = static_cast<double>(std::max<std::size_t>(c.scored.noise.estimated(), 1) - 1);
-      const double dof =
-          static_cast<double>(c.scored.fit.misfit.cells) - static_cast<double>(params.size()) - extra;
-      if (dof > 0.0 && rss1 > 0.0) {
-        c.f_statistic = std::max(rss0 - rss1, 0.0) / (rss1 / dof);
-        c.p_value = gsl_cdf_fdist_Q(c.f_statistic, 1.0, dof);
-      } else if (dof > 0.0 && rss1 == 0.0 && rss0 > 0.0) {
-        c.f_statistic = inf;
-        c.p_value = 0.0;
-      }
+      // The reduction in chi^2 against the noise itself (the seed's ANOVA tests a term against the
+      // pure error): F(1, nu) with nu the noise's degrees of freedom, chi^2(1) for an exact sigma.
+      // A misfit left in another channel does not dilute the test, as a residual mean square would.
+      c.f_statistic = std::max(rss0 - rss1, 0.0);
+      c.p_value = std::isfinite(noise_dof) ? gsl_cdf_fdist_Q(c.f_statistic, 1.0, noise_dof)
+                                           : gsl_cdf_chisq_Q(c.f_statistic, 1.0);
       c.identifiable = !c.at_bound() && std::isfinite(c.se());
+      c.plausible = plausible(c.scored, mc, c.implausible);
       c.holdout_current = normalised_rmse(current->holdout_cells, d, w);
       c.gain = std::nan("");
       found[i] = std::move(c);
@@ -628,16 +756,16 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
       c.gain = 1.0 - c.scored.holdout_rmse / c.holdout_current;
     });
     for (Candidate& c : st.candidates) c.practical = c.gain >= o.min_gain;
-    // the candidates that qualify (significant, and practically: the held-out gain) by their
-    // in-sample evidence (F: with one parameter each, the likelihood's order), then the others by p
-    std::stable_sort(st.candidates.begin(), st.candidates.end(), [](const Candidate& a, const Candidate& b) {
-      const bool qa = a.significant && a.practical, qb = b.significant && b.practical;
+    // the candidates that qualify (significant, plausible, and practically: the held-out gain) by
+    // their in-sample evidence (F: with one parameter each, the likelihood's order), then the others by p
+    auto qualifies = [](const Candidate& c) { return c.significant && c.practical && c.plausible; };
+    std::stable_sort(st.candidates.begin(), st.candidates.end(), [&](const Candidate& a, const Candidate& b) {
+      const bool qa = qualifies(a), qb = qualifies(b);
       if (qa != qb) return qa;
       if (qa) return a.f_statistic > b.f_statistic;
       return a.p_value < b.p_value;
     });
-    if (!st.candidates.empty() && st.candidates.front().significant && st.candidates.front().practical)
-      st.chosen = 0;
+    if (!st.candidates.empty() && qualifies(st.candidates.front())) st.chosen = 0;
     out.steps.push_back(std::move(st));
     const Step& done = out.steps.back();
     if (!done.chosen) break;
@@ -670,11 +798,16 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
     x.given = given_cells ? chi2(*given_cells) : inf;
     x.base = chi2(out.base.cells);
     x.final = chi2(fin.cells);
-    x.p_given = std::isfinite(x.given) ? gsl_cdf_chisq_Q(x.given, static_cast<double>(x.cells)) : 0.0;
+    // the model as given against the noise: chi^2 for an exact sigma, else F against the noise's own dof
+    const double nd = out.noise.dof[c];
+    const double cells = static_cast<double>(x.cells);
+    x.p_given = !std::isfinite(x.given) ? 0.0
+                : std::isfinite(nd)      ? (nd > 0.0 ? gsl_cdf_fdist_Q(x.given / cells, cells, nd) : 1.0)
+                                         : gsl_cdf_chisq_Q(x.given, cells);
     out.chi2.push_back(x);
   }
-  out.before = summarise(out.base.fit.model, d, s);
-  out.after = summarise(fin.fit.model, d, s);
+  out.before = summarise(out.base.fit.model, d, out.noise, out.base.params.size());
+  out.after = summarise(fin.fit.model, d, out.noise, fin.params.size());
   return out;
 }
 

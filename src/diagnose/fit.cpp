@@ -151,7 +151,7 @@ class Problem {
       WheelState<G> st;
       ma.speed = row.speed;
       try {
-        st = bekker::solve(ma, constant<max_fit_parameters>(row.load), constant<max_fit_parameters>(row.slip), o);
+        st = bekker::solve(ma, constant<max_fit_parameters>(row.load), row.slip, o);
       } catch (const terra::error&) {
         return false;
       }
@@ -179,7 +179,7 @@ class Problem {
       double g = 0.0;
       if (!solve_row(start_, row, g))
         return fmt::format("{}:{}: load_N = {} at slip {}: the wheel is buried in the model as given", data_.file,
-                           row.line, row.load, row.slip);
+                           row.line, row.load, data_.slip_of(row));
     }
     return "the model cannot be evaluated at the data";
   }

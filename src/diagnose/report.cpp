@@ -20,6 +20,10 @@ auto json_summary(const std::vector<ChannelSummary>& v) -> Value {
     j["bias"] = c.bias;
     j["slip_trend"] = c.slip_trend;
     j["load_trend"] = c.load_trend;
+    j["chi2"] = c.chi2;
+    j["dof"] = c.dof;
+    j["p_fit"] = c.p_fit;
+    j["consistent"] = c.consistent;
     j["text"] = c.text;
     list.push_back(std::move(j));
   }
@@ -42,6 +46,8 @@ auto json_candidates(const std::vector<Candidate>& v) -> Value {
     j["identifiable"] = c.identifiable;
     j["significant"] = c.significant;
     j["practical"] = c.practical;
+    j["plausible"] = c.plausible;
+    if (!c.plausible) j["implausible"] = c.implausible;
     j["improves_holdout"] = c.gain > 0.0;
     j["value"] = c.value();
     j["se"] = c.se();
@@ -73,6 +79,7 @@ auto to_json(const Diagnosis& dg, const Dataset& data, double seconds) -> std::s
     Value n;
     n["source"] = to_string(src);
     n["sigma"] = src == NoiseSource::column ? Value(nullptr) : Value(dg.noise.scales.channel[c]);
+    n["dof"] = std::isfinite(dg.noise.dof[c]) ? Value(dg.noise.dof[c]) : Value(nullptr);
     noise[channel_columns[c]] = std::move(n);
   }
   Value chi2 = Value::array();
@@ -135,8 +142,10 @@ auto to_json(const Diagnosis& dg, const Dataset& data, double seconds) -> std::s
   j["candidates"] = dg.steps.empty() ? Value::array() : json_candidates(dg.steps.front().candidates);
   j["ranking"] = "F among the candidates that qualify";
   j["test"] =
-      "weighted F (1 extra parameter; residual dof less one per estimated variance beyond the first), Bonferroni over the "
-      "step's identifiable candidates, and held-out gain >= min_gain";
+      "extra-sum-of-squares F under the fixed noise model (1 extra parameter), Bonferroni over the step's identifiable "
+      "candidates, every fitted value in its physical range, and held-out gain >= min_gain";
+  j["slip_convention"] = to_string(data.convention);
+  j["operating_points"] = group_rows(data).points.size();
   j["alpha"] = dg.alpha;
   j["min_gain"] = dg.min_gain;
   j["p_threshold"] = dg.steps.empty() ? dg.alpha : dg.steps.front().p_threshold;

@@ -34,6 +34,12 @@ auto synthesize(const Model<double>& m, const SynthOptions& o) -> Dataset {
   if (o.loads.empty() || o.slips.empty()) raise_field("points", "none", "need at least one load and one slip");
   for (double v : o.speeds)
     if (!(std::isfinite(v) && v >= 0.0)) raise_field("speed", fmt::format("{}", v), "must be >= 0 (m/s)");
+  if (!(o.replicates >= 1 && o.replicates <= 100))
+    raise_field("replicates", fmt::format("{}", o.replicates), "must satisfy 1 <= replicates <= 100");
+  if (!(o.load_scatter >= 0.0 && o.load_scatter < 0.3))
+    raise_field("load_scatter", fmt::format("{}", o.load_scatter), "must satisfy 0 <= load_scatter < 0.3");
+  for (double x : o.slips)
+    if (!slip_in_domain(o.convention, x)) raise_field("slip", fmt::format("{}", x), slip_rule(o.convention));
   const std::vector<double> speeds = o.speeds.empty() ? std::vector<double>{m.speed} : o.speeds;
   validate(m);
   for (double v : speeds) {
@@ -41,39 +47,51 @@ auto synthesize(const Model<double>& m, const SynthOptions& o) -> Dataset {
     mv.speed = v;
     validate(mv);
     for (double w : o.loads)
-      for (double i : o.slips) validate(mv, w, i);
+      for (double i : o.slips) validate(mv, w, Slip::from(o.convention, i));
   }
 
   Dataset d;
   d.file = "<synth>";
   d.speed_column = !o.speeds.empty();
+  d.convention = o.convention;
+  const std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)> rng(gsl_rng_alloc(gsl_rng_mt19937), &gsl_rng_free);
+  gsl_rng_set(rng.get(), static_cast<unsigned long>(o.seed));
+  // each trial's load (the rig's measured one) is drawn first, from its own stream, so that the
+  // noise of the channels below is the same draw whatever the load scatter
+  const std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)> load_rng(gsl_rng_alloc(gsl_rng_mt19937), &gsl_rng_free);
+  gsl_rng_set(load_rng.get(), static_cast<unsigned long>(o.seed) ^ 0x9e3779b97f4a7c15ULL);
   for (double v : speeds) {
     Model<double> mv = m;
     mv.speed = v;
-    for (double w : o.loads) {
+    for (double nominal : o.loads) {
       double guess = 0.0;
       for (double i : o.slips) {
-        bekker::SolveOptions so;
-        so.theta1_guess = guess;
-        const bekker::Solution<double> sol = bekker::solve_status(bekker::at_slip(mv, i), w, so);
-        if (sol.status != bekker::SolveStatus::ok)
-          raise(errc::wheel_buried, fmt::format("synth: load_N = {} at slip {}: the wheel is buried (the soil carries "
-                                                "at most {:.6g} N)", w, i, sol.max_load));
-        guess = sol.state.theta1;
-        Row r;
-        r.slip = i;
-        r.load = w;
-        r.speed = v;
-        for (std::size_t c = 0; c < channel_count; ++c) {
-          r.value[c] = channel_value(sol.state, c);
-          r.has[c] = o.channels[c];
+        for (int trial = 0; trial < o.replicates; ++trial) {
+          const double w = o.load_scatter > 0.0
+                               ? nominal * (1.0 + gsl_ran_gaussian_ziggurat(load_rng.get(), o.load_scatter))
+                               : nominal;
+          const Slip slip = Slip::from(o.convention, i);
+          validate(mv, w, slip);
+          bekker::SolveOptions so;
+          so.theta1_guess = guess;
+          const bekker::Solution<double> sol = bekker::solve_status(bekker::at_slip(mv, slip), w, so);
+          if (sol.status != bekker::SolveStatus::ok)
+            raise(errc::wheel_buried, fmt::format("synth: load_N = {} at slip {}: the wheel is buried (the soil "
+                                                  "carries at most {:.6g} N)", w, i, sol.max_load));
+          guess = sol.state.theta1;
+          Row r;
+          r.slip = slip;
+          r.load = w;
+          r.speed = v;
+          for (std::size_t c = 0; c < channel_count; ++c) {
+            r.value[c] = channel_value(sol.state, c);
+            r.has[c] = o.channels[c];
+          }
+          d.rows.push_back(r);
         }
-        d.rows.push_back(r);
       }
     }
   }
-  const std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)> rng(gsl_rng_alloc(gsl_rng_mt19937), &gsl_rng_free);
-  gsl_rng_set(rng.get(), static_cast<unsigned long>(o.seed));
   const Scales clean = channel_scales(d);
   for (Row& r : d.rows) {
     for (std::size_t c = 0; c < channel_count; ++c) {

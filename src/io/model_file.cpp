@@ -69,7 +69,7 @@ constexpr Keys tread_keys = [] {
 }();
 constexpr Keys contact_keys = [] {
   Keys k;
-  for (const char* s : {"name", "source"}) k.add(KeySpec{s, Kind::string});
+  for (const char* s : {"name", "source", "braked_shear"}) k.add(KeySpec{s, Kind::string});
   add_fields<Contact<double>>(k, "contact");
   return k;
 }();
@@ -305,6 +305,13 @@ auto build(const Flat& f, const std::vector<std::string>& files) -> ModelSpec {
   read_fields(f, m.soil);
   read_fields(f, m.wheel);  // the tread's lug_height and k too; checked below
   read_fields(f, m.contact);
+  const std::string braked = text(f, "contact.braked_shear", "janosi");
+  if (braked != "janosi" && braked != "wong") {
+    raise(errc::bad_input, fmt::format("{}: field 'contact.braked_shear' = \"{}\": must be \"janosi\" (the shear timed by "
+                                       "the rim's turn) or \"wong\" (Wong's braked wheel, timed by the travel)",
+                                       spec.origin_of("contact.braked_shear"), braked));
+  }
+  m.contact.braked_shear = braked == "wong" ? BrakedShear::wong : BrakedShear::janosi;
   read_fields(f, m.effects);
   for (const auto& fld : field_rows<Effects<double>>) {
     const std::string sd = fmt::format("{}_sd", fld.key);
@@ -375,6 +382,10 @@ auto ModelSpec::origin_of(std::string_view field) const -> std::string {
 }
 
 void ModelSpec::check_operating_point(double load, double slip) const {
+  check_operating_point(load, Slip::from_terra(slip));
+}
+
+void ModelSpec::check_operating_point(double load, const Slip& slip) const {
   if (const auto v = terra::check_operating_point(model, load, slip)) {
     const std::string_view f = v->field;
     const bool from_model = f.find('.') != std::string_view::npos;
@@ -462,6 +473,7 @@ auto to_toml(const ModelSpec& spec) -> std::string {
   s += "\n[contact]\n";
   if (!i.contact_name.empty()) s += fmt::format("name = {}\n", (str(i.contact_name)));
   write_fields(s, m.contact, "contact");
+  s += fmt::format("braked_shear = \"{}\"\n", to_string(m.contact.braked_shear));
   s += "\n[effects]\n";
   write_fields(s, m.effects, "effects");
   for (const auto& fld : field_rows<Effects<double>>) {

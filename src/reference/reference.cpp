@@ -20,7 +20,8 @@ namespace {
 // parameter structs (state_at below shares the fast path's at_slip and assemble: reference.hpp).
 struct Point {
   const Model<double>* m;
-  double theta1, theta_m, theta2, slip, r, b, n, tan_phi, rate;
+  double theta1, theta_m, theta2, r, b, n, tan_phi, cohesion, rate, K;
+  Slip slip;
 
   [[nodiscard]] double pressure(double z) const {  // MODEL.md §2
     if (!(z > 0.0)) return 0.0;
@@ -36,8 +37,19 @@ struct Point {
     return pressure(r * (std::cos(arg) - std::cos(theta1)));
   }
   [[nodiscard]] double tau(double t) const {  // MODEL.md §3
-    const double j = r * ((theta1 - t) - (1.0 - slip) * (std::sin(theta1) - std::sin(t)));
-    const double mag = (m->soil.cohesion * rate + sigma(t) * tan_phi) * (1.0 - std::exp(-std::abs(j) / (m->soil.shear_modulus * (1.0 + m->effects.slip_shear_modulus * slip))));
+    const double travel = std::sin(theta1) - std::sin(t);
+    const double strength = cohesion + sigma(t) * tan_phi;
+    double j = 0.0;
+    if (slip.s >= 0.0) {  // driving: v / (omega r) = 1 - i = 1 - s
+      j = r * ((theta1 - t) - (1.0 - slip.s) * travel);
+    } else if (m->contact.braked_shear == BrakedShear::wong) {  // timed by the travel: omega r / v = 1 + s
+      j = r * ((1.0 + slip.s) * (theta1 - t) - travel);
+    } else if (slip.locked()) {  // timed by the rim's turn, which never comes: fully mobilised backwards
+      return travel > 0.0 ? -strength : 0.0;
+    } else {  // timed by the rim's turn: v / (omega r) = 1 / (1 + s)
+      j = r * ((theta1 - t) - travel / (1.0 + slip.s));
+    }
+    const double mag = strength * (1.0 - std::exp(-std::abs(j) / K));
     return j < 0.0 ? -mag : mag;
   }
 };
@@ -79,18 +91,28 @@ double integrate(const Point& p, int which, double lo, double hi, double epsabs,
   return result;
 }
 
-Point make_point(const Model<double>& m, double theta1, double slip) {
+Point make_point(const Model<double>& m, double theta1, const Slip& slip) {
   Point p{};
   p.m = &m;
   p.slip = slip;
   p.theta1 = theta1;
-  p.theta_m = (m.contact.a + (m.contact.b + m.effects.stress_peak_shift) * slip) * theta1;
-  p.theta2 = -(m.contact.c + m.effects.exit_rebound) * theta1;
-  p.r = m.wheel.radius + m.wheel.equivalence_coefficient * m.wheel.lug_height + m.effects.tread_radius;
+  const Effects<double>& e = m.effects;
+  // MODEL.md §1, §7: the rules in terra's i lose their slip term at the lock (where it must be 0)
+  const double i = slip.locked() ? 0.0 : slip.i;
+  const double i_s = slip.s < 0.0 ? -slip.s : 0.0;
+  p.theta_m = (m.contact.a + (m.contact.b + e.stress_peak_shift) * i) * theta1;
+  p.theta2 = -(m.contact.c + e.exit_rebound) * theta1;
+  p.r = m.wheel.radius + m.wheel.equivalence_coefficient * m.wheel.lug_height + e.tread_radius;
   p.b = m.wheel.width;
-  p.n = m.soil.n + m.effects.slip_sinkage * slip;
-  p.rate = 1.0 + m.effects.rate * m.speed / rate_reference_speed;  // MODEL.md §7: k(v) = k (1 + k_v v / v_ref)
+  p.n = m.soil.n + e.slip_sinkage * i + e.two_sided_sinkage * std::abs(slip.s) + e.skid_sinkage * i_s;
+  p.rate = 1.0 + e.rate * m.speed / rate_reference_speed;  // MODEL.md §7: k(v) = k (1 + k_v v / v_ref)
   p.tan_phi = std::tan(m.soil.friction_angle) * p.rate;
+  p.cohesion = m.soil.cohesion * p.rate;
+  if (e.rim_friction > 0.0 && e.rim_friction < p.tan_phi) {  // the rim-soil interface fails first
+    p.cohesion *= e.rim_friction / p.tan_phi;
+    p.tan_phi = e.rim_friction;
+  }
+  p.K = m.soil.shear_modulus * (1.0 + e.slip_shear_modulus * i);
   return p;
 }
 
@@ -105,13 +127,17 @@ struct GslHandlerOff {
 }  // namespace
 
 auto resultants(const Model<double>& m, double theta1, double slip, const Options& o) -> bekker::Resultants<double> {
+  return resultants(m, theta1, Slip::from_terra(slip), o);
+}
+
+auto resultants(const Model<double>& m, double theta1, const Slip& slip, const Options& o) -> bekker::Resultants<double> {
   const GslHandlerOff guard;
   Workspace ws;
   const Point p = make_point(m, theta1, slip);
   // An absolute floor well below the tolerances checked, for integrals that are near zero (H at
   // the slip where it changes sign): 1e-3 epsrel of the largest stress times the contact arc.
   const double sigma_max = p.sigma(p.theta_m);
-  const double scale = (m.soil.cohesion + sigma_max * (1.0 + p.tan_phi)) * (p.theta1 - p.theta2);
+  const double scale = (p.cohesion + sigma_max * (1.0 + p.tan_phi)) * (p.theta1 - p.theta2);
   const double epsabs = std::max(o.epsabs, 1e-3 * o.epsrel * scale);
   double v[4];
   for (int k = 0; k < 4; ++k) {
@@ -122,15 +148,25 @@ auto resultants(const Model<double>& m, double theta1, double slip, const Option
 }
 
 auto state_at(const Model<double>& m, double theta1, double slip, double load, const Options& o) -> WheelState<double> {
+  return state_at(m, theta1, Slip::from_terra(slip), load, o);
+}
+
+auto state_at(const Model<double>& m, double theta1, const Slip& slip, double load, const Options& o)
+    -> WheelState<double> {
   const bekker::SlipPoint<double> sp = bekker::at_slip(m, slip);
   return bekker::assemble(sp, theta1, resultants(m, theta1, slip, o), load);
 }
 
 auto solve(const Model<double>& m, double load, double slip, const Options& o) -> WheelState<double> {
+  return solve(m, load, Slip::from_terra(slip), o);
+}
+
+auto solve(const Model<double>& m, double load, const Slip& slip, const Options& o) -> WheelState<double> {
   const GslHandlerOff guard;
   struct Ctx {
     const Model<double>* m;
-    double slip, load;
+    Slip slip;
+    double load;
     Options o;
   } ctx{&m, slip, load, o};
   gsl_function f{[](double t, void* c) {

@@ -63,7 +63,9 @@ out, png = os.path.join(tmp, "s.csv"), os.path.join(tmp, "s.png")
 p = run("sweep", "--model", *DRY, "--load", "500,1000", "--slip", "0:0.6:0.01", "--out", out, "--plot", png)
 check("sweep exit", p.returncode == 0, p.stderr)
 check("sweep table has units", "[N]" in p.stdout and "[mm]" in p.stdout)
-rows = list(csv.DictReader(open(out)))
+lines = open(out).read().splitlines()
+check("sweep csv names its slip convention", lines[0].startswith("# slip_convention: terra"), lines[0])
+rows = list(csv.DictReader(l for l in lines if not l.startswith("#")))
 check("sweep csv header", list(rows[0].keys()) == COLUMNS, list(rows[0].keys()))
 check("sweep csv rows", len(rows) == 2 * 61, len(rows))
 check("sweep csv finite", all(math.isfinite(float(r[k])) for r in rows for k in COLUMNS if r[k] != ""))
@@ -98,7 +100,31 @@ def bad(name, args, *parts):
     for part in parts:
         check("%s mentions %r" % (name, part), part in p.stderr, p.stderr)
 
-bad("slip", ["solve", "--model", *DRY, "--load", "1000", "--slip", "1.2"], "slip", "1.2", "-1 < slip < 1")
+bad("slip", ["solve", "--model", *DRY, "--load", "1000", "--slip", "1.2"], "slip", "1.2", "slip <= 1")
+bad("skid slip", ["solve", "--model", *DRY, "--load", "1000", "--slip", "-1.5", "--slip-convention", "skid"], "slip",
+    "-1.5", "-1 <= slip <= 1")
+bad("slip convention", ["solve", "--model", *DRY, "--load", "1000", "--slip", "0.2", "--slip-convention", "wong"],
+    "--slip-convention", "wong", "terra", "skid")
+bad("lock with a slip term", ["solve", "--model", *DRY, "--set", "contact.b=0.3", "--load", "1000", "--slip", "-1",
+                              "--slip-convention", "skid"], "contact.b", "locked wheel")
+
+# the two slip conventions: the same operating point, the lock and spinning in place
+a = json.loads(run("solve", "--model", *DRY, "--load", "1000", "--slip", "-0.7", "--slip-convention", "skid",
+                   "--json").stdout)
+b = json.loads(run("solve", "--model", *DRY, "--load", "1000", "--slip", repr(-0.7 / 0.3), "--json").stdout)
+check("skid -0.7 is terra's -7/3", abs(a["theta1_rad"] - b["theta1_rad"]) <= 1e-9 * b["theta1_rad"] and
+      a["slip"] == -0.7 and a["slip_convention"] == "skid" and b["slip_convention"] == "terra", (a, b))
+for s in ("-1", "1"):
+    p = run("solve", "--model", *DRY, "--load", "1000", "--slip", s, "--slip-convention", "skid", "--json")
+    check("solve at skid %s" % s, p.returncode == 0 and json.loads(p.stdout)["slip"] == float(s), p.stderr)
+p = run("sweep", "--model", *DRY, "--slip", "-1:0.9:0.05", "--slip-convention", "skid", "--out", out, "--plot", png,
+        "--quiet")
+lines = open(out).read().splitlines()
+rows = list(csv.DictReader(l for l in lines if not l.startswith("#")))
+check("sweep from the lock to drive", p.returncode == 0 and lines[0].startswith("# slip_convention: skid") and
+      len(rows) == 39 and float(rows[0]["slip"]) == -1.0 and float(rows[-1]["slip"]) == 0.9, (p.stderr, len(rows)))
+z = [float(r["sinkage_m"]) for r in rows]
+check("a braked wheel sinks deeper than a driven one", z[0] > z[20] and z[0] > z[-1], z)
 bad("load", ["solve", "--model", *DRY, "--load", "-5", "--slip", "0.2"], "load_N", "-5", "> 0")
 bad("set n", ["solve", "--model", *DRY, "--set", "soil.n=-1", "--load", "1000", "--slip", "0.2"],
     "soil.n", "-1", "0 < n <= 3", "--set soil.n=-1")

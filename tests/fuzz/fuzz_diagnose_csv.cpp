@@ -1,6 +1,6 @@
 // Fuzz target: measured single-wheel data (MODEL.md §8 CSV) through terra::diagnose::parse_dataset,
 // the reader behind `terra diagnose --data`. An accepted dataset holds finite numbers within the
-// rules the reader states (-1 < slip < 1, load > 0, sinkage >= 0, sigma > 0, speed >= 0), at least one
+// rules the reader states (the slip in its convention's domain, load > 0, sinkage >= 0, sigma > 0, speed >= 0), at least one
 // measured cell per row.
 #include <cstddef>
 #include <cstdint>
@@ -17,9 +17,9 @@ namespace dg = terra::diagnose;
 void check(const dg::Dataset& d) {
   fz::require(!d.rows.empty(), "a dataset without rows");
   for (const dg::Row& r : d.rows) {
-    fz::require_finite(r.slip, "slip");
+    fz::require(r.slip.s == r.slip.s, "slip");
     fz::require_finite(r.load, "load_N");
-    fz::require(r.slip > -1.0 && r.slip < 1.0, "-1 < slip < 1");
+    fz::require(r.slip.s >= -1.0 && r.slip.s <= 1.0 && r.slip.i <= 1.0, "slip in its convention's domain");
     fz::require(r.load > 0.0, "load_N > 0");
     bool any = false;
     for (std::size_t c = 0; c < dg::channel_count; ++c) {

@@ -6,7 +6,10 @@ usage: test_model_cases.py TERRA_BINARY [--cases model_cases.csv] [--min-cases N
 
 The cases (tests/reference/model_cases.csv, one operating point per row: a soil, a wheel, a contact
 rule, at most one effect of MODEL.md §7, a load and a slip) were computed outside this project by
-adaptive quadrature (relative 1e-11) and a bracketing root finder. Every case is solved here and
+adaptive quadrature (relative 1e-11) and a bracketing root finder. braked_cases.csv (deep skid, the
+locked wheel and the wheel spinning in place, in both slip conventions; its optional columns
+slip_convention and braked_shear) was computed by make_braked_cases.py, the model written again
+from MODEL.md in Python on scipy, nothing shared with the C++. Every case is solved here and
 held to the tolerances of the README ("Property tests"):
   theta1, theta_m, theta2, sinkage   1e-6 relative (the angles: of theta1)
   drawbar pull, thrust, resistance   1e-6 of (W + |value|)
@@ -51,6 +54,8 @@ def model_file(c):
         wheel += ["[wheel.tread]", "lug_height = %s" % c["lug_height"],
                   "equivalence_coefficient = %s" % c["equivalence_coefficient"]]
     contact = ["[contact]", "a = %s" % c["a"], "b = %s" % c["b"], "c = %s" % c["c"]]
+    if c.get("braked_shear"):
+        contact.append('braked_shear = "%s"' % c["braked_shear"])
     effects = ["[effects]", "%s = %s" % (c["effect"], c["effect_value"])] if c["effect"] else []
     return "\n".join(soil + [""] + wheel + [""] + contact + [""] + effects) + "\n"
 
@@ -78,10 +83,11 @@ def run_cases(terra, rows):
             path = os.path.join(tmp, "case_%s.toml" % c["case"])
             with open(path, "w") as f:
                 f.write(model_file(c))
-            p = subprocess.run([terra, "solve", "--model", path, "--load", c["load_N"], "--slip", c["slip"], "--json"],
-                               capture_output=True, text=True, timeout=120)
-            what = "case %s (%s%s, W %s N, i %s)" % (c["case"], c["soil"], ", " + c["effect"] if c["effect"] else "",
-                                                     c["load_N"], c["slip"])
+            convention = c.get("slip_convention") or "terra"
+            p = subprocess.run([terra, "solve", "--model", path, "--load", c["load_N"], "--slip", c["slip"], "--json",
+                                "--slip-convention", convention], capture_output=True, text=True, timeout=120)
+            what = "case %s (%s%s, W %s N, %s %s)" % (c["case"], c["soil"], ", " + c["effect"] if c["effect"] else "",
+                                                      c["load_N"], "i" if convention == "terra" else "s", c["slip"])
             if p.returncode != 0:
                 failures.append("%s: exit %d: %s" % (what, p.returncode, (p.stderr or p.stdout).strip()[:300]))
                 continue
@@ -94,6 +100,9 @@ def run_cases(terra, rows):
                 want, have = float(c[key]), got.get(key)
                 if not isinstance(have, (int, float)) or not math.isfinite(have) or abs(have - want) > tol:
                     failures.append("%s: %s = %r, reference %.12g (tolerance %.3g)" % (what, key, have, want, tol))
+            if got.get("slip_convention") != convention or got.get("slip") != float(c["slip"]):
+                failures.append("%s: the JSON's slip %r in %r, asked %s in %s" % (
+                    what, got.get("slip"), got.get("slip_convention"), c["slip"], convention))
             W, check = float(c["load_N"]), got.get("load_check_N")
             if not isinstance(check, (int, float)) or not abs(check - W) <= LOAD * W:
                 failures.append("%s: load_check_N = %r, must be within %.0e of W = %g" % (what, check, LOAD, W))

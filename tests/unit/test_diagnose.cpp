@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -76,7 +77,26 @@ TEST_CASE("measured data: every rule is an error naming file, line, column, valu
   CHECK_THAT(message_of("slip,sinkage_m\n0.1,0.02\n"), Contains("load_N") && Contains("required"));
   CHECK_THAT(message_of("slip,load_N,source\n0.1,1000,x\n"), Contains("at least one of"));
   CHECK_THAT(message_of("slip,load_N,sinkage_m\n1.2,1000,0.02\n"),
-             Contains("meas.csv:2") && Contains("'slip' = '1.2'") && Contains("-1 < slip < 1"));
+             Contains("meas.csv:2") && Contains("'slip' = '1.2'") && Contains("slip <= 1 (terra's convention"));
+  // the skid convention, from the file's own line: -1 <= s <= 1, and a contradiction is an error
+  CHECK_THAT(message_of("# slip_convention: skid\nslip,load_N,sinkage_m\n-1.2,1000,0.02\n"),
+             Contains("meas.csv:3") && Contains("'slip' = '-1.2'") && Contains("-1 <= slip <= 1 (skid convention"));
+  CHECK_THAT(message_of("# slip_convention: skid\n# slip_convention: terra\nslip,load_N,sinkage_m\n0,1000,0.02\n"),
+             Contains("meas.csv:2") && Contains("contradicts"));
+  CHECK_THAT(message_of("# slip_convention: wong\nslip,load_N,sinkage_m\n0,1000,0.02\n"),
+             Contains("slip_convention") && Contains("terra or skid"));
+  {
+    const Dataset d = parse_dataset("# slip_convention: skid\nslip,load_N,sinkage_m\n-1,1000,0.05\n-0.7,1000,0.03\n",
+                                    "lock.csv");
+    CHECK(d.convention == SlipConvention::skid);
+    CHECK(d.rows[0].slip.locked());
+    CHECK(d.rows[1].slip.i == Approx(-0.7 / 0.3).epsilon(1e-15));
+    CHECK(d.has_locked());
+    CHECK_THAT(to_csv(d), Contains("# slip_convention: skid\n") && Contains("\n-1,1000,"));
+    CHECK_THROWS_WITH(parse_dataset("# slip_convention: skid\nslip,load_N,sinkage_m\n0,1000,0.05\n", "f.csv",
+                                    SlipConvention::terra),
+                      Contains("--slip-convention") && Contains("differs from the file's own"));
+  }
   CHECK_THAT(message_of("slip,load_N,sinkage_m\n0.1,-5,0.02\n"), Contains("'load_N' = '-5'") && Contains("> 0"));
   CHECK_THAT(message_of("slip,load_N,sinkage_m\n0.1,1000,abc\n"), Contains("'sinkage_m' = 'abc'") && Contains("number"));
   CHECK_THAT(message_of("slip,load_N,sinkage_m\n0.1,1000,nan\n"), Contains("finite number"));
@@ -222,17 +242,42 @@ TEST_CASE("diagnose: a hidden rate effect in data at several speeds is named, an
                         Catch::Matchers::Contains("must be >= 0"));
 }
 
+namespace {
+// A noise model of exact sigmas (as stated ones are).
+auto exact_noise(const Scales& s) -> NoiseModel {
+  NoiseModel n;
+  n.scales = s;
+  n.source.fill(NoiseSource::stated);
+  n.dof.fill(std::numeric_limits<double>::infinity());
+  return n;
+}
+}  // namespace
+
 TEST_CASE("diagnose: the summary names the structure of the residuals", "[diagnose]") {
   const Model<double> base = test::default_model();
   Model<double> truth = base;
   truth.effects.slip_sinkage = 0.1;
   const Dataset d = synth(truth, 0.01, 5);
-  const std::vector<ChannelSummary> s = summarise(base, d, channel_scales(d));
+  const std::vector<ChannelSummary> s = summarise(base, d, exact_noise(channel_scales(d)));
   REQUIRE(s.size() == 3);
   CHECK_THAT(s[2].text, Catch::Matchers::Contains("sinkage under-predicted") &&
                             Catch::Matchers::Contains("more so at high slip"));
-  const std::vector<ChannelSummary> clean = summarise(base, synth(base, 0.01, 5), channel_scales(d));
-  for (const ChannelSummary& c : clean) CHECK_THAT(c.text, Catch::Matchers::Contains("no structure"));
+  // clean data under a noise model it is consistent with: no structure; under a noise far below
+  // its misfit, never "no structure", whatever the trends
+  Dataset clean_data = synth(base, 0.01, 5);
+  for (Row& r : clean_data.rows) r.sigma = {0.0, 0.0, 0.0};
+  Scales noise;
+  for (std::size_t c = 0; c < channel_count; ++c) noise.channel[c] = 0.01 * channel_scales(clean_data).channel[c];
+  const std::vector<ChannelSummary> clean = summarise(base, clean_data, exact_noise(noise));
+  for (const ChannelSummary& c : clean) {
+    CHECK_THAT(c.text, Catch::Matchers::Contains("no structure"));
+    CHECK(c.consistent);
+  }
+  for (std::size_t c = 0; c < channel_count; ++c) noise.channel[c] *= 0.05;
+  for (const ChannelSummary& c : summarise(base, clean_data, exact_noise(noise))) {
+    CHECK_FALSE(c.consistent);
+    CHECK_THAT(c.text, !Catch::Matchers::Contains("no structure"));
+  }
 }
 
 TEST_CASE("diagnose: bad options are errors", "[diagnose][errors]") {
@@ -285,7 +330,7 @@ auto paper_like(std::uint64_t seed) -> std::pair<Model<double>, Dataset> {
   o.write_sigma = false;
   Dataset d = synthesize(truth, o);
   for (Row& r : d.rows) {
-    r.value[0] += 0.1 * r.load * 4.0 * (r.slip / 0.6) * (1.0 - r.slip / 0.6);
+    r.value[0] += 0.1 * r.load * 4.0 * (r.slip.i / 0.6) * (1.0 - r.slip.i / 0.6);
     r.sigma = {0.0, 0.0, 0.0};
   }
   return {m, d};
@@ -294,7 +339,7 @@ auto paper_like(std::uint64_t seed) -> std::pair<Model<double>, Dataset> {
 auto sinkage_at(const Model<double>& m, double load, double slip) -> double {
   Dataset g;
   Row r;
-  r.slip = slip;
+  r.slip = Slip::from_terra(slip);
   r.load = load;
   g.rows.push_back(r);
   const auto s = predict(m, g, all_rows(g));
@@ -310,10 +355,14 @@ TEST_CASE("diagnose: per-channel noise lets a clear sinkage signal through a pul
   DiagnoseOptions o;
   o.fit = {Param::k_phi};
   const Diagnosis dg = diagnose::diagnose(m, d, o);
-  for (std::size_t c = 0; c < channel_count; ++c) CHECK(dg.noise.source[c] == NoiseSource::estimated);
-  // the pull's shape misfit is its noise: its sigma, relative to the channel's RMS, is the largest
-  const Scales rms = channel_scales(d);
-  CHECK(dg.noise.scales.channel[0] / rms.channel[0] > dg.noise.scales.channel[2] / rms.channel[2]);
+  // six slips, no replicates: each channel's noise by differences over slip, never from the model
+  for (std::size_t c = 0; c < channel_count; ++c) CHECK(dg.noise.source[c] == NoiseSource::differences);
+  // the pull's shape misfit is not called noise: it stays several sigma of that model-free noise,
+  // and the report states its chi^2 against the noise's own few degrees of freedom (six slips)
+  REQUIRE(dg.after.size() == 3);
+  CHECK(dg.after[0].rmse > 3.0);
+  CHECK(dg.noise.dof[0] < 4.0);
+  CHECK_THAT(dg.after[0].text, Catch::Matchers::Contains("chi^2"));
   const std::vector<Param> e = dg.effects();
   REQUIRE(!e.empty());
   CHECK(e.front() == Param::slip_sinkage);
@@ -373,7 +422,7 @@ TEST_CASE("diagnose: a stated sigma is the channel's noise", "[diagnose]") {
   const Diagnosis dg = diagnose::diagnose(m, d, o);
   CHECK(dg.noise.source[2] == NoiseSource::stated);
   CHECK(dg.noise.scales.channel[2] == 2e-4);
-  CHECK(dg.noise.source[0] == NoiseSource::estimated);
+  CHECK(dg.noise.source[0] == NoiseSource::differences);
   REQUIRE(dg.chi2.size() == 3);
   CHECK(dg.chi2[2].p_given < 0.01);  // the flat sinkage of the model as given is far off 0.2 mm noise
   o.sigma[2] = -1.0;

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -164,9 +165,22 @@ TEST_CASE("operating-point rules: load, slip, a + b i, n(i)", "[io][errors]") {
   };
   CHECK(contains(msg(0.0, 0.2), "field 'load_N' = 0: must be > 0"));
   CHECK(contains(msg(-5.0, 0.2), "field 'load_N' = -5"));
-  CHECK(contains(msg(1000.0, 1.0), "field 'slip' = 1: must satisfy -1 < slip < 1"));
-  CHECK(contains(msg(1000.0, -1.0), "field 'slip' = -1"));
+  CHECK(contains(msg(1000.0, 1.2), "field 'slip' = 1.2: must be a finite slip <= 1 (terra's convention"));
+  CHECK(contains(msg(1000.0, -std::numeric_limits<double>::infinity()), "field 'slip' = -inf"));
   CHECK(contains(msg(1000.0, std::nan("")), "field 'slip' = nan"));
+  // deep skid is in terra's domain; here the contact rule's b = 0.8 takes theta_m out of [0, theta1]
+  CHECK(contains(msg(1000.0, -1.0), "contact.a + (contact.b + effects.stress_peak_shift) * slip' = -0.3"));
+  // the skid convention: -1 <= s <= 1, and at the lock (i = -inf) the rules in i keep no slip term
+  auto skid = [&](double s) -> std::string {
+    try {
+      m.check_operating_point(1000.0, Slip::from_skid(s));
+    } catch (const terra::error& e) {
+      return e.what();
+    }
+    return "<no error>";
+  };
+  CHECK(contains(skid(-1.2), "field 'slip' = -1.2: must satisfy -1 <= slip <= 1 (skid convention"));
+  CHECK(contains(skid(-1.0), "field 'contact.b + effects.stress_peak_shift' = 0.8: must be 0 at a locked wheel"));
   const std::string peak = msg(1000.0, 0.7);  // 0.5 + 0.8 * 0.7 = 1.06
   CHECK(contains(peak, "contact.a + (contact.b + effects.stress_peak_shift) * slip' = 1.06"));
   CHECK(contains(peak, "--set contact.b=0.8"));

@@ -150,7 +150,24 @@ int main(int argc, char** argv) {
 
   /* errors: status and message */
   st = terra_solve(m, 1000.0, 1.2, 0.0, &s, msg, sizeof msg);
-  CHECK(st == TERRA_BAD_INPUT && strstr(msg, "slip") && strstr(msg, "1.2") && strstr(msg, "-1 < slip < 1"), "%s", msg);
+  CHECK(st == TERRA_BAD_INPUT && strstr(msg, "slip") && strstr(msg, "1.2") && strstr(msg, "slip <= 1"), "%s", msg);
+  /* the skid convention: the locked wheel, its domain, the conversions */
+  {
+    terra_state lock, same;
+    st = terra_solve_slip(m, 1000.0, -1.0, TERRA_SLIP_SKID, 0.0, &lock, msg, sizeof msg);
+    CHECK(st == TERRA_OK && lock.skid == -1.0 && isinf(lock.slip) && lock.slip < 0 && lock.has_efficiency == 0 &&
+              lock.sinkage > s.sinkage,
+          "%s: skid %g slip %g", msg, lock.skid, lock.slip);
+    st = terra_solve_slip(m, 1000.0, -0.7, TERRA_SLIP_SKID, 0.0, &lock, msg, sizeof msg);
+    CHECK(st == TERRA_OK, "%s", msg);
+    st = terra_solve(m, 1000.0, terra_terra_from_skid(-0.7), 0.0, &same, msg, sizeof msg);
+    CHECK(st == TERRA_OK && fabs(lock.theta1 - same.theta1) <= 1e-9 * same.theta1, "%g vs %g", lock.theta1, same.theta1);
+    CHECK(fabs(terra_skid_from_terra(terra_terra_from_skid(-0.7)) + 0.7) <= 1e-15, "round trip");
+    st = terra_solve_slip(m, 1000.0, -1.5, TERRA_SLIP_SKID, 0.0, &lock, msg, sizeof msg);
+    CHECK(st == TERRA_BAD_INPUT && strstr(msg, "-1 <= slip <= 1"), "%s", msg);
+    st = terra_solve_slip(m, 1000.0, 0.2, 7, 0.0, &lock, msg, sizeof msg);
+    CHECK(st == TERRA_BAD_INPUT && strstr(msg, "convention"), "%s", msg);
+  }
   st = terra_solve(m, -5.0, 0.2, 0.0, &s, msg, sizeof msg);
   CHECK(st == TERRA_BAD_INPUT && strstr(msg, "load_N") && strstr(msg, "-5"), "%s", msg);
   st = terra_solve(m, NAN, 0.2, 0.0, &s, msg, sizeof msg);

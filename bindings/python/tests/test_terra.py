@@ -7,6 +7,8 @@ import subprocess
 import threading
 
 import numpy as np
+import math
+
 import pytest
 
 import terra
@@ -107,11 +109,14 @@ def test_params_hold_every_field_and_make_the_same_model():
                                                "effects.stress_peak_shift=0.05", "effects.exit_rebound=0.02",
                                                "effects.bulldozing=1e5", "effects.tread_radius=0.003",
                                                "effects.slip_shear_modulus=0.5", "effects.rate=0.1",
-                                               "effects.lug_thrust=0.2"])
+                                               "effects.lug_thrust=0.2", "effects.two_sided_sinkage=0.1",
+                                               "effects.skid_sinkage=0.05", "effects.skid_bulldozing=2e4",
+                                               "effects.rim_friction=0.3"])
         p = m.params
         assert list(p) == ["soil", "wheel", "contact", "effects"]
         assert list(p["effects"]) == ["slip_sinkage", "stress_peak_shift", "exit_rebound", "bulldozing",
-                                      "tread_radius", "slip_shear_modulus", "rate", "lug_thrust"]
+                                      "tread_radius", "slip_shear_modulus", "rate", "lug_thrust", "two_sided_sinkage",
+                                      "skid_sinkage", "skid_bulldozing", "rim_friction"]
         assert all(v != 0 for v in p["effects"].values())
         other = ("k_c", "k_phi") if p["soil"]["pressure_law"] == "reece" else ("k_c_prime", "k_phi_prime")
         assert all(p["soil"][k] == 0 for k in other)
@@ -146,8 +151,12 @@ def test_derivatives_match_finite_differences(dry):
 
 
 def test_errors_are_value_errors_with_cli_messages(dry):
-    with pytest.raises(ValueError, match=r"slip.*1\.2.*-1 < slip < 1"):
+    with pytest.raises(ValueError, match=r"slip.*1\.2.*slip <= 1"):
         dry.solve(load=1000, slip=1.2)
+    with pytest.raises(ValueError, match=r"slip.*-1\.5.*-1 <= slip <= 1"):
+        dry.solve(load=1000, slip=-1.5, slip_convention="skid")
+    with pytest.raises(ValueError, match=r"slip_convention.*wong"):
+        dry.solve(load=1000, slip=0.2, slip_convention="wong")
     with pytest.raises(ValueError, match="wheel buried"):
         dry.solve(load=1e7, slip=0.2)
     with pytest.raises(ValueError, match=r"load_N.*> 0"):
@@ -271,3 +280,31 @@ def test_compare_is_the_cli_compare(dry, tmp_path):
     p.write_text("slip,drawbar_pull_N\n0.1,3\n")
     with pytest.raises(ValueError, match="sweep.csv"):
         dry.compare(str(p))
+
+
+def test_slip_conventions_and_the_locked_wheel(dry):
+    # the same operating point in both conventions; the lock and spinning in place
+    a = dry.solve(load=1000, slip=-0.7, slip_convention="skid")
+    b = dry.solve(load=1000, slip=terra.terra_from_skid(-0.7))
+    assert a["slip"] == -0.7 and a["slip_convention"] == "skid" and b["slip_convention"] == "terra"
+    assert a["theta1_rad"] == pytest.approx(b["theta1_rad"], rel=1e-9)
+    assert terra.skid_from_terra(terra.terra_from_skid(-0.7)) == pytest.approx(-0.7, rel=1e-15)
+    assert terra.terra_from_skid(-1.0) == -math.inf and terra.skid_from_terra(-math.inf) == -1.0
+    lock = dry.solve(load=1000, slip=-1, slip_convention="skid")
+    assert lock["slip"] == -1 and lock["sinkage_m"] > dry.solve(load=1000, slip=0)["sinkage_m"]
+    assert lock["efficiency"] is None and lock["drawbar_pull_N"] < 0 and lock["torque_Nm"] < 0
+    spin = dry.solve(load=1000, slip=1, slip_convention="skid")
+    assert spin["efficiency"] == 0.0
+    s = dry.sweep(load=1000, slip=np.linspace(-1, 0.9, 39), slip_convention="skid")
+    assert s["ok"].all() and s["slip"][0] == -1 and s["slip_convention"] == "skid"
+    assert s["sinkage_m"][0] == pytest.approx(lock["sinkage_m"], rel=1e-9)
+    # d/ds = d/di di/ds, checked by differences in s; none at the lock
+    d = dry.derivatives(load=1000, slip=-0.6, wrt=["slip"], slip_convention="skid")["drawbar_pull_N"]["slip"]
+    hi = dry.solve(load=1000, slip=-0.599, slip_convention="skid")["drawbar_pull_N"]
+    lo = dry.solve(load=1000, slip=-0.601, slip_convention="skid")["drawbar_pull_N"]
+    assert d == pytest.approx((hi - lo) / 0.002, rel=1e-4)
+    with pytest.raises(ValueError, match="locked wheel"):
+        dry.derivatives(load=1000, slip=-1, wrt=["slip"], slip_convention="skid")
+    wong = terra.Model.default(set=["contact.braked_shear=wong"])
+    assert wong.params["contact"]["braked_shear"] == "wong"
+    assert wong.solve(load=1000, slip=-1, slip_convention="skid")["sinkage_m"] != lock["sinkage_m"]

@@ -92,10 +92,11 @@ inline constexpr int skid_scan_points = 20;
 ///   <= cos(a theta1) <= C(a theta1) = 1 − x²/2 + x⁴/24 when a >= 0; the rear (Wong–Reece) is the
 ///   front's stress compressed by rear/front (there cos theta <= 1, |sin theta| <= A theta1).
 /// The shear's mobilisation mu: where theta >= 0 (sin theta >= 0), tau sin theta <= (c + sigma tan phi)
-/// (1 − e^(−j⁺/K)) sin theta, and j = r[(theta1 − theta) − q (sin theta1 − sin theta)] <= r theta1
-/// (1 − q cos theta1) there (sin theta1 − sin theta >= (theta1 − theta) cos theta1 on [0, pi/2], q = 1 − i
-/// >= 0), so mu = min(1, r theta1 (1 − q cos theta1)⁺ / K): 0 while q cos theta1 >= 1 (a braked wheel
-/// barely sunk: its shear holds it up), which is most of the skid scan. mu applies to the front's
+/// (1 − e^(−j⁺/K)) sin theta, and j = r[rim (theta1 − theta) − q (sin theta1 − sin theta)] <= r theta1
+/// (rim − q cos theta1) there (sin theta1 − sin theta >= (theta1 − theta) cos theta1 on [0, pi/2], q >= 0;
+/// rim = 1 and q = 1 − i but in Wong's braked form, MODEL.md §3), so mu = min(1, r theta1 (rim − q cos
+/// theta1)⁺ / K): 0 while q cos theta1 >= rim (a braked wheel barely sunk: its shear holds it up), which
+/// is most of the skid scan; at the lock timed by the rim's turn (full mobilisation) mu = 1. mu applies to the front's
 /// sine term when a >= 0, to the rear's and the cohesion's when the whole rim has theta >= 0 (a >= 0
 /// and theta2 >= 0); elsewhere mu = 1, the plain bound |tau| <= c + sigma tan phi.
 /// Increasing: theta1^(2n+1) C(a theta1) is wherever x² <= 2 (2n+1)/(2n+3) (x = a theta1; then
@@ -115,7 +116,8 @@ struct LoadBound {
   double peak = 0.0;               ///< a where C(a theta1) is used, else 0 (C = 1)
   double tan_phi = 0.0;
   double shear_scale = 0.0;        ///< r / K: mu = min(1, shear_scale theta1 (1 − q cos theta1)⁺)
-  double q = 1.0;                  ///< 1 − i
+  double q = 1.0;                  ///< the travel's share of j (1 − i timed by the rim's turn)
+  double rim = 1.0;                ///< the turn's share of j (1 but in Wong's braked form)
   bool front_mu = false;           ///< mu applies to the front's sine term (a >= 0)
   bool rim_mu = false;             ///< mu applies to the rear's and the cohesion's (a >= 0, theta2 >= 0)
   bool usable = false;
@@ -157,8 +159,10 @@ struct LoadBound {
     peak = (p.peak >= 0.0 && x * x <= 2.0 * exponent / (exponent + 2.0)) ? p.peak : 0.0;
     tan_phi = p.tan_phi;
     q = p.q;
+    rim = p.rim;
     shear_scale = p.radius * p.inv_K;
-    front_mu = p.peak >= 0.0 && q >= 0.0 && shear_scale > 0.0 && std::isfinite(shear_scale);
+    front_mu = p.peak >= 0.0 && q >= 0.0 && rim >= 0.0 && shear_scale > 0.0 && std::isfinite(shear_scale) &&
+               !p.full_mobilisation;
     rim_mu = front_mu && p.exit <= 0.0;
     usable = std::isfinite(front_coefficient) && std::isfinite(sine_coefficient) && std::isfinite(rear_coefficient) &&
              std::isfinite(cohesion);
@@ -171,7 +175,7 @@ struct LoadBound {
     }
     double mu = 1.0;
     if (front_mu) {
-      mu = std::min(1.0, shear_scale * t * std::max(1.0 - q * std::cos(t), 0.0));
+      mu = std::min(1.0, shear_scale * t * std::max(rim - q * std::cos(t), 0.0));
     }
     const double mu_rim = rim_mu ? mu : 1.0;
     const double mu_front = front_mu ? mu : 1.0;
@@ -450,19 +454,30 @@ struct WarmStart {
   }
 };
 
-/// solve_status from a warm state, which it then updates with the root.
+/// solve_status from a warm state, which it then updates with the root. The path runs along the
+/// slip in the skid convention (finite to the locked wheel; the same as terra's i when driving).
 template <std::size_t N = default_order, int P = default_power>
 auto solve_status(const SlipPoint<double>& p, double load, WarmStart& warm, SolveOptions o = {}) -> Solution<double> {
-  const WarmStart::Guess g = warm.start(load, p.slip);
+  const WarmStart::Guess g = warm.start(load, p.skid);
   o.theta1_guess = g.theta1;
   o.dload_dtheta1_guess = g.dload_dtheta1;
   const Solution<double> s = solve_status<N, P>(p, load, o);
-  warm.record(load, p.slip, s);
+  warm.record(load, p.skid, s);
   return s;
 }
 
 /// Turn a failed solve into terra::error (the message names the load and what the soil carries).
 inline void throw_if_failed(const Solution<double>& sol, double load, double slip) {
+  if (!(slip > -std::numeric_limits<double>::infinity()) && sol.status != SolveStatus::ok) {
+    // the locked wheel: its slip is -1 in the skid convention (terra's i is -inf)
+    if (sol.status == SolveStatus::wheel_buried) {
+      raise(errc::wheel_buried, "wheel buried: load_N = " + std::to_string(load) +
+                                    " at the locked wheel (skid -1) exceeds the " + std::to_string(sol.max_load) +
+                                    " N the soil carries at theta1 = pi/2 (sinkage equal to the radius)");
+    }
+    raise(errc::no_convergence, "theta1 solve did not converge for load_N = " + std::to_string(load) +
+                                    " at the locked wheel (skid -1)");
+  }
   if (sol.status == SolveStatus::wheel_buried) {
     raise(errc::wheel_buried, "wheel buried: load_N = " + std::to_string(load) + " at slip " + std::to_string(slip) +
                                   " exceeds the " + std::to_string(sol.max_load) +
@@ -493,6 +508,30 @@ auto solve(const Model<T>& m, const T& load, const T& slip, const SolveOptions& 
     const T theta1_0(sol.state.theta1);
     const Resultants<T> r0 = resultants<N, P>(p, theta1_0);
     const double dW = fast_load_dual<N, P>(at_slip(md, id), sol.state.theta1).load.d;  // at the root itself
+    const T theta1 = theta1_0 - (r0.load - load) / dW;  // one Newton step in T: the IFT
+    WheelState<T> s = state_at<N, P>(p, theta1, load);
+    s.iterations = sol.state.iterations;
+    return s;
+  }
+}
+
+/// solve() at a slip given in either convention (terra/core/slip.hpp), the locked wheel and the
+/// wheel spinning in place included; for scalars other than double the slip carries no derivative.
+template <class T, std::size_t N = default_order, int P = default_power>
+auto solve(const Model<T>& m, const T& load, const Slip& slip, const SolveOptions& o = {}) -> WheelState<T> {
+  if constexpr (std::is_same_v<T, double>) {
+    const Solution<double> sol = solve_status<N, P>(at_slip(m, slip), load, o);
+    throw_if_failed(sol, load, slip.i);
+    return sol.state;
+  } else {
+    const Model<double> md = cast_model<double>(m);
+    const double Wd = value_of(load);
+    const Solution<double> sol = solve_status<N, P>(at_slip(md, slip), Wd, o);
+    throw_if_failed(sol, Wd, slip.i);
+    const SlipPoint<T> p = at_slip(m, slip);
+    const T theta1_0(sol.state.theta1);
+    const Resultants<T> r0 = resultants<N, P>(p, theta1_0);
+    const double dW = fast_load_dual<N, P>(at_slip(md, slip), sol.state.theta1).load.d;
     const T theta1 = theta1_0 - (r0.load - load) / dW;  // one Newton step in T: the IFT
     WheelState<T> s = state_at<N, P>(p, theta1, load);
     s.iterations = sol.state.iterations;

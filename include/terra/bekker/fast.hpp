@@ -165,10 +165,11 @@ __attribute__((always_inline)) inline void add_points(Acc4<X, Y>& acc, const Sli
   const X one = lanes(1.0, 0.0, static_cast<X*>(nullptr));
   const X none = lanes(0.0, 0.0, static_cast<X*>(nullptr));
   const X sigma = vs::select(carries, p.k_r * vs::vexp(p.n * vs::vlog(vs::select(carries, dcos, one))), none);
-  const X j = p.radius * (phi - p.q * dsin);
+  const X j = p.radius * (p.rim * phi - p.q * dsin);
   const vs::v4i back = vs::sign_of(vs::value(j));  // the shear acts backwards where j < 0
   const X aj = vs::flip(j, back);                    // |j|
-  const X tau_abs = (p.cohesion + sigma * p.tan_phi) * (1.0 - vs::vexp(aj * (-p.inv_K)));
+  const X strength = p.cohesion + sigma * p.tan_phi;
+  const X tau_abs = p.full_mobilisation ? strength : X(strength * (1.0 - vs::vexp(aj * (-p.inv_K))));
   const X tau = vs::flip(tau_abs, back);
   acc.w = acc.w + w * (sigma * cos_t + tau * sin_t);
   Y* const kept = nullptr;

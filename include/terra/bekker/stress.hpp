@@ -33,12 +33,14 @@ auto pressure(const T& z, const S& k_p, const S& n) -> T {
   return k_p * exp(n * log(z));
 }
 
-/// Janosi–Hanamoto shear stress in its sign form: tau = sign(j) (c + sigma tan phi) (1 − exp(−|j|/K)).
+/// Janosi–Hanamoto shear stress in its sign form: tau = sign(j) (c + sigma tan phi) (1 − exp(−|j|/K));
+/// `full`: |j| is infinite (the rim-turn timing at a locked wheel), tau = sign(j) (c + sigma tan phi).
 template <class T, class S>
-auto janosi_shear(const T& sigma, const T& j, const S& cohesion, const S& tan_phi, const S& inv_K) -> T {
+auto janosi_shear(const T& sigma, const T& j, const S& cohesion, const S& tan_phi, const S& inv_K, bool full = false)
+    -> T {
   using std::exp;
   const T aj = (j < 0.0) ? T(-j) : j;
-  const T tau = (cohesion + sigma * tan_phi) * (1.0 - exp(-aj * inv_K));
+  const T tau = full ? T(cohesion + sigma * tan_phi) : T((cohesion + sigma * tan_phi) * (1.0 - exp(-aj * inv_K)));
   return (j < 0.0) ? T(-tau) : tau;
 }
 

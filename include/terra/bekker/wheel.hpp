@@ -14,11 +14,13 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <type_traits>
 
 #include "terra/bekker/stress.hpp"
 #include "terra/core/params.hpp"
 #include "terra/core/scalar.hpp"
+#include "terra/core/slip.hpp"
 #include "terra/numerics/gauss_legendre.hpp"
 #include "terra/numerics/root.hpp"
 
@@ -31,19 +33,25 @@ inline constexpr int default_power = 2;
 /// Everything about a model at one slip that does not depend on theta1. S is the parameter scalar.
 template <class S>
 struct SlipPoint {
-  S slip{};          ///< i
-  S q{};             ///< 1 − i
+  S slip{};          ///< terra's i (−∞: a locked wheel)
+  double skid = 0.0; ///< the same slip in the skid convention (−1 locked … 1 spinning in place)
+  /// The shear displacement j = r (rim (theta1 − theta) − q (sin theta1 − sin theta)) (MODEL.md §3):
+  /// driving, or braking timed by the rim's turn, rim = 1 and q = 1 − i; braking timed by the
+  /// travel (Wong's braked wheel), rim = ω r / v and q = 1.
+  S rim{1.0};
+  S q{};
+  bool full_mobilisation = false;  ///< the rim-turn timing at the lock: |j| is infinite, tau = ±(c + sigma tan φ)
   S radius{};        ///< r: equivalent radius plus the tread_radius effect, m
   S width{};         ///< b, m
-  S n{};             ///< n(i) = n + n1 i
+  S n{};             ///< n(i) = n + n1 i + n2 |s| + n_s i_s
   S k_p{};           ///< p(z) = k_p z^n
   S k_r{};           ///< k_p r^n, so sigma = k_r (cos theta − cos theta1)^n
-  S cohesion{};      ///< c, Pa
-  S tan_phi{};       ///< tan φ
+  S cohesion{};      ///< c at the rim (the interface's adhesion under rim_friction), Pa
+  S tan_phi{};       ///< tan φ at the rim (tan δ under rim_friction)
   S inv_K{};         ///< 1 / K(i), 1/m
   S peak{};          ///< a + (b + Δb) i: theta_m / theta1
   S exit{};          ///< c + Δc: −theta2 / theta1
-  S bulldozing{};    ///< k_b b, N/m²: R_b = k_b b z0²
+  S bulldozing{};    ///< (k_b + k_s i_s) b, N/m²: R_b = bulldozing z0²
   S lug{};           ///< k_g b, m: the lug thrust H_g = lug L σ_g m(j_e) (0: off)
   S lug_gamma{};     ///< ½ γ N_φ, Pa/m: σ_g = lug_gamma (z0 + b_L) + lug_cohesion
   S lug_cohesion{};  ///< 2 c √N_φ, Pa
@@ -61,32 +69,59 @@ constexpr auto effect_off(const S& k) -> bool {
     return false;
   }
 }
-}  // namespace detail
 
-/// Prepare a model at a slip (no validation: see terra/validate.hpp).
+/// a + b i for a rule written in terra's slip i (MODEL.md §1). At a locked wheel (i = −∞) a rule is
+/// defined only without its slip term (validate.hpp refuses b != 0 there), and is a.
+template <class S, class I>
+auto linear_in_slip(const S& a, const S& b, const I& i) -> S {
+  if (!(value_of(i) > -std::numeric_limits<double>::infinity())) return a;
+  return a + b * i;
+}
+
+/// The model at terra's slip i (a scalar S that may carry a derivative), which is `skid` in the
+/// skid convention; `from_skid`: the kinematic shares are made from s (exact where s was given).
 template <class S>
-auto at_slip(const Model<S>& m, const S& slip) -> SlipPoint<S> {
+auto prepare(const Model<S>& m, const S& slip, double skid, bool from_skid) -> SlipPoint<S> {
   using std::exp;
   using std::log;
   using std::sqrt;
   using std::tan;
   SlipPoint<S> p;
   p.slip = slip;
-  p.q = 1.0 - slip;
+  p.skid = skid;
+  const double i_s = skid < 0.0 ? -skid : 0.0;  // Wong's skid 1 − ω r / v
+  if (!(skid < 0.0)) {
+    p.rim = S(1.0);
+    p.q = 1.0 - slip;
+  } else if (skid == -1.0) {  // locked: ω = 0
+    p.rim = S(0.0);
+    p.q = S(1.0);
+    p.full_mobilisation = m.contact.braked_shear == BrakedShear::janosi;
+  } else if (m.contact.braked_shear == BrakedShear::wong) {
+    p.rim = from_skid ? S(1.0 + skid) : S(1.0 / (1.0 - slip));
+    p.q = S(1.0);
+  } else {
+    p.rim = S(1.0);
+    p.q = from_skid ? S(1.0 / (1.0 + skid)) : S(1.0 - slip);
+  }
   p.radius = m.wheel.equivalent_radius() + m.effects.tread_radius;
   p.width = m.wheel.width;
-  p.n = m.soil.n + m.effects.slip_sinkage * slip;
+  p.n = linear_in_slip(m.soil.n, m.effects.slip_sinkage, slip);  // n(i) = n + n1 i
+  if (!effect_off(m.effects.two_sided_sinkage)) p.n = p.n + m.effects.two_sided_sinkage * std::abs(skid);
+  if (!effect_off(m.effects.skid_sinkage)) p.n = p.n + m.effects.skid_sinkage * i_s;
   const S rate = 1.0 + m.effects.rate * (m.speed / rate_reference_speed);  // k(v) = k (1 + k_v v / v_ref)
   p.k_p = pressure_coefficient(m.soil, p.n, p.width) * rate;
   p.k_r = p.k_p * exp(p.n * log(p.radius));
   p.cohesion = m.soil.cohesion * rate;
   p.tan_phi = tan(m.soil.friction_angle) * rate;
-  p.inv_K = 1.0 / (m.soil.shear_modulus * (1.0 + m.effects.slip_shear_modulus * slip));  // K(i) = K (1 + k_K i)
-  p.peak = m.contact.a + (m.contact.b + m.effects.stress_peak_shift) * slip;
+  // K(i) = K (1 + k_K i)
+  p.inv_K = 1.0 / (m.soil.shear_modulus * linear_in_slip(S(1.0), m.effects.slip_shear_modulus, slip));
+  p.peak = linear_in_slip(m.contact.a, S(m.contact.b + m.effects.stress_peak_shift), slip);
   p.exit = m.contact.c + m.effects.exit_rebound;
   p.bulldozing = m.effects.bulldozing * p.width;
+  if (!effect_off(m.effects.skid_bulldozing)) p.bulldozing = p.bulldozing + m.effects.skid_bulldozing * i_s * p.width;
   p.lug = m.effects.lug_thrust * p.width;
-  if (!detail::effect_off(p.lug)) {
+  if (!effect_off(p.lug)) {
     // Rankine's passive pressure on a lug face, N_φ = tan²(π/4 + φ/2) (Rankine; Wong, Theory of Ground Vehicles, grouser thrust)
     const S t = tan(pi / 4.0 + 0.5 * m.soil.friction_angle);
     const S n_phi = t * t;
@@ -94,7 +129,29 @@ auto at_slip(const Model<S>& m, const S& slip) -> SlipPoint<S> {
     p.lug_cohesion = 2.0 * p.cohesion * t;
     p.lug_height = m.wheel.lug_height;
   }
+  // A rim–soil interface weaker than the soil (Wong, smooth wheels) shears at δ, tan δ = μ_r, with
+  // the adhesion in the same ratio, c_a = c tan δ / tan φ; a stronger one changes nothing (the soil
+  // fails first). The lugs' passive pressure (above) is the soil's own.
+  if (!effect_off(m.effects.rim_friction) && value_of(m.effects.rim_friction) > 0.0 &&
+      value_of(m.effects.rim_friction) < value_of(p.tan_phi)) {
+    p.cohesion = p.cohesion * (m.effects.rim_friction / p.tan_phi);
+    p.tan_phi = m.effects.rim_friction;
+  }
   return p;
+}
+}  // namespace detail
+
+/// Prepare a model at terra's slip i (no validation: see terra/validate.hpp).
+template <class S>
+auto at_slip(const Model<S>& m, const S& slip) -> SlipPoint<S> {
+  return detail::prepare(m, slip, skid_from_terra(value_of(slip)), false);
+}
+
+/// Prepare a model at a slip given in either convention (terra/core/slip.hpp), the locked wheel
+/// (skid −1) and the wheel spinning in place (1) included.
+template <class S>
+auto at_slip(const Model<S>& m, const Slip& slip) -> SlipPoint<S> {
+  return detail::prepare(m, S(slip.i), slip.s, slip.given_skid);
 }
 
 /// The four integrals of MODEL.md §4 (already multiplied by r b, r b, r b and r² b).
@@ -136,8 +193,8 @@ inline void add_point(Sums<T>& acc, const SlipPoint<S>& p, const Angles<T>& g, c
   const T dsin = 2.0 * sh * (g.cos1 * ch + g.sin1 * sh);         // sin theta1 − sin theta
   const T dcos = 2.0 * s_psi * (g.sin1 * c_psi - g.cos1 * s_psi);  // cos(theta1 − psi) − cos theta1
   const T sigma = (dcos > 0.0) ? T(p.k_r * exp(p.n * log(dcos))) : T(0.0);
-  const T j = p.radius * (phi - p.q * dsin);  // Janosi shear displacement, MODEL.md §3
-  const T tau = janosi_shear(sigma, j, p.cohesion, p.tan_phi, p.inv_K);
+  const T j = p.radius * (p.rim * phi - p.q * dsin);  // the shear displacement, MODEL.md §3
+  const T tau = janosi_shear(sigma, j, p.cohesion, p.tan_phi, p.inv_K, p.full_mobilisation);
   acc.w += weight * (sigma * cos_t + tau * sin_t);
   acc.h += weight * (tau * cos_t);
   acc.r += weight * (sigma * sin_t);
@@ -358,8 +415,10 @@ auto lug_thrust(const SlipPoint<S>& p, const T& theta1, const T& theta2, const T
   using std::sin;
   if (detail::effect_off(p.lug)) return T(0.0);
   const T arc = theta1 - theta2;
-  const T j = p.radius * (arc - p.q * (sin(theta1) - sin(theta2)));  // Janosi displacement at the exit
-  const T mobilised = value_of(j) >= 0.0 ? T(1.0 - exp(-(j * p.inv_K))) : T(exp(j * p.inv_K) - 1.0);
+  const T j = p.radius * (p.rim * arc - p.q * (sin(theta1) - sin(theta2)));  // the displacement at the exit (§3)
+  const T mobilised = p.full_mobilisation ? T(value_of(j) >= 0.0 ? 1.0 : -1.0)
+                      : value_of(j) >= 0.0 ? T(1.0 - exp(-(j * p.inv_K)))
+                                           : T(exp(j * p.inv_K) - 1.0);
   const T sigma_g = p.lug_gamma * (sinkage + p.lug_height) + p.lug_cohesion;
   return p.lug * p.radius * arc * sigma_g * mobilised;
 }
@@ -370,6 +429,7 @@ auto assemble(const SlipPoint<S>& p, const T& theta1, const Resultants<T>& res, 
   using std::cos;
   WheelState<T> s;
   s.slip = T(p.slip);
+  s.skid = p.skid;
   s.load = load;
   s.theta1 = theta1;
   s.theta_m = p.peak * theta1;

@@ -1,6 +1,7 @@
 // The shape of the model's one field table (the tables themselves sit under their structs in
 // terra/core/params.hpp): a row per input field, giving the model file's key, the member, the unit
-// and scale of the file's value, the field's own rule, and the bounds a fit keeps it in. The model
+// and scale of the file's value, the field's own rule, the bounds a fit keeps it in and the range
+// in which a fitted value is physically plausible. The model
 // file's reader and writer, cast_model, validation, the C API, the Python module and the diagnose
 // parameters all loop over the rows. Everything here is constexpr; nothing runs in a solve.
 #pragma once
@@ -75,6 +76,9 @@ struct Field {
   Bounds fit{};
   Law law = Law::any;
   Need need = Need::optional;
+  /// The range a fitted value is physically plausible in, in the file's unit (diagnose reports a
+  /// fit outside it as implausible and does not take it); unbounded where any value can be real.
+  Bounds physical{};
 
   /// The key's last part: "k_phi" (the name in its TOML table, the Python dict, diagnose's --fit).
   [[nodiscard]] constexpr auto name() const -> const char* {
@@ -132,7 +136,9 @@ constexpr auto same(const char* a, const char* b) -> bool { return std::string_v
 template <class Rows>
 constexpr auto rows_are_distinct(const Rows& rows) -> bool {
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    if (!(rows[i].rule.lo <= rows[i].rule.hi) || !(rows[i].fit.lo <= rows[i].fit.hi)) return false;
+    if (!(rows[i].rule.lo <= rows[i].rule.hi) || !(rows[i].fit.lo <= rows[i].fit.hi) ||
+        !(rows[i].physical.lo <= rows[i].physical.hi))
+      return false;
     for (std::size_t j = 0; j < i; ++j)
       if (rows[i].member == rows[j].member || same(rows[i].key, rows[j].key)) return false;
   }

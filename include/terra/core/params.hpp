@@ -41,7 +41,7 @@ struct FieldTable<Soil<T>> {
   using F = Field<Soil<T>, T>;
   static constexpr auto rows = std::array{
       F{"soil.n", &Soil<T>::n, "-", Scale::one, rule::range(0.0, true, 3.0, false, "must satisfy 0 < n <= 3"),
-        {0.05, 3.0}, Law::any, Need::always},
+        {0.05, 3.0}, Law::any, Need::always, {0.2, 2.0}},
       F{"soil.k_c", &Soil<T>::k_c, "N/m^(n+1)", Scale::one, rule::finite("must be finite (N/m^(n+1))"), {},
         Law::bekker, Need::bekker},
       F{"soil.k_phi", &Soil<T>::k_phi, "N/m^(n+2)", Scale::one, rule::at_least(0.0, "must be >= 0 (N/m^(n+2))"),
@@ -51,12 +51,12 @@ struct FieldTable<Soil<T>> {
       F{"soil.k_phi_prime", &Soil<T>::k_phi_prime, "-", Scale::one, rule::at_least(0.0, "must be >= 0"),
         {0.0, detail::unbounded}, Law::reece, Need::reece},
       F{"soil.cohesion", &Soil<T>::cohesion, "Pa", Scale::one, rule::at_least(0.0, "must be >= 0 (Pa)"),
-        {0.0, detail::unbounded}, Law::any, Need::always},
+        {0.0, detail::unbounded}, Law::any, Need::always, {0.0, 20e3}},
       F{"soil.friction_angle_deg", &Soil<T>::friction_angle, "deg", Scale::degrees,
         rule::range(0.0, false, pi / 3.0, true, "must satisfy 0 <= friction_angle_deg < 60"), {0.0, 59.9}, Law::any,
-        Need::always},
+        Need::always, {5.0, 45.0}},
       F{"soil.shear_modulus", &Soil<T>::shear_modulus, "m", Scale::one, rule::above(0.0, "must be > 0 (K, m)"),
-        {1e-6, detail::unbounded}, Law::any, Need::always},
+        {1e-6, detail::unbounded}, Law::any, Need::always, {2e-4, 0.1}},
       // the Reece law's unit weight gamma = rho g: given, and > 0 (terra/validate.hpp), under that law
       F{"soil.density", &Soil<T>::density, "kg/m^3", Scale::one, rule::at_least(0.0, "must be >= 0 (kg/m^3)"), {},
         Law::any, Need::reece},
@@ -92,12 +92,23 @@ struct FieldTable<Wheel<T>> {
   };
 };
 
-/// The contact rule: theta_m = (a + b i) theta1, theta2 = −c theta1 (MODEL.md §1).
+/// How the shear displacement of a braked wheel is timed (MODEL.md §3). Both are the same when
+/// the wheel drives (ω r >= v).
+enum class BrakedShear : unsigned char {
+  janosi,  ///< by the rim's turn, as when driving (Janosi and Hanamoto): full mobilisation at the lock
+  wong,    ///< by the travel (Wong's braked wheel): finite at the lock, j = −r (sin theta1 − sin theta)
+};
+
+constexpr auto to_string(BrakedShear b) noexcept -> const char* { return b == BrakedShear::wong ? "wong" : "janosi"; }
+
+/// The contact rule: theta_m = (a + b i) theta1, theta2 = −c theta1 (MODEL.md §1), and the braked
+/// wheel's shear timing (read and written apart: a string in the file).
 template <class T = double>
 struct Contact {
   T a = T(0.5);
   T b = T(0.0);
   T c = T(0.0);
+  BrakedShear braked_shear = BrakedShear::janosi;
 };
 
 /// Contact's table: [contact].
@@ -105,7 +116,7 @@ template <class T>
 struct FieldTable<Contact<T>> {
   using F = Field<Contact<T>, T>;
   static constexpr auto rows = std::array{
-      F{"contact.a", &Contact<T>::a, "-", Scale::one, rule::finite(), {0.0, 1.0}},
+      F{"contact.a", &Contact<T>::a, "-", Scale::one, rule::finite(), {0.0, 1.0}, Law::any, Need::optional, {0.1, 0.9}},
       F{"contact.b", &Contact<T>::b, "-", Scale::one, rule::finite(), {}},
       F{"contact.c", &Contact<T>::c, "-", Scale::one, rule::range(0.0, false, 1.0, false, "must satisfy 0 <= c <= 1"),
         {0.0, 1.0}},
@@ -123,6 +134,10 @@ struct Effects {
   T slip_shear_modulus = T(0.0); ///< k_K: Janosi's K(i) = K (1 + k_K i)
   T rate = T(0.0);               ///< k_v: k_p(v) = k_p (1 + k_v v / v_ref), c and tan φ likewise (v_ref = 1 m/s)
   T lug_thrust = T(0.0);         ///< k_g: the lugs' passive thrust H_g = k_g b L σ_g m(j_e), T_g = r H_g (MODEL.md §7)
+  T two_sided_sinkage = T(0.0);  ///< n2: n(s) = n + n2 |s|, s the skid-convention slip (both ways from s = 0)
+  T skid_sinkage = T(0.0);       ///< n_s: n + n_s i_s, i_s = 1 − ω r / v braking (0 driving, 1 locked)
+  T skid_bulldozing = T(0.0);    ///< k_s, N/m³: the soil a braked wheel pushes ahead, R_s = k_s i_s b z0²
+  T rim_friction = T(0.0);       ///< μ_r = tan δ: a rim–soil interface weaker than the soil (δ < φ) shears at δ
 };
 
 /// The rate effect's reference speed v_ref (m/s): k_v is the relative rise of the moduli per v_ref.
@@ -135,19 +150,34 @@ template <class T>
 struct FieldTable<Effects<T>> {
   using F = Field<Effects<T>, T>;
   static constexpr auto rows = std::array{
-      F{"effects.slip_sinkage", &Effects<T>::slip_sinkage, "-", Scale::one, rule::finite(), {}},
-      F{"effects.stress_peak_shift", &Effects<T>::stress_peak_shift, "-", Scale::one, rule::finite(), {}},
+      F{"effects.slip_sinkage", &Effects<T>::slip_sinkage, "-", Scale::one, rule::finite(), {}, Law::any, Need::optional,
+        {-1.0, 1.5}},
+      F{"effects.stress_peak_shift", &Effects<T>::stress_peak_shift, "-", Scale::one, rule::finite(), {}, Law::any,
+        Need::optional, {-1.0, 1.0}},
       F{"effects.exit_rebound", &Effects<T>::exit_rebound, "-", Scale::one,
-        rule::in_code("must satisfy 0 <= contact.c + exit_rebound <= 1"), {-1.0, 1.0}},
+        rule::in_code("must satisfy 0 <= contact.c + exit_rebound <= 1"), {-1.0, 1.0}, Law::any, Need::optional,
+        {-0.5, 0.5}},
       F{"effects.bulldozing", &Effects<T>::bulldozing, "N/m^3", Scale::one, rule::at_least(0.0, "must be >= 0 (N/m^3)"),
         {0.0, detail::unbounded}},
       F{"effects.tread_radius", &Effects<T>::tread_radius, "m", Scale::one,
         rule::in_code("must keep the radius r + tread_radius > 0 (m)"), {}},
-      F{"effects.slip_shear_modulus", &Effects<T>::slip_shear_modulus, "-", Scale::one, rule::finite(), {-1.0, 20.0}},
-      F{"effects.rate", &Effects<T>::rate, "-", Scale::one, rule::finite(), {-0.9, 50.0}},
+      F{"effects.slip_shear_modulus", &Effects<T>::slip_shear_modulus, "-", Scale::one, rule::finite(), {-1.0, 20.0},
+        Law::any, Need::optional, {-0.9, 3.0}},
+      F{"effects.rate", &Effects<T>::rate, "-", Scale::one, rule::finite(), {-0.9, 50.0}, Law::any, Need::optional,
+        {-0.5, 5.0}},
       // and 0 on a wheel without lugs (terra/validate.hpp)
       F{"effects.lug_thrust", &Effects<T>::lug_thrust, "-", Scale::one,
-        rule::at_least(0.0, "must be >= 0 (the lug faces' share of the contact area)"), {0.0, 5.0}},
+        rule::at_least(0.0, "must be >= 0 (the lug faces' share of the contact area)"), {0.0, 5.0}, Law::any,
+        Need::optional, {0.0, 1.0}},
+      F{"effects.two_sided_sinkage", &Effects<T>::two_sided_sinkage, "-", Scale::one, rule::finite(), {-2.0, 3.0},
+        Law::any, Need::optional, {-1.0, 1.5}},
+      F{"effects.skid_sinkage", &Effects<T>::skid_sinkage, "-", Scale::one, rule::finite(), {-2.0, 3.0}, Law::any,
+        Need::optional, {-1.0, 1.5}},
+      F{"effects.skid_bulldozing", &Effects<T>::skid_bulldozing, "N/m^3", Scale::one,
+        rule::at_least(0.0, "must be >= 0 (N/m^3)"), {0.0, detail::unbounded}},
+      F{"effects.rim_friction", &Effects<T>::rim_friction, "-", Scale::one,
+        rule::at_least(0.0, "must be >= 0 (tan of the rim-soil friction angle; 0: off)"), {0.0, 2.0}, Law::any,
+        Need::optional, {0.05, 1.0}},
   };
 };
 
@@ -169,7 +199,7 @@ constexpr auto effect_fields(E& e) {
 // Each struct has its table, a row per member (the soil's pressure law apart).
 static_assert(table_covers<Soil<double>>(1), "Soil: a field without its row in FieldTable<Soil> (or a row twice)");
 static_assert(table_covers<Wheel<double>>(), "Wheel: a field without its row in FieldTable<Wheel> (or a row twice)");
-static_assert(table_covers<Contact<double>>(), "Contact: a field without its row in FieldTable<Contact>");
+static_assert(table_covers<Contact<double>>(1), "Contact: a field without its row in FieldTable<Contact>");
 static_assert(table_covers<Effects<double>>(), "Effects: a field without its row in FieldTable<Effects>");
 
 /// Soil, wheel, contact rule and effects: everything but the operating point.
@@ -185,7 +215,8 @@ struct Model {
 /// The state of a wheel at an operating point (MODEL.md §6): every output of a solve.
 template <class T = double>
 struct WheelState {
-  T slip = T(0.0);           ///< i (–)
+  T slip = T(0.0);           ///< terra's i (–); −∞ for a locked wheel
+  double skid = 0.0;         ///< the same slip in the skid convention, (ω r − v) / max(v, ω r) (terra/core/slip.hpp)
   T load = T(0.0);           ///< W asked for, N
   T theta1 = T(0.0);         ///< entry angle, rad
   T theta_m = T(0.0);        ///< angle of maximum normal stress, rad
@@ -219,6 +250,7 @@ constexpr auto cast_model(const Model<U>& m) -> Model<T> {
   detail::cast_fields<T>(r.soil, m.soil);
   detail::cast_fields<T>(r.wheel, m.wheel);
   detail::cast_fields<T>(r.contact, m.contact);
+  r.contact.braked_shear = m.contact.braked_shear;
   detail::cast_fields<T>(r.effects, m.effects);
   r.speed = m.speed;
   return r;

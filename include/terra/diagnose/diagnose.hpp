@@ -4,24 +4,32 @@
 //
 // Noise model. Each channel (drawbar pull, torque, sinkage) has its own 1-sigma noise: the row's
 // sigma_* column where given, else a stated value (DiagnoseOptions::sigma, --sigma), else
-// estimated from the data: the profile likelihood with one variance per channel, maximised by
-// iterated reweighting (each channel's variance = its residual sum of squares over its share of
-// the degrees of freedom, refitted until the weights settle).
+// estimated from the data without the model being judged:
+//  - from the replicates where rows repeat an operating point (the same slip set point and load
+//    level, terra/diagnose/data.hpp: Groups): the pure error, the scatter of the trials about
+//    their point's mean (of the residuals of a pilot, the base model, so that trials whose
+//    measured loads differ are compared at their own loads), as the seed's ANOVA does;
+//  - otherwise by differences over slip: Gasser, Sroka and Jennen-Steinmetz's (1986, Biometrika
+//    73) pseudo-residuals of consecutive triples within each load level, taken of the pilot's
+//    residuals (the pilot removes the curve's curvature, which would otherwise count as noise);
+//  - where neither can be formed (fewer than three slips per level, no replicate), the pilot's
+//    own residual RMS, said as such.
+// The final model never sets its own noise. Each channel's consistency with its noise is a
+// lack-of-fit test: the final model's chi^2 per degree of freedom against the noise estimate's
+// own degrees of freedom (an F-test; chi^2 where the noise is a column or stated).
 //
 // Selection rule (forward selection, at most max_steps steps). At each step every remaining
 // candidate (the MODEL.md §7 effects and a refit of each base parameter not in --fit) is fitted on
 // top of the current model, multi-started (a small grid over its box plus the current optimum),
-// with its own noise model. It is compared with the current model under its noise model by a
-// weighted F-test (the current model refitted under the same weights; one extra parameter; the
-// residual degrees of freedom less one per estimated variance beyond the first) and by its
-// cross-validated error
-// (leave one load out with three loads or more, otherwise k interleaved slip folds; each fold's
-// fit kept inside the model's valid domain at every row). A candidate qualifies when p < alpha/m
-// (Bonferroni over the m identifiable candidates of the step: fitted inside the box with a finite
-// standard error) and it lowers the held-out error by at least
-// min_gain. The qualifying candidate with the largest F (with one parameter each: the highest
-// likelihood) is taken; selection stops when
-// none qualifies.
+// under the noise model. It is compared with the current model by the extra-sum-of-squares F-test
+// (one extra parameter) and by its cross-validated error (leave one load level out with three
+// levels or more, otherwise k interleaved folds of operating points, all trials of a point held
+// out together; each fold's fit kept inside the model's valid domain at every row). A candidate
+// qualifies when p < alpha/m (Bonferroni over the m identifiable candidates of the step: fitted
+// inside the box with a finite standard error), every fitted value lies in its physical range (the
+// field tables' `physical`; otherwise it is reported as implausible) and it lowers the held-out
+// error by at least min_gain. The qualifying candidate with the largest F is taken; selection
+// stops when none qualifies.
 #pragma once
 
 #include <array>
@@ -55,15 +63,18 @@ struct DiagnoseOptions {
   FitOptions fit_options{};
 };
 
-/// Where a channel's noise comes from.
-enum class NoiseSource { absent, column, stated, estimated };
+/// Where a channel's noise comes from (see the file's head).
+enum class NoiseSource { absent, column, stated, replicates, differences, pilot };
 auto to_string(NoiseSource s) -> const char*;
+/// In words: "the pure error of 9 replicated operating points (18 dof)".
+auto describe_noise(NoiseSource s, double dof) -> std::string;
 
-/// The noise model: per channel, its sigma (for cells with no row sigma) and where it came from.
+/// The noise model: per channel, its sigma (for cells with no row sigma), where it came from and
+/// its degrees of freedom (inf for a column or a stated sigma).
 struct NoiseModel {
   Scales scales;
   std::array<NoiseSource, channel_count> source{};
-  [[nodiscard]] auto estimated() const -> std::size_t;  ///< channels whose variance is estimated
+  std::array<double, channel_count> dof{};
 };
 
 /// A residual (measured − model) of one measured cell, in the channel's unit.
@@ -81,6 +92,10 @@ struct ChannelSummary {
   Channel channel{};
   std::size_t cells = 0;
   double rmse = 0.0;       ///< normalised RMSE of this channel
+  double chi2 = 0.0;       ///< sum of squared normalised residuals
+  double dof = 0.0;        ///< the channel's residual degrees of freedom (cells less its share of the parameters)
+  double p_fit = 1.0;      ///< lack of fit: P(F(dof, noise dof) > chi2 / dof) (chi^2 for an exact noise)
+  bool consistent = true;  ///< p_fit >= 0.01: the model is consistent with the channel's noise
   double bias = 0.0;       ///< mean(measured − model) / RMS(measured), as a fraction
   double t_bias = 0.0;     ///< the bias over its standard error
   double slip_trend = 0.0; ///< correlation of (measured − model) with slip
@@ -118,6 +133,8 @@ struct Candidate {
   bool identifiable = false;     ///< fitted inside its box with a finite standard error
   bool significant = false;      ///< identifiable and p < alpha / (identifiable candidates of the step)
   bool practical = false;        ///< gain >= min_gain
+  bool plausible = true;         ///< every fitted value in its physical range
+  std::string implausible;       ///< which was not, in words
   [[nodiscard]] auto value() const -> double { return scored.fit.value.back(); }
   [[nodiscard]] auto se() const -> double { return scored.fit.se.back(); }
   [[nodiscard]] auto at_bound() const -> bool { return scored.fit.at_bound.back(); }
@@ -177,10 +194,17 @@ struct Diagnosis {
 /// The parameter box and scale a fit of `p` starts from, given the model and data.
 auto fit_param(Param p, const Model<double>& m, const Dataset& d) -> FitParam;
 
+/// The range a fitted value of `p` is physically plausible in (the file's unit): its row's in the
+/// field tables, and for tread_radius no more than the lugs' height on a wheel with lugs, 5 % of
+/// the radius on a smooth one.
+auto physical_range(Param p, const Model<double>& m) -> Bounds;
+
 /// Run the workflow. Throws terra::error(bad_input) when the model cannot be evaluated at the data.
 auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o = {}) -> Diagnosis;
 
-/// The residual structure of a model against the data, channel by channel.
-auto summarise(const Model<double>& m, const Dataset& d, const Scales& s) -> std::vector<ChannelSummary>;
+/// The residual structure of a model with `params` fitted parameters against the data, channel by
+/// channel, and its consistency with the noise model.
+auto summarise(const Model<double>& m, const Dataset& d, const NoiseModel& noise, std::size_t params = 0)
+    -> std::vector<ChannelSummary>;
 
 }  // namespace terra::diagnose

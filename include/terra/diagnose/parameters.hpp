@@ -38,6 +38,10 @@ enum class Param : int {
   slip_shear_modulus,
   rate,
   lug_thrust,
+  two_sided_sinkage,
+  skid_sinkage,
+  skid_bulldozing,
+  rim_friction,
 };
 
 /// Where a parameter's field lives: its struct and its row there.
@@ -52,6 +56,7 @@ struct ParamInfo {
   const char* unit;
   double to_model;       ///< model field = value * to_model
   double lo, hi;         ///< static bounds (the model's validator guards the rest)
+  double physical_lo, physical_hi;  ///< the physically plausible range (the row's `physical`)
   bool effect;           ///< a MODEL.md §7 candidate
   Part part;             ///< the field: row `row` of this part's table
   std::size_t row;
@@ -69,7 +74,8 @@ namespace detail {
 template <class S>
 constexpr auto info_of(Param id, Part part, std::size_t row, bool effect) -> ParamInfo {
   const auto& f = field_rows<S>[row];
-  return ParamInfo{id, f.name(), f.key, f.unit, f.to_model(), f.fit.lo, f.fit.hi, effect, part, row};
+  return ParamInfo{id, f.name(), f.key, f.unit, f.to_model(), f.fit.lo, f.fit.hi, f.physical.lo, f.physical.hi,
+                   effect, part, row};
 }
 template <class S>
 constexpr auto find_row(const char* key) -> std::size_t {
@@ -124,10 +130,12 @@ constexpr auto names_match_the_table() -> bool {
       {Param::equivalence_coefficient, "equivalence_coefficient"}, {Param::slip_sinkage, "slip_sinkage"},
       {Param::stress_peak_shift, "stress_peak_shift"}, {Param::exit_rebound, "exit_rebound"},
       {Param::bulldozing, "bulldozing"}, {Param::tread_radius, "tread_radius"},
-      {Param::slip_shear_modulus, "slip_shear_modulus"}, {Param::rate, "rate"}, {Param::lug_thrust, "lug_thrust"}};
+      {Param::slip_shear_modulus, "slip_shear_modulus"}, {Param::rate, "rate"}, {Param::lug_thrust, "lug_thrust"},
+      {Param::two_sided_sinkage, "two_sided_sinkage"}, {Param::skid_sinkage, "skid_sinkage"},
+      {Param::skid_bulldozing, "skid_bulldozing"}, {Param::rim_friction, "rim_friction"}};
   for (const auto& [p, name] : named)
     if (!terra::detail::same(info(p).name, name) || info(p).id != p) return false;
-  return static_cast<std::size_t>(Param::lug_thrust) < parameters.size();
+  return static_cast<std::size_t>(Param::rim_friction) + 1 == parameters.size();
 }
 static_assert(names_match_the_table(), "Param: an enumerator that is not its row of the field tables");
 }  // namespace detail

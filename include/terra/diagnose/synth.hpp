@@ -21,6 +21,10 @@ struct SynthOptions {
   double missing = 0.0;       ///< probability that a cell is left empty (at least one cell stays per row)
   bool write_sigma = true;    ///< write the sigma_* columns (the noise's sigma)
   std::vector<double> speeds; ///< forward speeds, m/s (each load at each speed; empty: no speed column)
+  SlipConvention convention = SlipConvention::terra;  ///< of `slips` and of the data written
+  int replicates = 1;         ///< trials per operating point, each with its own noise (a rig's repeats)
+  double load_scatter = 0.0;  ///< 1-sigma of each trial's measured load, a fraction of the nominal (rigs
+                              ///< that do not hold the load): the row's load_N is the trial's
 };
 
 /// Channels by name (drawbar_pull, torque, sinkage). Throws terra::error(bad_input) naming

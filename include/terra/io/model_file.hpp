@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "terra/core/params.hpp"
+#include "terra/core/slip.hpp"
 
 namespace terra::io {
 
@@ -31,6 +32,8 @@ struct ModelSpec {
   [[nodiscard]] auto origin_of(std::string_view field) const -> std::string;
   /// Throw terra::error(bad_input) naming field, value, rule and file when (load, slip) is invalid.
   void check_operating_point(double load, double slip) const;
+  /// The same at a slip in either convention (terra/core/slip.hpp).
+  void check_operating_point(double load, const Slip& slip) const;
   /// For headers: "205/55 R16 slick on Dry sand (LLL)" ("wheel" / "soil" when unnamed).
   [[nodiscard]] auto description() const -> std::string {
     return (info.wheel_name.empty() ? std::string("wheel") : info.wheel_name) + " on " +
