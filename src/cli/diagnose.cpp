@@ -459,7 +459,7 @@ void run_synth(const SynthCli& o) {
   const io::ModelSpec spec = load(mo);
   SynthOptions so;
   so.loads = parse_list(o.loads, "load_N");
-  so.slips = parse_range(o.slips, "slip");
+  so.slips = o.slips.find(',') != std::string::npos ? parse_list(o.slips, "slip") : parse_range(o.slips, "slip");
   so.noise = o.noise;
   so.seed = o.seed;
   so.missing = o.missing;
@@ -542,7 +542,7 @@ void setup_synth(CLI::App& app) {
   add_model_options(*sub, o->model);
   sub->add_option("--effect", o->effects, "Hidden effect NAME=VALUE (MODEL.md §7), repeatable");
   sub->add_option("--load", o->loads, "Load(s), N: N or N,N,...")->capture_default_str();
-  sub->add_option("--slip", o->slips, "Slips START:STOP:STEP (inclusive)")->capture_default_str();
+  sub->add_option("--slip", o->slips, "Slips START:STOP:STEP (inclusive), or a list S,S,...")->capture_default_str();
   sub->add_option("--channels", o->channels, "Channels to write")->capture_default_str();
   sub->add_option("--noise", o->noise, "1-sigma noise as a fraction of each channel's RMS")->capture_default_str();
   sub->add_option("--seed", o->seed, "Random seed (GSL mt19937)")->capture_default_str();

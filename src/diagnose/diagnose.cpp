@@ -270,40 +270,80 @@ auto start_grid(const FitParam& p, double at) -> std::vector<double> {
   return v;
 }
 
+// Each estimated channel's weight inflated by a fit's own lack of fit there, sqrt(chi^2 / dof) where
+// above 1 (the Birge ratio): a channel the model misses in shape is weighed by its misfit, so that it does
+// not swamp or dilute an effect seen in another; never by more than its noise allows (the factor
+// is at least 1, the noise is model-free), so a channel fitted exactly by chance gains no weight.
+auto inflate_by_misfit(const NoiseModel& noise, const std::vector<Cell>& cells, const Dataset& d, std::size_t params)
+    -> NoiseModel {
+  NoiseModel w = noise;
+  const auto total = static_cast<double>(cells.size());
+  for (std::size_t c = 0; c < channel_count; ++c) {
+    // a sigma the data or the user give is the noise as it is; only an estimated one is inflated
+    if (noise.source[c] == NoiseSource::column || noise.source[c] == NoiseSource::stated) continue;
+    double chi2 = 0.0;
+    double m = 0.0;
+    for (const Cell& x : cells) {
+      if (x.channel != c) continue;
+      const double e = x.residual / noise.scales.of(d.rows[x.row], c);
+      chi2 += e * e;
+      m += 1.0;
+    }
+    if (m == 0.0) continue;
+    const double dof = std::max(m * (1.0 - static_cast<double>(params) / std::max(total, 1.0)), 1.0);
+    w.scales.inflate[c] = std::max(1.0, std::sqrt(chi2 / dof));
+  }
+  return w;
+}
+
+// Fit `params` from `start`, the weights inflated by the fit's own lack of fit until they settle
+// (inflate_by_misfit; iterated reweighting). `multistart`: the last parameter is also started from
+// the best point of a small grid over its box.
 auto fit_noise(const Model<double>& start, const std::vector<FitParam>& params, const Dataset& d, const NoiseModel& noise,
                const FitOptions& o, bool multistart) -> NoiseFit {
   const std::vector<std::size_t> rows = all_rows(d);
-  FitResult f = fit(start, params, d, noise.scales, rows, o);
-  if (multistart && !params.empty()) {
-    // a second start from the best point of a grid over the last parameter's box, when that
-    // point alone (the others at the current optimum) already fits better than the first fit
-    const FitParam& p = params.back();
-    double best = f.misfit.rss;
-    std::optional<Model<double>> best_start;
-    for (double x : start_grid(p, get(start, p.id))) {
-      Model<double> m = start;
-      set(m, p.id, x);
-      const Misfit e = misfit(m, d, noise.scales, rows);
-      if (e.ok && e.rss < best) {
-        best = e.rss;
-        best_start = m;
-      }
-    }
-    if (best_start) {
-      try {
-        FitResult g = fit(*best_start, params, d, noise.scales, rows, o);
-        if (g.misfit.rss < f.misfit.rss) f = std::move(g);
-      } catch (const terra::error&) {
-        // that start could not be fitted: the start at the current optimum stands
-      }
-    }
-  }
-  auto cells = residual_cells(f.model, d, rows);
-  if (!cells) raise(errc::bad_input, "the fitted model cannot be solved at every row");
+  NoiseModel w = noise;
+  Model<double> from = start;
   NoiseFit out;
-  out.fit = std::move(f);
-  out.noise = noise;
-  out.cells = std::move(*cells);
+  for (int it = 0; it < 5; ++it) {
+    FitResult f = fit(from, params, d, w.scales, rows, o);
+    if (it == 0 && multistart && !params.empty()) {
+      // a second start from the best point of a grid over the last parameter's box, when that
+      // point alone (the others at the current optimum) already fits better than the first fit
+      const FitParam& p = params.back();
+      double best = f.misfit.rss;
+      std::optional<Model<double>> best_start;
+      for (double x : start_grid(p, get(from, p.id))) {
+        Model<double> m = from;
+        set(m, p.id, x);
+        const Misfit e = misfit(m, d, w.scales, rows);
+        if (e.ok && e.rss < best) {
+          best = e.rss;
+          best_start = m;
+        }
+      }
+      if (best_start) {
+        try {
+          FitResult g = fit(*best_start, params, d, w.scales, rows, o);
+          if (g.misfit.rss < f.misfit.rss) f = std::move(g);
+        } catch (const terra::error&) {
+          // that start could not be fitted: the start at the current optimum stands
+        }
+      }
+    }
+    auto cells = residual_cells(f.model, d, rows);
+    if (!cells) raise(errc::bad_input, "the fitted model cannot be solved at every row");
+    out.fit = std::move(f);
+    out.noise = w;
+    out.cells = std::move(*cells);
+    const NoiseModel next = inflate_by_misfit(noise, out.cells, d, params.size());
+    double change = 0.0;
+    for (std::size_t c = 0; c < channel_count; ++c)
+      change = std::max(change, std::abs(next.scales.inflate[c] / w.scales.inflate[c] - 1.0));
+    if (change < 0.05) break;  // the weights settled to 5 %: the fit under them stands
+    w = next;
+    from = out.fit.model;
+  }
   return out;
 }
 
@@ -391,14 +431,18 @@ auto describe_channel(const ChannelSummary& c) -> std::string {
   return t + fmt::format(" (normalised RMSE {:.3g}; {})", c.rmse, fit);
 }
 
-// Every fitted value of a scored model within its physical range; `why` names the first that is not.
+// Every fitted value of a scored model within its physical range, and the candidate's own value,
+// when it is a base parameter's refit, within its refit range (refit_range); `why` names the first
+// that is not.
 auto plausible(const Scored& sc, const Model<double>& m, std::string& why) -> bool {
   for (std::size_t k = 0; k < sc.params.size(); ++k) {
     const Param p = sc.params[k].id;
-    const Bounds b = physical_range(p, m);
+    const bool candidate_refit = k + 1 == sc.params.size() && !info(p).effect;
+    const Bounds b = candidate_refit ? refit_range(p, m) : physical_range(p, m);
     const double v = sc.fit.value[k];
     if (v < b.lo || v > b.hi) {
-      why = fmt::format("{} = {:.4g} lies outside its physical range [{:.4g}, {:.4g}]", info(p).name, v, b.lo, b.hi);
+      why = fmt::format("{} = {:.4g} lies outside its {} range [{:.4g}, {:.4g}]", info(p).name, v,
+                        candidate_refit ? "refit" : "physical", b.lo, b.hi);
       return false;
     }
   }
@@ -431,10 +475,27 @@ auto fit_param(Param p, const Model<double>& m, const Dataset& d) -> FitParam {
 
 auto physical_range(Param p, const Model<double>& m) -> Bounds {
   if (p == Param::tread_radius) {
-    const double most = m.wheel.lug_height > 0.0 ? m.wheel.lug_height : 0.05 * m.wheel.equivalent_radius();
+    const double most = m.wheel.lug_height > 0.0 ? m.wheel.lug_height : 0.08 * m.wheel.equivalent_radius();
     return {-most, most};
   }
   return {info(p).physical_lo, info(p).physical_hi};
+}
+
+auto refit_range(Param p, const Model<double>& m) -> Bounds {
+  Bounds b = physical_range(p, m);
+  const double given = get(m, p);
+  auto within = [&](double lo, double hi) {
+    b.lo = std::max(b.lo, lo);
+    b.hi = std::min(b.hi, hi);
+  };
+  switch (p) {
+    case Param::friction_angle: within(given - 10.0, given + 10.0); break;     // a shear test's φ, ± 10°
+    case Param::cohesion: within(0.0, given + 5e3); break;                     // c, + 5 kPa at most
+    case Param::n: within(given - 0.5, given + 0.5); break;                    // a plate test's n, ± 0.5
+    case Param::shear_modulus: within(given / 4.0, given * 4.0); break;        // K within 4x
+    default: break;
+  }
+  return b;
 }
 
 auto default_candidates() -> std::vector<Param> {
@@ -666,10 +727,6 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
     pool.push_back(p);
   }
   const Scored* current = &out.base;
-  // the noise's degrees of freedom for the tests: the fewest of any measured channel's (inf: exact)
-  double noise_dof = inf;
-  for (std::size_t c = 0; c < channel_count; ++c)
-    if (noise.source[c] != NoiseSource::absent) noise_dof = std::min(noise_dof, std::max(noise.dof[c], 1.0));
   for (int step = 0; step < steps && !pool.empty(); ++step) {
     Step st;
     const Model<double>& mc = current->fit.model;
@@ -713,15 +770,29 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
         return;
       }
       const Scales& w = c.scored.noise.scales;
-      // the current model under the same (fixed) noise model: the extra-sum-of-squares F-test's null
-      const double rss0 = misfit(mc, d, w, all_rows(d)).rss;
+      // the current model refitted under the candidate's weights: the F-test's null
+      double rss0 = misfit(mc, d, w, all_rows(d)).rss;
+      if (!current->params.empty()) {
+        try {
+          rss0 = std::min(rss0, fit(mc, current->params, d, w, all_rows(d), o.fit_options).misfit.rss);
+        } catch (const terra::error&) {
+          // the current model stands as its own refit
+        }
+      }
       const double rss1 = c.scored.fit.misfit.rss;
-      // The reduction in chi^2 against the noise itself (the seed's ANOVA tests a term against the
-      // pure error): F(1, nu) with nu the noise's degrees of freedom, chi^2(1) for an exact sigma.
-      // A misfit left in another channel does not dilute the test, as a residual mean square would.
-      c.f_statistic = std::max(rss0 - rss1, 0.0);
-      c.p_value = std::isfinite(noise_dof) ? gsl_cdf_fdist_Q(c.f_statistic, 1.0, noise_dof)
-                                           : gsl_cdf_chisq_Q(c.f_statistic, 1.0);
+      // the extra sum of squares against the candidate's residual mean square; each channel whose
+      // weight the fit inflated costs a degree of freedom beyond the first
+      std::size_t inflated = 0;
+      for (std::size_t ch = 0; ch < channel_count; ++ch) inflated += w.inflate[ch] > 1.0 ? 1 : 0;
+      const double dof = static_cast<double>(c.scored.fit.misfit.cells) - static_cast<double>(params.size()) -
+                         static_cast<double>(std::max<std::size_t>(inflated, 1) - 1);
+      if (dof > 0.0 && rss1 > 0.0) {
+        c.f_statistic = std::max(rss0 - rss1, 0.0) / (rss1 / dof);
+        c.p_value = gsl_cdf_fdist_Q(c.f_statistic, 1.0, dof);
+      } else if (dof > 0.0 && rss1 == 0.0 && rss0 > 0.0) {
+        c.f_statistic = inf;
+        c.p_value = 0.0;
+      }
       c.identifiable = !c.at_bound() && std::isfinite(c.se());
       c.plausible = plausible(c.scored, mc, c.implausible);
       c.holdout_current = normalised_rmse(current->holdout_cells, d, w);
@@ -773,9 +844,9 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
     pool.erase(std::find(pool.begin(), pool.end(), done.candidates[*done.chosen].effect));
   }
 
-  // Every figure under the final model's noise model.
+  // Every figure under the noise model (model-free; not the steps' inflated weights).
   const Scored& fin = out.final_model();
-  out.noise = fin.noise;
+  out.noise = noise;
   const Scales& s = out.noise.scales;
   out.given = misfit(m, d, s, all_rows(d));
   out.figures.given = out.given.rmse();

@@ -39,6 +39,12 @@ SIX_NS = SIX + ["--no-sigma"]                                             # ... 
 K_OFF = ["soil.shear_modulus=0.05"]                                       # K 2x off, not refitted
 LUGS = ["wheel.tread.lug_height=0.008", "wheel.tread.lug_count=60"]       # the slick given 8 mm lugs, 60 of them
 LUG_SYNTH = [x for s in LUGS for x in ("--set", s)]
+# braked rows: 9 slips from skid -0.8 to drive 0.8 in the skid convention, at the two loads (18 points)
+BRAKED = ["--slip-convention", "skid", "--slip", "-0.8:0.8:0.2"]
+# a rig test: 9 set points from the locked wheel to 0.9, 3 trials each, the load measured per trial
+# (5 % scatter, not held), no sigma columns, no torque channel: the noise from the replicates
+RIG = ["--slip-convention", "skid", "--slip", "-1,-0.7,-0.5,-0.2,0,0.25,0.5,0.75,0.9", "--load", "2000",
+       "--replicates", "3", "--load-scatter", "0.05", "--no-sigma", "--channels", "drawbar_pull,sinkage"]
 CASES = [
     ("slip_sinkage",      "slip_sinkage=0.08",       [], "", []),
     ("stress_peak_shift", "stress_peak_shift=0.05",  [], "", []),
@@ -87,6 +93,19 @@ CASES = [
     ("lug_thrust",        "lug_thrust=0.15",         LUG_SYNTH, "", LUGS),
     ("lug_thrust",        "lug_thrust=0.15",         THREE_LOADS + LUG_SYNTH, "k_phi", LUGS),
     ("none", None, LUG_SYNTH, "", LUGS),
+    # (appended) the braked wheel: the skid-side effects and the rim-soil interface on braked rows,
+    # a rig test with replicates and the locked wheel, and the same without an effect
+    ("two_sided_sinkage", "two_sided_sinkage=0.12", BRAKED, "", []),
+    ("skid_sinkage",      "skid_sinkage=0.1",       BRAKED, "", []),
+    ("skid_bulldozing",   "skid_bulldozing=2.5e5",  BRAKED, "", []),
+    ("rim_friction",      "rim_friction=0.25",      [], "", []),
+    ("rim_friction",      "rim_friction=0.25",      BRAKED, "", []),
+    ("skid_sinkage",      "skid_sinkage=0.15",      RIG, "k_phi", []),
+    ("two_sided_sinkage", "two_sided_sinkage=0.2", RIG, "k_phi", []),
+    ("skid_sinkage",      "skid_sinkage=0.1",       BRAKED, "k_phi", K_OFF),
+    ("none", None, BRAKED, "", []),
+    ("none", None, BRAKED + ["--no-sigma"], "k_phi", []),
+    ("none", None, RIG, "k_phi", []),
 ]
 
 
@@ -140,7 +159,7 @@ def main():
                     rb=j["rmse_before"], ra=j["rmse_after"], seconds=j["seconds"])
 
     with tempfile.TemporaryDirectory() as tmp:
-        with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
+        with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:  # noqa: the rows below
             rows = list(pool.map(lambda ks: one(tmp, *ks),
                                  [(k, seed) for k in chosen for seed in range(1, a.seeds + 1)]))
     slowest = max(r["seconds"] for r in rows)
@@ -170,10 +189,18 @@ def main():
         lines.append(f"| {k} | {effect or 'none'} | {fit or '-'} | {rs[0]['extra'] or 'all channels'} | "
                      f"{ok}/{len(rs)}{' (else ' + ', '.join(wrong) + ')' if wrong else ''} | {', '.join(refits) or '-'} | "
                      f"{hb:.3g} → {ha:.3g} |")
+    # 6-point sets without sigma and no effect (at most 1 false alarm in 20), and a K 2x off and not
+    # refitted (the hidden effect among those named in at least 90 %)
+    six_clean = [r for r in clean if CASES[r["case"]][2] == SIX_NS]
+    six_false = sum(bool(r["effects"]) for r in six_clean)
+    k_off = [r for r in eff if CASES[r["case"]][4] == K_OFF]
+    k_off_hit = sum(r["hit"] for r in k_off)
     summary = (f"effect named correctly: {100 * named:.1f} % of {len(eff)} (goal >= 95 %); "
                f"false alarms: {100 * false_alarm:.1f} % of {len(clean)} (goal <= 2 %); "
                f"worst held-out RMSE after/before where named: {worst_shrink:.3f} (goal <= 0.5); "
-               f"slowest diagnosis {slowest:.2f} s")
+               f"slowest diagnosis {slowest:.2f} s; 6-point sets without sigma, no effect: {six_false} false alarm(s) in "
+               f"{len(six_clean)} (goal <= 1 in 20); K 2x off, not refitted: the effect named in {k_off_hit} of "
+               f"{len(k_off)} (goal >= 90 %)")
     print("\n".join(lines))
     print(summary)
     if a.report:
@@ -191,6 +218,10 @@ def main():
             failed.append("named < 95 %")
         if false_alarm > 0.02:
             failed.append("false alarms > 2 %")
+        if six_false > len(six_clean) / 20:
+            failed.append("6-point sets without sigma: more than 1 false alarm in 20")
+        if k_off and k_off_hit < 0.9 * len(k_off):
+            failed.append("K off: the effect named in < 90 %")
     else:
         # A sub-sample (the sanitizer run's few seeds): a rate fails only where it is significantly
         # worse than its goal, by a one-sided exact binomial test at 5 %.
@@ -203,6 +234,10 @@ def main():
             failed.append("named significantly below 95 %")
         if p_false < 0.05:
             failed.append("false alarms significantly above 2 %")
+        if 1.0 - binomial_cdf(six_false - 1, len(six_clean), 0.05) < 0.05:
+            failed.append("6-point false alarms significantly above 1 in 20")
+        if k_off and binomial_cdf(k_off_hit, len(k_off), 0.9) < 0.05:
+            failed.append("K off: the effect named significantly below 90 %")
     if worst_shrink > 0.5:
         failed.append("held-out RMSE not halved")
     if a.power:

@@ -21,8 +21,11 @@
 // Selection rule (forward selection, at most max_steps steps). At each step every remaining
 // candidate (the MODEL.md §7 effects and a refit of each base parameter not in --fit) is fitted on
 // top of the current model, multi-started (a small grid over its box plus the current optimum),
-// under the noise model. It is compared with the current model by the extra-sum-of-squares F-test
-// (one extra parameter) and by its cross-validated error (leave one load level out with three
+// under the step's weights: the noise, each channel's scale inflated by the current model's lack of
+// fit there where it has one (sqrt(chi^2/dof) above 1, so that a channel missed in shape does not
+// dilute the test of an effect seen in another, and no channel weighs more than its noise). It is
+// compared with the current model by the extra-sum-of-squares F-test (one extra parameter) and by
+// its cross-validated error (leave one load level out with three
 // levels or more, otherwise k interleaved folds of operating points, all trials of a point held
 // out together; each fold's fit kept inside the model's valid domain at every row). A candidate
 // qualifies when p < alpha/m (Bonferroni over the m identifiable candidates of the step: fitted
@@ -195,9 +198,15 @@ struct Diagnosis {
 auto fit_param(Param p, const Model<double>& m, const Dataset& d) -> FitParam;
 
 /// The range a fitted value of `p` is physically plausible in (the file's unit): its row's in the
-/// field tables, and for tread_radius no more than the lugs' height on a wheel with lugs, 5 % of
-/// the radius on a smooth one.
+/// field tables, and for tread_radius no more than the lugs' height on a wheel with lugs, 8 % of
+/// the radius on a smooth one (a tyre's rolling radius differs from its nominal by a few per cent).
 auto physical_range(Param p, const Model<double>& m) -> Bounds;
+
+/// Where a base parameter tried as a candidate refit (not in --fit) is plausible: its physical
+/// range and a band about its given value, which came from a measurement (φ ± 10°, c + 5 kPa at
+/// most, n ± 0.5, K within 4x); a refit beyond it contradicts the soil's own tests and is reported
+/// as implausible. Effects and --fit parameters: physical_range.
+auto refit_range(Param p, const Model<double>& m) -> Bounds;
 
 /// Run the workflow. Throws terra::error(bad_input) when the model cannot be evaluated at the data.
 auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o = {}) -> Diagnosis;

@@ -30,9 +30,14 @@ struct FitParam {
 
 /// Normalisation of residuals: s = the row's sigma where given, else the channel's scale (the RMS
 /// of its measured values over the whole dataset).
+/// `inflate`: a factor >= 1 per channel on both (diagnose's selection weights: a channel the current
+/// model misses by more than its noise is weighed by its misfit, never by more than its noise).
 struct Scales {
   std::array<double, channel_count> channel{1.0, 1.0, 1.0};
-  [[nodiscard]] auto of(const Row& r, std::size_t c) const -> double { return r.sigma[c] > 0.0 ? r.sigma[c] : channel[c]; }
+  std::array<double, channel_count> inflate{1.0, 1.0, 1.0};
+  [[nodiscard]] auto of(const Row& r, std::size_t c) const -> double {
+    return (r.sigma[c] > 0.0 ? r.sigma[c] : channel[c]) * inflate[c];
+  }
 };
 auto channel_scales(const Dataset& d) -> Scales;
 
