@@ -300,7 +300,7 @@ auto inflate_by_misfit(const NoiseModel& noise, const std::vector<Cell>& cells, 
 // (inflate_by_misfit; iterated reweighting). `multistart`: the last parameter is also started from
 // the best point of a small grid over its box.
 auto fit_noise(const Model<double>& start, const std::vector<FitParam>& params, const Dataset& d, const NoiseModel& noise,
-               const FitOptions& o, bool multistart) -> NoiseFit {
+               const FitOptions& o, bool multistart, bool inflate = true) -> NoiseFit {
   const std::vector<std::size_t> rows = all_rows(d);
   NoiseModel w = noise;
   Model<double> from = start;
@@ -336,6 +336,7 @@ auto fit_noise(const Model<double>& start, const std::vector<FitParam>& params, 
     out.fit = std::move(f);
     out.noise = w;
     out.cells = std::move(*cells);
+    if (!inflate) break;
     const NoiseModel next = inflate_by_misfit(noise, out.cells, d, params.size());
     double change = 0.0;
     for (std::size_t c = 0; c < channel_count; ++c)
@@ -388,10 +389,11 @@ void cross_validate_scored(Scored& out, const Dataset& d, const Folds& folds, co
 }
 
 auto score(const Model<double>& start, std::vector<FitParam> params, const Dataset& d, const NoiseModel& noise,
-           const Folds& folds, const FitOptions& o, bool multistart, bool cross_validate = true) -> Scored {
+           const Folds& folds, const FitOptions& o, bool multistart, bool cross_validate = true, bool inflate = true)
+    -> Scored {
   Scored out;
   out.params = std::move(params);
-  NoiseFit nf = fit_noise(start, out.params, d, noise, o, multistart);
+  NoiseFit nf = fit_noise(start, out.params, d, noise, o, multistart, inflate);
   out.fit = std::move(nf.fit);
   out.noise = nf.noise;
   out.cells = std::move(nf.cells);
@@ -727,6 +729,12 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
     pool.push_back(p);
   }
   const Scored* current = &out.base;
+  // where some channel's noise is estimated, each candidate is tested under two weightings
+  int weightings = 1;
+  for (std::size_t c = 0; c < channel_count; ++c)
+    if (noise.source[c] == NoiseSource::replicates || noise.source[c] == NoiseSource::differences ||
+        noise.source[c] == NoiseSource::pilot)
+      weightings = 2;
   for (int step = 0; step < steps && !pool.empty(); ++step) {
     Step st;
     const Model<double>& mc = current->fit.model;
@@ -759,43 +767,51 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
       }
       std::vector<FitParam> params = current->params;
       params.push_back(fit_param(e, mc, d));
-      Candidate c;
-      c.effect = e;
-      try {
-        // reweighting starts from the data's noise model, not the current model's: a channel the
-        // current model gave up on (a large estimated variance) must get its weight back to be fitted
-        c.scored = score(mc, params, d, noise, folds, o.fit_options, true, false);
-      } catch (const terra::error& err) {
-        why[i] = fmt::format("{}: {}", info(e).name, err.what());
-        return;
-      }
-      const Scales& w = c.scored.noise.scales;
-      // the current model refitted under the candidate's weights: the F-test's null
-      double rss0 = misfit(mc, d, w, all_rows(d)).rss;
-      if (!current->params.empty()) {
+      // Two weightings where a channel's noise is estimated: the noise as it is, and inflated by
+      // the fit's own lack of fit (inflate_by_misfit); the more significant is kept.
+      std::optional<Candidate> best;
+      for (int weighting = 0; weighting < weightings; ++weighting) {
+        Candidate c;
+        c.effect = e;
         try {
-          rss0 = std::min(rss0, fit(mc, current->params, d, w, all_rows(d), o.fit_options).misfit.rss);
-        } catch (const terra::error&) {
-          // the current model stands as its own refit
+          // reweighting starts from the data's noise model, not the current model's: a channel the
+          // current model gave up on must get its weight back to be fitted
+          c.scored = score(mc, params, d, noise, folds, o.fit_options, true, false, weighting == 1);
+        } catch (const terra::error& err) {
+          if (!best) why[i] = fmt::format("{}: {}", info(e).name, err.what());
+          continue;
         }
+        const Scales& w = c.scored.noise.scales;
+        // the current model refitted under the candidate's weights: the F-test's null
+        double rss0 = misfit(mc, d, w, all_rows(d)).rss;
+        if (!current->params.empty()) {
+          try {
+            rss0 = std::min(rss0, fit(mc, current->params, d, w, all_rows(d), o.fit_options).misfit.rss);
+          } catch (const terra::error&) {
+            // the current model stands as its own refit
+          }
+        }
+        const double rss1 = c.scored.fit.misfit.rss;
+        // the extra sum of squares against the candidate's residual mean square; each channel whose
+        // weight the fit inflated costs a degree of freedom beyond the first
+        std::size_t inflated = 0;
+        for (std::size_t ch = 0; ch < channel_count; ++ch) inflated += w.inflate[ch] > 1.0 ? 1 : 0;
+        const double dof = static_cast<double>(c.scored.fit.misfit.cells) - static_cast<double>(params.size()) -
+                           static_cast<double>(std::max<std::size_t>(inflated, 1) - 1);
+        if (dof > 0.0 && rss1 > 0.0) {
+          c.f_statistic = std::max(rss0 - rss1, 0.0) / (rss1 / dof);
+          c.p_value = gsl_cdf_fdist_Q(c.f_statistic, 1.0, dof);
+        } else if (dof > 0.0 && rss1 == 0.0 && rss0 > 0.0) {
+          c.f_statistic = inf;
+          c.p_value = 0.0;
+        }
+        if (!best || c.p_value < best->p_value) best = std::move(c);
       }
-      const double rss1 = c.scored.fit.misfit.rss;
-      // the extra sum of squares against the candidate's residual mean square; each channel whose
-      // weight the fit inflated costs a degree of freedom beyond the first
-      std::size_t inflated = 0;
-      for (std::size_t ch = 0; ch < channel_count; ++ch) inflated += w.inflate[ch] > 1.0 ? 1 : 0;
-      const double dof = static_cast<double>(c.scored.fit.misfit.cells) - static_cast<double>(params.size()) -
-                         static_cast<double>(std::max<std::size_t>(inflated, 1) - 1);
-      if (dof > 0.0 && rss1 > 0.0) {
-        c.f_statistic = std::max(rss0 - rss1, 0.0) / (rss1 / dof);
-        c.p_value = gsl_cdf_fdist_Q(c.f_statistic, 1.0, dof);
-      } else if (dof > 0.0 && rss1 == 0.0 && rss0 > 0.0) {
-        c.f_statistic = inf;
-        c.p_value = 0.0;
-      }
+      if (!best) return;
+      Candidate& c = *best;
       c.identifiable = !c.at_bound() && std::isfinite(c.se());
       c.plausible = plausible(c.scored, mc, c.implausible);
-      c.holdout_current = normalised_rmse(current->holdout_cells, d, w);
+      c.holdout_current = normalised_rmse(current->holdout_cells, d, c.scored.noise.scales);
       c.gain = std::nan("");
       found[i] = std::move(c);
     };
@@ -810,6 +826,8 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
     // the null lies on) or a fit outside the physical range, and cannot be named anyway.
     const auto family = static_cast<std::size_t>(std::count_if(
         st.candidates.begin(), st.candidates.end(), [](const Candidate& c) { return c.identifiable; }));
+    // (a candidate's two weightings are nearly one test, not two: the family counts it once; the
+    // study measures the false alarms this gives, tests/diagnose/study.py)
     st.family = std::max<std::size_t>(family, 1);
     st.p_threshold = o.alpha / static_cast<double>(st.family);
     // only a significant candidate can be taken: the others are not cross-validated (time)

@@ -151,7 +151,7 @@ struct FieldTable<Effects<T>> {
   using F = Field<Effects<T>, T>;
   static constexpr auto rows = std::array{
       F{"effects.slip_sinkage", &Effects<T>::slip_sinkage, "-", Scale::one, rule::finite(), {}, Law::any, Need::optional,
-        {-1.0, 1.5}},
+        {-1.0, 2.5}},
       F{"effects.stress_peak_shift", &Effects<T>::stress_peak_shift, "-", Scale::one, rule::finite(), {}, Law::any,
         Need::optional, {-1.0, 1.0}},
       F{"effects.exit_rebound", &Effects<T>::exit_rebound, "-", Scale::one,
@@ -170,9 +170,9 @@ struct FieldTable<Effects<T>> {
         rule::at_least(0.0, "must be >= 0 (the lug faces' share of the contact area)"), {0.0, 5.0}, Law::any,
         Need::optional, {0.0, 1.0}},
       F{"effects.two_sided_sinkage", &Effects<T>::two_sided_sinkage, "-", Scale::one, rule::finite(), {-2.0, 3.0},
-        Law::any, Need::optional, {-1.0, 1.5}},
+        Law::any, Need::optional, {-1.0, 2.5}},
       F{"effects.skid_sinkage", &Effects<T>::skid_sinkage, "-", Scale::one, rule::finite(), {-2.0, 3.0}, Law::any,
-        Need::optional, {-1.0, 1.5}},
+        Need::optional, {-1.0, 2.5}},
       F{"effects.skid_bulldozing", &Effects<T>::skid_bulldozing, "N/m^3", Scale::one,
         rule::at_least(0.0, "must be >= 0 (N/m^3)"), {0.0, detail::unbounded}},
       F{"effects.rim_friction", &Effects<T>::rim_friction, "-", Scale::one,
