@@ -92,6 +92,7 @@ typedef struct terra_effects {
   double skid_sinkage;       /* n_s: n + n_s i_s, i_s = 1 - omega r / v when braking */
   double skid_bulldozing;    /* k_s, N/m^3: R_s = k_s i_s b z0^2 */
   double rim_friction;       /* tan of the rim-soil friction angle (0: off) */
+  double slip_excavation;    /* k_x: the reported sinkage z_c (1 + k_x |s|) */
 } terra_effects;
 
 typedef struct terra_params {

@@ -88,7 +88,8 @@ constexpr auto effect_fields = c_fields<terra::Effects<double>, terra_effects>(
     TERRA_C_FIELD(terra_effects, tread_radius), TERRA_C_FIELD(terra_effects, slip_shear_modulus),
     TERRA_C_FIELD(terra_effects, rate), TERRA_C_FIELD(terra_effects, lug_thrust),
     TERRA_C_FIELD(terra_effects, two_sided_sinkage), TERRA_C_FIELD(terra_effects, skid_sinkage),
-    TERRA_C_FIELD(terra_effects, skid_bulldozing), TERRA_C_FIELD(terra_effects, rim_friction));
+    TERRA_C_FIELD(terra_effects, skid_bulldozing), TERRA_C_FIELD(terra_effects, rim_friction),
+    TERRA_C_FIELD(terra_effects, slip_excavation));
 #undef TERRA_C_FIELD
 
 template <class C, class S, std::size_t N>

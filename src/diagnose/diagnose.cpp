@@ -36,6 +36,7 @@ auto typical_scale(Param p, const Model<double>& m, const Dataset& d) -> double 
     case Param::two_sided_sinkage:
     case Param::skid_sinkage: return 0.5;
     case Param::rim_friction: return 0.1;
+    case Param::slip_excavation: return 0.5;
     case Param::skid_bulldozing:
     case Param::bulldozing: {
       // k_b such that R_b = k_b b z0^2 is a tenth of the load at the model's mean sinkage
@@ -300,7 +301,8 @@ auto inflate_by_misfit(const NoiseModel& noise, const std::vector<Cell>& cells, 
 // (inflate_by_misfit; iterated reweighting). `multistart`: the last parameter is also started from
 // the best point of a small grid over its box.
 auto fit_noise(const Model<double>& start, const std::vector<FitParam>& params, const Dataset& d, const NoiseModel& noise,
-               const FitOptions& o, bool multistart, bool inflate = true) -> NoiseFit {
+               const FitOptions& o, bool multistart, bool inflate = true, const Model<double>* given = nullptr)
+    -> NoiseFit {
   const std::vector<std::size_t> rows = all_rows(d);
   NoiseModel w = noise;
   Model<double> from = start;
@@ -310,16 +312,28 @@ auto fit_noise(const Model<double>& start, const std::vector<FitParam>& params, 
     if (it == 0 && multistart && !params.empty()) {
       // a second start from the best point of a grid over the last parameter's box, when that
       // point alone (the others at the current optimum) already fits better than the first fit
+      // (and, with `given`, the same grid with the other parameters back at their given values: a
+      // refit that an earlier step bent to make up for the missing effect need not trap the fit)
       const FitParam& p = params.back();
       double best = f.misfit.rss;
       std::optional<Model<double>> best_start;
-      for (double x : start_grid(p, get(from, p.id))) {
-        Model<double> m = from;
-        set(m, p.id, x);
-        const Misfit e = misfit(m, d, w.scales, rows);
-        if (e.ok && e.rss < best) {
-          best = e.rss;
-          best_start = m;
+      std::vector<Model<double>> bases{from};
+      if (given != nullptr && params.size() > 1) {
+        Model<double> reset = from;
+        for (std::size_t k = 0; k + 1 < params.size(); ++k) set(reset, params[k].id, get(*given, params[k].id));
+        bases.push_back(reset);
+      }
+      for (const Model<double>& base : bases) {
+        std::vector<double> xs = start_grid(p, get(from, p.id));
+        if (&base != &bases.front()) xs.push_back(get(from, p.id));
+        for (double x : xs) {
+          Model<double> m = base;
+          set(m, p.id, x);
+          const Misfit e = misfit(m, d, w.scales, rows);
+          if (e.ok && e.rss < best) {
+            best = e.rss;
+            best_start = m;
+          }
         }
       }
       if (best_start) {
@@ -389,11 +403,11 @@ void cross_validate_scored(Scored& out, const Dataset& d, const Folds& folds, co
 }
 
 auto score(const Model<double>& start, std::vector<FitParam> params, const Dataset& d, const NoiseModel& noise,
-           const Folds& folds, const FitOptions& o, bool multistart, bool cross_validate = true, bool inflate = true)
-    -> Scored {
+           const Folds& folds, const FitOptions& o, bool multistart, bool cross_validate = true, bool inflate = true,
+           const Model<double>* given = nullptr) -> Scored {
   Scored out;
   out.params = std::move(params);
-  NoiseFit nf = fit_noise(start, out.params, d, noise, o, multistart, inflate);
+  NoiseFit nf = fit_noise(start, out.params, d, noise, o, multistart, inflate, given);
   out.fit = std::move(nf.fit);
   out.noise = nf.noise;
   out.cells = std::move(nf.cells);
@@ -759,6 +773,10 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
                              e == Param::skid_bulldozing ? "the base model" : "slip_sinkage");
         return;
       }
+      if (e == Param::slip_excavation && d.count(Channel::sinkage) == 0) {
+        why[i] = "slip_excavation: the data hold no sinkage, the only channel it changes";
+        return;
+      }
       if ((e == Param::slip_sinkage || e == Param::stress_peak_shift || e == Param::slip_shear_modulus) &&
           d.has_locked()) {
         why[i] = fmt::format("{}: written in terra's slip i (MODEL.md §1), it is not defined at the locked rows "
@@ -776,7 +794,7 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
         try {
           // reweighting starts from the data's noise model, not the current model's: a channel the
           // current model gave up on must get its weight back to be fitted
-          c.scored = score(mc, params, d, noise, folds, o.fit_options, true, false, weighting == 1);
+          c.scored = score(mc, params, d, noise, folds, o.fit_options, true, false, weighting == 1, &m);
         } catch (const terra::error& err) {
           if (!best) why[i] = fmt::format("{}: {}", info(e).name, err.what());
           continue;

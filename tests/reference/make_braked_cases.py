@@ -16,7 +16,7 @@ the same operating points in terra's convention i = 1 - v/(omega r) (i down to -
 spinning in place (s = i = 1), both timings of a braked wheel's shear (contact.braked_shear:
 "janosi", by the rim's turn, full mobilisation at the lock; "wong", by the travel, finite there)
 and the effects of MODEL.md §7 written for the skid side (two_sided_sinkage, skid_sinkage,
-skid_bulldozing) and the rim-soil interface (rim_friction).
+skid_bulldozing, slip_excavation) and the rim-soil interface (rim_friction).
 """
 import argparse
 import csv
@@ -73,6 +73,8 @@ CASES = [
     (222, "dry_sand", "slick", (0.45, 0.0, 0.0), "wong", "tread_radius", 0.01, 1200.0, "skid", -1.0),
     (223, "lete_sand", "slick", (0.5, 0.0, 0.0), "wong", "bulldozing", 3.0e5, 2500.0, "skid", -0.85),
     (224, "sandy_loam", "treaded", (0.5, 0.0, 0.0), "wong", "rim_friction", 0.25, 2000.0, "skid", -0.4),
+    (225, "cmu_soil", "cmu", (0.5, 0.0, 0.0), "janosi", "slip_excavation", 1.5, 20.0, "skid", -1.0),
+    (226, "lete_sand", "treaded", (0.43, 0.0, 0.0), "wong", "slip_excavation", 0.5, 2500.0, "skid", 0.9),
     # terra's convention: deep skid (i = s / (1 + s)) and the wheel spinning in place
     (231, "dry_sand", "slick", (0.5, 0.0, 0.0), "janosi", "", 0.0, 1000.0, "terra", -1.5),
     (232, "lete_sand", "treaded", (0.43, 0.0, 0.0), "wong", "", 0.0, 2500.0, "terra", -3.0),
@@ -87,7 +89,7 @@ CASES = [
 ]
 
 EFFECTS = ("slip_sinkage", "stress_peak_shift", "exit_rebound", "bulldozing", "tread_radius", "slip_shear_modulus",
-           "two_sided_sinkage", "skid_sinkage", "skid_bulldozing", "rim_friction")
+           "two_sided_sinkage", "skid_sinkage", "skid_bulldozing", "rim_friction", "slip_excavation")
 
 
 def slips(convention, x):
@@ -131,6 +133,7 @@ class Point:
         self.tm = (a + (bb + e["stress_peak_shift"]) * i_rules) * theta1
         self.t2 = -(cc + e["exit_rebound"]) * theta1
         self.kb = (e["bulldozing"] + e["skid_bulldozing"] * i_s) * b
+        self.excavation = e["slip_excavation"] * abs(s)
         self.s = s
         self.braked = braked
 
@@ -220,9 +223,9 @@ def solve(row):
     t1 = optimize.brentq(W, lo, hi, xtol=1e-15, rtol=9e-16, maxiter=200)
     pt = Point(soil, wheel, contact, braked, effect, value, i, s, t1)
     res = pt.integrals()
-    z0 = pt.r * (1 - math.cos(t1))
-    R = res["R"] + pt.kb * z0 * z0
-    return t1, pt, res, z0, R
+    zc = pt.r * (1 - math.cos(t1))  # where the rim meets the soil
+    R = res["R"] + pt.kb * zc * zc
+    return t1, pt, res, zc * (1 + pt.excavation), R
 
 
 def main():

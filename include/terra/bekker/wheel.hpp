@@ -51,7 +51,8 @@ struct SlipPoint {
   S inv_K{};         ///< 1 / K(i), 1/m
   S peak{};          ///< a + (b + Δb) i: theta_m / theta1
   S exit{};          ///< c + Δc: −theta2 / theta1
-  S bulldozing{};    ///< (k_b + k_s i_s) b, N/m²: R_b = bulldozing z0²
+  S bulldozing{};    ///< (k_b + k_s i_s) b, N/m²: R_b = bulldozing z_c²
+  S excavation{};    ///< k_x |s|: the reported sinkage z0 = z_c (1 + excavation), z_c the contact's
   S lug{};           ///< k_g b, m: the lug thrust H_g = lug L σ_g m(j_e) (0: off)
   S lug_gamma{};     ///< ½ γ N_φ, Pa/m: σ_g = lug_gamma (z0 + b_L) + lug_cohesion
   S lug_cohesion{};  ///< 2 c √N_φ, Pa
@@ -120,6 +121,7 @@ auto prepare(const Model<S>& m, const S& slip, double skid, bool from_skid) -> S
   p.exit = m.contact.c + m.effects.exit_rebound;
   p.bulldozing = m.effects.bulldozing * p.width;
   if (!effect_off(m.effects.skid_bulldozing)) p.bulldozing = p.bulldozing + m.effects.skid_bulldozing * i_s * p.width;
+  p.excavation = m.effects.slip_excavation * std::abs(skid);
   p.lug = m.effects.lug_thrust * p.width;
   if (!effect_off(p.lug)) {
     // Rankine's passive pressure on a lug face, N_φ = tan²(π/4 + φ/2) (Rankine; Wong, Theory of Ground Vehicles, grouser thrust)
@@ -434,9 +436,11 @@ auto assemble(const SlipPoint<S>& p, const T& theta1, const Resultants<T>& res, 
   s.theta1 = theta1;
   s.theta_m = p.peak * theta1;
   s.theta2 = 0.0 - p.exit * theta1;  // +0, not -0, when there is no rear region
-  s.sinkage = p.radius * (1.0 - cos(theta1));
-  const T bulldoze = p.bulldozing * s.sinkage * s.sinkage;  // R_b = k_b b z0²
-  const T lugs = lug_thrust(p, theta1, s.theta2, s.sinkage);
+  const T contact_sinkage = p.radius * (1.0 - cos(theta1));  // z_c, where the rim meets the soil
+  const T bulldoze = p.bulldozing * contact_sinkage * contact_sinkage;  // R_b = k_b b z_c²
+  const T lugs = lug_thrust(p, theta1, s.theta2, contact_sinkage);
+  // the rut a slipping rim digs lowers the wheel by k_x |s| z_c more (MODEL.md §7, slip_excavation)
+  s.sinkage = detail::effect_off(p.excavation) ? contact_sinkage : T(contact_sinkage * (1.0 + p.excavation));
   s.thrust = res.thrust + lugs;
   s.resistance = res.resistance + bulldoze;
   s.drawbar_pull = s.thrust - s.resistance;

@@ -138,6 +138,7 @@ struct Effects {
   T skid_sinkage = T(0.0);       ///< n_s: n + n_s i_s, i_s = 1 − ω r / v braking (0 driving, 1 locked)
   T skid_bulldozing = T(0.0);    ///< k_s, N/m³: the soil a braked wheel pushes ahead, R_s = k_s i_s b z0²
   T rim_friction = T(0.0);       ///< μ_r = tan δ: a rim–soil interface weaker than the soil (δ < φ) shears at δ
+  T slip_excavation = T(0.0);    ///< k_x: the soil a slipping rim carries away lowers the wheel, z = z_c (1 + k_x |s|)
 };
 
 /// The rate effect's reference speed v_ref (m/s): k_v is the relative rise of the moduli per v_ref.
@@ -178,6 +179,9 @@ struct FieldTable<Effects<T>> {
       F{"effects.rim_friction", &Effects<T>::rim_friction, "-", Scale::one,
         rule::at_least(0.0, "must be >= 0 (tan of the rim-soil friction angle; 0: off)"), {0.0, 2.0}, Law::any,
         Need::optional, {0.05, 1.0}},
+      F{"effects.slip_excavation", &Effects<T>::slip_excavation, "-", Scale::one,
+        rule::at_least(0.0, "must be >= 0 (the rut dug by slip, per unit of |slip| and of the contact's sinkage)"),
+        {0.0, 10.0}, Law::any, Need::optional, {0.0, 4.0}},
   };
 };
 

@@ -42,6 +42,7 @@ enum class Param : int {
   skid_sinkage,
   skid_bulldozing,
   rim_friction,
+  slip_excavation,
 };
 
 /// Where a parameter's field lives: its struct and its row there.
@@ -132,10 +133,11 @@ constexpr auto names_match_the_table() -> bool {
       {Param::bulldozing, "bulldozing"}, {Param::tread_radius, "tread_radius"},
       {Param::slip_shear_modulus, "slip_shear_modulus"}, {Param::rate, "rate"}, {Param::lug_thrust, "lug_thrust"},
       {Param::two_sided_sinkage, "two_sided_sinkage"}, {Param::skid_sinkage, "skid_sinkage"},
-      {Param::skid_bulldozing, "skid_bulldozing"}, {Param::rim_friction, "rim_friction"}};
+      {Param::skid_bulldozing, "skid_bulldozing"}, {Param::rim_friction, "rim_friction"},
+      {Param::slip_excavation, "slip_excavation"}};
   for (const auto& [p, name] : named)
     if (!terra::detail::same(info(p).name, name) || info(p).id != p) return false;
-  return static_cast<std::size_t>(Param::rim_friction) + 1 == parameters.size();
+  return static_cast<std::size_t>(Param::slip_excavation) + 1 == parameters.size();
 }
 static_assert(names_match_the_table(), "Param: an enumerator that is not its row of the field tables");
 }  // namespace detail
