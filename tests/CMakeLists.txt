@@ -18,6 +18,7 @@ add_executable(terra_tests
   unit/test_store.cpp
   unit/test_bevameter_fit.cpp
   unit/test_json.cpp
+  unit/test_braking.cpp
   $<TARGET_OBJECTS:terra_catch_main>)
 target_link_libraries(terra_tests PRIVATE terra_model terra_autodiff terra_reference terra_io terra_diagnose terra_runtime terra_bevameter
                                           terra_dynamics Catch2::Catch2 fmt::fmt nlohmann_json::nlohmann_json)

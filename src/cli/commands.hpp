@@ -15,6 +15,8 @@ void setup_dem_bin(CLI::App& dem);
 /// terra dem bevameter (bevameter.cpp), under the dem subcommand.
 void setup_dem_bevameter(CLI::App& dem);
 void setup_launch(CLI::App& app);
+/// terra brake: the braked quarter vehicle (brake.cpp).
+void setup_brake(CLI::App& app);
 void setup_rsm(CLI::App& app);
 void setup_calibrate(CLI::App& app);
 /// terra compare: DEM sweeps beside the analytic model (compare.cpp).

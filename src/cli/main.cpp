@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   terra::cli::setup_diagnose(app);
   terra::cli::setup_synth(app);
   terra::cli::setup_launch(app);
+  terra::cli::setup_brake(app);
   terra::cli::setup_rsm(app);
   terra::cli::setup_calibrate(app);
   terra::cli::setup_compare(app);

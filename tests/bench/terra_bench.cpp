@@ -27,6 +27,9 @@
 //   BM_vehicle_adaptive        the same second by the adaptive Dopri5 integration (the reference path)
 //   BM_vehicle_4_wheels_1kHz_braking  the same 4 wheels braked from 10 m/s by a PI slip controller
 //                              (target slip -0.2, brake torque up to 1000 N m), RK4 at 1 ms, 1 s
+//   BM_vehicle_4_wheels_1kHz_braking_to_lock  4 braked wheels (terra/dynamics/braking.hpp) from 10 m/s,
+//                              a brake ramp to 3000 N m in 0.5 s: 0.4 s turning braked, then locked
+//                              and sliding; RK4 at 1 ms, 1 s; real_time_factor >= 50 is <= 2 % of a core
 // Counter "iters": mean W evaluations per solve (WheelState::iterations).
 //
 // At startup the binary compares fast and reference solves at the 61 slips and prints the largest
@@ -56,6 +59,7 @@
 #include "terra/io/model_file.hpp"
 #include "terra/reference.hpp"
 #include "terra/diagnose/diagnose.hpp"
+#include "terra/dynamics/braking.hpp"
 #include "terra/dynamics/launch.hpp"
 #include "terra/diagnose/synth.hpp"
 
@@ -291,6 +295,34 @@ void BM_vehicle_4_wheels_1kHz_braking(benchmark::State& state) {
                                                                               braking_wheel(), braking_wheel()});
 }
 
+// 4 wheels braked from 10 m/s to the lock: a brake-torque ramp to 3000 N m in 0.5 s (the wheel turns
+// braked, its skid growing, for 0.4 s, then locks and slides), stepped by fixed RK4 at 1 ms for one
+// simulated second (terra::dynamics::Braking::step: the lock and the stop found within the step)
+void BM_vehicle_4_wheels_1kHz_braking_to_lock(benchmark::State& state) {
+  terra::dynamics::VehicleParams vp;
+  vp.v0 = 10.0;
+  const terra::dynamics::Braking<terra::dynamics::BrakeRamp> wheel(vehicle_model(), vp,
+                                                                   terra::dynamics::BrakeRamp{3000.0, 0.5});
+  const std::array<terra::dynamics::Braking<terra::dynamics::BrakeRamp>, 4> wheels{wheel, wheel, wheel, wheel};
+  bool locked = false;
+  for (auto _ : state) {
+    std::array<terra::dynamics::BrakeState, 4> s{};
+    for (std::size_t w = 0; w < 4; ++w) s[w] = wheels[w].initial_state();
+    try {
+      for (int k = 0; k < 1000; ++k)
+        for (std::size_t w = 0; w < 4; ++w) wheels[w].step(s[w], 1e-3);
+    } catch (const std::exception& e) {
+      state.SkipWithError(e.what());
+      break;
+    }
+    locked = s[0].locked;
+    benchmark::DoNotOptimize(s);
+  }
+  if (!locked) state.SkipWithError("the wheel did not lock within the simulated second");
+  state.counters["real_time_factor"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 void BM_vehicle_adaptive(benchmark::State& state) {
   terra::dynamics::IntegrationOptions o;
   o.duration = 1.0;
@@ -320,6 +352,7 @@ BENCHMARK(BM_diagnose_20_points_catalogue)->Unit(benchmark::kMillisecond)->UseRe
 BENCHMARK(BM_diagnose_20_points_catalogue_no_sigma)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_vehicle_4_wheels_1kHz)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_vehicle_4_wheels_1kHz_braking)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_vehicle_4_wheels_1kHz_braking_to_lock)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_vehicle_adaptive)->Unit(benchmark::kMillisecond);
 
 // Delegates to the reporter the format flag asks for, and records each benchmark's real time per
@@ -507,6 +540,10 @@ auto main(int argc, char** argv) -> int {
   if (std::isfinite(veh_brake))
     std::fprintf(notes, "4 wheels at 1 kHz braking (RK4): %.1f ms per simulated second, %.2f %% of a core\n",
                  veh_brake * 1e3, 100.0 * veh_brake);
+  const double veh_lock = reporter.seconds_per_iteration("BM_vehicle_4_wheels_1kHz_braking_to_lock");
+  if (std::isfinite(veh_lock))
+    std::fprintf(notes, "4 wheels at 1 kHz braking to the lock (RK4): %.1f ms per simulated second, %.2f %% of a core\n",
+                 veh_lock * 1e3, 100.0 * veh_lock);
   if (std::isfinite(veh) && std::isfinite(veh_ad))
     std::fprintf(notes, "ratio adaptive Dopri5 / fixed RK4 = %.2fx\n", veh_ad / veh);
   return 0;

@@ -304,7 +304,8 @@ class FastRim {
  public:
   explicit FastRim(const SlipPoint<double>& p) : p_(p) {
 #if TERRA_HAVE_SIMD
-    unit_ = numerics::simd::available() && !(1.0 - p.slip > 1.0);  // shear_roots finds none
+    // shear_roots finds none: driving, or the locked wheel (j = −q (sin theta1 − sin theta) <= 0)
+    unit_ = numerics::simd::available() && (!(1.0 - p.slip > 1.0) || p.rim == 0.0);
     if (unit_) {
       detail::rim_nodes<N, P>(p_, 1.0, nodes_);
     }
