@@ -8,7 +8,7 @@ set_target_properties(terra_c PROPERTIES EXPORT_NAME c VERSION ${PROJECT_VERSION
                                          C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden)
 target_include_directories(terra_c PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/c>
                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(terra_c PRIVATE terra_model terra_io $<BUILD_INTERFACE:terra_warnings>)
+target_link_libraries(terra_c PRIVATE terra_model terra_io terra_dynamics $<BUILD_INTERFACE:terra_warnings>)
 target_compile_definitions(terra_c PRIVATE TERRA_VERSION="${PROJECT_VERSION}")
 target_link_options(terra_c PRIVATE -Wl,--exclude-libs,ALL)  # export the C API only, not the static libs inside
 install(FILES c/terra.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
@@ -47,7 +47,8 @@ if(TERRA_BUILD_PYTHON)
   pybind11_add_module(terra_python NO_EXTRAS python/terra_python.cpp)
   set_target_properties(terra_python PROPERTIES OUTPUT_NAME terra LIBRARY_OUTPUT_DIRECTORY
                                                 ${PROJECT_BINARY_DIR}/python)
-  target_link_libraries(terra_python PRIVATE terra_model terra_autodiff terra_io terra_diagnose terra_runtime terra_bevameter fmt::fmt
+  target_link_libraries(terra_python PRIVATE terra_model terra_autodiff terra_io terra_diagnose terra_runtime terra_bevameter
+                                           terra_dynamics fmt::fmt
                                            terra_warnings)
   target_compile_definitions(terra_python PRIVATE TERRA_VERSION="${PROJECT_VERSION}"
                                                   TERRA_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

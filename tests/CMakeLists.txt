@@ -57,6 +57,8 @@ if(TARGET terra_cli)
   endif()
   add_test(NAME "cli: launch" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_launch.py
                                $<TARGET_FILE:terra_cli>)
+  add_test(NAME "cli: brake" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_brake.py
+                             $<TARGET_FILE:terra_cli>)
   add_test(NAME "cli: compare" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_compare.py
                                 $<TARGET_FILE:terra_cli> ${PROJECT_SOURCE_DIR}/models)
   # terra bevameter fit: synthetic bevameter CSVs fitted back, the soil file read by terra solve, bad input.

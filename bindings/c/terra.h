@@ -154,6 +154,45 @@ TERRA_API terra_status terra_solve(const terra_model* model, double load, double
 TERRA_API terra_status terra_solve_slip(const terra_model* model, double load, double slip, int convention,
                                         double theta1_guess, terra_state* state, char* message, size_t message_size);
 
+/* A quarter vehicle braking on one wheel from v0 (terra brake; terra/dynamics/braking.hpp). */
+typedef enum terra_brake_case {
+  TERRA_BRAKE_STEP = 0, /* the full brake torque from t = 0 (to the lock) */
+  TERRA_BRAKE_RAMP = 1, /* the brake torque rising to its limit over `ramp` s */
+  TERRA_BRAKE_ABS = 2   /* PI control of the skid to target_skid; full brake below `cutoff` m/s */
+} terra_brake_case;
+
+typedef struct terra_brake_settings {
+  double mass, inertia;       /* kg on this wheel, kg m^2 at the wheel */
+  double load;                /* N; 0: mass * 9.81 */
+  double v0;                  /* m/s */
+  double brake_torque;        /* the brake torque limit, N m */
+  double ramp;                /* s (TERRA_BRAKE_RAMP) */
+  double target_skid;         /* in (-1, 0), skid convention (TERRA_BRAKE_ABS) */
+  double kp, ki;              /* N m per unit slip, and per unit slip and second (TERRA_BRAKE_ABS) */
+  double cutoff;              /* m/s (TERRA_BRAKE_ABS) */
+  double dt;                  /* fixed RK4 step, s */
+  double max_time;            /* s */
+} terra_brake_settings;
+
+typedef struct terra_brake_summary {
+  double stopping_distance;   /* m */
+  double stopping_time;       /* s */
+  double peak_deceleration;   /* m/s^2 */
+  double peak_sinkage;        /* m */
+  double final_sinkage;       /* m, at the stop */
+  double lock_time;           /* s when the wheel first locked; -1: never */
+  int stopped;                /* the vehicle stopped within max_time */
+} terra_brake_summary;
+
+/* The defaults of terra brake: 400 kg, 1.5 kg m^2, v0 10 m/s, 3000 N m, ramp 1 s, skid -0.15,
+ * kp 20000, ki 200000, cutoff 2 m/s, dt 1 ms, 60 s. */
+TERRA_API void terra_brake_settings_init(terra_brake_settings* settings);
+
+/* Run one braking case and fill *summary; errors as terra_solve's (a field that breaks its rule
+ * is named). Allocates (the samples); not for a real-time loop. */
+TERRA_API terra_status terra_brake(const terra_model* model, const terra_brake_settings* settings, int brake_case,
+                                   terra_brake_summary* summary, char* message, size_t message_size);
+
 /* The conversions of MODEL.md §1: s = i / (1 - i) when braking (i when driving), -1 at i = -inf;
  * and back, i = s / (1 + s) when braking, -inf at s = -1. */
 TERRA_API double terra_skid_from_terra(double i);

@@ -12,6 +12,7 @@
 
 #include "terra/bekker/equilibrium.hpp"
 #include "terra/core/error.hpp"
+#include "terra/dynamics/braking.hpp"
 #include "terra/io/model_file.hpp"
 #include "terra/validate.hpp"
 
@@ -267,6 +268,49 @@ terra_status terra_solve_slip(const terra_model* model, double load, double slip
     *state = terra_state{s.slip,    s.load,         s.skid,      s.theta1,    s.theta_m,  s.theta2,
                          s.sinkage, s.drawbar_pull, s.torque,    s.thrust,     s.resistance,
                          s.load_check, s.dp_over_w, s.efficiency, s.has_efficiency ? 1 : 0, s.iterations};
+    if (message != nullptr && message_size > 0) message[0] = '\0';
+    return TERRA_OK;
+  });
+}
+
+void terra_brake_settings_init(terra_brake_settings* settings) {
+  if (settings == nullptr) return;
+  const terra::dynamics::BrakeSettings d;
+  *settings = terra_brake_settings{d.vehicle.mass, d.vehicle.inertia, d.vehicle.load, d.vehicle.v0, d.step.t_max,
+                                   d.ramp.ramp_time, d.abs.target_skid, d.abs.kp, d.abs.ki, d.abs.cutoff_speed,
+                                   d.options.dt, d.options.max_time};
+}
+
+terra_status terra_brake(const terra_model* model, const terra_brake_settings* settings, int brake_case,
+                         terra_brake_summary* summary, char* message, std::size_t message_size) {
+  if (model == nullptr) return fail(TERRA_BAD_INPUT, message, message_size, "model: must not be NULL");
+  if (settings == nullptr) return fail(TERRA_BAD_INPUT, message, message_size, "settings: must not be NULL");
+  if (summary == nullptr) return fail(TERRA_BAD_INPUT, message, message_size, "summary: must not be NULL");
+  if (brake_case < TERRA_BRAKE_STEP || brake_case > TERRA_BRAKE_ABS) {
+    if (message != nullptr && message_size > 0)
+      std::snprintf(message, message_size, "field 'brake_case' = %d: must be TERRA_BRAKE_STEP (0), TERRA_BRAKE_RAMP (1) "
+                    "or TERRA_BRAKE_ABS (2)", brake_case);
+    return TERRA_BAD_INPUT;
+  }
+  return guarded(message, message_size, [&] {
+    terra::dynamics::BrakeSettings s;
+    s.vehicle.mass = settings->mass;
+    s.vehicle.inertia = settings->inertia;
+    s.vehicle.load = settings->load;
+    s.vehicle.v0 = settings->v0;
+    s.step.t_max = s.ramp.t_max = s.abs.t_max = settings->brake_torque;
+    s.ramp.ramp_time = settings->ramp;
+    s.abs.target_skid = settings->target_skid;
+    s.abs.kp = settings->kp;
+    s.abs.ki = settings->ki;
+    s.abs.cutoff_speed = settings->cutoff;
+    s.options.dt = settings->dt;
+    s.options.max_time = settings->max_time;
+    const terra::dynamics::BrakeRun r =
+        terra::dynamics::run_brake_case(model->model, s, static_cast<terra::dynamics::BrakeCaseKind>(brake_case));
+    *summary = terra_brake_summary{r.summary.stopping_distance, r.summary.stopping_time, r.summary.peak_deceleration,
+                                   r.summary.peak_sinkage,      r.summary.final_sinkage, r.summary.lock_time,
+                                   r.summary.stopped ? 1 : 0};
     if (message != nullptr && message_size > 0) message[0] = '\0';
     return TERRA_OK;
   });

@@ -23,6 +23,7 @@
 #include "terra/diagnose/parameters.hpp"
 #include "terra/diagnose/report.hpp"
 #include "terra/diagnose/synth.hpp"
+#include "terra/dynamics/braking.hpp"
 #include "terra/autodiff.hpp"
 #include "terra/bevameter/data.hpp"
 #include "terra/bekker/equilibrium.hpp"
@@ -324,14 +325,17 @@ auto diagnose_options(const std::vector<std::string>& fit, double alpha, double 
 
 auto run_diagnose(const PyModel& m, const std::optional<std::string>& data, const std::optional<std::string>& data_text,
                   const std::vector<std::string>& fit, double alpha, double min_gain, int max_steps, int folds,
-                  const std::map<std::string, double>& sigma, const std::optional<double>& speed) -> py::object {
+                  const std::map<std::string, double>& sigma, const std::optional<double>& speed,
+                  const std::optional<std::string>& slip_convention) -> py::object {
   if (data.has_value() == data_text.has_value())
     raise(errc::bad_input, "diagnose: give exactly one of data (a CSV path) and data_text (CSV text)");
   std::string json;
   {
     py::gil_scoped_release release;
     const auto t0 = std::chrono::steady_clock::now();
-    diagnose::Dataset d = data ? diagnose::read_dataset(*data) : diagnose::parse_dataset(*data_text, "<data_text>");
+    std::optional<SlipConvention> conv;
+    if (slip_convention) conv = convention_of(*slip_convention);
+    diagnose::Dataset d = data ? diagnose::read_dataset(*data, conv) : diagnose::parse_dataset(*data_text, "<data_text>", conv);
     if (speed) d = diagnose::with_speed(std::move(d), *speed, "speed");
     const diagnose::DiagnoseOptions o = diagnose_options(fit, alpha, min_gain, max_steps, folds, sigma);
     const diagnose::Diagnosis dg = diagnose::diagnose(m.spec().model, d, o);
@@ -392,7 +396,8 @@ auto run_diagnose_batch(const PyModel& m, const std::vector<std::string>& data, 
                   {"max_steps", fmt::format("{}", max_steps)},
                   {"sigma", sigmas},
                   {"speed", speed ? fmt::format("{}", *speed) : std::string()},
-                  {"folds", fmt::format("{}", folds)}};
+                  {"folds", fmt::format("{}", folds)},
+                  {"slip_convention", ""}};
     b.dir = batch;
     for (const std::string& path : data) {
       const std::string text = runtime::read_text(path);
@@ -411,10 +416,71 @@ auto run_diagnose_batch(const PyModel& m, const std::vector<std::string>& data, 
   return d;
 }
 
+// terra brake's cases (terra/dynamics/braking.hpp): the summary and the samples as numpy arrays.
+auto run_brake(const PyModel& m, const std::string& which, double v0, double mass, double inertia, double load,
+               double brake_torque, double ramp, double target_skid, double kp, double ki, double cutoff, double dt,
+               double max_time) -> py::dict {
+  dynamics::BrakeSettings s;
+  s.vehicle.v0 = v0;
+  s.vehicle.mass = mass;
+  s.vehicle.inertia = inertia;
+  s.vehicle.load = load;
+  s.step.t_max = s.ramp.t_max = s.abs.t_max = brake_torque;
+  s.ramp.ramp_time = ramp;
+  s.abs.target_skid = target_skid;
+  s.abs.kp = kp;
+  s.abs.ki = ki;
+  s.abs.cutoff_speed = cutoff;
+  s.options.dt = dt;
+  s.options.max_time = max_time;
+  std::size_t k = 0;
+  while (k < dynamics::brake_case_names.size() && which != dynamics::brake_case_names[k]) ++k;
+  if (k == dynamics::brake_case_names.size()) raise_field("case", which, "must be step, ramp or abs");
+  dynamics::BrakeRun r;
+  {
+    py::gil_scoped_release release;
+    r = dynamics::run_brake_case(m.spec().model, s, static_cast<dynamics::BrakeCaseKind>(k));
+  }
+  const std::size_t n = r.samples.size();
+  auto column = [&](auto get) {
+    py::array_t<double> a(static_cast<py::ssize_t>(n));
+    double* p = a.mutable_data();
+    for (std::size_t i = 0; i < n; ++i) p[i] = get(r.samples[i]);
+    return a;
+  };
+  py::dict samples;
+  samples["time_s"] = column([](const dynamics::BrakeSample& q) { return q.t; });
+  samples["speed_mps"] = column([](const dynamics::BrakeSample& q) { return q.v; });
+  samples["wheel_speed_radps"] = column([](const dynamics::BrakeSample& q) { return q.omega; });
+  samples["distance_m"] = column([](const dynamics::BrakeSample& q) { return q.x; });
+  samples["skid"] = column([](const dynamics::BrakeSample& q) { return q.skid; });
+  samples["drawbar_pull_N"] = column([](const dynamics::BrakeSample& q) { return q.drawbar_pull; });
+  samples["soil_torque_Nm"] = column([](const dynamics::BrakeSample& q) { return q.soil_torque; });
+  samples["brake_torque_Nm"] = column([](const dynamics::BrakeSample& q) { return q.brake_torque; });
+  samples["sinkage_m"] = column([](const dynamics::BrakeSample& q) { return q.sinkage; });
+  samples["locked"] = column([](const dynamics::BrakeSample& q) { return q.locked ? 1.0 : 0.0; });
+  py::dict d;
+  d["case"] = which;
+  d["stopped"] = r.summary.stopped;
+  d["stopping_distance_m"] = r.summary.stopping_distance;
+  d["stopping_time_s"] = r.summary.stopping_time;
+  d["peak_deceleration_mps2"] = r.summary.peak_deceleration;
+  d["peak_sinkage_m"] = r.summary.peak_sinkage;
+  d["final_sinkage_m"] = r.summary.final_sinkage;
+  d["lock_time_s"] = r.summary.lock_time >= 0.0 ? py::object(py::float_(r.summary.lock_time)) : py::object(py::none());
+  d["slip_convention"] = "skid";
+  d["samples"] = samples;
+  return d;
+}
+
 auto run_synth(const PyModel& m, const std::vector<double>& loads, const std::vector<double>& slips,
                const std::vector<std::string>& channels, double noise, std::uint64_t seed, double missing,
-               bool write_sigma, const std::vector<double>& speeds) -> std::string {
+               bool write_sigma, const std::vector<double>& speeds, const std::string& slip_convention, int replicates,
+               double load_scatter) -> std::string {
   diagnose::SynthOptions o;
+  o.convention = convention_of(slip_convention);
+  o.replicates = replicates;
+  o.load_scatter = load_scatter;
   o.loads = loads;
   o.slips = slips;
   o.noise = noise;
@@ -478,7 +544,7 @@ PYBIND11_MODULE(terra, mod) {
   mod.def("diagnose", &run_diagnose, py::arg("model"), py::arg("data") = py::none(), py::arg("data_text") = py::none(),
           py::arg("fit") = std::vector<std::string>{}, py::arg("alpha") = 0.01, py::arg("min_gain") = 0.10,
           py::arg("max_steps") = 3, py::arg("folds") = 5, py::arg("sigma") = std::map<std::string, double>{},
-          py::arg("speed") = py::none(),
+          py::arg("speed") = py::none(), py::arg("slip_convention") = py::none(),
           "Where model and data disagree, the missing effect (or 'none'): the dict of `terra diagnose --json`");
   mod.def("diagnose_batch", &run_diagnose_batch, py::arg("model"), py::arg("data"), py::arg("batch"),
           py::arg("fit") = std::vector<std::string>{}, py::arg("alpha") = 0.01, py::arg("min_gain") = 0.10,
@@ -492,9 +558,17 @@ PYBIND11_MODULE(terra, mod) {
           py::arg("density") = 0.0, py::arg("name") = py::none(),
           "Bekker n, k_c, k_phi, Janosi K and Mohr-Coulomb c, phi from a bevameter's CSVs (paths or text); "
           "the soil file written to out: the dict of `terra bevameter fit --json`");
+  mod.def("brake", &run_brake, py::arg("model"), py::arg("case") = "step", py::arg("v0") = 10.0, py::arg("mass") = 400.0,
+          py::arg("inertia") = 1.5, py::arg("load") = 0.0, py::arg("brake_torque") = 3000.0, py::arg("ramp") = 1.0,
+          py::arg("target_skid") = -0.15, py::arg("kp") = 20000.0, py::arg("ki") = 200000.0, py::arg("cutoff") = 2.0,
+          py::arg("dt") = 1e-3, py::arg("max_time") = 60.0,
+          "`terra brake`: a quarter vehicle braking from v0 (case step, ramp or abs): the summary and the samples "
+          "(numpy arrays, slip in the skid convention). Releases the GIL.");
   mod.def("synth", &run_synth, py::arg("model"), py::arg("loads"), py::arg("slips"),
           py::arg("channels") = std::vector<std::string>{"drawbar_pull", "torque", "sinkage"}, py::arg("noise") = 0.02,
           py::arg("seed") = 1, py::arg("missing") = 0.0, py::arg("write_sigma") = true,
-          py::arg("speeds") = std::vector<double>{},
-          "Measured-format CSV text (MODEL.md §8) from the model");
+          py::arg("speeds") = std::vector<double>{}, py::arg("slip_convention") = "terra", py::arg("replicates") = 1,
+          py::arg("load_scatter") = 0.0,
+          "Measured-format CSV text (MODEL.md §8) from the model; slips in slip_convention, replicates trials per "
+          "point, each trial's load scattered by load_scatter (a fraction)");
 }

@@ -168,6 +168,24 @@ int main(int argc, char** argv) {
     st = terra_solve_slip(m, 1000.0, 0.2, 7, 0.0, &lock, msg, sizeof msg);
     CHECK(st == TERRA_BAD_INPUT && strstr(msg, "convention"), "%s", msg);
   }
+  /* braking: the three cases stop, the locked wheel first; bad settings are named */
+  {
+    terra_brake_settings bs;
+    terra_brake_summary step, abs;
+    terra_brake_settings_init(&bs);
+    bs.load = 1000.0;
+    bs.v0 = 5.0;
+    st = terra_brake(m, &bs, TERRA_BRAKE_STEP, &step, msg, sizeof msg);
+    CHECK(st == TERRA_OK && step.stopped && step.lock_time >= 0.0 && step.stopping_distance > 0.0, "%s", msg);
+    st = terra_brake(m, &bs, TERRA_BRAKE_ABS, &abs, msg, sizeof msg);
+    CHECK(st == TERRA_OK && abs.stopped && abs.stopping_distance > step.stopping_distance, "%s: %g vs %g", msg,
+          abs.stopping_distance, step.stopping_distance);
+    bs.target_skid = 0.3;
+    st = terra_brake(m, &bs, TERRA_BRAKE_ABS, &abs, msg, sizeof msg);
+    CHECK(st == TERRA_BAD_INPUT && strstr(msg, "target_skid"), "%s", msg);
+    st = terra_brake(m, &bs, 9, &abs, msg, sizeof msg);
+    CHECK(st == TERRA_BAD_INPUT && strstr(msg, "brake_case"), "%s", msg);
+  }
   st = terra_solve(m, -5.0, 0.2, 0.0, &s, msg, sizeof msg);
   CHECK(st == TERRA_BAD_INPUT && strstr(msg, "load_N") && strstr(msg, "-5"), "%s", msg);
   st = terra_solve(m, NAN, 0.2, 0.0, &s, msg, sizeof msg);

@@ -111,12 +111,12 @@ def test_params_hold_every_field_and_make_the_same_model():
                                                "effects.slip_shear_modulus=0.5", "effects.rate=0.1",
                                                "effects.lug_thrust=0.2", "effects.two_sided_sinkage=0.1",
                                                "effects.skid_sinkage=0.05", "effects.skid_bulldozing=2e4",
-                                               "effects.rim_friction=0.3"])
+                                               "effects.rim_friction=0.3", "effects.slip_excavation=0.2"])
         p = m.params
         assert list(p) == ["soil", "wheel", "contact", "effects"]
         assert list(p["effects"]) == ["slip_sinkage", "stress_peak_shift", "exit_rebound", "bulldozing",
                                       "tread_radius", "slip_shear_modulus", "rate", "lug_thrust", "two_sided_sinkage",
-                                      "skid_sinkage", "skid_bulldozing", "rim_friction"]
+                                      "skid_sinkage", "skid_bulldozing", "rim_friction", "slip_excavation"]
         assert all(v != 0 for v in p["effects"].values())
         other = ("k_c", "k_phi") if p["soil"]["pressure_law"] == "reece" else ("k_c_prime", "k_phi_prime")
         assert all(p["soil"][k] == 0 for k in other)
@@ -199,11 +199,12 @@ def test_diagnose_options(dry, tmp_path):
                        write_sigma=False)
     j = terra.diagnose(dry, data_text=text, fit=["k_phi"])
     assert j["effect"] == "slip_sinkage" and j["effects"][0] == "slip_sinkage"
-    assert all(v["source"] == "estimated" for v in j["noise"].values())
+    # six slips, no replicates: each channel's noise by differences over slip, with its degrees of freedom
+    assert all(v["source"] == "differences" and v["dof"] > 0 for v in j["noise"].values())
     assert j["steps"][0]["chosen"] == "slip_sinkage" and j["steps"][0]["gain"] >= 0.10
     assert {"refits", "suggested_fit", "held", "chi2"} <= set(j)
     s = terra.diagnose(dry, data_text=text, fit=["k_phi"], sigma={"sinkage_m": 0.001}, max_steps=1, folds=3)
-    assert s["noise"]["sinkage_m"] == {"source": "stated", "sigma": 0.001} and len(s["steps"]) == 1
+    assert s["noise"]["sinkage_m"] == {"source": "stated", "sigma": 0.001, "dof": None} and len(s["steps"]) == 1
     assert s["fold_count"] == 3
     assert terra.diagnose(dry, data_text=text, fit=["k_phi"], min_gain=0.999)["effect"] == "none"
     path = tmp_path / "six.csv"
@@ -308,3 +309,18 @@ def test_slip_conventions_and_the_locked_wheel(dry):
     wong = terra.Model.default(set=["contact.braked_shear=wong"])
     assert wong.params["contact"]["braked_shear"] == "wong"
     assert wong.solve(load=1000, slip=-1, slip_convention="skid")["sinkage_m"] != lock["sinkage_m"]
+
+
+def test_brake_cases_stop_and_the_lock_stops_soonest():
+    lete = terra.Model.from_files([os.path.join(terra.models_dir, "soils", "lete_sand.toml"),
+                                   os.path.join(terra.models_dir, "wheels", "205_55_R16_slick.toml")])
+    runs = {c: terra.brake(lete, case=c, v0=8.0) for c in ("step", "ramp", "abs")}
+    for c, r in runs.items():
+        assert r["stopped"] and r["samples"]["speed_mps"][-1] == 0.0 and r["slip_convention"] == "skid", c
+        assert r["stopping_distance_m"] == pytest.approx(r["samples"]["distance_m"][-1])
+    assert runs["step"]["stopping_distance_m"] < runs["ramp"]["stopping_distance_m"] < runs["abs"]["stopping_distance_m"]
+    assert runs["step"]["lock_time_s"] < 0.05
+    with pytest.raises(ValueError, match="target_skid"):
+        terra.brake(lete, case="abs", target_skid=0.2)
+    with pytest.raises(ValueError, match="case"):
+        terra.brake(lete, case="coast")
