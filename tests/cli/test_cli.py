@@ -164,12 +164,15 @@ for key in ("effect", "effects", "refits", "suggested_fit", "held", "noise", "ch
 check("diagnose names bulldozing", j["effect"] == "bulldozing", j["effect"])
 check("diagnose parameter", abs(j["parameters"]["bulldozing"] - 8e4) < 4 * j["standard_errors"]["bulldozing"],
       (j["parameters"], j["standard_errors"]))
-check("diagnose candidates", len(j["candidates"]) == 11 and all("name" in c and "holdout_rmse" in c
+# the catalogue on driving rows of a slick wheel without a speed: 8 effects (not rate, lug_thrust or the
+# three that differ only on braked rows) and 5 base refits
+check("diagnose candidates", len(j["candidates"]) == 13 and all("name" in c and "holdout_rmse" in c and "plausible" in c
                                                                for c in j["candidates"]), j["candidates"])
-qual = [c["significant"] and c["practical"] for c in j["candidates"]]
+qual = [c["significant"] and c["practical"] and c["plausible"] for c in j["candidates"]]
 check("candidates ranked: those that qualify first, by F", qual == sorted(qual, reverse=True) and
-      [c["f_statistic"] for c in j["candidates"] if c["significant"] and c["practical"]] ==
-      sorted((c["f_statistic"] for c in j["candidates"] if c["significant"] and c["practical"]), reverse=True))
+      [c["f_statistic"] for c in j["candidates"] if c["significant"] and c["practical"] and c["plausible"]] ==
+      sorted((c["f_statistic"] for c in j["candidates"] if c["significant"] and c["practical"] and c["plausible"]),
+             reverse=True))
 check("effects lists the set", j["effects"][:1] == [j["effect"]] and j["steps"][0]["chosen"] == "bulldozing",
       (j["effects"], j["steps"][0]["chosen"]))
 check("noise from the sigma columns", all(v["source"] == "column" for v in j["noise"].values()), j["noise"])
@@ -224,11 +227,11 @@ run("synth", "--model", *DRY, "--load", "3000", "--slip", "0:0.6:0.12", "--noise
     "--no-sigma", "--out", nosig)
 p = run("diagnose", "--model", *DRY, "--data", nosig, "--json", "--fit", "k_phi", "--sigma", "sinkage_m=0.002")
 check("stated sigma", p.returncode == 0 and json.loads(p.stdout)["noise"]["sinkage_m"] == {"source": "stated",
-                                                                                          "sigma": 0.002}
-      and json.loads(p.stdout)["noise"]["drawbar_pull_N"]["source"] == "estimated", p.stdout[:300] + p.stderr)
+                                                                                          "sigma": 0.002, "dof": None}
+      and json.loads(p.stdout)["noise"]["drawbar_pull_N"]["source"] == "differences", p.stdout[:300] + p.stderr)
 p = run("diagnose", "--model", *DRY, "--data", nosig, "--fit", "k_phi")
 check("text: noise model and chi^2", p.returncode == 0 and "Noise model" in p.stdout and "chi^2" in p.stdout
-      and "estimated" in p.stdout, p.stdout[:600])
+      and "differences over slip" in p.stdout and "consistent with the noise" in p.stdout, p.stdout[:600])
 open(bad_data, "w").write("slip,load_N,sinkage_m\n0.1,1e7,0.02\n")
 bad("data buried", ["diagnose", "--model", *DRY, "--data", bad_data], "bad.csv:2", "buried")
 # the rate effect: synth --speed writes speed_m_s; diagnose reads it, or --speed; no speed: skipped
