@@ -359,6 +359,8 @@ void run_diagnose(const DiagnoseCli& o) {
                value_with_se(fin.fit.value[k], fin.fit.se[k], fin.fit.at_bound[k]), unit_of(i.id));
   }
   for (const std::string& n : fin.notes) fmt::print("  note: {}\n", n);
+  for (const Candidate* c : dg.chosen())
+    fmt::print("In words: {}\n", explain(c->effect, get(fin.fit.model, c->effect), fin.fit.model, dg.base.fit.model));
   fmt::print("\nNormalised RMSE      before     after\n");
   fmt::print("  in sample      {:>10.4g} {:>9.4g}\n", dg.rmse_before(), dg.rmse_after());
   fmt::print("  held out       {:>10.4g} {:>9.4g}\n", dg.holdout_before(), dg.holdout_after());

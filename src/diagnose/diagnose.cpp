@@ -346,7 +346,16 @@ auto fit_noise(const Model<double>& start, const std::vector<FitParam>& params, 
       }
     }
     auto cells = residual_cells(f.model, d, rows);
-    if (!cells) raise(errc::bad_input, "the fitted model cannot be solved at every row");
+    if (!cells) {
+      std::string at;
+      const auto states = predict(f.model, d, rows);
+      for (std::size_t k = 0; k < rows.size() && at.empty(); ++k)
+        if (!states[k]) at = fmt::format("{}:{} (slip {}, load_N {})", d.file, d.rows[rows[k]].line, d.slip_of(d.rows[rows[k]]), d.rows[rows[k]].load);
+      std::string values;
+      for (std::size_t k = 0; k < params.size(); ++k)
+        values += fmt::format("{}{} = {:.6g}", k ? ", " : "", info(params[k].id).name, f.value[k]);
+      raise(errc::bad_input, fmt::format("the fitted model ({}) cannot be solved at {}", values, at));
+    }
     out.fit = std::move(f);
     out.noise = w;
     out.cells = std::move(*cells);

@@ -65,6 +65,59 @@ auto json_names(const std::vector<Param>& v) -> Value {
 
 }  // namespace
 
+auto explain(Param p, double v, const Model<double>& m, const Model<double>& given) -> std::string {
+  constexpr double deg = 180.0 / pi;
+  const double r = m.wheel.equivalent_radius();
+  switch (p) {
+    case Param::slip_sinkage:
+      return fmt::format("the sinkage exponent grows with slip: n(i) = {:.3g} {:+.3g} i ({:.3g} at i = 0.5)", m.soil.n, v,
+                         m.soil.n + 0.5 * v);
+    case Param::two_sided_sinkage:
+      return fmt::format("the sinkage exponent grows with the slip's size either way: n = {:.3g} {:+.3g} |s| ({:.3g} locked "
+                         "and spinning)", m.soil.n, v, m.soil.n + v);
+    case Param::skid_sinkage:
+      return fmt::format("a braked wheel digs in: n = {:.3g} {:+.3g} i_s on the skid side ({:.3g} at the lock)", m.soil.n, v,
+                         m.soil.n + v);
+    case Param::slip_excavation:
+      return fmt::format("the slipping rim carries soil away and lowers the wheel: the sinkage {:.3g} times the contact's "
+                         "at |s| = 1 ({:.3g} at |s| = 0.5)", 1.0 + v, 1.0 + 0.5 * v);
+    case Param::stress_peak_shift:
+      return fmt::format("the normal stress peak moves with slip: theta_m / theta1 = {:.3g} + {:.3g} i", m.contact.a,
+                         m.contact.b + v);
+    case Param::exit_rebound:
+      return fmt::format("the soil rebounds behind the axle: a rear contact theta2 = -{:.3g} theta1", m.contact.c + v);
+    case Param::bulldozing:
+      return fmt::format("soil pushed ahead of the wheel: a resistance {:.3g} N at 10 mm sinkage", v * m.wheel.width * 1e-4);
+    case Param::skid_bulldozing:
+      return fmt::format("the bow wave of a braked wheel: at the lock a resistance {:.3g} N at 10 mm sinkage",
+                         v * m.wheel.width * 1e-4);
+    case Param::tread_radius:
+      return fmt::format("the stresses act at a radius {:.4g} mm ({:+.3g} mm, {:+.2g} % of r)", 1e3 * (r + v), 1e3 * v,
+                         100.0 * v / r);
+    case Param::slip_shear_modulus:
+      return fmt::format("the soil's shear stiffens less with slip: K(i) = {:.3g} mm x (1 {:+.3g} i), {:.3g} mm at i = 0.5",
+                         1e3 * m.soil.shear_modulus, v, 1e3 * m.soil.shear_modulus * (1.0 + 0.5 * v));
+    case Param::rate:
+      return fmt::format("the soil stiffens with speed: the moduli x (1 {:+.3g} v / (1 m/s))", v);
+    case Param::lug_thrust:
+      return fmt::format("the lugs' faces push on {:.3g} of the contact's area (b_L / pitch is the geometric share)", v);
+    case Param::rim_friction:
+      return fmt::format("the rim-soil interface shears at tan delta = {:.3g} (delta = {:.1f} deg), below the soil's phi = "
+                         "{:.1f} deg (tan phi {:.3g})", v, std::atan(v) * deg, m.soil.friction_angle * deg,
+                         std::tan(m.soil.friction_angle));
+    case Param::friction_angle:
+      return fmt::format("the soil's friction angle is {:.1f} deg, not the given {:.1f} deg", v, given.soil.friction_angle * deg);
+    case Param::cohesion:
+      return fmt::format("the soil's cohesion is {:.3g} kPa, not the given {:.3g} kPa", v / 1e3, given.soil.cohesion / 1e3);
+    case Param::shear_modulus:
+      return fmt::format("Janosi's K is {:.3g} mm, not the given {:.3g} mm", 1e3 * v, 1e3 * given.soil.shear_modulus);
+    case Param::n:
+      return fmt::format("the sinkage exponent is {:.3g}, not the given {:.3g}", v, given.soil.n);
+    default:
+      return fmt::format("{} = {:.4g} (given {:.4g})", info(p).name, v, get(given, p));
+  }
+}
+
 auto to_json(const Diagnosis& dg, const Dataset& data, double seconds) -> std::string {
   const Scored& fin = dg.final_model();
   Value params = Value::object(), ses = Value::object();
@@ -153,6 +206,12 @@ auto to_json(const Diagnosis& dg, const Dataset& data, double seconds) -> std::s
   j["fold_count"] = dg.fold_count;
   j["cells"] = data.cells();
   j["notes"] = notes;
+  {
+    Value words = Value::array();
+    for (const Candidate* c : dg.chosen())
+      words.push_back(explain(c->effect, get(fin.fit.model, c->effect), fin.fit.model, dg.base.fit.model));
+    j["in_words"] = std::move(words);
+  }
   j["summary_before"] = json_summary(dg.before);
   j["summary_after"] = json_summary(dg.after);
   j["skipped"] = skipped;

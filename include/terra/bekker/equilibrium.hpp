@@ -195,7 +195,7 @@ namespace detail {
 /// only above the last certified point, and the answer is that of the plain scan.
 template <std::size_t N, int P>
 auto first_crossing(const SlipPoint<double>& p, const FastRim<N, P>& rim, double load, double upto, double& lo,
-                    double& hi) -> bool {
+                    double& hi, double ftol = 0.0) -> bool {
   auto grid = [&](int k) {
     const double u = static_cast<double>(k) / skid_scan_points;
     return upto * 0.5 * u * (1.0 + u);
@@ -220,16 +220,56 @@ auto first_crossing(const SlipPoint<double>& p, const FastRim<N, P>& rim, double
     }
   }
   double prev = first > 1 ? grid(first - 1) : 0.0;
+  int best = -1;  // the grid point of the largest W
+  double best_w = -std::numeric_limits<double>::infinity();
   for (int k = first; k < skid_scan_points; ++k) {
     const double t = grid(k);
-    if (rim.values(t).load >= load) {
+    const double w = rim.values(t).load;
+    if (w >= load) {
       lo = prev;
       hi = t;
       return true;
     }
+    if (w > best_w) {
+      best_w = w;
+      best = k;
+    }
     prev = t;
   }
-  return false;
+  // No grid point carries the load. W may still exceed it in a window narrower than the grid's
+  // spacing about its largest value (a locked wheel: W rises, then falls where the backward shear
+  // lifts the front more than the normal stress carries): a golden-section search for the
+  // maximum about the best grid point, whose left neighbour does not carry the load. A maximum
+  // within the solve's tolerance `ftol` below the load counts, as the Newton iteration counts it.
+  if (best < 0) return false;
+  double a = best > first ? grid(best - 1) : (first > 1 ? grid(first - 1) : 0.0);
+  double b = best + 1 < skid_scan_points ? grid(best + 1) : upto;
+  const double left = a;
+  constexpr double g = 0.6180339887498949;
+  double c = b - g * (b - a);
+  double d = a + g * (b - a);
+  double wc = rim.values(c).load;
+  double wd = rim.values(d).load;
+  for (int it = 0; it < 40 && b - a > 1e-12 * upto; ++it) {
+    if (std::max(wc, wd) >= load - ftol) break;
+    if (wc > wd) {
+      b = d;
+      d = c;
+      wd = wc;
+      c = b - g * (b - a);
+      wc = rim.values(c).load;
+    } else {
+      a = c;
+      c = d;
+      wc = wd;
+      d = a + g * (b - a);
+      wd = rim.values(d).load;
+    }
+  }
+  if (std::max(wc, wd) < load - ftol) return false;
+  lo = left;
+  hi = wc >= wd ? c : d;
+  return true;
 }
 }  // namespace detail
 
@@ -321,7 +361,7 @@ auto solve_status(const SlipPoint<double>& p, double load, const SolveOptions& o
     const double upto = r.status == numerics::RootStatus::converged ? r.x : theta1_max;
     double lo = 0.0;
     double hi = 0.0;
-    if (detail::first_crossing<N, P>(p, rim, load, upto, lo, hi)) {
+    if (detail::first_crossing<N, P>(p, rim, load, upto, lo, hi, o.load_tolerance * load)) {
       const int used = r.iterations;
       r = numerics::safeguarded_newton(fdf, lo, hi, 0.5 * (lo + hi), o.load_tolerance * load, 1e-15 * theta1_max,
                                        o.max_iterations, true);

@@ -14,4 +14,10 @@ namespace terra::diagnose {
 /// residual summaries before and after, and `seconds` (the caller's timing).
 auto to_json(const Diagnosis& dg, const Dataset& data, double seconds) -> std::string;
 
+/// A fitted effect or refit in terms an engineer can check against the soil and the wheel: "the
+/// rim-soil interface shears at tan δ = 0.29 (δ = 16°), below the soil's φ = 23.2° (tan φ 0.43)".
+/// `m` is the model the value belongs to (its other parameters), `given` the model before the fit
+/// (a refit's "not the given ...").
+auto explain(Param p, double value, const Model<double>& m, const Model<double>& given) -> std::string;
+
 }  // namespace terra::diagnose
