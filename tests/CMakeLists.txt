@@ -76,6 +76,11 @@ if(TARGET terra_cli)
   add_test(NAME "diagnose: real-like sets" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/real_like.py
                                                   $<TARGET_FILE:terra_cli>)
   set_tests_properties("diagnose: real-like sets" PROPERTIES TIMEOUT 900)
+  # Rig tests from the locked wheel to 0.9: the CMU smooth wheel's published means and synthetic rigs
+  # with repeats and a measured load per trial (issue 30's acceptance on a rig test).
+  add_test(NAME "diagnose: rig tests from the lock to drive" COMMAND Python3::Interpreter
+                ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/rig_test.py $<TARGET_FILE:terra_cli>)
+  set_tests_properties("diagnose: rig tests from the lock to drive" PROPERTIES TIMEOUT 900)
   # diagnose --batch over many files killed (SIGKILL) at random moments and resumed.
   add_test(NAME "diagnose: batch kill" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/test_diagnose_kill.py
                                                $<TARGET_FILE:terra_cli>)

@@ -159,10 +159,11 @@ auto residual_cells(const Model<double>& m, const Dataset& d, const std::vector<
   return out;
 }
 
-// Each channel still to estimate (source `pilot`), from the pilot's residuals `cells` (the base
-// model, fitted with `params` parameters): the pure error of the replicated operating points where
-// they give two degrees of freedom or more; else Gasser–Sroka–Jennen-Steinmetz pseudo-residuals of
-// consecutive slips within each load level (at least one triple); else the pilot's residual RMS.
+// Each channel still to estimate (source `pilot`): the pure error of the replicated operating
+// points where they give two degrees of freedom or more (of the measured values, their load
+// elasticity taken out); else Gasser–Sroka–Jennen-Steinmetz pseudo-residuals of consecutive slips
+// within each load level (at least one triple) of the pilot's residuals `cells` (the base model,
+// fitted with `params` parameters); else the pilot's residual RMS.
 // Cells with a row sigma keep it and are left out. Floored at 1e-3 of the channel's RMS.
 auto estimate_noise(const NoiseModel& n, const std::vector<Cell>& cells, const Dataset& d, const Groups& g,
                     std::size_t params) -> NoiseModel {
@@ -182,22 +183,40 @@ auto estimate_noise(const NoiseModel& n, const std::vector<Cell>& cells, const D
       ++m;
     }
     if (m == 0) continue;
-    // pure error
-    double ss = 0.0, df = 0.0;
+    // pure error, of the measured values themselves: the trials about their point's mean, less a
+    // common load elasticity per channel (an analysis of covariance: y_ij − ȳ_i = β ȳ_i (W_ij − W̄_i)
+    // / W̄_i + e_ij) where the trials' measured loads differ, so that a rig that does not hold the
+    // load is not read as noise; one degree of freedom for β
+    std::vector<double> dy, dx;
+    double df = 0.0;
     for (const std::vector<std::size_t>& point : g.points) {
-      double sum = 0.0;
+      double sy = 0.0, sw = 0.0;
       std::size_t k = 0;
       for (std::size_t r : point)
         if (has[r]) {
-          sum += e[r];
+          sy += d.rows[r].value[c];
+          sw += d.rows[r].load;
           ++k;
         }
       if (k < 2) continue;
-      const double mean = sum / static_cast<double>(k);
+      const double my = sy / static_cast<double>(k), mw = sw / static_cast<double>(k);
       for (std::size_t r : point)
-        if (has[r]) ss += (e[r] - mean) * (e[r] - mean);
+        if (has[r]) {
+          dy.push_back(d.rows[r].value[c] - my);
+          dx.push_back(my * (d.rows[r].load - mw) / mw);
+        }
       df += static_cast<double>(k - 1);
     }
+    double sxx = 0.0, sxy = 0.0;
+    for (std::size_t k = 0; k < dy.size(); ++k) {
+      sxx += dx[k] * dx[k];
+      sxy += dx[k] * dy[k];
+    }
+    const bool covariate = sxx > 0.0 && df >= 3.0;
+    const double beta = covariate ? sxy / sxx : 0.0;
+    double ss = 0.0;
+    for (std::size_t k = 0; k < dy.size(); ++k) ss += (dy[k] - beta * dx[k]) * (dy[k] - beta * dx[k]);
+    if (covariate) df -= 1.0;
     double sigma2 = 0.0;
     if (df >= 2.0) {
       sigma2 = ss / df;

@@ -7,8 +7,8 @@
 // estimated from the data without the model being judged:
 //  - from the replicates where rows repeat an operating point (the same slip set point and load
 //    level, terra/diagnose/data.hpp: Groups): the pure error, the scatter of the trials about
-//    their point's mean (of the residuals of a pilot, the base model, so that trials whose
-//    measured loads differ are compared at their own loads), as the seed's ANOVA does;
+//    their point's mean, as the seed's ANOVA does; where the trials' measured loads differ, less a
+//    load elasticity common to the channel's points (an analysis of covariance, one dof);
 //  - otherwise by differences over slip: Gasser, Sroka and Jennen-Steinmetz's (1986, Biometrika
 //    73) pseudo-residuals of consecutive triples within each load level, taken of the pilot's
 //    residuals (the pilot removes the curve's curvature, which would otherwise count as noise);
