@@ -6,9 +6,15 @@ here=$(cd "$(dirname "$0")" && pwd)
 terra=$(realpath "${1:-$here/../../build/terra}")
 cd "$here"
 model=(cmu_smooth_wheel_soil.toml cmu_smooth_wheel_wheel.toml ../../models/contact/seed_paper.toml)
-"$terra" diagnose --model "${model[@]}" --data cmu_smooth_wheel.csv --fit k_phi \
+# all nine set points, the locked wheel to 0.9, in the skid convention (the file's own line)
+"$terra" diagnose --model "${model[@]}" --data cmu_smooth_wheel.csv --fit k_phi,n \
   --plot cmu_smooth_wheel.png --out-model cmu_smooth_wheel_fitted.toml | tee cmu_smooth_wheel_report.txt
-"$terra" diagnose --model "${model[@]}" --data cmu_smooth_wheel.csv --fit k_phi --json > cmu_smooth_wheel_report.json
+"$terra" diagnose --model "${model[@]}" --data cmu_smooth_wheel.csv --fit k_phi,n --json > cmu_smooth_wheel_report.json
+# the braked shear timed by the travel (Wong's braked wheel) on the same data
+"$terra" diagnose --model "${model[@]}" --set contact.braked_shear=wong --data cmu_smooth_wheel.csv --fit k_phi,n \
+  --json > cmu_smooth_wheel_report_wong.json
+# rig tests from the lock to drive: the CMU means and synthetic rigs with repeats (issue 30)
+"${PYTHON:-/usr/bin/python3}" ../../tests/diagnose/rig_test.py "$terra" --report rig.md
 "${PYTHON:-/usr/bin/python3}" ../../tests/diagnose/study.py "$terra" --seeds 20 --report study.md --power detection.png
 # Single-wheel tests of the common published kind (6 points, one load, no sigma; issue 14)
 "${PYTHON:-/usr/bin/python3}" ../../tests/diagnose/real_like.py "$terra" --report real_like.md
@@ -16,7 +22,7 @@ model=(cmu_smooth_wheel_soil.toml cmu_smooth_wheel_wheel.toml ../../models/conta
 for w in 13.5 17.5 21.5; do
   sed "s/,17.5,/,$w,/" cmu_smooth_wheel.csv > "/tmp/cmu_load_$w.csv"
   printf 'load %s N: ' "$w"
-  "$terra" diagnose --model "${model[@]}" --data "/tmp/cmu_load_$w.csv" --fit k_phi --json |
+  "$terra" diagnose --model "${model[@]}" --data "/tmp/cmu_load_$w.csv" --fit k_phi,n --json |
     python3 -c 'import json,sys; j=json.load(sys.stdin); print(j["effect"], j["parameters"], j["standard_errors"], "holdout %.3g -> %.3g" % (j["holdout_rmse_before"], j["holdout_rmse_after"]))'
 done | tee cmu_smooth_wheel_load_sensitivity.txt
 # The DEM soil-bin sweeps (validation/dem/bin/default) against the bevameter's soil, as the bin's own run.sh does
