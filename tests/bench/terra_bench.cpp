@@ -301,9 +301,10 @@ void BM_vehicle_4_wheels_1kHz_braking(benchmark::State& state) {
 void BM_vehicle_4_wheels_1kHz_braking_to_lock(benchmark::State& state) {
   terra::dynamics::VehicleParams vp;
   vp.v0 = 10.0;
-  const terra::dynamics::Braking<terra::dynamics::BrakeRamp> wheel(vehicle_model(), vp,
-                                                                   terra::dynamics::BrakeRamp{3000.0, 0.5});
-  const std::array<terra::dynamics::Braking<terra::dynamics::BrakeRamp>, 4> wheels{wheel, wheel, wheel, wheel};
+  auto make = [&] {
+    return terra::dynamics::Braking<terra::dynamics::BrakeRamp>(vehicle_model(), vp, terra::dynamics::BrakeRamp{3000.0, 0.5});
+  };
+  const std::array<terra::dynamics::Braking<terra::dynamics::BrakeRamp>, 4> wheels{make(), make(), make(), make()};
   bool locked = false;
   for (auto _ : state) {
     std::array<terra::dynamics::BrakeState, 4> s{};

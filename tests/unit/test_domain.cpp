@@ -24,7 +24,7 @@ namespace {
 struct Draw {
   Model<double> model;
   double load = 0.0;
-  double slip = 0.0;
+  Slip slip{};
 };
 
 auto log_uniform(std::mt19937_64& rng, double lo, double hi) -> double {
@@ -60,7 +60,16 @@ auto draw(std::mt19937_64& rng) -> Draw {
     s.k_c_prime = pick(0.3) ? 0.0 : log_uniform(rng, 1.0, 1e4);
     s.k_phi_prime = pick(0.1) ? 0.0 : log_uniform(rng, 1.0, 1e4);
   }
-  d.slip = pick(0.1) ? (pick(0.5) ? 1.0 - 1e-6 : -1.0 + 1e-6) : (pick(0.05) ? 0.0 : -1.0 + 2.0 * u(rng));
+  // the slip: half in the skid convention over [-1, 1] (the locked wheel and spinning in place
+  // exactly, and near), half in terra's down to i = -20 (deep skid) and up to 1
+  if (pick(0.5)) {
+    const double x = pick(0.2) ? -1.0 : (pick(0.05) ? 1.0 : (pick(0.1) ? -1.0 + 1e-6 : (pick(0.05) ? 0.0 : -1.0 + 2.0 * u(rng))));
+    d.slip = Slip::from_skid(x);
+  } else {
+    const double x = pick(0.05) ? 1.0 : (pick(0.1) ? 1.0 - 1e-6 : (pick(0.3) ? -20.0 * u(rng) : -1.0 + 2.0 * u(rng)));
+    d.slip = Slip::from_terra(x);
+  }
+  d.model.contact.braked_shear = pick(0.5) ? BrakedShear::wong : BrakedShear::janosi;
   Contact<double>& c = d.model.contact;
   c.b = pick(0.3) ? 0.0 : -0.5 + 1.5 * u(rng);
   c.a = u(rng);
@@ -71,6 +80,11 @@ auto draw(std::mt19937_64& rng) -> Draw {
   if (pick(0.3)) e.exit_rebound = u(rng) - c.c;
   if (pick(0.3)) e.bulldozing = log_uniform(rng, 1.0, 1e7);
   if (pick(0.3)) e.tread_radius = (u(rng) - 0.3) * 0.2 * w.radius;
+  if (pick(0.2)) e.two_sided_sinkage = (u(rng) - 0.3) * s.n;
+  if (pick(0.2)) e.skid_sinkage = (u(rng) - 0.3) * s.n;
+  if (pick(0.2)) e.skid_bulldozing = log_uniform(rng, 1.0, 1e7);
+  if (pick(0.2)) e.rim_friction = u(rng);
+  if (pick(0.2)) e.slip_excavation = 3.0 * u(rng);
   d.load = log_uniform(rng, 1e-2, 1e6);
   return d;
 }
@@ -86,7 +100,7 @@ auto finite_state(const WheelState<double>& s) -> bool {
 
 TEST_CASE("over the whole valid domain a solve is finite and meets the load, or says 'wheel buried'", "[domain]") {
   std::mt19937_64 rng(20261215);
-  int solved = 0, buried = 0, refused = 0;
+  int solved = 0, buried = 0, refused = 0, locked_solved = 0;
   for (int k = 0; k < 40000; ++k) {
     const Draw d = draw(rng);
     const Model<double>& m = d.model;
@@ -110,8 +124,11 @@ TEST_CASE("over the whole valid domain a solve is finite and meets the load, or 
                  << " K " << m.soil.shear_modulus << " rho " << m.soil.density << " r " << m.wheel.radius << " b "
                  << m.wheel.width << " a " << m.contact.a << " bb " << m.contact.b << " cc " << m.contact.c
                  << " effects " << m.effects.slip_sinkage << "," << m.effects.stress_peak_shift << ","
-                 << m.effects.exit_rebound << "," << m.effects.bulldozing << "," << m.effects.tread_radius
-                 << " load " << d.load << " slip " << d.slip);
+                 << m.effects.exit_rebound << "," << m.effects.bulldozing << "," << m.effects.tread_radius << ","
+                 << m.effects.two_sided_sinkage << "," << m.effects.skid_sinkage << "," << m.effects.skid_bulldozing
+                 << "," << m.effects.rim_friction << "," << m.effects.slip_excavation << " braked "
+                 << to_string(m.contact.braked_shear) << " load " << d.load << " slip i " << d.slip.i << " s "
+                 << d.slip.s);
     REQUIRE(sol.status != bekker::SolveStatus::no_convergence);
     if (sol.status == bekker::SolveStatus::wheel_buried) {
       ++buried;
@@ -134,12 +151,15 @@ TEST_CASE("over the whole valid domain a solve is finite and meets the load, or 
       continue;
     }
     ++solved;
+    locked_solved += d.slip.locked() ? 1 : 0;
     const WheelState<double>& s = sol.state;
     REQUIRE(finite_state(s));
-    CHECK(std::abs(s.load_check - d.load) <= 1e-9 * d.load);
     // the same by an independent evaluation (the generic path, not the solver's fast one: the two
-    // agree to 1e-12 of |W| + |H|, test_quadrature.cpp, which matters where the shear cancels)
+    // agree to 1e-12 of |W| + |H|, test_quadrature.cpp, which matters where the shear cancels);
+    // the solve meets 1e-9 W but where W is a small difference of large shear terms (a tiny load
+    // on a strongly cohesive soil), where the round-off of those terms is the limit
     const bekker::Resultants<double> gen = bekker::resultants(sp, s.theta1);
+    CHECK(std::abs(s.load_check - d.load) <= 1e-9 * d.load + 1e-12 * (std::abs(gen.load) + std::abs(gen.thrust)));
     CHECK(std::abs(gen.load - d.load) <= 1e-9 * d.load + 1e-12 * (std::abs(gen.load) + std::abs(gen.thrust)));
     CHECK(s.theta1 > 0.0);
     CHECK(s.theta1 <= bekker::theta1_max);
@@ -164,10 +184,11 @@ TEST_CASE("over the whole valid domain a solve is finite and meets the load, or 
     }
     CHECK(sol.dload_dtheta1 >= 0.0);
   }
-  // the draw really covers the domain: all three outcomes in quantity
+  // the draw really covers the domain: all three outcomes in quantity, and the locked wheel solved
   CHECK(solved > 10000);
   CHECK(buried > 1000);
   CHECK(refused > 1000);
+  CHECK(locked_solved > 150);
 }
 
 TEST_CASE("exact derivatives are finite wherever the solve succeeds", "[domain][autodiff]") {
@@ -181,8 +202,11 @@ TEST_CASE("exact derivatives are finite wherever the solve succeeds", "[domain][
     ++tested;
     Model<Gradient<3>> ma = to_gradient<3>(d.model);
     ma.soil.n = seed<3>(d.model.soil.n, 2);
-    const WheelState<Gradient<3>> s = bekker::solve(ma, seed<3>(d.load, 1), seed<3>(d.slip, 0));
-    INFO("case " << tested << " load " << d.load << " slip " << d.slip << " theta1 " << sol.state.theta1);
+    // the slip's derivative in terra's i where it is finite; at the lock the slip carries none
+    const WheelState<Gradient<3>> s = d.slip.locked() ? bekker::solve(ma, seed<3>(d.load, 1), d.slip)
+                                                      : bekker::solve(ma, seed<3>(d.load, 1), seed<3>(d.slip.i, 0));
+    INFO("case " << tested << " load " << d.load << " slip i " << d.slip.i << " s " << d.slip.s << " theta1 "
+                 << sol.state.theta1);
     for (const Gradient<3>* x : {&s.theta1, &s.sinkage, &s.drawbar_pull, &s.torque}) {
       REQUIRE(std::isfinite(x->value()));
       for (int j = 0; j < 3; ++j) REQUIRE(std::isfinite(x->derivatives()[j]));

@@ -195,7 +195,7 @@ namespace detail {
 /// only above the last certified point, and the answer is that of the plain scan.
 template <std::size_t N, int P>
 auto first_crossing(const SlipPoint<double>& p, const FastRim<N, P>& rim, double load, double upto, double& lo,
-                    double& hi, double ftol = 0.0) -> bool {
+                    double& hi, double ftol, bool below_root) -> bool {
   auto grid = [&](int k) {
     const double u = static_cast<double>(k) / skid_scan_points;
     return upto * 0.5 * u * (1.0 + u);
@@ -241,7 +241,9 @@ auto first_crossing(const SlipPoint<double>& p, const FastRim<N, P>& rim, double
   // lifts the front more than the normal stress carries): a golden-section search for the
   // maximum about the best grid point, whose left neighbour does not carry the load. A maximum
   // within the solve's tolerance `ftol` below the load counts, as the Newton iteration counts it.
-  if (best < 0) return false;
+  // Below a root (`below_root`) only an interior maximum is a window of its own: W rising to the
+  // grid's last point is the rise to that root.
+  if (best < 0 || (below_root && best == skid_scan_points - 1)) return false;
   double a = best > first ? grid(best - 1) : (first > 1 ? grid(first - 1) : 0.0);
   double b = best + 1 < skid_scan_points ? grid(best + 1) : upto;
   const double left = a;
@@ -361,7 +363,8 @@ auto solve_status(const SlipPoint<double>& p, double load, const SolveOptions& o
     const double upto = r.status == numerics::RootStatus::converged ? r.x : theta1_max;
     double lo = 0.0;
     double hi = 0.0;
-    if (detail::first_crossing<N, P>(p, rim, load, upto, lo, hi, o.load_tolerance * load)) {
+    if (detail::first_crossing<N, P>(p, rim, load, upto, lo, hi, o.load_tolerance * load,
+                                     r.status == numerics::RootStatus::converged)) {
       const int used = r.iterations;
       r = numerics::safeguarded_newton(fdf, lo, hi, 0.5 * (lo + hi), o.load_tolerance * load, 1e-15 * theta1_max,
                                        o.max_iterations, true);
@@ -378,6 +381,20 @@ auto solve_status(const SlipPoint<double>& p, double load, const SolveOptions& o
     return out;
   }
   out.dload_dtheta1 = last.load.d;
+  if (p.slip < 0.0 && !(out.dload_dtheta1 > 0.0)) {
+    // In skid the Dual pass moves the split points (the sign changes of j) with theta1 as if
+    // they scaled with it; where the shear turns nearly at once there (a tiny K against a large
+    // cohesion) that misses the turn's motion and the slope can come out of sign at a crossing
+    // where W rises. A central difference of W there instead (two evaluations, only in that case).
+    const double h = 1e-7 * r.x;
+    const double slope = (rim.values(r.x + h).load - rim.values(r.x - h).load) / (2.0 * h);
+    out.dload_dtheta1 = slope;
+    if (!(out.dload_dtheta1 > 0.0) && r.hi > r.lo) {
+      const double w_lo = rim.values(r.lo).load;
+      const double w_hi = rim.values(r.hi).load;
+      if (w_hi > w_lo) out.dload_dtheta1 = (w_hi - w_lo) / (r.hi - r.lo);
+    }
+  }
   if (slope_guessed && x_before > 0.0 && std::abs(x_last - x_before) > 1e-9 * x_last) {
     // no derivative pass: the secant through the last two (1e-9 theta1 apart at least, so its
     // round-off stays below 1e-6 of W'; its error, W'' times half the gap, about 1e-6 of W')
@@ -547,7 +564,8 @@ auto solve(const Model<T>& m, const T& load, const T& slip, const SolveOptions& 
     const SlipPoint<T> p = at_slip(m, slip);
     const T theta1_0(sol.state.theta1);
     const Resultants<T> r0 = resultants<N, P>(p, theta1_0);
-    const double dW = fast_load_dual<N, P>(at_slip(md, id), sol.state.theta1).load.d;  // at the root itself
+    double dW = fast_load_dual<N, P>(at_slip(md, id), sol.state.theta1).load.d;  // at the root itself
+    if (!(dW > 0.0)) dW = sol.dload_dtheta1;  // a skid's Dual slope out of sign (solve_status)
     const T theta1 = theta1_0 - (r0.load - load) / dW;  // one Newton step in T: the IFT
     WheelState<T> s = state_at<N, P>(p, theta1, load);
     s.iterations = sol.state.iterations;
@@ -571,7 +589,8 @@ auto solve(const Model<T>& m, const T& load, const Slip& slip, const SolveOption
     const SlipPoint<T> p = at_slip(m, slip);
     const T theta1_0(sol.state.theta1);
     const Resultants<T> r0 = resultants<N, P>(p, theta1_0);
-    const double dW = fast_load_dual<N, P>(at_slip(md, slip), sol.state.theta1).load.d;
+    double dW = fast_load_dual<N, P>(at_slip(md, slip), sol.state.theta1).load.d;
+    if (!(dW > 0.0)) dW = sol.dload_dtheta1;  // a skid's Dual slope out of sign (solve_status)
     const T theta1 = theta1_0 - (r0.load - load) / dW;  // one Newton step in T: the IFT
     WheelState<T> s = state_at<N, P>(p, theta1, load);
     s.iterations = sol.state.iterations;
