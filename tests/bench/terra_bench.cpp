@@ -21,6 +21,9 @@
 //                              candidates of a step on one thread per core), the data's sigma columns
 //   BM_diagnose_20_points_catalogue_no_sigma  the same data without sigma columns: each channel's
 //                              noise estimated by iterated reweighting (the profile likelihood)
+//   BM_diagnose_rig_27_rows    a rig test: 9 set points from the lock to 0.9 x 3 trials, the load per
+//                              trial, pull and sinkage, no sigma (the noise from the replicates),
+//                              --fit k_phi,n, the whole catalogue (goal: a 30-row diagnosis < 2 s)
 //   BM_vehicle_4_wheels_1kHz   embedding: 4 quarter-vehicle wheels (LETE sand, 205/55 R16, slip
 //                              controller at 0.3, 30 kW motor, from 5 m/s) stepped by fixed RK4 at 1 ms for one
 //                              simulated second per iteration; counter "real_time_factor"
@@ -224,6 +227,39 @@ void BM_diagnose_20_points_catalogue_no_sigma(benchmark::State& state) {
   run_diagnose(state, terra::diagnose::Jacobian::autodiff, true, false);
 }
 
+// A rig test of 27 rows (9 set points from the locked wheel to 0.9 x 3 trials, the load measured per
+// trial, drawbar pull and sinkage, no sigma: the noise from the replicates), the whole catalogue,
+// forward selection, --fit k_phi,n (issue 30: a 30-row diagnosis under 2 s)
+void BM_diagnose_rig_27_rows(benchmark::State& state) {
+  const std::string dir = TERRA_MODELS_DIR;
+  terra::Model<double> m = terra::io::load_model({dir + "/soils/dry_sand.toml", dir + "/wheels/205_55_R16_slick.toml",
+                                                  dir + "/contact/seed_paper.toml"})
+                               .model;
+  terra::Model<double> truth = m;
+  truth.effects.two_sided_sinkage = 0.2;
+  truth.effects.skid_sinkage = 0.1;
+  terra::diagnose::SynthOptions so;
+  so.loads = {2000.0};
+  so.slips = {-1.0, -0.7, -0.5, -0.2, 0.0, 0.25, 0.5, 0.75, 0.9};
+  so.convention = terra::SlipConvention::skid;
+  so.replicates = 3;
+  so.load_scatter = 0.05;
+  so.write_sigma = false;
+  so.channels = {true, false, true};
+  so.noise = 0.03;
+  so.seed = 7;
+  const terra::diagnose::Dataset d = terra::diagnose::synthesize(truth, so);
+  terra::diagnose::DiagnoseOptions o;
+  o.fit = {terra::diagnose::Param::k_phi, terra::diagnose::Param::n};
+  std::string named;
+  for (auto _ : state) {
+    const terra::diagnose::Diagnosis dg = terra::diagnose::diagnose(m, d, o);
+    named = dg.effect_name();
+    benchmark::DoNotOptimize(named);
+  }
+  state.SetLabel("named " + named);
+}
+
 auto vehicle_model() -> const terra::Model<double>& {
   static const terra::Model<double> m = [] {
     const std::string dir = TERRA_MODELS_DIR;
@@ -351,6 +387,7 @@ BENCHMARK(BM_diagnose_20_points)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_diagnose_20_points_fd)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_diagnose_20_points_catalogue)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_diagnose_20_points_catalogue_no_sigma)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_diagnose_rig_27_rows)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_vehicle_4_wheels_1kHz)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_vehicle_4_wheels_1kHz_braking)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_vehicle_4_wheels_1kHz_braking_to_lock)->Unit(benchmark::kMillisecond);
