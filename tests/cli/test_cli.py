@@ -232,6 +232,24 @@ check("stated sigma", p.returncode == 0 and json.loads(p.stdout)["noise"]["sinka
 p = run("diagnose", "--model", *DRY, "--data", nosig, "--fit", "k_phi")
 check("text: noise model and chi^2", p.returncode == 0 and "Noise model" in p.stdout and "chi^2" in p.stdout
       and "differences over slip" in p.stdout and "consistent with the noise" in p.stdout, p.stdout[:600])
+# braked rows in the skid convention: synth writes the file's own convention line, diagnose reads it
+braked = os.path.join(tmp, "braked.csv")
+p = run("synth", "--model", *DRY, "--effect", "skid_sinkage=0.15", "--slip-convention", "skid", "--slip=-1,-0.7,-0.4,0,0.3,0.6",
+        "--load", "2000", "--replicates", "3", "--load-scatter", "0.05", "--no-sigma", "--noise", "0.02", "--seed", "2",
+        "--out", braked)
+check("synth in the skid convention", p.returncode == 0 and open(braked).readline().startswith("# slip_convention: skid"),
+      p.stderr)
+p = run("diagnose", "--model", *DRY, "--data", braked, "--json", "--fit", "k_phi")
+if p.returncode == 0:
+    j = json.loads(p.stdout)
+    check("diagnose reads the file's convention and names the skid effect", j["slip_convention"] == "skid" and
+          "skid_sinkage" in j["effects"] and j["noise"]["sinkage_m"]["source"] == "replicates", (j["effects"], j["noise"]))
+    check("diagnose on the lock skips the rules written in i",
+          any("slip_sinkage" in x and "locked" in x for x in j["skipped"]), j.get("skipped"))
+else:
+    check("diagnose braked exit", False, p.stderr)
+bad("data convention contradicted", ["diagnose", "--model", *DRY, "--data", braked, "--slip-convention", "terra"],
+    "--slip-convention", "differs from the file's own")
 open(bad_data, "w").write("slip,load_N,sinkage_m\n0.1,1e7,0.02\n")
 bad("data buried", ["diagnose", "--model", *DRY, "--data", bad_data], "bad.csv:2", "buried")
 # the rate effect: synth --speed writes speed_m_s; diagnose reads it, or --speed; no speed: skipped
