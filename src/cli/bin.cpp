@@ -115,6 +115,7 @@ struct BinOptions {
   double stl_scale = 1.0;
   std::string scale = "default";
   std::string slips = "0.3";
+  SlipConvention convention = SlipConvention::terra;  // the bin drives the tire: 0 <= slip < 1, the same in both
   int seeds = 1;
   long long first_seed = 1;
   double speed = std::numeric_limits<double>::quiet_NaN();  // NaN: the scale's
@@ -192,7 +193,12 @@ void check(const BinOptions& o, const std::vector<double>& slips) {
   if (!(o.threads >= 1 && o.threads <= 1024)) raise_field("--threads", num(o.threads), "must satisfy 1 <= threads <= 1024");
   if (slips.empty()) raise_field("--slips", o.slips, "must name at least one slip");
   for (double i : slips)
-    if (!(i >= 0.0 && i < 1.0)) raise_field(o.sweep ? "--slips" : "--slip", num(i), "must satisfy 0 <= slip < 1");
+    if (!(i >= 0.0 && i < 1.0))
+      raise_field(o.sweep ? "--slips" : "--slip", num(i),
+                  o.convention == SlipConvention::skid
+                      ? "must satisfy 0 <= slip < 1 (the soil bin drives the tire; a driven slip is the same in both "
+                        "conventions)"
+                      : "must satisfy 0 <= slip < 1");
   if (o.out.empty()) raise_field("--out", "''", "must name a directory");
 }
 
@@ -579,6 +585,7 @@ void run_bin_cli(const BinOptions& o) {
 }
 
 void add_bin_options(CLI::App* c, const std::shared_ptr<BinOptions>& b) {
+  add_slip_convention(*c, b->convention);
   c->add_option("--tire", b->tire, "slick, treaded (P4x66: 4 circumferential grooves 10 mm and 66 lateral 6 mm wide, 8 mm deep), or FILE.stl (axle along y through the origin)")
       ->capture_default_str();
   c->add_option("--stl-scale", b->stl_scale, "Scale of the STL's coordinates to metres (0.001 for millimetres)")->capture_default_str();

@@ -40,6 +40,7 @@ struct LaunchOptions {
   std::string out;
   std::string plot;
   bool quiet = false;
+  SlipConvention convention = SlipConvention::terra;  // of the slips written (the controller's target is a driven slip)
 };
 
 auto g(double x) -> std::string { return fmt::format("{:g}", x); }
@@ -74,6 +75,8 @@ auto split_cases(const std::string& spec) -> std::vector<std::string> {
 }
 
 void run_launch(const LaunchOptions& o, bool load_given) {
+  // the samples' slips (terra's i) in the convention asked for
+  const auto slip_in = [&o](double i) { return o.convention == SlipConvention::skid ? skid_from_terra(i) : i; };
   using detail::finite;
   require(finite(o.mass) && o.mass > 0.0, "--mass", o.mass, "must be > 0 (kg)");
   require(finite(o.inertia) && o.inertia > 0.0, "--inertia", o.inertia, "must be > 0 (kg m^2)");
@@ -161,7 +164,7 @@ void run_launch(const LaunchOptions& o, bool load_given) {
                "last half", "[ms]");
     for (const CaseRun& r : runs) {
       double peak = -1.0;
-      for (const dynamics::Sample& q : r.samples) peak = std::max(peak, q.slip);
+      for (const dynamics::Sample& q : r.samples) peak = std::max(peak, slip_in(q.slip));
       std::string err = "-";
       if (r.name == "controller") {
         double sum = 0.0;
@@ -179,12 +182,12 @@ void run_launch(const LaunchOptions& o, bool load_given) {
     }
   }
   if (!o.out.empty()) {
-    std::string csv =
-        "case,time_s,speed_mps,wheel_speed_radps,slip,drawbar_pull_N,soil_torque_Nm,motor_torque_Nm,sinkage_m\n";
+    std::string csv = slip_convention_comment(o.convention) + "\n";
+    csv += "case,time_s,speed_mps,wheel_speed_radps,slip,drawbar_pull_N,soil_torque_Nm,motor_torque_Nm,sinkage_m\n";
     for (const CaseRun& r : runs)
       for (const dynamics::Sample& q : r.samples)
         csv += fmt::format("{},{:.6g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", r.name, q.t, q.v,
-                           q.omega, q.slip, q.drawbar_pull, q.soil_torque, q.motor_torque, q.sinkage);
+                           q.omega, slip_in(q.slip), q.drawbar_pull, q.soil_torque, q.motor_torque, q.sinkage);
     runtime::write_durably(o.out, csv);
     if (!o.quiet) fmt::print("wrote {}\n", o.out);
   }
@@ -192,7 +195,7 @@ void run_launch(const LaunchOptions& o, bool load_given) {
     plot::Figure fig;
     fig.title = describe(spec) + fmt::format(" — launch, W = {:g} N", W);
     fig.xlabel = "time t [s]";
-    fig.panels = {{"speed v [m/s]", {}}, {"slip i [-]", {}}, {"drawbar pull DP [N]", {}}, {"sinkage z0 [mm]", {}}};
+    fig.panels = {{"speed v [m/s]", {}}, {slip_label(o.convention), {}}, {"drawbar pull DP [N]", {}}, {"sinkage z0 [mm]", {}}};
     for (const CaseRun& r : runs) {
       plot::Series v{r.name, {}, {}};
       plot::Series i = v;
@@ -202,7 +205,7 @@ void run_launch(const LaunchOptions& o, bool load_given) {
         v.x.push_back(q.t);
         v.y.push_back(q.v);
         i.x.push_back(q.t);
-        i.y.push_back(q.slip);
+        i.y.push_back(slip_in(q.slip));
         dp.x.push_back(q.t);
         dp.y.push_back(q.drawbar_pull);
         z.x.push_back(q.t);
@@ -254,6 +257,7 @@ void setup_launch(CLI::App& app) {
                   "soil_torque_Nm,motor_torque_Nm,sinkage_m)");
   sub->add_option("--plot", o->plot, "Write a PNG of speed, slip, drawbar pull and sinkage against time");
   sub->add_flag("--quiet", o->quiet, "Do not print the summary");
+  add_slip_convention(*sub, o->convention);
   sub->callback([o, load_opt] { run_launch(*o, load_opt->count() > 0); });
 }
 

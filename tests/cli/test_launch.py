@@ -41,6 +41,8 @@ def main():
         with open(os.path.join(d, "x.png"), "rb") as f:
             check(f.read(8) == b"\x89PNG\r\n\x1a\n", "x.png is a PNG")
         with open(os.path.join(d, "x.csv"), newline="") as f:
+            first = f.readline()
+            check(first.startswith("# slip_convention: terra"), f"CSV names its slip convention ({first.strip()})")
             rows = list(csv.DictReader(f))
             header = list(rows[0].keys()) if rows else []
         check(header == COLUMNS, f"CSV columns {header}")
