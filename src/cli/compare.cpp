@@ -33,6 +33,7 @@ struct CompareOptions {
   bool no_plot = false;
   std::string csv;
   bool json = false;
+  SlipConvention convention = SlipConvention::terra;  // the DEM bin's slips are driven: the same in both
 };
 
 // One DEM point of a sweep.csv (terra/io/sweep_csv.hpp).
@@ -77,7 +78,8 @@ void run_compare(const CompareOptions& o) {
     return q == 0 ? s.drawbar_pull : q == 1 ? s.torque : s.sinkage;
   };
   if (!o.csv.empty()) {
-    std::string csv = "tire,slip,dem_drawbar_pull_N,dem_drawbar_pull_N_sd,model_drawbar_pull_N,dem_torque_Nm,dem_torque_Nm_sd,"
+    std::string csv = slip_convention_comment(o.convention) + "\n";
+    csv += "tire,slip,dem_drawbar_pull_N,dem_drawbar_pull_N_sd,model_drawbar_pull_N,dem_torque_Nm,dem_torque_Nm_sd,"
                       "model_torque_Nm,dem_sinkage_m,dem_sinkage_m_sd,model_sinkage_m\n";
     for (const Tire& t : tires)
       for (std::size_t k = 0; k < t.dem.size(); ++k) {
@@ -155,6 +157,7 @@ void run_compare(const CompareOptions& o) {
     j["load_N"] = json::number(o.load, json::Digits::shortest);  // as given (the points: 8 digits)
     j["soil"] = o.soil;
     j["tires"] = std::move(list);
+    j["slip_convention"] = to_string(o.convention);
     fmt::print("{}\n", json::dump(j, json::Digits::g8));
   } else {
     for (const Tire& t : tires) {
@@ -191,6 +194,7 @@ void setup_compare(CLI::App& app) {
   c->add_flag("--no-plot", o->no_plot, "Do not write the PNG");
   c->add_option("--csv", o->csv, "CSV of the table");
   c->add_flag("--json", o->json, "Print one JSON object");
+  add_slip_convention(*c, o->convention);
   c->callback([o] { run_compare(*o); });
 }
 

@@ -51,7 +51,8 @@ for t in d["tires"]:
 check("treaded model beats slick at 0.4 slip (the tread's equivalent radius)",
       d["tires"][1]["points"][2]["model_drawbar_pull_N"] > d["tires"][0]["points"][2]["model_drawbar_pull_N"] if len(d["tires"]) == 2 else False)
 check("png written", os.path.exists(png) and os.path.getsize(png) > 1000)
-check("csv written", os.path.exists(csv) and open(csv).read().count("\n") == 7)
+check("csv written", os.path.exists(csv) and open(csv).read().count("\n") == 8 and
+      open(csv).readline().startswith("# slip_convention: terra"))
 
 bad = os.path.join(tmp, "bad.csv")
 with open(bad, "w") as f:
