@@ -67,11 +67,6 @@ auto json_object(const WheelState<double>& s, SlipConvention c) -> std::string {
   return json::dump(j, json::Digits::g12);
 }
 
-auto slip_convention_comment(SlipConvention c) -> std::string {
-  return c == SlipConvention::skid ? "# slip_convention: skid (slip = (omega r - v)/max(v, omega r): -1 locked, 1 spinning)"
-                                   : "# slip_convention: terra (slip = 1 - v/(omega r))";
-}
-
 void add_slip_convention(CLI::App& app, SlipConvention& c) {
   app.add_option_function<std::string>(
          "--slip-convention",
@@ -88,9 +83,6 @@ void add_slip_convention(CLI::App& app, SlipConvention& c) {
       ->type_name("terra|skid");
 }
 
-auto slip_label(SlipConvention c) -> std::string {
-  return c == SlipConvention::skid ? "slip s = (omega r - v)/max(v, omega r) [-]" : "slip i [-]";
-}
 
 namespace {
 auto to_double(std::string_view s, const char* field, const std::string& whole) -> double {

@@ -1,5 +1,5 @@
 # terra::diagnose: measured data, bounded least squares, candidate effects, synthetic data.
-add_library(terra_diagnose STATIC data.cpp fit.cpp diagnose.cpp synth.cpp report.cpp batch.cpp)
+add_library(terra_diagnose STATIC data.cpp fit.cpp diagnose.cpp synth.cpp report.cpp batch.cpp text.cpp)
 set_target_properties(terra_diagnose PROPERTIES EXPORT_NAME diagnose POSITION_INDEPENDENT_CODE ON)
 add_library(terra::diagnose ALIAS terra_diagnose)
 # Public headers: include/terra/diagnose/. src/common: header-only helpers shared inside the project

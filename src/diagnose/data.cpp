@@ -277,7 +277,7 @@ auto read_dataset(const std::string& path, std::optional<SlipConvention> convent
 }
 
 auto to_csv(const Dataset& d) -> std::string {
-  std::string s = fmt::format("# slip_convention: {}\n", to_string(d.convention));
+  std::string s = std::string(slip_convention_line(d.convention)) + "\n";
   for (const std::string& c : d.comments) s += "# " + c + "\n";
   std::array<bool, channel_count> value{}, sigma{};
   bool source = false;

@@ -72,6 +72,18 @@ struct Slip {
   [[nodiscard]] constexpr auto skid_magnitude() const noexcept -> double { return s < 0.0 ? -s : 0.0; }
 };
 
+/// The comment line that opens a CSV whose slips are in convention c (MODEL.md §1, §8): what every
+/// writer puts first and the data reader understands ("# slip_convention: skid ...").
+constexpr auto slip_convention_line(SlipConvention c) noexcept -> const char* {
+  return c == SlipConvention::skid ? "# slip_convention: skid (slip = (omega r - v)/max(v, omega r): -1 locked, 1 spinning)"
+                                   : "# slip_convention: terra (slip = 1 - v/(omega r))";
+}
+
+/// A plot's axis label for a slip in convention c.
+constexpr auto slip_axis_label(SlipConvention c) noexcept -> const char* {
+  return c == SlipConvention::skid ? "slip s = (omega r - v)/max(v, omega r) [-]" : "slip i [-]";
+}
+
 /// The domain rule of a slip read in convention c, as input errors state it.
 constexpr auto slip_rule(SlipConvention c) noexcept -> const char* {
   return c == SlipConvention::skid

@@ -413,9 +413,8 @@ inline auto run_brake_case(const Model<double>& m, const BrakeSettings& s, Brake
 /// The samples of finished runs as CSV: a first line naming the slip convention, then
 /// case,time_s,speed_mps,wheel_speed_radps,skid,drawbar_pull_N,soil_torque_Nm,brake_torque_Nm,sinkage_m,locked.
 inline auto brake_csv(const std::vector<BrakeRun>& runs) -> std::string {
-  std::string out =
-      "# slip_convention: skid (slip = (omega r - v)/max(v, omega r): -1 locked)\n"
-      "case,time_s,speed_mps,wheel_speed_radps,skid,drawbar_pull_N,soil_torque_Nm,brake_torque_Nm,sinkage_m,locked\n";
+  std::string out = std::string(slip_convention_line(SlipConvention::skid)) +
+      "\ncase,time_s,speed_mps,wheel_speed_radps,skid,drawbar_pull_N,soil_torque_Nm,brake_torque_Nm,sinkage_m,locked\n";
   char buf[320];
   for (const BrakeRun& r : runs)
     for (const BrakeSample& q : r.samples) {
