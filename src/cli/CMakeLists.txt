@@ -8,7 +8,7 @@ target_compile_definitions(terra_cli PRIVATE TERRA_VERSION="${PROJECT_VERSION}"
   TERRA_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
   TERRA_INSTALL_MODELS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/terra/models")
 if(TARGET terra_dem)  # terra dem (TERRA_BUILD_DEM)
-  target_sources(terra_cli PRIVATE dem.cpp bin.cpp bevameter.cpp)
+  target_sources(terra_cli PRIVATE dem.cpp bin.cpp bin_options.cpp dem_tire.cpp dem_exchange.cpp bevameter.cpp)
   target_link_libraries(terra_cli PRIVATE terra_dem)
   target_compile_definitions(terra_cli PRIVATE TERRA_HAVE_DEM)
   # terra calibrate repose --response dem: the DEM repose test (src/dem/repose.cpp, terra::dem::run_repose).

@@ -61,7 +61,7 @@ void check(const BevameterOptions& o) {
 
 auto settings_of(const BevameterOptions& o) -> dem::BevameterSettings {
   dem::BevameterSettings s = o.scale == "smoke"  ? dem::BevameterSettings::smoke()
-                             : o.scale == "seed" ? dem::BevameterSettings::seed_scale()
+                             : o.scale == "seed" ? dem::BevameterSettings::paper_scale()
                                                  : dem::BevameterSettings::default_scale();
   s.threads = o.threads;
   s.speed_check = o.speed_check;

@@ -22,7 +22,7 @@
 #include "terra/calibrate/loop.hpp"
 #include "terra/calibrate/store.hpp"
 #include "terra/core/error.hpp"
-#include "terra/dem/seed_materials.hpp"
+#include "terra/dem/paper_materials.hpp"
 #ifdef TERRA_HAVE_REPOSE
 #include "terra/calibrate/repose.hpp"
 #endif
@@ -35,13 +35,13 @@ namespace fs = std::filesystem;
 
 // The sand the calibrated contact parameters belong to (seed Table 5), for the material file.
 struct Sand {
-  double radius = dem::seed::sand_radius;
-  double density = dem::seed::sand_density;
-  double youngs_modulus = dem::seed::sand_youngs_modulus;
-  double poisson = dem::seed::sand_poisson;
-  double restitution = dem::seed::sand_restitution;
-  double static_friction = dem::seed::sand_static_friction;
-  double rolling_friction = dem::seed::sand_rolling_friction;
+  double radius = dem::paper::sand_radius;
+  double density = dem::paper::sand_density;
+  double youngs_modulus = dem::paper::sand_youngs_modulus;
+  double poisson = dem::paper::sand_poisson;
+  double restitution = dem::paper::sand_restitution;
+  double static_friction = dem::paper::sand_static_friction;
+  double rolling_friction = dem::paper::sand_rolling_friction;
 };
 
 struct CalibrateCli {

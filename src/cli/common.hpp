@@ -8,8 +8,10 @@
 #include <mutex>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
+#include "terra/core/error.hpp"
 #include "terra/core/params.hpp"
 #include "terra/core/slip.hpp"
 #include "common/json.hpp"
@@ -90,6 +92,25 @@ class Progress {
   bool pending_ = false;
   std::mutex mutex_;
 };
+
+/// The CLI's option for each library setting a command sets: (setting, flag).
+using FlagNames = std::vector<std::pair<std::string_view, std::string_view>>;
+
+/// f run so that a library field error naming a setting of `names` names its flag instead (the
+/// library's errors name settings; the command line's name options).
+template <class F>
+auto naming_flags(FlagNames names, F f) {
+  return [names = std::move(names), f = std::move(f)]() {
+    try {
+      f();
+    } catch (const terra::error& e) {
+      if (const field_problem* p = e.problem())
+        for (const auto& [setting, flag] : names)
+          if (p->field == setting) throw renamed_field(e, setting, flag);
+      throw;
+    }
+  };
+}
 
 /// A short description of the model for headers: "205/55 R16 slick on Dry sand (LLL)".
 auto describe(const io::ModelSpec& m) -> std::string;

@@ -231,9 +231,9 @@ void run_bench(const BenchOptions& o) {
 // --- repose --------------------------------------------------------------------------------------
 
 struct ReposeOptions {
-  double restitution = dem::seed::sand_restitution;
-  double static_friction = dem::seed::sand_static_friction;
-  double rolling_friction = dem::seed::sand_rolling_friction;
+  double restitution = dem::paper::sand_restitution;
+  double static_friction = dem::paper::sand_static_friction;
+  double rolling_friction = dem::paper::sand_rolling_friction;
   int seeds = 4;
   long long first_seed = 1;
   bool coarse = false;

@@ -14,7 +14,7 @@
 #include "terra/dem/bed_io.hpp"
 #include "terra/dem/engine.hpp"
 #include "terra/dem/integrator.hpp"
-#include "terra/dem/seed_materials.hpp"
+#include "terra/dem/paper_materials.hpp"
 
 namespace terra::dem {
 
@@ -63,7 +63,7 @@ auto run_bench(const BenchSettings& s, const BenchProgress& progress) -> BenchRe
   }
   for (int t = 1; t <= bed.atom_types; ++t) {
     const auto it = density.find(t);
-    mt.add({s.youngs_modulus, s.poisson, it == density.end() ? seed::sand_density : it->second});  // a type without atoms
+    mt.add({s.youngs_modulus, s.poisson, it == density.end() ? paper::sand_density : it->second});  // a type without atoms
   }
   const PairProperties pp{s.restitution, s.friction, s.rolling_friction};
   for (std::size_t a = 0; a < mt.size(); ++a)

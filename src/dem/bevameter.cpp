@@ -73,9 +73,9 @@ auto BevameterSettings::default_scale() -> BevameterSettings {
   return s;
 }
 
-auto BevameterSettings::seed_scale() -> BevameterSettings {
+auto BevameterSettings::paper_scale() -> BevameterSettings {
   BevameterSettings s;
-  s.bed = SandBedSettings::seed_scale();
+  s.bed = SandBedSettings::paper_scale();
   s.fit_min_sinkage = 0.004;  // 2 R
   s.grouser_height = 0.008;  // two grain diameters
   s.grouser_spacing = 0.025;

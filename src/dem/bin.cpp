@@ -95,9 +95,9 @@ auto BinSettings::default_scale() -> BinSettings {
   return s;
 }
 
-auto BinSettings::seed_scale() -> BinSettings {
+auto BinSettings::paper_scale() -> BinSettings {
   BinSettings s;
-  s.sand = SandBedSettings::seed_scale();
+  s.sand = SandBedSettings::paper_scale();
   s.start_x = 0.5;
   s.end_x = 4.5;
   return s;

@@ -1,5 +1,6 @@
 // LIGGGHTS decks and their read-back (liggghts.hpp).
 #include "terra/dem/liggghts.hpp"
+#include "terra/dem/bin_report.hpp"
 
 #include <fmt/format.h>
 
@@ -893,8 +894,7 @@ auto meta_text(const std::map<std::string, std::string>& m, const std::string& k
   return it->second;
 }
 
-auto import_liggghts_sweep(const std::vector<std::string>& dirs, const LiggghtsMetaReader& read, const std::string& csv_path)
-    -> LiggghtsSweepImport {
+auto import_liggghts_sweep(const std::vector<std::string>& dirs, const std::string& csv_path) -> LiggghtsSweepImport {
   LiggghtsSweepImport out;
   std::vector<std::map<std::string, std::string>> metas;
   for (const std::string& d : dirs) {
@@ -906,7 +906,7 @@ auto import_liggghts_sweep(const std::vector<std::string>& dirs, const LiggghtsM
     const std::string mp = (fs::path(dirs[k]) / "terra.meta").string();
     const auto& m = metas[k];
     if (meta_text(m, "experiment", mp) != "bin") raise_field("experiment", meta_text(m, "experiment", mp), "must be bin (as the first DIR's)", mp);
-    LiggghtsRunMeta run = read(m, mp);
+    LiggghtsRunMeta run = bin_run_meta(m, mp);
     BinSettings& s = run.settings;
     s.slip = meta_number(m, "slip", mp);
     const double seed = meta_number(m, "seed", mp);

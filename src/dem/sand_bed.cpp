@@ -57,7 +57,7 @@ auto SandBedSettings::smoke() -> SandBedSettings {
 
 auto SandBedSettings::default_scale() -> SandBedSettings { return {}; }
 
-auto SandBedSettings::seed_scale() -> SandBedSettings {
+auto SandBedSettings::paper_scale() -> SandBedSettings {
   SandBedSettings s;
   s.radius = 0.002;
   s.radius_spread = 0.0;

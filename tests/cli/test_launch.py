@@ -58,9 +58,9 @@ def main():
         ctrl = by_case["controller"]
         half = [q for q in ctrl if q["time_s"] >= 2.0]
         err = sum(abs(q["slip"] - TARGET) for q in half) / len(half)
-        # README: mean error 7e-10 (the CSV's 10 digits resolve 1e-10); asserted below 2e-9
+        # validation/README.md §3: mean error 7e-10 (the CSV's 10 digits resolve 1e-10); asserted below 2e-9
         check(err < 2e-9, f"controller mean |slip - {TARGET}| over the last half = {err:.3g} < 2e-9")
-        # The README's launch table (peak slip, final speed, distance, final wheel speed), to its
+        # The launch table of validation/README.md §3 (peak slip, final speed, distance, final wheel speed), to its
         # last digit: each figure within half a unit of it.
         table = {"step": (0.943, 12.2, 26.0, 55), "ramp": (0.842, 11.2, 21.4, None), "controller": (0.300, 9.7, 19.3, 44)}
         summary = {}

@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   const double load = 1000.0, slip = 0.2;
   const terra::WheelState<double> fast = terra::bekker::solve(model, load, slip);
 
-  // terra::reference: the adaptive GSL path agrees with the fast path (README: within 1e-6 relative).
+  // terra::reference: the adaptive GSL path agrees with the fast path (models/MODEL.md §12: within 1e-6 relative).
   const terra::WheelState<double> ref = terra::reference::solve(model, load, slip);
   check(rel(ref.drawbar_pull, fast.drawbar_pull) < 1e-6 && rel(ref.sinkage, fast.sinkage) < 1e-6,
         "reference solve matches the fast path");
@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
 
 #ifdef TERRA_CONSUMER_DEM
   // terra::dem: pair mixing (seed Eq. 17) and Chung & Ooi Test 1 (glass, R 10 mm, ±10 m/s) against
-  // Hertz theory at dt = t_c/50 (README: within 0.04 %).
+  // Hertz theory at dt = t_c/50 (validation/dem/README.md: within 0.04 %).
   {
     terra::dem::MaterialTable mt;
     const auto glass = mt.add({48e9, 0.2, 2800.0});

@@ -158,7 +158,7 @@ TEST_CASE("bevameter: the plate and the shear tray are closed meshes, and bad se
   bad([](dem::BevameterSettings& b) { b.bed.width = 0.01; }, "bin width");
   CHECK(message_of(s).empty());
   CHECK(message_of(dem::BevameterSettings::smoke()).empty());
-  CHECK(message_of(dem::BevameterSettings::seed_scale()).empty());
+  CHECK(message_of(dem::BevameterSettings::paper_scale()).empty());
 }
 
 TEST_CASE("bevameter: the smoke-scale virtual bevameter", "[dem][bevameter]") {

@@ -104,7 +104,7 @@ auto rayleigh_dt() -> double { return dem::rayleigh_fraction * dem::rayleigh_tim
 }  // namespace
 
 TEST_CASE("Chung & Ooi Test 1: elastic normal impact of two spheres (glass, limestone)") {
-  // R 10 mm, ±10 m/s. Measured at dt = t_c/50: 0.012-0.034 % from the table (README), which gives
+  // R 10 mm, ±10 m/s. Measured at dt = t_c/50: 0.012-0.034 % from the table (validation/dem/README.md), which gives
   // 4-5 digits; asserted within 0.04 %.
   const dem::CollisionResult glass = normal_impact(0.01, 48e9, 0.20, 2800.0, 20.0, false);
   CHECK(rel(glass.max_overlap, 274.11e-6) < 4e-4);

@@ -10,7 +10,7 @@ adaptive quadrature (relative 1e-11) and a bracketing root finder. braked_cases.
 locked wheel and the wheel spinning in place, in both slip conventions; its optional columns
 slip_convention and braked_shear) was computed by make_braked_cases.py, the model written again
 from MODEL.md in Python on scipy, nothing shared with the C++. Every case is solved here and
-held to the tolerances of the README ("Property tests"):
+held to the tolerances of models/MODEL.md §12 ("Property tests"):
   theta1, theta_m, theta2, sinkage   1e-6 relative (the angles: of theta1)
   drawbar pull, thrust, resistance   1e-6 of (W + |value|)
   torque                             1e-6 of (W r + |T|)
@@ -34,7 +34,7 @@ import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-REL = 1e-6      # the README's stated agreement with the reference
+REL = 1e-6      # the agreement with the reference stated in models/MODEL.md §12
 LOAD = 1e-9     # MODEL.md §6: the solve meets the load to 1e-9 W
 
 

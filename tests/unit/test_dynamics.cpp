@@ -93,7 +93,7 @@ TEST_CASE("launch on dry sand: the step spins the wheel up, the ramp peaks lower
   CHECK(step[50].slip > 0.9);
   for (std::size_t k = 1; k <= 400; ++k) CHECK(ramp[k].slip < 0.5);
 
-  // Measured: mean |i − 0.3| over the last half 7.4e-10 (the README's 7e-10), the largest 1.4e-8.
+  // Measured: mean |i − 0.3| over the last half 7.4e-10 (validation/README.md §3: 7e-10), the largest 1.4e-8.
   CHECK(mean_error_last_half(ctrl, target) < 2e-9);
   double worst = 0.0;
   for (const Sample& q : ctrl)

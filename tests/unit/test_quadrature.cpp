@@ -1,5 +1,5 @@
 // Quadrature: the Gauss–Legendre tables, the power map, and the convergence study that fixes the
-// default order (bekker::default_order, default_power) and the accuracy stated in the README.
+// default order (bekker::default_order, default_power) and the accuracy stated in models/MODEL.md §12.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -127,7 +127,7 @@ TEST_CASE("convergence of the rim quadrature picks the default order", "[quadrat
   // the map earns its keep: u^1 (plain Gauss–Legendre) is far worse; u^3 resolves the singular
   // ends better but the rear region's far-end shear layer worse (a measured trade-off)
   CHECK(e14 < p1 / 10.0);
-  // the default order meets the stated accuracy (README: 5e-8 of W) with margin for the 1e-6 goal
+  // the default order meets the stated accuracy (models/MODEL.md §12: 5e-8 of W) with margin for the 1e-6 goal
   REQUIRE(bekker::default_order == 14);
   REQUIRE(bekker::default_power == 2);
   CHECK(e14 < 5e-8);

@@ -24,7 +24,7 @@ TEST_CASE("the solve meets the load to 5e-10 W (MODEL.md asks 1e-9) and warm sta
     ++tested;
     const bekker::Solution<double> cold = bekker::solve_status(sp, W);
     REQUIRE(cold.status == bekker::SolveStatus::ok);
-    CHECK(std::abs(cold.state.load_check - W) <= 5e-10 * W);  // the README's stopping rule
+    CHECK(std::abs(cold.state.load_check - W) <= 5e-10 * W);  // the stopping rule of models/MODEL.md §12
     CHECK(cold.state.iterations <= 12);
     for (double g : {0.5 * c.theta1, 0.9 * c.theta1, 1.1 * c.theta1, std::min(1.5 * c.theta1, bekker::theta1_max)}) {
       bekker::SolveOptions o;
@@ -121,7 +121,7 @@ TEST_CASE("a warm start's slope is only a guess, and the slope a solve reports i
 }
 
 TEST_CASE("cold solves take 4 evaluations or fewer on the benchmark's sweeps", "[solve][cold]") {
-  // Bekker's closed form, then two Newton steps on log W against log theta1 (README, θ1 solve:
+  // Bekker's closed form, then two Newton steps on log W against log theta1 (models/MODEL.md §12, θ1 solve:
   // measured 3.82 driving, 3.98 skid; 5 with plain Newton steps)
   const Model<double> m = test::default_model();
   for (const double sign : {1.0, -1.0}) {
@@ -140,7 +140,7 @@ TEST_CASE("cold solves take 4 evaluations or fewer on the benchmark's sweeps", "
 }
 
 TEST_CASE("the first-crossing bound certifies the benchmark's skid scan at most slips", "[solve][certificate]") {
-  // README, θ1 solve: with the shear's mobilisation mu the bound certifies all 19 scan points at
+  // models/MODEL.md §12, θ1 solve: with the shear's mobilisation mu the bound certifies all 19 scan points at
   // 53 of the 60 slips -0.6..-0.01 (7 grid points left to evaluate over the sweep; 88 without mu).
   const Model<double> m = test::default_model();
   int left = 0;

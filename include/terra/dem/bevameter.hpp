@@ -100,7 +100,7 @@ struct BevameterSettings {
 
   static auto smoke() -> BevameterSettings;
   static auto default_scale() -> BevameterSettings;
-  static auto seed_scale() -> BevameterSettings;
+  static auto paper_scale() -> BevameterSettings;
 };
 
 /// Check every field (and that the plates and the tray fit the bin); throws terra::error(bad_input)

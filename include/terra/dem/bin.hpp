@@ -63,7 +63,7 @@ struct BinSettings {
   /// The three scales of sand_bed.hpp with bins long enough for a steady phase.
   static auto smoke() -> BinSettings;
   static auto default_scale() -> BinSettings;
-  static auto seed_scale() -> BinSettings;
+  static auto paper_scale() -> BinSettings;
 };
 
 void validate(const BinSettings& s);

@@ -128,15 +128,13 @@ struct LiggghtsBinImport {
 auto import_liggghts_bin(const BinSettings& s, const std::string& dir, const std::map<std::string, std::string>& meta)
     -> LiggghtsBinImport;
 
-/// One exported run's settings, tire and scale, read from its terra.meta by the caller's rule
-/// (`terra dem import`: the options `terra dem export` wrote there).
+/// One exported run's settings, tire and scale, read from its terra.meta (bin_run_meta of
+/// terra/dem/bin_report.hpp: the choice `terra dem export` wrote there).
 struct LiggghtsRunMeta {
   BinSettings settings;  ///< without the slip: import_liggghts_sweep reads it
   std::string tire;
   std::string scale;
 };
-using LiggghtsMetaReader =
-    std::function<LiggghtsRunMeta(const std::map<std::string, std::string>& meta, const std::string& meta_path)>;
 
 /// What import_liggghts_sweep gathers: every run (in the order of the directories) and the points
 /// per slip over the seeds, as `terra dem sweep` makes them.
@@ -162,8 +160,7 @@ auto meta_text(const std::map<std::string, std::string>& meta, const std::string
 /// Writes csv_path (sweep_csv_text) and, beside it, points.csv: the runs' rows under the header of
 /// point_columns, as `terra dem sweep` stores them. Throws bad_input naming the file when a run is
 /// not a bin run, its tire or scale differ from the first run's, or its seed is not an integer.
-auto import_liggghts_sweep(const std::vector<std::string>& dirs, const LiggghtsMetaReader& read,
-                           const std::string& csv_path) -> LiggghtsSweepImport;
+auto import_liggghts_sweep(const std::vector<std::string>& dirs, const std::string& csv_path) -> LiggghtsSweepImport;
 
 /// The repose heap of heap.dump (a LIGGGHTS `dump custom` of id x y z radius): the silhouette
 /// angle (silhouette_angle with the settings' grain diameter and fit range). Throws bad_input.

@@ -18,7 +18,7 @@
 
 #include "terra/dem/fill.hpp"
 #include "terra/dem/material.hpp"
-#include "terra/dem/seed_materials.hpp"
+#include "terra/dem/paper_materials.hpp"
 
 namespace terra::dem {
 
@@ -26,32 +26,32 @@ namespace terra::dem {
 /// the calibrated point 0.638 / 1.89 / 0.283); coarse() is the CI-sized variant.
 struct ReposeSettings {
   // The three calibrated sand–sand contact parameters (seed Table 2/3 factors A, B, C).
-  double restitution = seed::sand_restitution;          ///< e, sand–sand, 0 < e <= 1
-  double static_friction = seed::sand_static_friction;  ///< μs, sand–sand, >= 0
-  double rolling_friction = seed::sand_rolling_friction;  ///< μr, sand–sand, >= 0
+  double restitution = paper::sand_restitution;          ///< e, sand–sand, 0 < e <= 1
+  double static_friction = paper::sand_static_friction;  ///< μs, sand–sand, >= 0
+  double rolling_friction = paper::sand_rolling_friction;  ///< μr, sand–sand, >= 0
 
   // Sand (seed §3.3.1 / Table 5).
-  double radius = seed::sand_radius;                    ///< particle radius R, m
+  double radius = paper::sand_radius;                    ///< particle radius R, m
   double radius_spread = 0.0;       ///< relative half-width of a uniform radius distribution (0: monodisperse)
-  double density = seed::sand_density;                  ///< particle density ρ, kg/m³
-  double youngs_modulus = seed::sand_youngs_modulus;    ///< E, Pa
-  double poisson = seed::sand_poisson;                  ///< ν
+  double density = paper::sand_density;                  ///< particle density ρ, kg/m³
+  double youngs_modulus = paper::sand_youngs_modulus;    ///< E, Pa
+  double poisson = paper::sand_poisson;                  ///< ν
 
   // Cylinder: steel (sand–steel contact per the seed: e 0.6, μs 0.5, μr 0.05).
   double cylinder_diameter = 0.050;  ///< inner diameter, m
   double cylinder_height = 0.250;    ///< m
   double fill_height = 0.150;        ///< m
   double lift_speed = 0.5;           ///< m/s
-  double wall_restitution = seed::sand_steel_restitution;
-  double wall_static_friction = seed::sand_steel_static_friction;
-  double wall_rolling_friction = seed::sand_steel_rolling_friction;
-  double wall_youngs_modulus = seed::steel_youngs_modulus;  ///< steel, seed Table 6, Pa
-  double wall_poisson = seed::steel_poisson;                ///< steel, seed Table 6
-  double wall_density = seed::steel_density;                ///< steel, seed Table 6, kg/m³
+  double wall_restitution = paper::sand_steel_restitution;
+  double wall_static_friction = paper::sand_steel_static_friction;
+  double wall_rolling_friction = paper::sand_steel_rolling_friction;
+  double wall_youngs_modulus = paper::steel_youngs_modulus;  ///< steel, seed Table 6, Pa
+  double wall_poisson = paper::steel_poisson;                ///< steel, seed Table 6
+  double wall_density = paper::steel_density;                ///< steel, seed Table 6, kg/m³
   // The floor: steel like the cylinder, with friction of its own (the seed names no material for
   // either); a floor with the sand's own friction stands for a base as rough as the sand.
-  double floor_static_friction = seed::sand_steel_static_friction;    ///< sand–floor μs, >= 0
-  double floor_rolling_friction = seed::sand_steel_rolling_friction;  ///< sand–floor μr, >= 0
+  double floor_static_friction = paper::sand_steel_static_friction;    ///< sand–floor μs, >= 0
+  double floor_rolling_friction = paper::sand_steel_rolling_friction;  ///< sand–floor μr, >= 0
   /// What the heap lies on. `steel`: the wall's restitution with floor_static_friction and
   /// floor_rolling_friction. `sand`: a base covered with the same sand, so the sand–floor contact
   /// is the sand's own (restitution, static_friction, rolling_friction, whatever they are: it moves

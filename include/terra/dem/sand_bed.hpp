@@ -4,7 +4,7 @@
 // same bed. The tire (bin.hpp) and the bevameter plates are added on top of it.
 //
 // Scales (what each preset changes from the seed's bin is stated with it; README "Soil bin"):
-//  - seed_scale(): the seed's bin, 5 × 0.4 × 0.15 m of R = 2 mm spheres (~4.5 million): for
+//  - paper_scale(): the seed's bin, 5 × 0.4 × 0.15 m of R = 2 mm spheres (~4.5 million): for
 //    larger machines.
 //  - default_scale(): 1.5 × 0.4 × 0.15 m of R = 6 mm (±10 %) spheres (~60 000): minutes per slip
 //    point on 2 cores. Coarser grains make the bed stiffer and more dilatant per unit sinkage and
@@ -20,7 +20,7 @@
 #include <string_view>
 
 #include "terra/dem/engine.hpp"
-#include "terra/dem/seed_materials.hpp"
+#include "terra/dem/paper_materials.hpp"
 
 namespace terra::dem {
 
@@ -28,19 +28,19 @@ struct SandBedSettings {
   // Sand, seed Table 5 (the calibrated contact parameters 0.638 / 1.89 / 0.283).
   double radius = 0.006;          ///< mean particle radius R, m
   double radius_spread = 0.1;     ///< relative half-width of the uniform radius distribution
-  double density = seed::sand_density;                ///< kg/m³
-  double youngs_modulus = seed::sand_youngs_modulus;  ///< Pa
-  double poisson = seed::sand_poisson;
-  double restitution = seed::sand_restitution;
-  double static_friction = seed::sand_static_friction;
-  double rolling_friction = seed::sand_rolling_friction;
+  double density = paper::sand_density;                ///< kg/m³
+  double youngs_modulus = paper::sand_youngs_modulus;  ///< Pa
+  double poisson = paper::sand_poisson;
+  double restitution = paper::sand_restitution;
+  double static_friction = paper::sand_static_friction;
+  double rolling_friction = paper::sand_rolling_friction;
   // Steel bin, seed Table 6; sand–steel 0.6 / 0.5 / 0.05 (seed §3.4, its ref. 23).
-  double wall_youngs_modulus = seed::steel_youngs_modulus;
-  double wall_poisson = seed::steel_poisson;
-  double wall_density = seed::steel_density;
-  double wall_restitution = seed::sand_steel_restitution;
-  double wall_static_friction = seed::sand_steel_static_friction;
-  double wall_rolling_friction = seed::sand_steel_rolling_friction;
+  double wall_youngs_modulus = paper::steel_youngs_modulus;
+  double wall_poisson = paper::steel_poisson;
+  double wall_density = paper::steel_density;
+  double wall_restitution = paper::sand_steel_restitution;
+  double wall_static_friction = paper::sand_steel_static_friction;
+  double wall_rolling_friction = paper::sand_steel_rolling_friction;
   // Rubber tire, seed Table 6 (caoutchouc). The seed gives no sand–rubber contact parameters:
   // the static friction 0.20 is calibrated to the seed's slick-tire pull (73 N at 30 % slip,
   // W 1000 N; 84.5 ± 10.7 N at the default scale, validation/dem/bin §6); restitution and
@@ -66,7 +66,7 @@ struct SandBedSettings {
 
   static auto smoke() -> SandBedSettings;
   static auto default_scale() -> SandBedSettings;
-  static auto seed_scale() -> SandBedSettings;
+  static auto paper_scale() -> SandBedSettings;
 };
 
 inline constexpr MaterialId sand_material = 0;

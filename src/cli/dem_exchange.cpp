@@ -1,0 +1,199 @@
+// terra dem export: the soil bin (or the repose test) as a LIGGGHTS deck; terra dem import: the
+// decks run, read back as terra dem bin and sweep report them (terra/dem/liggghts.hpp and
+// terra/dem/bin_report.hpp do the work).
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bin_options.hpp"
+#include "commands.hpp"
+#include "common.hpp"
+#include "common/json.hpp"
+#include "terra/core/error.hpp"
+#include "terra/dem/bed_io.hpp"
+#include "terra/dem/bin_report.hpp"
+#include "terra/dem/liggghts.hpp"
+#include "terra/dem/repose.hpp"
+
+namespace terra::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// --- LIGGGHTS export and import ------------------------------------------------------------------
+
+struct ExportOptions {
+  BinOptions b;
+  std::string engine = "liggghts";
+  std::string experiment = "bin";
+  bool json = false;
+};
+
+void check_engine(const std::string& engine) {
+  if (engine != "liggghts") raise_field("--engine", engine, "must be liggghts");
+}
+
+void run_export(ExportOptions& e) {
+  check_engine(e.engine);
+  BinOptions& o = e.b;
+  const std::string& scale = o.choice.scale;
+  if (o.out.empty()) raise_field("--out", "''", "must name a directory");
+  if (o.seeds != 1) raise_field("--seeds", num(o.seeds), "must be 1 (one deck, one bed)");
+  if (!(o.first_seed >= 0 && o.first_seed <= 4000000000LL))
+    raise_field("--first-seed", num(static_cast<double>(o.first_seed)), "must satisfy 0 <= seed <= 4e9");
+  if (!(o.threads >= 1 && o.threads <= 1024)) raise_field("--threads", num(o.threads), "must satisfy 1 <= threads <= 1024");
+  const auto seed = static_cast<std::uint64_t>(o.first_seed);
+  if (e.experiment == "repose") {
+    dem::ReposeSettings rs;
+    if (scale == "smoke" || scale == "coarse") rs = dem::ReposeSettings::coarse();
+    else if (scale != "default" && scale != "paper" && scale != "seed")
+      raise_field("--scale", scale, "must be smoke or coarse (the CI-sized test), default or paper (the paper's)");
+    const dem::LiggghtsExport x = dem::export_liggghts_repose(rs, seed, o.out, {{"scale", scale}});
+    if (e.json) {
+      json::Value j;
+      j["engine"] = "liggghts";
+      j["experiment"] = "repose";
+      j["out"] = o.out;
+      j["particles"] = x.particles;
+      j["time_step_s"] = x.time_step_s;
+      fmt::print("{}\n", dump(j));
+    } else {
+      fmt::print("LIGGGHTS repose deck: {} spheres, dt {:.4g} s -> {}/in.repose (run: {}/run.sh [RANKS])\n", x.particles,
+                 x.time_step_s, o.out, o.out);
+    }
+    return;
+  }
+  if (e.experiment != "bin") raise_field("--experiment", e.experiment, "must be bin or repose");
+  const std::vector<double> slips = parse_list(o.slips, "--slip");
+  if (slips.size() != 1) raise_field("--slip", o.slips, "must be one slip (one deck per point)");
+  if (!(slips[0] >= 0.0 && slips[0] < 1.0)) raise_field("--slip", num(slips[0]), "must satisfy 0 <= slip < 1");
+  dem::BinSettings s = dem::bin_settings(o.choice);
+  s.slip = slips[0];
+  s.sand.threads = o.threads;
+  dem::validate(s);
+  const dem::TriangleMesh tire = dem::tire_mesh(o.choice);
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  if (ec || !fs::is_directory(o.out)) raise_field("--out", o.out, "must be a directory that can be created");
+  dem::LiggghtsBinSource src;
+  src.tire = &tire;
+  dem::SettledBed bed;
+  if (scale != "paper" && scale != "seed") {
+    // terra's own bed (cached as terra dem bin caches it), so that both codes start from the same grains
+    const std::string work = o.work.empty() ? (fs::path(o.out) / "beds").string() : o.work;
+    fs::create_directories(work, ec);
+    if (ec || !fs::is_directory(work)) raise_field("--work", work, "must be a directory that can be created");
+    const bool tty = isatty(fileno(stderr)) != 0;
+    bed = dem::settle_bed(s.sand, seed, dem::bed_file(work, dem::bed_label(o.choice), seed),
+                          [&](std::string_view stage, double t) {
+                            if (o.progress || tty) fmt::print(stderr, "dem export: bed seed {} {} t = {:.3f} s\n", seed, stage, t);
+                          });
+    src.bed = &bed;
+  }
+  src.meta = dem::bin_meta(o.choice, s.slip, seed);
+  const dem::LiggghtsExport x = dem::export_liggghts_bin(s, src, o.out);
+  if (e.json) {
+    json::Value j;
+    j["engine"] = "liggghts";
+    j["experiment"] = "bin";
+    j["out"] = o.out;
+    j["tire"] = o.choice.tire;
+    j["scale"] = scale;
+    j["slip"] = s.slip;
+    j["particles"] = x.particles;
+    j["time_step_s"] = x.time_step_s;
+    j["drive_steps"] = x.drive_steps;
+    j["bed_settled_by"] = src.bed ? "terra" : "liggghts";
+    fmt::print("{}\n", dump(j));
+  } else {
+    fmt::print("LIGGGHTS soil-bin deck: {} spheres ({}), dt {:.4g} s, {} drive steps -> {}/in.bin (run: {}/run.sh [RANKS])\n",
+               x.particles, src.bed ? "terra's settled bed" : "placed and settled by LIGGGHTS", x.time_step_s, x.drive_steps, o.out,
+               o.out);
+  }
+}
+
+struct ImportOptions {
+  std::string engine = "liggghts";
+  std::vector<std::string> dirs;
+  std::string out;  // sweep.csv; default DIR/sweep.csv of the first DIR
+  bool json = false;
+};
+
+void run_import(const ImportOptions& io) {
+  check_engine(io.engine);
+  if (io.dirs.empty()) raise_field("DIR", "none", "name at least one exported run's directory");
+  const auto t0 = std::chrono::steady_clock::now();
+  // the first run's experiment says which import (the library checks every directory)
+  if (!fs::is_directory(io.dirs[0])) raise_field("DIR", io.dirs[0], "must be a directory (an exported and run deck)");
+  const std::string meta0 = (fs::path(io.dirs[0]) / "terra.meta").string();
+  const std::map<std::string, std::string> first = dem::read_key_values(meta0);
+  const std::string experiment = dem::meta_text(first, "experiment", meta0);
+  if (experiment == "repose") {
+    if (io.dirs.size() != 1) raise_field("DIR", fmt::format("{} directories", io.dirs.size()), "a repose import reads one");
+    const std::string sc = dem::meta_text(first, "scale", meta0);
+    const dem::ReposeSettings rs = (sc == "smoke" || sc == "coarse") ? dem::ReposeSettings::coarse() : dem::ReposeSettings{};
+    const dem::ReposeResult r = dem::import_liggghts_repose(rs, io.dirs[0]);
+    if (io.json) {
+      json::Value j;
+      j["engine"] = "liggghts";
+      j["experiment"] = "repose";
+      j["scale"] = sc;
+      j["particles"] = r.particles;
+      j["silhouette_angle_mean_deg"] = r.silhouette_angle_deg;
+      j["silhouette_angle_sd_deg"] = r.silhouette_angle_sd_deg;
+      j["wall_seconds"] = r.wall_seconds;
+      fmt::print("{}\n", dump(j));
+    } else {
+      fmt::print("LIGGGHTS repose ({} scale): {} spheres, side silhouette {:.3f} +- {:.3f} deg (4 views, 8 flanks)\n", sc, r.particles,
+                 r.silhouette_angle_deg, r.silhouette_angle_sd_deg);
+    }
+    return;
+  }
+  if (experiment != "bin") raise_field("experiment", experiment, "must be bin or repose", meta0);
+  const std::string csv_path = io.out.empty() ? (fs::path(io.dirs[0]) / "sweep.csv").string() : io.out;
+  const dem::LiggghtsSweepImport im = dem::import_liggghts_sweep(io.dirs, csv_path);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (io.json) {
+    std::vector<dem::BinRunView> runs;
+    for (std::size_t k = 0; k < im.jobs.size(); ++k) runs.push_back({im.jobs[k], &im.results[k]});
+    fmt::print("{}\n", dem::bin_json({im.tire, im.scale, im.base, im.particles, seconds}, runs, im.points, im.points.size() != 1, 0));
+    return;
+  }
+  fmt::print("# dem import (LIGGGHTS): 205/55 R16 {} on bin sand ({} scale), {} N; {} spheres\n", im.tire, im.scale, im.base.load,
+             im.particles);
+  fmt::print("{}", dem::points_table(im.points));
+  fmt::print("wrote {}\n", csv_path);
+}
+
+}  // namespace
+
+void setup_dem_exchange(CLI::App& dem) {
+  auto x = std::make_shared<ExportOptions>();
+  x->b.out = "liggghts";
+  CLI::App* xc = dem.add_subcommand("export", "Write the soil bin (or the repose test) as a LIGGGHTS input deck with run.sh and a Slurm job");
+  xc->add_option("--engine", x->engine, "The DEM code: liggghts")->capture_default_str();
+  xc->add_option("--experiment", x->experiment, "bin or repose")->capture_default_str();
+  xc->add_option("--slip", x->b.slips, "Slip i = 1 - v / (omega r), 0 <= i < 1")->capture_default_str();
+  add_bin_options(xc, std::shared_ptr<BinOptions>(x, &x->b));
+  xc->callback(naming_flags(bin_flags(false), [x] {
+    x->json = x->b.json;
+    run_export(*x);
+  }));
+
+  auto im = std::make_shared<ImportOptions>();
+  CLI::App* ic = dem.add_subcommand("import", "Read exported and run LIGGGHTS decks back: the point rows, sweep.csv, the JSON of terra dem bin");
+  ic->add_option("--engine", im->engine, "The DEM code: liggghts")->capture_default_str();
+  ic->add_option("dirs", im->dirs, "The runs' directories (one point each)")->required();
+  ic->add_option("--out", im->out, "The sweep CSV (default DIR/sweep.csv of the first DIR; points.csv beside it)");
+  ic->add_flag("--json", im->json, "Print one JSON object (the keys of terra dem bin --json)");
+  ic->callback([im] { run_import(*im); });
+}
+
+}  // namespace terra::cli
