@@ -94,7 +94,7 @@ class Progress {
 };
 
 /// The CLI's option for each library setting a command sets: (setting, flag).
-using FlagNames = std::vector<std::pair<std::string_view, std::string_view>>;
+using FlagNames = std::vector<std::pair<std::string, std::string>>;
 
 /// f run so that a library field error naming a setting of `names` names its flag instead (the
 /// library's errors name settings; the command line's name options).

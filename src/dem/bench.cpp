@@ -1,6 +1,8 @@
 // The bench scenario (bench.hpp).
 #include "terra/dem/bench.hpp"
 
+#include "common/json.hpp"
+
 #include <fmt/format.h>
 #include <time.h>
 
@@ -24,27 +26,17 @@ auto num(double v) -> std::string { return fmt::format("{}", v); }
 
 }  // namespace
 
-void validate(const BenchSettings& s, const std::function<std::string(std::string_view)>& name) {
-  auto n = [&](std::string_view f) { return name ? name(f) : std::string(f); };
-  if (s.data.empty()) raise_field(n("data"), "(none)", "must name a LAMMPS data file (atom_style sphere)");
-  if (!(s.steps >= 1 && s.steps <= 1000000000)) raise_field(n("steps"), num(static_cast<double>(s.steps)), "must satisfy 1 <= steps <= 1e9");
-  if (!(s.threads >= 1 && s.threads <= 1024)) raise_field(n("threads"), num(s.threads), "must satisfy 1 <= threads <= 1024");
-  if (!(s.dt > 0.0 && std::isfinite(s.dt))) raise_field(n("dt"), num(s.dt), "must be > 0 (s)");
-  if (!(s.skin > 0.0 && std::isfinite(s.skin))) raise_field(n("skin"), num(s.skin), "must be > 0 (m)");
-  if (!(s.replicate_x >= 1 && s.replicate_x <= 64)) raise_field(n("replicate x"), num(s.replicate_x), "must satisfy 1 <= NX <= 64");
-  if (!(s.replicate_y >= 1 && s.replicate_y <= 64)) raise_field(n("replicate y"), num(s.replicate_y), "must satisfy 1 <= NY <= 64");
-  if (!(s.youngs_modulus > 0.0 && std::isfinite(s.youngs_modulus)))
-    raise_field(n("youngs modulus"), num(s.youngs_modulus), "must be > 0 (Pa)");
-  if (!(s.poisson > -1.0 && s.poisson < 0.5)) raise_field(n("poisson"), num(s.poisson), "must satisfy -1 < nu < 0.5");
-  if (!(s.restitution > 0.0 && s.restitution <= 1.0)) raise_field(n("restitution"), num(s.restitution), "must satisfy 0 < e <= 1");
-  if (!(s.friction >= 0.0 && std::isfinite(s.friction))) raise_field(n("friction"), num(s.friction), "must be >= 0");
-  if (!(s.rolling_friction >= 0.0 && std::isfinite(s.rolling_friction)))
-    raise_field(n("rolling friction"), num(s.rolling_friction), "must be >= 0");
-  if (!std::isfinite(s.gravity)) raise_field(n("gravity"), num(s.gravity), "must be finite (m/s^2)");
+void validate(const BenchSettings& s) {
+  if (s.data.empty()) raise_field("data", "(none)", "must name a LAMMPS data file (atom_style sphere)");
+  if (!(s.steps >= 1 && s.steps <= 1000000000)) raise_field("steps", num(static_cast<double>(s.steps)), "must satisfy 1 <= steps <= 1e9");
+  if (!(s.threads >= 1 && s.threads <= 1024)) raise_field("threads", num(s.threads), "must satisfy 1 <= threads <= 1024");
+  if (!(s.replicate_x >= 1 && s.replicate_x <= 64)) raise_field("replicate_x", num(s.replicate_x), "must satisfy 1 <= NX <= 64");
+  if (!(s.replicate_y >= 1 && s.replicate_y <= 64)) raise_field("replicate_y", num(s.replicate_y), "must satisfy 1 <= NY <= 64");
+  check_rows(s);
   if (!s.vtk.empty()) {
     std::error_code ec;
     const auto dir = std::filesystem::path(s.vtk).parent_path();
-    if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) raise_field(n("vtk"), s.vtk, "must be a file in an existing directory");
+    if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) raise_field("vtk", s.vtk, "must be a file in an existing directory");
   }
 }
 
@@ -58,7 +50,7 @@ auto run_bench(const BenchSettings& s, const BenchProgress& progress) -> BenchRe
   for (const BedAtom& a : bed.atoms) {
     const auto [it, fresh] = density.emplace(a.type, a.density);
     if (!fresh && it->second != a.density)
-      raise_field("--data", fmt::format("type {} density {} and {}", a.type, it->second, a.density),
+      raise_field("data", fmt::format("type {} density {} and {}", a.type, it->second, a.density),
                   "atoms of one type must share one density", s.data);
   }
   for (int t = 1; t <= bed.atom_types; ++t) {
@@ -110,6 +102,48 @@ auto run_bench(const BenchSettings& s, const BenchProgress& progress) -> BenchRe
   r.kinetic_energy_J = eng.kinetic_energy();
   if (!s.vtk.empty()) write_vtk(s.vtk, eng.particles(), eng.ids(), eng.time());
   return r;
+}
+
+auto bench_json(const BenchSettings& s, const BenchResult& r) -> std::string {
+  const double rate = r.particle_steps_per_second;
+  const char* scheme = s.buffers ? "buffers" : "gather";
+  json::Value j;
+  j["particles"] = r.particles;
+  j["steps"] = s.steps;
+  j["threads"] = s.threads;
+  j["scheme"] = scheme;
+  j["replicate"] = {s.replicate_x, s.replicate_y};
+  j["dt_s"] = s.dt;
+  j["rayleigh_fraction"] = s.dt / r.rayleigh_step_s;
+  j["seconds"] = r.seconds;
+  j["cpu_seconds"] = r.cpu_seconds;
+  j["setup_seconds"] = r.setup_seconds;
+  j["particle_steps_per_second"] = rate;
+  j["ns_per_particle_step"] = 1e9 / rate;
+  j["contacts_per_particle"] = r.contacts_per_particle;
+  j["floor_contacts"] = r.floor_contacts;
+  j["neighbor_entries_per_particle"] = r.neighbor_entries_per_particle;
+  j["neighbor_builds"] = r.neighbor_builds;
+  j["kinetic_energy_J"] = r.kinetic_energy_J;
+  return json::dump(j, json::Digits::g10);
+}
+
+auto bench_text(const BenchSettings& s, const BenchResult& r) -> std::string {
+  const double rate = r.particle_steps_per_second;
+  const char* scheme = s.buffers ? "buffers" : "gather";
+  std::string out;
+  out += fmt::format("# dem bench: {} spheres ({} x {} tiles of {}), {} steps of {} s ({:.3g} of the Rayleigh time), {} thread{}, {} scheme\n",
+             r.particles, s.replicate_x, s.replicate_y, s.data, s.steps, s.dt, s.dt / r.rayleigh_step_s, s.threads,
+             s.threads == 1 ? "" : "s", scheme);
+  out += fmt::format("{:<28} {:>14.6g}\n", "particle-steps per second", rate);
+  out += fmt::format("{:<28} {:>14.6g}\n", "ns per particle-step", 1e9 / rate);
+  out += fmt::format("{:<28} {:>14.6g}\n", "seconds (steps only)", r.seconds);
+  out += fmt::format("{:<28} {:>14.6g}\n", "setup seconds", r.setup_seconds);
+  out += fmt::format("{:<28} {:>14.6g}\n", "contacts per particle", r.contacts_per_particle);
+  out += fmt::format("{:<28} {:>14}\n", "floor contacts", r.floor_contacts);
+  out += fmt::format("{:<28} {:>14}\n", "neighbour builds", r.neighbor_builds);
+  out += fmt::format("{:<28} {:>14.6g}\n", "kinetic energy [J]", r.kinetic_energy_J);
+  return out;
 }
 
 }  // namespace terra::dem

@@ -105,35 +105,17 @@ auto BinSettings::paper_scale() -> BinSettings {
 
 void validate(const BinSettings& s) {
   validate(s.sand);
-  auto positive = [](std::string_view f, double v, std::string_view unit) {
-    if (!(v > 0.0 && std::isfinite(v))) raise_field(f, num(v), fmt::format("must be > 0 ({})", unit));
-  };
-  positive("load", s.load, "N");
-  positive("tire mass", s.tire_mass, "kg");
+  check_rows(s);
   if (!(s.tire_mass * gravity <= s.load))
-    raise_field("tire mass", num(s.tire_mass), fmt::format("its weight must not exceed the load {} N", s.load));
-  positive("speed", s.speed, "m/s");
-  if (!(s.slip >= 0.0 && s.slip < 1.0)) raise_field("slip", num(s.slip), "must satisfy 0 <= slip < 1 (a driven tire)");
-  if (!(s.start_x > 0.0 && s.start_x < s.end_x && s.end_x < s.sand.length))
-    raise_field("start x / end x", fmt::format("{} / {}", s.start_x, s.end_x),
+    raise_field("tire_mass", num(s.tire_mass), fmt::format("its weight must not exceed the load {} N", s.load));
+  if (!(s.start_x < s.end_x && s.end_x < s.sand.length))
+    raise_field("start_x / end_x", fmt::format("{} / {}", s.start_x, s.end_x),
                 fmt::format("must satisfy 0 < start < end < bin length {} m", s.sand.length));
-  positive("lower speed", s.lower_speed, "m/s");
-  positive("lower time constant", s.lower_time_constant, "s");
-  positive("rest velocity", s.rest_velocity, "m/s");
-  if (!(s.drive_time_constant >= 0.0 && std::isfinite(s.drive_time_constant)))
-    raise_field("drive time constant", num(s.drive_time_constant), "must be >= 0 (s; 0: undamped)");
-  if (!(s.drive_ramp_time >= 0.0 && std::isfinite(s.drive_ramp_time)))
-    raise_field("drive ramp time", num(s.drive_ramp_time), "must be >= 0 (s; 0: at once)");
   if (!(0.5 * s.speed * s.drive_ramp_time <= s.steady_from * (s.end_x - s.start_x)))
-    raise_field("drive ramp time", num(s.drive_ramp_time),
+    raise_field("drive_ramp_time", num(s.drive_ramp_time),
                 fmt::format("must end before the steady phase: its distance v t / 2 = {:.4g} m must be <= steady from x drive "
                             "distance = {:.4g} m",
                             0.5 * s.speed * s.drive_ramp_time, s.steady_from * (s.end_x - s.start_x)));
-  positive("max lower time", s.max_lower_time, "s");
-  positive("monitor interval", s.monitor_interval, "s");
-  if (!(s.steady_from >= 0.0 && s.steady_from < 0.95)) raise_field("steady from", num(s.steady_from), "must satisfy 0 <= fraction < 0.95");
-  if (!(s.flow_cell >= 0.0 && std::isfinite(s.flow_cell))) raise_field("flow cell", num(s.flow_cell), "must be >= 0 (m; 0: a grain diameter)");
-  if (!(s.flow_slab >= 0.0 && std::isfinite(s.flow_slab))) raise_field("flow slab", num(s.flow_slab), "must be >= 0 (m; 0: a grain diameter)");
 }
 
 auto tire_outer_radius(const TriangleMesh& tire) -> double {

@@ -11,6 +11,7 @@
 
 #include "common/json.hpp"
 #include "terra/core/error.hpp"
+#include "terra/dem/fields.hpp"
 #include "terra/dem/tire.hpp"
 
 namespace terra::dem {
@@ -32,12 +33,6 @@ auto bin_settings(const BinChoice& c) -> BinSettings {
   else if (c.scale == "paper" || c.scale == "seed") s = BinSettings::paper_scale();
   else raise_field("scale", c.scale, "must be smoke, default or paper");
   if (given(c.speed)) s.speed = c.speed;
-  if (given(c.rubber_restitution) && !(c.rubber_restitution > 0.0 && c.rubber_restitution <= 1.0))
-    raise_field("rubber_restitution", num(c.rubber_restitution), "must satisfy 0 < e <= 1");
-  for (const auto& [name, v] : {std::pair{"rubber_static_friction", c.rubber_static_friction},
-                                std::pair{"rubber_rolling_friction", c.rubber_rolling_friction},
-                                std::pair{"drive_ramp_time", c.drive_ramp_time}, std::pair{"sand_rolling_friction", c.sand_rolling_friction}})
-    if (given(v) && !(v >= 0.0 && std::isfinite(v))) raise_field(name, num(v), "must be >= 0 and finite");
   if (given(c.rubber_restitution)) s.sand.rubber_restitution = c.rubber_restitution;
   if (given(c.rubber_static_friction)) s.sand.rubber_static_friction = c.rubber_static_friction;
   if (given(c.rubber_rolling_friction)) s.sand.rubber_rolling_friction = c.rubber_rolling_friction;
@@ -55,6 +50,8 @@ auto bin_settings(const BinChoice& c) -> BinSettings {
   }
   s.load = c.load;
   s.tire_mass = c.tire_mass;
+  check_rows(s.sand);  // the rows' own rules, named by the settings (validate adds the rest)
+  check_rows(s);
   return s;
 }
 

@@ -9,16 +9,19 @@
 
 #include "terra/dem/integrator.hpp"
 #include "terra/dem/system.hpp"
+#include "common/json.hpp"
 #include "terra/core/error.hpp"
 
 namespace terra::dem {
 
+void validate(const CollisionSetup& s) {
+  check_rows(s);
+  if (!(s.steps_per_contact >= 10 && s.steps_per_contact <= 100000))
+    raise_field("steps_per_contact", fmt::format("{}", s.steps_per_contact), "must satisfy 10 <= steps <= 100000");
+}
+
 auto collide(const CollisionSetup& s) -> CollisionResult {
-  if (!(s.radius > 0.0)) raise_field("radius", fmt::format("{}", s.radius), "must be > 0 (m)");
-  if (!(s.speed > 0.0)) raise_field("speed", fmt::format("{}", s.speed), "must be > 0 (m/s)");
-  if (!(s.angle_deg >= 0.0 && s.angle_deg < 90.0))
-    raise_field("angle", fmt::format("{}", s.angle_deg), "must satisfy 0 <= angle < 90 (degrees)");
-  if (s.steps_per_contact < 10) raise_field("steps_per_contact", fmt::format("{}", s.steps_per_contact), "must be >= 10");
+  validate(s);
 
   MaterialTable mt;
   const MaterialId ball = mt.add({s.youngs_modulus, s.poisson, s.density});
@@ -84,6 +87,53 @@ auto collide(const CollisionSetup& s) -> CollisionResult {
   r.spin_out = p.angular_velocity[0].y;
   r.tangential_velocity_out = p.velocity[0].x;
   return r;
+}
+
+auto collision_json(const CollisionSetup& s, const CollisionResult& r) -> std::string {
+  json::Value j;
+  j["geometry"] = s.plane ? "sphere-plane" : "sphere-sphere";
+  j["radius_m"] = s.radius;
+  j["youngs_modulus_Pa"] = s.youngs_modulus;
+  j["poisson"] = s.poisson;
+  j["density_kg_m3"] = s.density;
+  j["speed_m_s"] = s.speed;
+  j["angle_deg"] = s.angle_deg;
+  j["restitution_in"] = s.restitution;
+  j["friction"] = s.friction;
+  j["rolling_friction"] = s.rolling_friction;
+  j["spin_in_rad_s"] = s.spin;
+  j["max_overlap_m"] = r.max_overlap;
+  j["max_force_N"] = r.max_force;
+  j["contact_time_s"] = r.contact_time;
+  j["restitution_out"] = r.restitution;
+  j["tangential_restitution"] = r.tangential_restitution;
+  j["spin_out_rad_s"] = r.spin_out;
+  j["tangential_velocity_out_m_s"] = r.tangential_velocity_out;
+  j["time_step_s"] = r.time_step;
+  j["steps"] = r.steps;
+  j["hertz_max_overlap_m"] = r.hertz_max_overlap;
+  j["hertz_max_force_N"] = r.hertz_max_force;
+  j["hertz_contact_time_s"] = r.hertz_contact_time;
+  return json::dump(j, json::Digits::g10);
+}
+
+auto collision_text(const CollisionSetup& s, const CollisionResult& r) -> std::string {
+  std::string out;
+  out += fmt::format("# dem collide: {}, R {} m, E {} Pa, nu {}, rho {} kg/m^3, V {} m/s at {} deg; e {}, mu {}, mu_r {}\n",
+             s.plane ? "sphere on rigid plane" : "two spheres", s.radius, s.youngs_modulus, s.poisson, s.density,
+             s.speed, s.angle_deg, s.restitution, s.friction, s.rolling_friction);
+  out += fmt::format("{:<24} {:>14} {:>14}\n", "", "DEM", "Hertz (elastic)");
+  out += fmt::format("{:<24} {:>14.6g} {:>14.6g}\n", "max overlap [um]", r.max_overlap * 1e6, r.hertz_max_overlap * 1e6);
+  out += fmt::format("{:<24} {:>14.6g} {:>14.6g}\n", "max normal force [N]", r.max_force, r.hertz_max_force);
+  out += fmt::format("{:<24} {:>14.6g} {:>14.6g}\n", "contact time [us]", r.contact_time * 1e6, r.hertz_contact_time * 1e6);
+  out += fmt::format("{:<24} {:>14.6g}\n", "restitution out", r.restitution);
+  if (std::isfinite(r.tangential_restitution))
+    out += fmt::format("{:<24} {:>14.6g}\n", "tangential restitution", r.tangential_restitution);
+  out += fmt::format("{:<24} {:>14.6g}\n", "spin out [rad/s]", r.spin_out);
+  out += fmt::format("{:<24} {:>14.6g}\n", "tangential v out [m/s]", r.tangential_velocity_out);
+  out += fmt::format("{:<24} {:>14.6g}  ({} steps, dt = t_c/{})\n", "time step [s]", r.time_step, r.steps,
+             s.steps_per_contact);
+  return out;
 }
 
 }  // namespace terra::dem

@@ -64,7 +64,6 @@ void require(bool ok, std::string_view field, double value, std::string_view rul
 }
 
 auto finite_positive(double v) -> bool { return v > 0.0 && std::isfinite(v); }
-auto finite_nonnegative(double v) -> bool { return v >= 0.0 && std::isfinite(v); }
 
 // Mean sphere volume for radii uniform in R (1 ± s): (4/3) π R³ E[(1 + u)³] = (4/3) π R³ (1 + s²).
 auto mean_volume(const ReposeSettings& s) -> double {
@@ -310,52 +309,19 @@ auto ReposeSettings::coarse() -> ReposeSettings {
 }
 
 void validate(const ReposeSettings& s) {
-  require(s.restitution > 0.0 && s.restitution <= 1.0, "restitution", s.restitution, "must satisfy 0 < e <= 1");
-  require(finite_nonnegative(s.static_friction), "static_friction", s.static_friction, "must be >= 0");
-  require(finite_nonnegative(s.rolling_friction), "rolling_friction", s.rolling_friction, "must be >= 0");
-  require(finite_positive(s.radius), "radius", s.radius, "must be > 0 (m)");
-  require(s.radius_spread >= 0.0 && s.radius_spread < 0.5, "radius_spread", s.radius_spread,
-          "must satisfy 0 <= spread < 0.5");
-  require(finite_positive(s.density), "density", s.density, "must be > 0 (kg/m^3)");
-  require(finite_positive(s.youngs_modulus), "youngs_modulus", s.youngs_modulus, "must be > 0 (Pa)");
-  require(s.poisson > -1.0 && s.poisson < 0.5, "poisson", s.poisson, "must satisfy -1 < nu < 0.5");
+  check_rows(s);
   require(finite_positive(s.cylinder_diameter) && s.cylinder_diameter > 4.0 * s.radius * (1.0 + s.radius_spread),
           "cylinder_diameter", s.cylinder_diameter, "must be > 4 sphere radii (m)");
-  require(finite_positive(s.fill_height) && s.fill_height > 4.0 * s.radius, "fill_height", s.fill_height,
-          "must be > 4 sphere radii (m)");
-  require(finite_positive(s.cylinder_height) && s.cylinder_height >= s.fill_height, "cylinder_height",
-          s.cylinder_height, "must be >= fill_height (m)");
-  require(finite_positive(s.lift_speed), "lift_speed", s.lift_speed, "must be > 0 (m/s)");
-  require(s.wall_restitution > 0.0 && s.wall_restitution <= 1.0, "wall_restitution", s.wall_restitution,
-          "must satisfy 0 < e <= 1");
-  require(finite_nonnegative(s.wall_static_friction), "wall_static_friction", s.wall_static_friction, "must be >= 0");
-  require(finite_nonnegative(s.wall_rolling_friction), "wall_rolling_friction", s.wall_rolling_friction,
-          "must be >= 0");
-  require(finite_nonnegative(s.floor_static_friction), "floor_static_friction", s.floor_static_friction, "must be >= 0");
-  require(finite_nonnegative(s.floor_rolling_friction), "floor_rolling_friction", s.floor_rolling_friction,
-          "must be >= 0");
-  require(s.floor_contact == ReposeSettings::Floor::steel || s.floor_contact == ReposeSettings::Floor::sand, "floor_contact",
-          static_cast<double>(static_cast<int>(s.floor_contact)), "must be steel or sand");
-  require(s.wall_youngs_modulus > 0.0, "wall_youngs_modulus", s.wall_youngs_modulus, "must be > 0 (Pa)");
-  require(s.wall_poisson > -1.0 && s.wall_poisson < 0.5, "wall_poisson", s.wall_poisson, "must satisfy -1 < nu < 0.5");
-  require(finite_positive(s.wall_density), "wall_density", s.wall_density, "must be > 0 (kg/m^3)");
-  require(s.bulk_fraction > 0.0 && s.bulk_fraction < 0.74, "bulk_fraction", s.bulk_fraction,
-          "must satisfy 0 < phi < 0.74");
-  require(s.insert_fraction > 0.0 && s.insert_fraction <= 0.35, "insert_fraction", s.insert_fraction,
-          "must satisfy 0 < phi <= 0.35 (random sequential addition jams near 0.38)");
+  require(finite_positive(s.fill_height) && s.fill_height > 4.0 * s.radius && s.fill_height < s.cylinder_height, "fill_height",
+          s.fill_height, fmt::format("must satisfy 4 sphere radii < h < {} (m, below the cylinder's top)", num(s.cylinder_height)));
   require(s.fit_inner >= 0.0 && s.fit_inner < s.fit_outer && s.fit_outer <= 1.0, "fit_inner", s.fit_inner,
           "must satisfy 0 <= fit_inner < fit_outer <= 1");
-  require(s.rayleigh_fraction > 0.0 && s.rayleigh_fraction <= 1.0, "rayleigh_fraction", s.rayleigh_fraction,
-          "must satisfy 0 < fraction <= 1");
-  require(finite_positive(s.settle_energy_ratio), "settle_energy_ratio", s.settle_energy_ratio, "must be > 0");
-  require(finite_positive(s.lift_energy_ratio), "lift_energy_ratio", s.lift_energy_ratio, "must be > 0");
-  require(std::isfinite(s.fill_static_friction), "fill_static_friction", s.fill_static_friction,
-          "must be finite (< 0: the sand's own)");
-  require(std::isfinite(s.fill_rolling_friction), "fill_rolling_friction", s.fill_rolling_friction,
-          "must be finite (< 0: the sand's own)");
-  require(finite_positive(s.max_time), "max_time", s.max_time, "must be > 0 (s)");
+  for (const auto& [name, v] : {std::pair{"fill_static_friction", s.fill_static_friction}, std::pair{"fill_rolling_friction", s.fill_rolling_friction}})
+    require(std::isfinite(v) && (v >= 0.0 || v == -1.0), name, v, "must be >= 0 (or -1: the sand's own)");
   require(std::isfinite(s.lift_time) && s.lift_time < s.max_time, "lift_time", s.lift_time,
-          "must be < max_time (s; < 0: by lift_energy_ratio)");
+          fmt::format("must be below the time cap max_time = {} s (simulated; < 0: by lift_energy_ratio)", num(s.max_time)));
+  require(s.floor_contact == ReposeSettings::Floor::steel || s.floor_contact == ReposeSettings::Floor::sand, "floor_contact",
+          static_cast<double>(static_cast<int>(s.floor_contact)), "must be steel or sand");
   require(s.threads >= 1 && s.threads <= 1024, "threads", s.threads, "must satisfy 1 <= threads <= 1024");
 }
 

@@ -30,18 +30,6 @@ auto mean_volume(const SandBedSettings& s) -> double {
   return 4.0 / 3.0 * std::numbers::pi * s.radius * s.radius * s.radius * (1.0 + s.radius_spread * s.radius_spread);
 }
 
-void positive(std::string_view field, double v, std::string_view unit) {
-  if (!(v > 0.0 && std::isfinite(v))) raise_field(field, num(v), fmt::format("must be > 0{}", unit));
-}
-void non_negative(std::string_view field, double v) {
-  if (!(v >= 0.0 && std::isfinite(v))) raise_field(field, num(v), "must be >= 0");
-}
-void restitution(std::string_view field, double v) {
-  if (!(v > 0.0 && v <= 1.0)) raise_field(field, num(v), "must satisfy 0 < e <= 1");
-}
-void poisson(std::string_view field, double v) {
-  if (!(v > -1.0 && v < 0.5)) raise_field(field, num(v), "must satisfy -1 < nu < 0.5");
-}
 
 }  // namespace
 
@@ -66,34 +54,11 @@ auto SandBedSettings::paper_scale() -> SandBedSettings {
 }
 
 void validate(const SandBedSettings& s) {
-  positive("radius", s.radius, " (m)");
-  if (!(s.radius_spread >= 0.0 && s.radius_spread < 0.5)) raise_field("radius spread", num(s.radius_spread), "must satisfy 0 <= spread < 0.5");
-  positive("density", s.density, " (kg/m^3)");
-  positive("youngs modulus", s.youngs_modulus, " (Pa)");
-  poisson("poisson", s.poisson);
-  restitution("restitution", s.restitution);
-  non_negative("static friction", s.static_friction);
-  non_negative("rolling friction", s.rolling_friction);
-  positive("wall youngs modulus", s.wall_youngs_modulus, " (Pa)");
-  poisson("wall poisson", s.wall_poisson);
-  positive("wall density", s.wall_density, " (kg/m^3)");
-  restitution("wall restitution", s.wall_restitution);
-  non_negative("wall static friction", s.wall_static_friction);
-  non_negative("wall rolling friction", s.wall_rolling_friction);
-  positive("rubber youngs modulus", s.rubber_youngs_modulus, " (Pa)");
-  poisson("rubber poisson", s.rubber_poisson);
-  positive("rubber density", s.rubber_density, " (kg/m^3)");
-  restitution("rubber restitution", s.rubber_restitution);
-  non_negative("rubber static friction", s.rubber_static_friction);
-  non_negative("rubber rolling friction", s.rubber_rolling_friction);
+  check_rows(s);
   const double d = 2.0 * s.radius * (1.0 + s.radius_spread);
-  if (!(s.length >= 10.0 * d && std::isfinite(s.length))) raise_field("bin length", num(s.length), fmt::format("must be >= 10 grain diameters ({} m)", 10.0 * d));
-  if (!(s.width >= 5.0 * d && std::isfinite(s.width))) raise_field("bin width", num(s.width), fmt::format("must be >= 5 grain diameters ({} m)", 5.0 * d));
-  if (!(s.depth >= 2.0 * d && std::isfinite(s.depth))) raise_field("bed depth", num(s.depth), fmt::format("must be >= 2 grain diameters ({} m)", 2.0 * d));
-  if (!(s.bulk_fraction > 0.1 && s.bulk_fraction < 0.74)) raise_field("bulk fraction", num(s.bulk_fraction), "must satisfy 0.1 < phi < 0.74");
-  if (!(s.rayleigh_fraction > 0.0 && s.rayleigh_fraction <= 0.5)) raise_field("rayleigh fraction", num(s.rayleigh_fraction), "must satisfy 0 < fraction <= 0.5");
-  positive("settle energy ratio", s.settle_energy_ratio, "");
-  positive("max settle time", s.max_settle_time, " (s)");
+  if (!(s.length >= 10.0 * d)) raise_field("length", num(s.length), fmt::format("must be >= 10 grain diameters ({} m)", 10.0 * d));
+  if (!(s.width >= 5.0 * d)) raise_field("width", num(s.width), fmt::format("must be >= 5 grain diameters ({} m)", 5.0 * d));
+  if (!(s.depth >= 2.0 * d)) raise_field("depth", num(s.depth), fmt::format("must be >= 2 grain diameters ({} m)", 2.0 * d));
   if (!(s.threads >= 1 && s.threads <= 1024)) raise_field("threads", num(s.threads), "must satisfy 1 <= threads <= 1024");
   const double n = s.length * s.width * s.depth * s.bulk_fraction / mean_volume(s);
   if (!(n < 2e7)) raise_field("particles", num(n), "must be < 2e7 (from the bin and the grain size)");

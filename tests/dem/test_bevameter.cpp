@@ -155,7 +155,7 @@ TEST_CASE("bevameter: the plate and the shear tray are closed meshes, and bad se
   bad([](dem::BevameterSettings& b) { b.grouser_spacing = 0.001; }, "grouser spacing");
   bad([](dem::BevameterSettings& b) { b.shear_length = 0.8; }, "shear length");
   bad([](dem::BevameterSettings& b) { b.threads = 0; }, "threads");
-  bad([](dem::BevameterSettings& b) { b.bed.width = 0.01; }, "bin width");
+  bad([](dem::BevameterSettings& b) { b.bed.width = 0.01; }, "field 'width'");
   CHECK(message_of(s).empty());
   CHECK(message_of(dem::BevameterSettings::smoke()).empty());
   CHECK(message_of(dem::BevameterSettings::paper_scale()).empty());

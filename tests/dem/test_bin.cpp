@@ -93,7 +93,7 @@ TEST_CASE("bin: the smoke sand bed settles to its depth, and a second call reuse
     (void)dem::sand_bed_count(bad);
     FAIL("no error");
   } catch (const terra::error& e) {
-    CHECK(std::string(e.what()).find("bin width") != std::string::npos);
+    CHECK(std::string(e.what()).find("field 'width'") != std::string::npos);
   }
 }
 

@@ -140,7 +140,7 @@ for args, option, value in ((["bin", "--slip", "1.2"], "--slip", "1.2"), (["bin"
                             (["bin", "--ramp-time", "-1"], "--ramp-time", "-1"),
                             (["bin", "--bin-length", "-1"], "--bin-length", "-1"),
                             (["bin", "--grain-radius", "0"], "--grain-radius", "0"),
-                            (["bin", "--scale", "smoke", "--ramp-time", "5"], "drive ramp time", "5")):
+                            (["bin", "--scale", "smoke", "--ramp-time", "5"], "--ramp-time", "5")):
     r = run(*args, "--out", os.path.join(tmp, "bad"))
     check("bad %s exit 2" % option, r.returncode == 2, (r.returncode, r.stderr))
     check("bad %s message" % option, option in r.stderr and value in r.stderr and "must" in r.stderr, r.stderr)

@@ -123,7 +123,7 @@ TEST_CASE("repose: bad settings name their field", "[dem][repose]") {
   CHECK(message(s).find("rolling_friction") != std::string::npos);
   s = {};
   s.fill_height = 0.3;
-  CHECK(message(s).find("cylinder_height") != std::string::npos);
+  CHECK(message(s).find("fill_height") != std::string::npos);
   s = {};
   s.threads = 0;
   CHECK(message(s).find("threads") != std::string::npos);

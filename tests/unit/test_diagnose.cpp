@@ -92,7 +92,7 @@ TEST_CASE("measured data: every rule is an error naming file, line, column, valu
     CHECK(d.rows[0].slip.locked());
     CHECK(d.rows[1].slip.i == Approx(-0.7 / 0.3).epsilon(1e-15));
     CHECK(d.has_locked());
-    CHECK_THAT(to_csv(d), Contains("# slip_convention: skid\n") && Contains("\n-1,1000,"));
+    CHECK_THAT(to_csv(d), Contains("# slip_convention: skid (") && Contains("\n-1,1000,"));
     CHECK_THROWS_WITH(parse_dataset("# slip_convention: skid\nslip,load_N,sinkage_m\n0,1000,0.05\n", "f.csv",
                                     SlipConvention::terra),
                       Contains("--slip-convention") && Contains("differs from the file's own"));

@@ -4,10 +4,13 @@
 // LAMMPS and LIGGGHTS on the same bed.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <functional>
 #include <string>
 #include <string_view>
+
+#include "terra/dem/fields.hpp"
 
 namespace terra::dem {
 
@@ -28,6 +31,23 @@ struct BenchSettings {
   double rolling_friction = 0.1;
   double gravity = 9.81;  ///< m/s², along −z
 };
+/// The bench's numbers and their own rules (fields.hpp); validate() adds the data file, the steps,
+/// threads and tiles, and the VTK's directory.
+template <>
+struct SettingTable<BenchSettings> {
+  using S = BenchSettings;
+  static constexpr std::array rows{
+      Setting<S>{"dt", &S::dt, rule::above(0.0, "must be > 0 (s)")},
+      Setting<S>{"skin", &S::skin, rule::above(0.0, "must be > 0 (m)")},
+      Setting<S>{"youngs_modulus", &S::youngs_modulus, rule::above(0.0, "must be > 0 (Pa)")},
+      Setting<S>{"poisson", &S::poisson, rule::range(-1.0, true, 0.5, true, "must satisfy -1 < nu < 0.5")},
+      Setting<S>{"restitution", &S::restitution, rule::range(0.0, true, 1.0, false, "must satisfy 0 < e <= 1")},
+      Setting<S>{"friction", &S::friction, rule::at_least(0.0, "must be >= 0")},
+      Setting<S>{"rolling_friction", &S::rolling_friction, rule::at_least(0.0, "must be >= 0")},
+      Setting<S>{"gravity", &S::gravity, rule::finite("must be finite (m/s^2)")},
+  };
+};
+
 
 struct BenchResult {
   std::size_t particles = 0;
@@ -47,17 +67,18 @@ struct BenchResult {
 using BenchProgress = std::function<void(long long step, double seconds, std::size_t particles)>;
 
 /// Throws terra::error(bad_input) naming the first field out of its range, its value and the rule:
-/// data empty; steps outside [1, 1e9]; threads outside [1, 1024]; dt, skin, youngs_modulus not
-/// > 0 and finite; replicate_x, replicate_y outside [1, 64]; poisson outside (-1, 0.5);
-/// restitution outside (0, 1]; friction, rolling_friction not >= 0 and finite; gravity not finite;
-/// vtk in a directory that does not exist.
-/// `name` gives the name a field is reported by (a caller's option names: `terra dem bench`
-/// reports "--youngs-modulus" for "youngs modulus"); empty: the field's own name.
-void validate(const BenchSettings& s, const std::function<std::string(std::string_view)>& name = {});
+/// data empty; steps outside [1, 1e9]; threads outside [1, 1024]; replicate_x, replicate_y
+/// outside [1, 64]; a row of the table (dt, skin, youngs_modulus, ...) out of its rule; vtk in a
+/// directory that does not exist.
+void validate(const BenchSettings& s);
 
 /// validate(s), then read the bed, build the engine and time `steps` steps. Throws
 /// terra::error(bad_input) naming the data file when two atoms of one type have different
 /// densities (and what read_lammps_data throws).
 auto run_bench(const BenchSettings& s, const BenchProgress& progress = {}) -> BenchResult;
+
+/// The reports of `terra dem bench`: one JSON object and the table.
+auto bench_json(const BenchSettings& s, const BenchResult& r) -> std::string;
+auto bench_text(const BenchSettings& s, const BenchResult& r) -> std::string;
 
 }  // namespace terra::dem

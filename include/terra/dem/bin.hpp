@@ -30,6 +30,7 @@
 // lies within its 95 % confidence half-width.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -64,6 +65,31 @@ struct BinSettings {
   static auto smoke() -> BinSettings;
   static auto default_scale() -> BinSettings;
   static auto paper_scale() -> BinSettings;
+};
+
+/// The bin run's numbers and their own rules (fields.hpp); validate() adds the sand's, the tire's
+/// weight against the load, the drive's span and the ramp against the steady phase.
+template <>
+struct SettingTable<BinSettings> {
+  using S = BinSettings;
+  static constexpr std::array rows{
+      Setting<S>{"load", &S::load, rule::above(0.0, "must be > 0 (N)")},
+      Setting<S>{"tire_mass", &S::tire_mass, rule::above(0.0, "must be > 0 (kg)")},
+      Setting<S>{"speed", &S::speed, rule::above(0.0, "must be > 0 (m/s)")},
+      Setting<S>{"slip", &S::slip, rule::range(0.0, false, 1.0, true, "must satisfy 0 <= slip < 1 (a driven tire)")},
+      Setting<S>{"start_x", &S::start_x, rule::above(0.0, "must be > 0 (m)")},
+      Setting<S>{"end_x", &S::end_x, rule::above(0.0, "must be > 0 (m)")},
+      Setting<S>{"lower_speed", &S::lower_speed, rule::above(0.0, "must be > 0 (m/s)")},
+      Setting<S>{"lower_time_constant", &S::lower_time_constant, rule::above(0.0, "must be > 0 (s)")},
+      Setting<S>{"rest_velocity", &S::rest_velocity, rule::above(0.0, "must be > 0 (m/s)")},
+      Setting<S>{"drive_time_constant", &S::drive_time_constant, rule::at_least(0.0, "must be >= 0 (s; 0: undamped)")},
+      Setting<S>{"drive_ramp_time", &S::drive_ramp_time, rule::at_least(0.0, "must be >= 0 (s; 0: at once)")},
+      Setting<S>{"max_lower_time", &S::max_lower_time, rule::above(0.0, "must be > 0 (s)")},
+      Setting<S>{"monitor_interval", &S::monitor_interval, rule::above(0.0, "must be > 0 (s)")},
+      Setting<S>{"steady_from", &S::steady_from, rule::range(0.0, false, 0.95, true, "must satisfy 0 <= fraction < 0.95")},
+      Setting<S>{"flow_cell", &S::flow_cell, rule::at_least(0.0, "must be >= 0 (m; 0: a grain diameter)")},
+      Setting<S>{"flow_slab", &S::flow_slab, rule::at_least(0.0, "must be >= 0 (m; 0: a grain diameter)")},
+  };
 };
 
 void validate(const BinSettings& s);

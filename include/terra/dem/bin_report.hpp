@@ -22,7 +22,8 @@
 namespace terra::dem {
 
 /// What a soil-bin run is asked for: the tire, the scale, and the settings changed from the
-/// scale's (NaN: the scale's own). Errors name these members ("rubber_static_friction").
+/// scale's (NaN: the scale's own). Errors name the settings' rows ("rubber_static_friction",
+/// "rolling_friction" for sand_rolling_friction) or these members.
 struct BinChoice {
   static constexpr double unset = std::numeric_limits<double>::quiet_NaN();
   std::string tire = "slick";      ///< slick, treaded or FILE.stl (axle along y through the origin)

@@ -1,8 +1,12 @@
 // terra::dem::collide — one binary collision, sphere on sphere or sphere on a rigid plane, with
-// the seed's contact law (Chung & Ooi 2011 Tests 1–4; `terra dem collide`).
+// the paper's contact law (Chung & Ooi 2011 Tests 1–4; `terra dem collide`).
 #pragma once
 
+#include <array>
 #include <cstddef>
+#include <string>
+
+#include "terra/dem/fields.hpp"
 
 namespace terra::dem {
 
@@ -22,6 +26,27 @@ struct CollisionSetup {
                                 ///< (Chung & Ooi Test 7)
   int steps_per_contact = 50;   ///< dt = t_c / steps_per_contact, t_c the Hertz time at V cos θ
 };
+/// The collision's numbers and their own rules (fields.hpp); validate() adds the steps per contact.
+template <>
+struct SettingTable<CollisionSetup> {
+  using S = CollisionSetup;
+  static constexpr std::array rows{
+      Setting<S>{"radius", &S::radius, rule::above(0.0, "must be > 0 (m)")},
+      Setting<S>{"youngs_modulus", &S::youngs_modulus, rule::above(0.0, "must be > 0 (Pa)")},
+      Setting<S>{"poisson", &S::poisson, rule::range(-1.0, true, 0.5, true, "must satisfy -1 < nu < 0.5")},
+      Setting<S>{"density", &S::density, rule::above(0.0, "must be > 0 (kg/m^3)")},
+      Setting<S>{"speed", &S::speed, rule::above(0.0, "must be > 0 (m/s)")},
+      Setting<S>{"angle_deg", &S::angle_deg, rule::range(0.0, false, 90.0, true, "must satisfy 0 <= angle < 90 (degrees from the normal)")},
+      Setting<S>{"restitution", &S::restitution, rule::range(0.0, true, 1.0, false, "must satisfy 0 < e <= 1")},
+      Setting<S>{"friction", &S::friction, rule::at_least(0.0, "must be >= 0")},
+      Setting<S>{"rolling_friction", &S::rolling_friction, rule::at_least(0.0, "must be >= 0")},
+      Setting<S>{"spin", &S::spin, rule::finite("must be finite (rad/s)")},
+  };
+};
+
+/// Check every field; throws terra::error(bad_input) naming the first bad one.
+void validate(const CollisionSetup& s);
+
 
 struct CollisionResult {
   double max_overlap = 0.0;   ///< m
@@ -41,5 +66,10 @@ struct CollisionResult {
 /// Run the collision until the bodies separate. Throws terra::error(bad_input) for bad material
 /// or pair values, errc::no_convergence when the bodies have not separated after 1000 t_c.
 auto collide(const CollisionSetup& s) -> CollisionResult;
+
+/// The reports of `terra dem collide`: one JSON object (setup and result, with the Hertz values),
+/// and the table beside Hertz theory.
+auto collision_json(const CollisionSetup& s, const CollisionResult& r) -> std::string;
+auto collision_text(const CollisionSetup& s, const CollisionResult& r) -> std::string;
 
 }  // namespace terra::dem

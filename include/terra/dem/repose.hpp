@@ -10,6 +10,8 @@
 // function of (settings, seed): with one thread the result is bit-for-bit repeatable.
 #pragma once
 
+#include <array>
+
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -17,6 +19,7 @@
 #include <vector>
 
 #include "terra/dem/fill.hpp"
+#include "terra/dem/fields.hpp"
 #include "terra/dem/material.hpp"
 #include "terra/dem/paper_materials.hpp"
 
@@ -100,6 +103,51 @@ struct ReposeSettings {
   /// The CI-sized test: fewer, larger particles in a proportionally scaled cylinder.
   static auto coarse() -> ReposeSettings;
 };
+/// The repose test's numbers and their own rules (fields.hpp); validate() adds the cylinder against
+/// the grain, the fill against the cylinder, the fit range's order, the lift against the time cap,
+/// the preparation frictions' meaning, the floor and the threads.
+template <>
+struct SettingTable<ReposeSettings> {
+  using S = ReposeSettings;
+  static constexpr std::array rows{
+      Setting<S>{"restitution", &S::restitution, rule::range(0.0, true, 1.0, false, "must satisfy 0 < e <= 1")},
+      Setting<S>{"static_friction", &S::static_friction, rule::at_least(0.0, "must be >= 0")},
+      Setting<S>{"rolling_friction", &S::rolling_friction, rule::at_least(0.0, "must be >= 0")},
+      Setting<S>{"radius", &S::radius, rule::range(0.0, true, 0.01, false, "must satisfy 0 < R <= 0.01 (m)")},
+      Setting<S>{"radius_spread", &S::radius_spread,
+                 rule::range(0.0, false, 0.5, true, "must satisfy 0 <= s < 0.5 (radii uniform in R (1 +- s))")},
+      Setting<S>{"density", &S::density, rule::above(0.0, "must be > 0 (kg/m^3)")},
+      Setting<S>{"youngs_modulus", &S::youngs_modulus, rule::range(1e5, false, 1e12, false, "must satisfy 1e5 <= E <= 1e12 (Pa)")},
+      Setting<S>{"poisson", &S::poisson, rule::range(-1.0, true, 0.5, true, "must satisfy -1 < nu < 0.5")},
+      Setting<S>{"cylinder_diameter", &S::cylinder_diameter, rule::in_code("must be > 4 sphere radii (m)")},
+      Setting<S>{"cylinder_height", &S::cylinder_height, rule::above(0.0, "must be > 0 (m)")},
+      Setting<S>{"fill_height", &S::fill_height, rule::in_code("must be > 4 sphere radii and below the cylinder's top (m)")},
+      Setting<S>{"lift_speed", &S::lift_speed, rule::range(0.01, false, 10.0, false, "must satisfy 0.01 <= v <= 10 (m/s)")},
+      Setting<S>{"wall_restitution", &S::wall_restitution, rule::range(0.0, true, 1.0, false, "must satisfy 0 < e <= 1")},
+      Setting<S>{"wall_static_friction", &S::wall_static_friction, rule::at_least(0.0, "must be >= 0")},
+      Setting<S>{"wall_rolling_friction", &S::wall_rolling_friction, rule::at_least(0.0, "must be >= 0")},
+      Setting<S>{"wall_youngs_modulus", &S::wall_youngs_modulus, rule::above(0.0, "must be > 0 (Pa)")},
+      Setting<S>{"wall_poisson", &S::wall_poisson, rule::range(-1.0, true, 0.5, true, "must satisfy -1 < nu < 0.5")},
+      Setting<S>{"wall_density", &S::wall_density, rule::above(0.0, "must be > 0 (kg/m^3)")},
+      Setting<S>{"floor_static_friction", &S::floor_static_friction, rule::at_least(0.0, "must be >= 0")},
+      Setting<S>{"floor_rolling_friction", &S::floor_rolling_friction, rule::at_least(0.0, "must be >= 0")},
+      Setting<S>{"bulk_fraction", &S::bulk_fraction, rule::range(0.0, true, 0.74, true, "must satisfy 0 < phi < 0.74")},
+      Setting<S>{"insert_fraction", &S::insert_fraction,
+                 rule::range(0.0, true, 0.35, false, "must satisfy 0 < phi <= 0.35 (random sequential addition jams near 0.38)")},
+      Setting<S>{"fit_inner", &S::fit_inner, rule::in_code("must satisfy 0 <= fit_inner < fit_outer <= 1")},
+      Setting<S>{"fit_outer", &S::fit_outer, rule::in_code("must satisfy 0 <= fit_inner < fit_outer <= 1")},
+      Setting<S>{"rayleigh_fraction", &S::rayleigh_fraction,
+                 rule::range(0.0, true, 0.5, false, "must satisfy 0 < f <= 0.5 (of the Rayleigh time)")},
+      Setting<S>{"settle_energy_ratio", &S::settle_energy_ratio, rule::above(0.0, "must be > 0")},
+      Setting<S>{"lift_energy_ratio", &S::lift_energy_ratio,
+                 rule::range(0.0, true, 1e3, false, "must satisfy 0 < r <= 1000 (kinetic energy per sphere / (m g R))")},
+      Setting<S>{"fill_static_friction", &S::fill_static_friction, rule::in_code("must be >= 0 (or -1: the sand's own)")},
+      Setting<S>{"fill_rolling_friction", &S::fill_rolling_friction, rule::in_code("must be >= 0 (or -1: the sand's own)")},
+      Setting<S>{"max_time", &S::max_time, rule::above(0.0, "must be > 0 (s)")},
+      Setting<S>{"lift_time", &S::lift_time, rule::in_code("must be below the time cap max_time (simulated, s; < 0: by lift_energy_ratio)")},
+  };
+};
+
 
 /// The measured heap.
 struct ReposeResult {

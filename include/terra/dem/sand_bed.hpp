@@ -17,9 +17,11 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <array>
 #include <string_view>
 
 #include "terra/dem/engine.hpp"
+#include "terra/dem/fields.hpp"
 #include "terra/dem/paper_materials.hpp"
 
 namespace terra::dem {
@@ -67,6 +69,42 @@ struct SandBedSettings {
   static auto smoke() -> SandBedSettings;
   static auto default_scale() -> SandBedSettings;
   static auto paper_scale() -> SandBedSettings;
+};
+
+/// The sand bed's numbers and their own rules (fields.hpp); validate() adds the bin's size against
+/// the grain, the sphere count and the threads.
+template <>
+struct SettingTable<SandBedSettings> {
+  using S = SandBedSettings;
+  static constexpr std::array rows{
+      Setting<S>{"radius", &S::radius, rule::above(0.0, "must be > 0 (m)")},
+      Setting<S>{"radius_spread", &S::radius_spread, rule::range(0.0, false, 0.5, true, "must satisfy 0 <= spread < 0.5")},
+      Setting<S>{"density", &S::density, rule::above(0.0, "must be > 0 (kg/m^3)")},
+      Setting<S>{"youngs_modulus", &S::youngs_modulus, rule::above(0.0, "must be > 0 (Pa)")},
+      Setting<S>{"poisson", &S::poisson, rule::range(-1.0, true, 0.5, true, "must satisfy -1 < nu < 0.5")},
+      Setting<S>{"restitution", &S::restitution, rule::range(0.0, true, 1.0, false, "must satisfy 0 < e <= 1")},
+      Setting<S>{"static_friction", &S::static_friction, rule::at_least(0.0, "must be >= 0")},
+      Setting<S>{"rolling_friction", &S::rolling_friction, rule::at_least(0.0, "must be >= 0")},
+      Setting<S>{"wall_youngs_modulus", &S::wall_youngs_modulus, rule::above(0.0, "must be > 0 (Pa)")},
+      Setting<S>{"wall_poisson", &S::wall_poisson, rule::range(-1.0, true, 0.5, true, "must satisfy -1 < nu < 0.5")},
+      Setting<S>{"wall_density", &S::wall_density, rule::above(0.0, "must be > 0 (kg/m^3)")},
+      Setting<S>{"wall_restitution", &S::wall_restitution, rule::range(0.0, true, 1.0, false, "must satisfy 0 < e <= 1")},
+      Setting<S>{"wall_static_friction", &S::wall_static_friction, rule::at_least(0.0, "must be >= 0")},
+      Setting<S>{"wall_rolling_friction", &S::wall_rolling_friction, rule::at_least(0.0, "must be >= 0")},
+      Setting<S>{"rubber_youngs_modulus", &S::rubber_youngs_modulus, rule::above(0.0, "must be > 0 (Pa)")},
+      Setting<S>{"rubber_poisson", &S::rubber_poisson, rule::range(-1.0, true, 0.5, true, "must satisfy -1 < nu < 0.5")},
+      Setting<S>{"rubber_density", &S::rubber_density, rule::above(0.0, "must be > 0 (kg/m^3)")},
+      Setting<S>{"rubber_restitution", &S::rubber_restitution, rule::range(0.0, true, 1.0, false, "must satisfy 0 < e <= 1")},
+      Setting<S>{"rubber_static_friction", &S::rubber_static_friction, rule::at_least(0.0, "must be >= 0")},
+      Setting<S>{"rubber_rolling_friction", &S::rubber_rolling_friction, rule::at_least(0.0, "must be >= 0")},
+      Setting<S>{"length", &S::length, rule::above(0.0, "must be > 0 (m)")},
+      Setting<S>{"width", &S::width, rule::above(0.0, "must be > 0 (m)")},
+      Setting<S>{"depth", &S::depth, rule::above(0.0, "must be > 0 (m)")},
+      Setting<S>{"bulk_fraction", &S::bulk_fraction, rule::range(0.1, true, 0.74, true, "must satisfy 0.1 < phi < 0.74")},
+      Setting<S>{"rayleigh_fraction", &S::rayleigh_fraction, rule::range(0.0, true, 0.5, false, "must satisfy 0 < fraction <= 0.5")},
+      Setting<S>{"settle_energy_ratio", &S::settle_energy_ratio, rule::above(0.0, "must be > 0")},
+      Setting<S>{"max_settle_time", &S::max_settle_time, rule::above(0.0, "must be > 0 (s)")},
+  };
 };
 
 inline constexpr MaterialId sand_material = 0;
