@@ -84,7 +84,7 @@ set_target_properties(terra_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CO
 target_link_libraries(terra_io PUBLIC terra_model PRIVATE fmt::fmt $<BUILD_INTERFACE:terra_warnings>)
 # toml++ is header-only (Debian's libtomlplusplus-dev), used privately: nothing to export.
 find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
-target_include_directories(terra_io PRIVATE ${TOMLPP_INCLUDE_DIR})
+target_include_directories(terra_io PRIVATE ${TOMLPP_INCLUDE_DIR} ${PROJECT_SOURCE_DIR}/src)  # src: common/toml.hpp
 
 add_subdirectory(src/runtime)
 add_subdirectory(src/bevameter)

@@ -45,6 +45,7 @@ if(TERRA_BUILD_PYTHON)
   find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 2.6 CONFIG REQUIRED)
   pybind11_add_module(terra_python NO_EXTRAS python/terra_python.cpp)
+  target_include_directories(terra_python PRIVATE ${PROJECT_SOURCE_DIR}/src)  # common/toml.hpp
   set_target_properties(terra_python PROPERTIES OUTPUT_NAME terra LIBRARY_OUTPUT_DIRECTORY
                                                 ${PROJECT_BINARY_DIR}/python)
   target_link_libraries(terra_python PRIVATE terra_model terra_autodiff terra_io terra_diagnose terra_runtime terra_bevameter

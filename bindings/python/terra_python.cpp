@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "common/toml.hpp"
 #include "terra/diagnose/data.hpp"
 #include "terra/diagnose/batch.hpp"
 #include "terra/diagnose/diagnose.hpp"
@@ -87,10 +88,7 @@ auto toml_value(const py::handle& v, const std::string& key) -> std::string {
   }
   if (py::isinstance<py::int_>(v)) return std::to_string(v.cast<long long>());
   if (py::isinstance<py::float_>(v)) {
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.17g", v.cast<double>());
-    std::string s = buf;
-    if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // a TOML float, not an integer
+    std::string s = toml_text::toml_float(v.cast<double>());  // a TOML float, not an integer
     if (s == "nan" || s == "-nan") s = "nan";
     return s;
   }

@@ -1,7 +1,7 @@
 # terra::calibrate: experimental designs (steepest ascent, Box–Behnken, central composite, factorial),
 # the quadratic response surface with its Design-Expert style ANOVA, desirability optimisation, and the
 # closed loop (loop.cpp: path → design → fit → optimum → verification) with its resumable run store.
-add_library(terra_calibrate STATIC design.cpp surface.cpp optimize.cpp runs.cpp store.cpp loop.cpp report.cpp)
+add_library(terra_calibrate STATIC design.cpp surface.cpp optimize.cpp runs.cpp store.cpp loop.cpp report.cpp loop_report.cpp)
 add_library(terra::calibrate ALIAS terra_calibrate)
 set_target_properties(terra_calibrate PROPERTIES EXPORT_NAME calibrate POSITION_INDEPENDENT_CODE ON)
 # Public headers: include/terra/calibrate/. src/common: header-only helpers shared inside the project

@@ -4,10 +4,9 @@
 
 #include <fmt/format.h>
 
-#include <cctype>
-#include <charconv>
 #include <cmath>
-#include <cstring>
+#include <cstdint>
+#include <limits>
 
 #include "common/json.hpp"
 #include "terra/core/error.hpp"
@@ -17,188 +16,59 @@ namespace terra::calibrate {
 namespace {
 
 
-// A minimal JSON reader for the store's own lines: objects, arrays, strings, numbers (kept as their
-// text, so integers and doubles are converted exactly by the caller), true/false/null.
-struct Json {
-  struct Member;  // (key, value); a struct of its own, so that Json is complete where it is used (clang)
-  enum class Kind { null, boolean, number, string, array, object } kind = Kind::null;
-  std::string text;  // number text or string value
-  std::vector<Json> items;
-  std::vector<Member> members;
-
-  [[nodiscard]] auto get(const std::string& key) const -> const Json*;
-};
-struct Json::Member {
-  std::string first;
-  Json second;
-};
-auto Json::get(const std::string& key) const -> const Json* {
-  for (const auto& m : members)
-    if (m.first == key) return &m.second;
-  return nullptr;
+// The store's lines are read by nlohmann-json (the writer's library): a line that is not JSON, or
+// not the object a record or the header is, is not one of the store's.
+auto parse_object(const std::string& line) -> json::Value {
+  json::Value j = json::Value::parse(line, nullptr, /*allow_exceptions=*/false);
+  return j.is_object() ? j : json::Value();
 }
 
-class Parser {
- public:
-  explicit Parser(const std::string& s) : s_(s) {}
-  auto parse(Json& out) -> bool {
-    if (!value(out)) return false;
-    ws();
-    return p_ == s_.size();
-  }
-
- private:
-  static constexpr int max_depth = 32;  // a store nests two levels; a deeper text is not one (and no stack overflow)
-  const std::string& s_;
-  std::size_t p_ = 0;
-  int depth_ = 0;
-
-  void ws() {
-    while (p_ < s_.size() && (s_[p_] == ' ' || s_[p_] == '\t' || s_[p_] == '\r')) ++p_;
-  }
-  auto lit(const char* w) -> bool {
-    const std::size_t n = std::strlen(w);
-    if (s_.compare(p_, n, w) != 0) return false;
-    p_ += n;
-    return true;
-  }
-  auto string(std::string& out) -> bool {
-    if (p_ >= s_.size() || s_[p_] != '"') return false;
-    ++p_;
-    while (p_ < s_.size() && s_[p_] != '"') {
-      char c = s_[p_++];
-      if (c == '\\') {
-        if (p_ >= s_.size()) return false;
-        const char e = s_[p_++];
-        if (e == 'u') {  // only the \u00XX control characters the writer emits
-          if (p_ + 4 > s_.size()) return false;
-          unsigned v = 0;
-          const auto r = std::from_chars(s_.data() + p_, s_.data() + p_ + 4, v, 16);
-          if (r.ptr != s_.data() + p_ + 4 || v > 0x7f) return false;
-          p_ += 4;
-          c = static_cast<char>(v);
-        } else if (e == 'n') {
-          c = '\n';
-        } else if (e == 't') {
-          c = '\t';
-        } else {
-          c = e;
-        }
-      }
-      out += c;
-    }
-    if (p_ >= s_.size()) return false;
-    ++p_;
-    return true;
-  }
-  auto value(Json& v) -> bool {
-    if (depth_ >= max_depth) return false;
-    ++depth_;
-    const bool ok = scalar_or_container(v);
-    --depth_;
-    return ok;
-  }
-  auto scalar_or_container(Json& v) -> bool {
-    ws();
-    if (p_ >= s_.size()) return false;
-    const char c = s_[p_];
-    if (c == '{') {
-      v.kind = Json::Kind::object;
-      ++p_;
-      ws();
-      if (p_ < s_.size() && s_[p_] == '}') return ++p_, true;
-      for (;;) {
-        ws();
-        std::string key;
-        if (!string(key)) return false;
-        ws();
-        if (p_ >= s_.size() || s_[p_] != ':') return false;
-        ++p_;
-        Json m;
-        if (!value(m)) return false;
-        v.members.push_back({std::move(key), std::move(m)});
-        ws();
-        if (p_ < s_.size() && s_[p_] == ',') { ++p_; continue; }
-        if (p_ < s_.size() && s_[p_] == '}') return ++p_, true;
-        return false;
-      }
-    }
-    if (c == '[') {
-      v.kind = Json::Kind::array;
-      ++p_;
-      ws();
-      if (p_ < s_.size() && s_[p_] == ']') return ++p_, true;
-      for (;;) {
-        Json m;
-        if (!value(m)) return false;
-        v.items.push_back(std::move(m));
-        ws();
-        if (p_ < s_.size() && s_[p_] == ',') { ++p_; continue; }
-        if (p_ < s_.size() && s_[p_] == ']') return ++p_, true;
-        return false;
-      }
-    }
-    if (c == '"') {
-      v.kind = Json::Kind::string;
-      return string(v.text);
-    }
-    if (lit("true")) { v.kind = Json::Kind::boolean; v.text = "true"; return true; }
-    if (lit("false")) { v.kind = Json::Kind::boolean; v.text = "false"; return true; }
-    if (lit("null")) { v.kind = Json::Kind::null; return true; }
-    const std::size_t b = p_;
-    while (p_ < s_.size() && (std::isdigit(static_cast<unsigned char>(s_[p_])) || s_[p_] == '-' || s_[p_] == '+' ||
-                              s_[p_] == '.' || s_[p_] == 'e' || s_[p_] == 'E'))
-      ++p_;
-    if (p_ == b) return false;
-    v.kind = Json::Kind::number;
-    v.text = s_.substr(b, p_ - b);
-    return true;
-  }
-};
-
-auto to_double(const Json* j, double& v) -> bool {
-  if (j == nullptr || j->kind != Json::Kind::number) return false;
-  const auto r = std::from_chars(j->text.data(), j->text.data() + j->text.size(), v);
-  return r.ec == std::errc() && r.ptr == j->text.data() + j->text.size() && std::isfinite(v);
+auto to_double(const json::Value& j, const char* key, double& v) -> bool {
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_number()) return false;
+  v = it->get<double>();
+  return std::isfinite(v);
 }
 template <class U>
-auto to_unsigned(const Json* j, U& v) -> bool {
-  if (j == nullptr || j->kind != Json::Kind::number) return false;
-  const auto r = std::from_chars(j->text.data(), j->text.data() + j->text.size(), v);
-  return r.ec == std::errc() && r.ptr == j->text.data() + j->text.size();
+auto to_unsigned(const json::Value& j, const char* key, U& v) -> bool {
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_number_unsigned()) return false;
+  const auto u = it->get<std::uint64_t>();
+  if (u > std::numeric_limits<U>::max()) return false;
+  v = static_cast<U>(u);
+  return true;
 }
 
 auto parse_record(const std::string& line, RunRecord& r) -> bool {
-  Json j;
-  if (!Parser(line).parse(j) || j.kind != Json::Kind::object) return false;
-  const Json* phase = j.get("phase");
-  const Json* factors = j.get("factors");
-  if (phase == nullptr || phase->kind != Json::Kind::string || factors == nullptr ||
-      factors->kind != Json::Kind::array)
-    return false;
-  r.key.phase = phase->text;
-  if (!to_unsigned(j.get("index"), r.key.index) || !to_unsigned(j.get("replicate"), r.key.replicate) ||
-      !to_unsigned(j.get("seed"), r.key.seed) || !to_double(j.get("value"), r.value))
+  const json::Value j = parse_object(line);
+  if (!j.is_object()) return false;
+  const auto phase = j.find("phase");
+  const auto factors = j.find("factors");
+  if (phase == j.end() || !phase->is_string() || factors == j.end() || !factors->is_array()) return false;
+  r.key.phase = phase->get<std::string>();
+  if (!to_unsigned(j, "index", r.key.index) || !to_unsigned(j, "replicate", r.key.replicate) ||
+      !to_unsigned(j, "seed", r.key.seed) || !to_double(j, "value", r.value))
     return false;
   r.key.factors.clear();
-  for (const Json& f : factors->items) {
-    double v = 0.0;
-    if (!to_double(&f, v)) return false;
-    r.key.factors.push_back(v);
+  for (const json::Value& f : *factors) {
+    if (!f.is_number() || !std::isfinite(f.get<double>())) return false;
+    r.key.factors.push_back(f.get<double>());
   }
-  if (!to_double(j.get("wall_s"), r.wall_seconds)) r.wall_seconds = 0.0;
+  if (!to_double(j, "wall_s", r.wall_seconds)) r.wall_seconds = 0.0;
   return true;
 }
 
 auto parse_header(const std::string& line, StoreSettings& settings) -> bool {
-  Json j;
-  if (!Parser(line).parse(j) || j.kind != Json::Kind::object) return false;
-  const Json* version = j.get("terra_calibrate_store");
-  const Json* s = j.get("settings");
-  if (version == nullptr || version->text != "1" || s == nullptr || s->kind != Json::Kind::object) return false;
-  for (const auto& m : s->members) {
-    if (m.second.kind != Json::Kind::string) return false;
-    settings.emplace_back(m.first, m.second.text);
+  const json::Value j = parse_object(line);
+  if (!j.is_object()) return false;
+  const auto version = j.find("terra_calibrate_store");
+  const auto s = j.find("settings");
+  if (version == j.end() || !version->is_number_unsigned() || version->get<std::uint64_t>() != 1 || s == j.end() ||
+      !s->is_object())
+    return false;
+  for (const auto& [key, value] : s->items()) {
+    if (!value.is_string()) return false;
+    settings.emplace_back(key, value.get<std::string>());
   }
   return true;
 }
@@ -213,9 +83,9 @@ auto describe(const StoreSettings& s, const std::string& key) -> std::string {
 void check_header(const std::string& line, const std::string& path, const StoreSettings* expected,
                   StoreSettings& found) {
   if (!parse_header(line, found))
-    raise_field("--work", path,
-                "is not a terra calibration run store (first line is not its header); use --restart to "
-                "start it afresh or choose another --work directory");
+    raise_field("work", path,
+                "is not a terra calibration run store (first line is not its header); restart the store to "
+                "start it afresh, or choose another work directory");
   if (expected == nullptr || found == *expected) return;
   const StoreSettings& settings = *expected;
   std::string key;
@@ -225,12 +95,12 @@ void check_header(const std::string& line, const std::string& path, const StoreS
     for (const auto& kv : found)
       if (describe(settings, kv.first) != kv.second) { key = kv.first; break; }
   if (key.empty())  // the same values, but in another order or with a key repeated
-    raise_field("--work", path,
+    raise_field("work", path,
                 "holds runs of another calibration (the same settings in another order, or a setting repeated); "
-                "rerun with the same settings to resume, or --restart to discard those runs");
-  raise_field("--work", path,
+                "rerun with the same settings to resume, or restart the store to discard those runs");
+  raise_field("work", path,
               fmt::format("holds runs of another calibration (setting '{}' is {} there, {} now); "
-                          "rerun with the same settings to resume, or --restart to discard those runs",
+                          "rerun with the same settings to resume, or restart the store to discard those runs",
                           key, describe(found, key), describe(settings, key)));
 }
 
@@ -325,9 +195,9 @@ auto RunStore::find(const RunKey& key) const -> std::optional<double> {
   if (it == index_.end()) return std::nullopt;
   const RunRecord& r = records_[it->second];
   if (r.key.factors != key.factors || r.key.seed != key.seed)
-    raise_field("--work", path().empty() ? "(memory)" : path(),
+    raise_field("work", path().empty() ? "(memory)" : path(),
                 fmt::format("has run {} #{} (replicate {}) at other factor values or another seed than this "
-                            "calibration needs: it belongs to another calibration; use --restart",
+                            "calibration needs: it belongs to another calibration; restart the store",
                             key.phase, key.index + 1, key.replicate));
   return r.value;
 }

@@ -104,9 +104,11 @@ auto naming_flags(FlagNames names, F f) {
     try {
       f();
     } catch (const terra::error& e) {
+      // the setting's name, or the name and a qualifier ("factor restitution": "--factor restitution")
       if (const field_problem* p = e.problem())
         for (const auto& [setting, flag] : names)
-          if (p->field == setting) throw renamed_field(e, setting, flag);
+          if (p->field == setting || p->field.rfind(setting + " ", 0) == 0)
+            throw renamed_field(e, p->field, flag + p->field.substr(setting.size()));
       throw;
     }
   };

@@ -1,6 +1,8 @@
 // Reading model files with toml++ (MODEL.md §9).
 #include "terra/io/model_file.hpp"
 
+#include "common/toml.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -256,9 +258,9 @@ void write_fields(std::string& out, const S& s, std::string_view table, Law law 
                   const std::map<std::string, std::string>* comments = nullptr, bool toml_floats = false) {
   for (const auto& fld : field_rows<S>) {
     if (fld.table() != table || (fld.law != Law::any && fld.law != law)) continue;
-    std::string value = fmt::format("{}", fld.to_file(s.*fld.member));
     // a TOML float: "0.0", not the integer "0" (the shortest text that reads back exactly otherwise)
-    if (toml_floats && value.find_first_of(".eni") == std::string::npos) value += ".0";
+    const double x = fld.to_file(s.*fld.member);
+    const std::string value = toml_floats ? toml_text::toml_float(x) : fmt::format("{}", x);
     const std::string kv = fmt::format("{} = {}", fld.name(), value);
     const auto c = comments != nullptr ? comments->find(fld.key) : std::map<std::string, std::string>::const_iterator{};
     if (comments != nullptr && c != comments->end()) {

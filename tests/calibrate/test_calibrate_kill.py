@@ -156,7 +156,7 @@ try:
     r = subprocess.run(other + ["--work", A], capture_output=True, text=True, timeout=120)
     check("other settings refused: exit 2", r.returncode == 2, (r.returncode, r.stderr[-500:]))
     check("other settings refused: message", "'--work'" in r.stderr and "another calibration" in r.stderr and
-          "setting 'target' is 31.579 there, 30 now" in r.stderr and "--restart" in r.stderr, r.stderr)
+          "setting 'target' is 31.579 there, 30 now" in r.stderr and "restart the store" in r.stderr, r.stderr)
 finally:
     shutil.rmtree(tmp, ignore_errors=True)
 

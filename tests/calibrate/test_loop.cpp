@@ -272,9 +272,9 @@ TEST_CASE("a store of another calibration is refused unless restarted", "[calibr
   } catch (const terra::error& e) {
     CHECK(e.code() == terra::errc::bad_input);
     const std::string m = e.what();
-    CHECK(m.find("'--work'") != std::string::npos);
+    CHECK(m.find("field 'work'") != std::string::npos);
     CHECK(m.find("setting 'target' is 31.579 there, 30 now") != std::string::npos);
-    CHECK(m.find("--restart") != std::string::npos);
+    CHECK(m.find("restart the store") != std::string::npos);
   }
   std::vector<Factor> f2 = f;
   f2[1].high = 2.4;
