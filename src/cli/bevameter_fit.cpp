@@ -57,10 +57,11 @@ void write_plot(const std::string& path, const bevameter::SoilFit& f) {
     plot::add_measured_and_fit(tj, static_cast<int>(i) + 2, fmt::format("{:.4g} kPa", 1e-3 * c.normal_stress_Pa),
                                c.displacement_m, c.shear_stress_Pa, "Janosi fit", law.x, law.y, 1e3, 1e-3);
   }
-  plot::write_bevameter_png(fmt::format("n {:.3f}, k_c {:.4g}, k_phi {:.4g}; c {:.4g} Pa, phi {:.2f} deg, K {:.3g} mm",
-                                        f.bekker.n, f.bekker.k_c, f.bekker.k_phi, f.coulomb.c, f.coulomb.phi_deg,
-                                        1e3 * f.janosi.K),
-                            std::move(pz), std::move(tj), path);
+  plot::write_png(plot::bevameter_figure(fmt::format("n {:.3f}, k_c {:.4g}, k_phi {:.4g}; c {:.4g} Pa, phi {:.2f} deg, K {:.3g} mm",
+                                                     f.bekker.n, f.bekker.k_c, f.bekker.k_phi, f.coulomb.c, f.coulomb.phi_deg,
+                                                     1e3 * f.janosi.K),
+                                         std::move(pz), std::move(tj)),
+                  path);
 }
 
 void print_text(const bevameter::SoilFit& f, const FitOptions& o) {

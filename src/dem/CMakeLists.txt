@@ -4,7 +4,7 @@
 # engine.hpp), CSV monitors, the repose workflow.
 add_library(terra_dem STATIC material.cpp integrator.cpp collision.cpp neighbor.cpp engine.cpp checkpoint.cpp bed_io.cpp fill.cpp
                              mesh.cpp monitor.cpp repose.cpp sand_bed.cpp bevameter.cpp bevameter_experiments.cpp tire.cpp bin.cpp sweep.cpp point_store.cpp
-                             liggghts.cpp bench.cpp bin_report.cpp fields.cpp repose_report.cpp)
+                             liggghts.cpp bench.cpp bin_report.cpp fields.cpp repose_report.cpp bevameter_report.cpp)
 add_library(terra::dem ALIAS terra_dem)
 set_target_properties(terra_dem PROPERTIES EXPORT_NAME dem POSITION_INDEPENDENT_CODE ON)
 # Public headers: include/terra/dem/ (included as "terra/dem/contact.hpp"). src/common: header-only

@@ -61,10 +61,7 @@ auto bin_run_meta(const std::map<std::string, std::string>& meta, const std::str
 // --- reports --------------------------------------------------------------------------------------
 
 /// A figure and the file name it is written to (in the run's directory).
-struct NamedFigure {
-  std::string file;
-  plot::Figure figure;
-};
+using NamedFigure = plot::NamedFigure;
 
 /// The figures of one run: force.png (pull, vertical force, torque over time), sinkage.png,
 /// flow.png (the mid-plane flow field with the rim), side.png (the rut coloured by level, the

@@ -56,4 +56,37 @@ inline auto series(std::string label, const std::vector<double>& x, const std::v
   return s;
 }
 
+/// A measured curve (markers) and the law fitted to it (a line) on `panel`, both in one colour,
+/// their coordinates multiplied by x_scale and y_scale (SI to the plot's units, e.g. m → mm).
+inline void add_measured_and_fit(Panel& panel, int colour, std::string label, const std::vector<double>& x,
+                                 const std::vector<double>& y, std::string fit_label, const std::vector<double>& fit_x,
+                                 const std::vector<double>& fit_y, double x_scale, double y_scale) {
+  Series d = series(std::move(label), x, y, x_scale, y_scale, true);
+  d.colour = colour;
+  d.marker_scale = 0.6;
+  Series f = series(std::move(fit_label), fit_x, fit_y, x_scale, y_scale);
+  f.colour = colour;
+  panel.series.push_back(std::move(d));
+  panel.series.push_back(std::move(f));
+}
+
+/// A bevameter's figure (the DEM's virtual one and real data): the plates' pressure–sinkage
+/// panel above the shear boxes' stress–displacement panel, both against mm.
+inline auto bevameter_figure(std::string title, Panel plates, Panel shears) -> Figure {
+  Figure fig;
+  fig.title = std::move(title);
+  fig.xlabel = "sinkage z (top), shear displacement j (bottom) [mm]";
+  fig.panels = {std::move(plates), std::move(shears)};
+  fig.width_px = 1200;
+  fig.height_px_per_panel = 420;
+  fig.legend_width = 0.22;
+  return fig;
+}
+
+/// A figure and the file it is written to.
+struct NamedFigure {
+  std::string file;
+  Figure figure;
+};
+
 }  // namespace terra::plot
