@@ -88,8 +88,9 @@ target_include_directories(terra_io PRIVATE ${TOMLPP_INCLUDE_DIR} ${PROJECT_SOUR
 
 add_subdirectory(src/runtime)
 add_subdirectory(src/bevameter)
+add_subdirectory(src/dynamics)
 
-set(TERRA_INSTALL_TARGETS terra_model terra_autodiff terra_dynamics terra_reference terra_io terra_runtime terra_bevameter
+set(TERRA_INSTALL_TARGETS terra_model terra_autodiff terra_dynamics terra_vehicle terra_reference terra_io terra_runtime terra_bevameter
                           terra_diagnose terra_calibrate)
 
 add_subdirectory(src/diagnose)

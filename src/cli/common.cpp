@@ -46,6 +46,18 @@ auto load(const ModelOptions& o) -> io::ModelSpec {
   return io::load_model(files, o.overrides);
 }
 
+// The model of the vehicle commands (terra launch, terra brake): LETE sand, a dry sand firm enough
+// for a car, unless --model is given. The bundled default soil (LLL dry sand) sinks a 205/55 R16
+// at a quarter car's 3924 N by 131 mm and gives DP < 0 below 36 % slip: a car is stuck there
+// whatever its torque does (validation/README.md, wheel dynamics).
+auto vehicle_model(ModelOptions mo) -> io::ModelSpec {
+  if (mo.files.empty()) {
+    const std::string d = models_dir();
+    mo.files = {d + "/soils/lete_sand.toml", d + "/wheels/205_55_R16_slick.toml", d + "/contact/seed_paper.toml"};
+  }
+  return load(mo);
+}
+
 namespace {
 auto g12(double v) -> std::string { return fmt::format("{:.12g}", v); }  // a CSV cell
 }  // namespace

@@ -39,6 +39,10 @@ void add_model_options(CLI::App& app, ModelOptions& o);
 /// when no --model is given).
 auto load(const ModelOptions& o) -> io::ModelSpec;
 
+/// The model of the vehicle commands (terra launch, terra brake): LETE sand, firm enough for a car,
+/// unless --model is given.
+auto vehicle_model(ModelOptions mo) -> io::ModelSpec;
+
 /// The bundled models directory (installed share/terra/models, or the source tree's models/).
 auto models_dir() -> std::string;
 
