@@ -204,8 +204,8 @@ class PyModel {
       py::dict row;
       row["slip"] = dem[k].slip;
       for (std::size_t q = 0; q < names.size(); ++q) {
-        row[py::str(std::string("dem_") + names[q])] = dem[k].v[q];
-        row[py::str(std::string("dem_") + names[q] + "_sd")] = dem[k].sd[q];
+        row[py::str(std::string("dem_") + names[q])] = dem[k].channel(static_cast<int>(q));
+        row[py::str(std::string("dem_") + names[q] + "_sd")] = dem[k].channel_sd(static_cast<int>(q));
         row[py::str(std::string("model_") + names[q])] = model[q];
       }
       points.append(row);

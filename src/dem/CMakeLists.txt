@@ -11,7 +11,7 @@ set_target_properties(terra_dem PROPERTIES EXPORT_NAME dem POSITION_INDEPENDENT_
 # helpers shared inside the project (common/hash.hpp), used by the .cpp files only.
 target_include_directories(terra_dem PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_features(terra_dem PUBLIC cxx_std_20)
-target_link_libraries(terra_dem PUBLIC terra_model terra_runtime terra_bevameter PRIVATE fmt::fmt Eigen3::Eigen $<BUILD_INTERFACE:terra_warnings>)
+target_link_libraries(terra_dem PUBLIC terra_model terra_io terra_runtime terra_bevameter PRIVATE fmt::fmt Eigen3::Eigen $<BUILD_INTERFACE:terra_warnings>)
 # OpenMP for the engine's force loop (engine.cpp); without it the engine runs on one thread.
 find_package(OpenMP COMPONENTS CXX)
 if(OpenMP_CXX_FOUND)

@@ -89,16 +89,6 @@ auto aggregate_points(const std::vector<std::vector<double>>& rows, const std::v
   return points;
 }
 
-auto sweep_csv_text(const std::vector<SweepPoint>& points) -> std::string {
-  std::string csv = "slip,seeds,drawbar_pull_N,drawbar_pull_N_sd,vertical_force_N,vertical_force_N_sd,torque_Nm,torque_Nm_sd,"
-                    "sinkage_m,sinkage_m_sd,sinkage_touch_m,sinkage_touch_m_sd,steady\n";
-  for (const SweepPoint& p : points)
-    csv += fmt::format("{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", p.slip, p.seeds,
-                       p.drawbar_pull_N, p.drawbar_pull_sd_N, p.vertical_force_N, p.vertical_force_sd_N, p.torque_Nm,
-                       p.torque_sd_Nm, p.sinkage_m, p.sinkage_sd_m, p.sinkage_touch_m, p.sinkage_touch_sd_m, p.steady ? 1 : 0);
-  return csv;
-}
-
 namespace {
 
 void check(const SweepSpec& s) {

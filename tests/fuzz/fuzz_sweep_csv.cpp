@@ -21,9 +21,9 @@ void check(const std::vector<SweepPoint>& pts) {
   fz::require(!pts.empty(), "at least one point");
   for (const SweepPoint& p : pts) {
     fz::require_finite(p.slip, "slip");
-    for (std::size_t q = 0; q < 3; ++q) {
-      fz::require_finite(p.v[q], "mean");
-      fz::require_finite(p.sd[q], "standard deviation");
+    for (int q = 0; q < 3; ++q) {
+      fz::require_finite(p.channel(q), "mean");
+      fz::require_finite(p.channel_sd(q), "standard deviation");
     }
   }
 }
@@ -31,7 +31,8 @@ void check(const std::vector<SweepPoint>& pts) {
 auto same(const std::vector<SweepPoint>& a, const std::vector<SweepPoint>& b) -> bool {
   if (a.size() != b.size()) return false;
   for (std::size_t k = 0; k < a.size(); ++k)
-    if (a[k].slip != b[k].slip || a[k].v != b[k].v || a[k].sd != b[k].sd) return false;
+    for (int q = 0; q < 3; ++q)
+      if (a[k].slip != b[k].slip || a[k].channel(q) != b[k].channel(q) || a[k].channel_sd(q) != b[k].channel_sd(q)) return false;
   return true;
 }
 
@@ -45,8 +46,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fz::must_succeed("round trip of an accepted sweep", [&] {
       std::string out = "slip,drawbar_pull_N,drawbar_pull_N_sd,torque_Nm,torque_Nm_sd,sinkage_m,sinkage_m_sd\n";
       for (const SweepPoint& p : pts)
-        out += fmt::format("{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", p.slip, p.v[0], p.sd[0], p.v[1],
-                           p.sd[1], p.v[2], p.sd[2]);
+        out += fmt::format("{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", p.slip, p.drawbar_pull_N, p.drawbar_pull_sd_N,
+                           p.torque_Nm, p.torque_sd_Nm, p.sinkage_m, p.sinkage_sd_m);
       if (!same(terra::io::parse_sweep_csv(out, "again.csv"), pts)) fz::finding("sweep written back reads differently");
       if (!same(terra::io::parse_sweep_csv(text, "sweep.csv"), pts)) fz::finding("the same text reads differently");
     });

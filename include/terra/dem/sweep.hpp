@@ -18,6 +18,7 @@
 
 #include "terra/dem/bin.hpp"
 #include "terra/dem/mesh.hpp"
+#include "terra/io/sweep_csv.hpp"
 
 namespace terra::dem {
 
@@ -48,18 +49,8 @@ struct SweepRun {
   BinResult result;
 };
 
-/// A point of the sweep: one slip, means over the seeds' runs (sd over seeds; one seed: the
-/// steady samples' sd).
-struct SweepPoint {
-  double slip = 0.0;
-  int seeds = 0;  ///< runs found for this slip
-  double drawbar_pull_N = 0.0, drawbar_pull_sd_N = 0.0;
-  double vertical_force_N = 0.0, vertical_force_sd_N = 0.0;
-  double torque_Nm = 0.0, torque_sd_Nm = 0.0;
-  double sinkage_m = 0.0, sinkage_sd_m = 0.0;
-  double sinkage_touch_m = 0.0, sinkage_touch_sd_m = 0.0;  ///< its sd: the sinkage's samples spread for one seed
-  bool steady = true;                                      ///< every seed's run steady
-};
+/// A point of the sweep (terra/io/sweep_csv.hpp: the one type sweep.csv is written from and read into).
+using SweepPoint = io::SweepPoint;
 
 struct SweepResult {
   std::vector<SweepRun> runs;               ///< the runs done by this call, in job order
@@ -93,7 +84,7 @@ auto same_slip(double stored, double asked) -> bool;
 auto aggregate_points(const std::vector<std::vector<double>>& rows, const std::vector<double>& slips,
                       std::uint64_t first_seed, int seeds) -> std::vector<SweepPoint>;
 /// sweep.csv's text (terra/io/sweep_csv.hpp: what terra compare and terra diagnose read).
-auto sweep_csv_text(const std::vector<SweepPoint>& points) -> std::string;
+using io::sweep_csv_text;
 
 /// Run the sweep: the runs the store lacks (every run without resume), each bed settled or read
 /// from `work`, each run's series committed and its row appended before it counts as done; then

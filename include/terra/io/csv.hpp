@@ -1,6 +1,7 @@
 // CSV lines as terra's readers take them (the measured data of diagnose, the bevameter's plate and
-// shear files): cells split at commas, a cell may be double-quoted ("" inside for a quote), spaces
-// and tabs around a cell (and a line's '\r') dropped. Header-only.
+// shear files, the DEM sweep, the response-surface runs): cells split at commas, a cell may be
+// double-quoted ("" inside for a quote), spaces and tabs around a cell (and a line's '\r': CRLF
+// files) dropped, a UTF-8 byte order mark before the first line dropped. Header-only.
 #pragma once
 
 #include <cstddef>
@@ -59,7 +60,8 @@ class CsvLines {
     const std::string_view raw = text_.substr(pos_, nl == std::string_view::npos ? text_.size() - pos_ : nl - pos_);
     pos_ = nl == std::string_view::npos ? text_.size() + 1 : nl + 1;
     ++number_;
-    line = csv_trim(raw);
+    // a UTF-8 byte order mark (files saved from spreadsheets) is not part of the first line
+    line = number_ == 1 && raw.substr(0, 3) == "\xEF\xBB\xBF" ? csv_trim(raw.substr(3)) : csv_trim(raw);
     return true;
   }
   /// The number of the line `next` gave last (1 for the first).
