@@ -11,6 +11,7 @@
 #include <random>
 
 #include "terra/core/error.hpp"
+#include "terra/core/number.hpp"
 
 namespace terra::calibrate {
 namespace {
@@ -183,6 +184,31 @@ auto random_run_order(std::size_t n, std::uint64_t seed) -> std::vector<std::siz
     std::swap(order[i - 1], order[static_cast<std::size_t>(r % bound)]);
   }
   return order;
+}
+
+auto parse_factor(const std::string& spec, const std::string& names) -> Factor {
+  const auto eq = spec.find('=');
+  const auto colon = spec.find(':', eq == std::string::npos ? 0 : eq);
+  if (eq == std::string::npos || eq == 0 || colon == std::string::npos)
+    raise_field("factor", spec, names.empty() ? "must be NAME=LOW:HIGH" : "must be NAME=LOW:HIGH (" + names + ")");
+  Factor f;
+  f.name = spec.substr(0, eq);
+  const std::string lo = spec.substr(eq + 1, colon - eq - 1);
+  const std::string hi = spec.substr(colon + 1);
+  const auto l = parse_number(lo), h = parse_number(hi);
+  if (!l) raise_field("factor " + f.name, lo, "LOW must be a finite number (NAME=LOW:HIGH)");
+  if (!h) raise_field("factor " + f.name, hi, "HIGH must be a finite number (NAME=LOW:HIGH)");
+  f.low = *l;
+  f.high = *h;
+  if (!(f.low < f.high)) raise_field("factor " + f.name, lo + ":" + hi, "must satisfy LOW < HIGH");
+  return f;
+}
+
+auto parse_factors(const std::vector<std::string>& specs) -> std::vector<Factor> {
+  std::vector<Factor> f;
+  for (const auto& s : specs) f.push_back(parse_factor(s));
+  check_factors(f);
+  return f;
 }
 
 }  // namespace terra::calibrate

@@ -12,7 +12,6 @@
 #include "common/json.hpp"
 #include "common/toml.hpp"
 #include "terra/core/error.hpp"
-#include "terra/core/number.hpp"
 #include "terra/runtime/durable.hpp"
 
 namespace terra::calibrate {
@@ -30,27 +29,16 @@ auto duration(double s) -> std::string {
 }  // namespace
 
 // --factor NAME=LOW:HIGH for one of the three contact parameters, within its physical domain.
-auto parse_factor(const std::string& spec) -> Factor {
-  const auto eq = spec.find('=');
-  const auto colon = spec.find(':', eq == std::string::npos ? 0 : eq);
-  if (eq == std::string::npos || eq == 0 || colon == std::string::npos)
-    raise_field("factor", spec, "must be NAME=LOW:HIGH (NAME restitution, static_friction or rolling_friction)");
-  Factor f;
-  f.name = spec.substr(0, eq);
-  const std::string lo = spec.substr(eq + 1, colon - eq - 1);
-  const std::string hi = spec.substr(colon + 1);
+auto contact_factor(const std::string& spec) -> Factor {
+  const std::string names = "NAME restitution, static_friction or rolling_friction";
+  Factor f = parse_factor(spec, names);
   if (f.name != "restitution" && f.name != "static_friction" && f.name != "rolling_friction")
-    raise_field("factor", spec, "NAME must be restitution, static_friction or rolling_friction");
-  const auto l = parse_number(lo), h = parse_number(hi);
-  if (!l) raise_field("factor " + f.name, lo, "LOW must be a finite number (NAME=LOW:HIGH)");
-  if (!h) raise_field("factor " + f.name, hi, "HIGH must be a finite number (NAME=LOW:HIGH)");
-  f.low = *l;
-  f.high = *h;
-  if (!(f.low < f.high)) raise_field("factor " + f.name, lo + ":" + hi, "must satisfy LOW < HIGH");
+    raise_field("factor", spec, names.substr(0, 4) + " must be" + names.substr(4));
+  const std::string range = spec.substr(spec.find('=') + 1);
   if (f.name == "restitution" && !(f.low > 0.0 && f.high <= 1.0))
-    raise_field("factor restitution", lo + ":" + hi, "must satisfy 0 < LOW < HIGH <= 1 (a restitution coefficient)");
+    raise_field("factor restitution", range, "must satisfy 0 < LOW < HIGH <= 1 (a restitution coefficient)");
   if (f.name != "restitution" && !(f.low >= 0.0))
-    raise_field("factor " + f.name, lo + ":" + hi, "must satisfy 0 <= LOW < HIGH (a friction coefficient)");
+    raise_field("factor " + f.name, range, "must satisfy 0 <= LOW < HIGH (a friction coefficient)");
   return f;
 }
 
@@ -59,7 +47,7 @@ auto loop_factors(const std::vector<std::string>& specs) -> std::vector<Factor> 
   if (specs.empty()) {  // the paper's GEMM ranges (§3.3.2)
     factors = {{"restitution", 0.15, 0.75}, {"static_friction", 0.44, 2.5}, {"rolling_friction", 0.05, 0.3}};
   } else {
-    for (const std::string& s : specs) factors.push_back(parse_factor(s));
+    for (const std::string& s : specs) factors.push_back(contact_factor(s));
   }
   for (std::size_t i = 0; i < factors.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)

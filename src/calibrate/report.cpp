@@ -10,7 +10,9 @@
 #include <cmath>
 
 #include "common/json.hpp"
+#include "terra/core/error.hpp"
 #include "terra/calibrate/design.hpp"
+#include "terra/calibrate/runs.hpp"
 
 namespace terra::calibrate {
 namespace {
@@ -252,6 +254,49 @@ auto run_sheet_csv(const std::vector<Factor>& factors, const Eigen::MatrixXd& co
     csv += "\n";
   }
   return csv;
+}
+
+auto design_runs(const std::vector<Factor>& factors, const DesignRequest& r) -> RunSheet {
+  const std::size_t k = factors.size();
+  if (r.centre_points < -1 || r.centre_points > 1000)
+    raise_field("centre_points", std::to_string(r.centre_points), "must be 0 to 1000");
+  if (r.levels < 0) raise_field("levels", std::to_string(r.levels), "must be >= 2");
+  auto cp = [&](int def) { return static_cast<std::size_t>(r.centre_points < 0 ? def : r.centre_points); };
+  Eigen::MatrixXd coded;
+  bool randomise = true;
+  if (r.type == "box-behnken") {
+    coded = box_behnken(k, cp(5));
+  } else if (r.type == "ccd") {
+    if (!(r.alpha >= 0.0 && std::isfinite(r.alpha))) raise_field("alpha", fmt::format("{}", r.alpha), "must be > 0 (0: rotatable)");
+    coded = central_composite(k, r.alpha > 0.0 ? r.alpha : rotatable_alpha(k), cp(6));
+  } else if (r.type == "factorial") {
+    coded = full_factorial(k, static_cast<std::size_t>(r.levels == 0 ? 2 : r.levels), cp(0));
+  } else if (r.type == "steepest-ascent") {
+    randomise = false;  // a path is run in order
+    const auto levels = static_cast<std::size_t>(r.levels == 0 ? 6 : r.levels);
+    if (levels < 2) raise_field("levels", std::to_string(levels), "a path needs at least 2 levels");
+    Eigen::MatrixXd actual;
+    if (r.gradient.empty()) {
+      actual = steepest_ascent_path(factors, levels);
+    } else {
+      const std::vector<double>& g = r.gradient;
+      if (g.size() != k)
+        raise_field("gradient", fmt::format("{} coefficients", g.size()), fmt::format("needs one coefficient per factor ({})", k));
+      actual = steepest_ascent_gradient(factors, Eigen::Map<const Eigen::VectorXd>(g.data(), static_cast<Eigen::Index>(k)),
+                                        r.step, levels);
+    }
+    coded = to_coded(factors, actual);
+  } else {
+    raise_field("type", r.type, "must be box-behnken, ccd, factorial or steepest-ascent");
+  }
+  const Eigen::MatrixXd actual = to_actual(factors, coded);
+  const auto n = static_cast<std::size_t>(coded.rows());
+  std::vector<std::size_t> run(n);
+  if (randomise) run = random_run_order(n, r.seed);
+  else
+    for (std::size_t i = 0; i < n; ++i) run[i] = i + 1;
+  const std::string csv = run_sheet_csv(factors, coded, actual, run, r.type, randomise, r.seed);
+  return {csv, n};
 }
 
 }  // namespace terra::calibrate

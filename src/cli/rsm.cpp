@@ -4,7 +4,6 @@
 // the desirability of a target response within the design box.
 #include <fmt/format.h>
 
-#include <charconv>
 #include <cmath>
 #include <memory>
 #include <string_view>
@@ -18,42 +17,12 @@
 #include "terra/calibrate/runs.hpp"
 #include "terra/calibrate/surface.hpp"
 #include "terra/core/error.hpp"
+#include "terra/core/number.hpp"
 
 namespace terra::cli {
 namespace {
 
 using namespace terra::calibrate;
-
-auto number(std::string_view s, double& v) -> bool {
-  if (s.empty()) return false;
-  if (s.front() == '+') s.remove_prefix(1);
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  return r.ec == std::errc() && r.ptr == s.data() + s.size() && std::isfinite(v);
-}
-
-// NAME=LOW:HIGH
-auto parse_factor(const std::string& spec) -> Factor {
-  const auto eq = spec.find('=');
-  const auto colon = spec.find(':', eq == std::string::npos ? 0 : eq);
-  if (eq == std::string::npos || eq == 0 || colon == std::string::npos)
-    raise_field("--factor", spec, "must be NAME=LOW:HIGH");
-  Factor f;
-  f.name = spec.substr(0, eq);
-  const std::string lo = spec.substr(eq + 1, colon - eq - 1);
-  const std::string hi = spec.substr(colon + 1);
-  if (!number(lo, f.low)) raise_field("--factor " + f.name, lo, "LOW must be a finite number (NAME=LOW:HIGH)");
-  if (!number(hi, f.high)) raise_field("--factor " + f.name, hi, "HIGH must be a finite number (NAME=LOW:HIGH)");
-  if (!(f.low < f.high)) raise_field("--factor " + f.name, lo + ":" + hi, "must satisfy LOW < HIGH");
-  return f;
-}
-
-auto parse_factors(const std::vector<std::string>& specs) -> std::vector<Factor> {
-  std::vector<Factor> f;
-  for (const auto& s : specs) f.push_back(parse_factor(s));
-  check_factors(f);
-  return f;
-}
-
 
 // ---------------------------------------------------------------------------------------------------
 struct FitCli {
@@ -85,9 +54,11 @@ void run_fit(const FitCli& o) {
     oo.upper = s.y.maxCoeff();
     if (!o.limits.empty()) {
       const auto c = o.limits.find(':');
-      if (c == std::string::npos || !number(std::string_view(o.limits).substr(0, c), oo.lower) ||
-          !number(std::string_view(o.limits).substr(c + 1), oo.upper) || !(oo.lower < oo.upper))
-        raise_field("--limits", o.limits, "must be LOWER:UPPER with LOWER < UPPER");
+      const auto lo = parse_number(std::string_view(o.limits).substr(0, c));
+      const auto hi = c == std::string::npos ? std::nullopt : parse_number(std::string_view(o.limits).substr(c + 1));
+      if (!lo || !hi || !(*lo < *hi)) raise_field("--limits", o.limits, "must be LOWER:UPPER with LOWER < UPPER");
+      oo.lower = *lo;
+      oo.upper = *hi;
     }
     if (o.tolerance < 0.0) raise_field("--tolerance", fmt::format("{}", o.tolerance), "must be >= 0");
     oo.tolerance = o.tolerance;
@@ -107,67 +78,27 @@ void run_fit(const FitCli& o) {
 // ---------------------------------------------------------------------------------------------------
 struct DesignCli {
   std::vector<std::string> factors;
-  std::string type = "box-behnken";
-  int centre_points = -1;
-  std::uint64_t seed = 1;
-  int levels = 0;
+  DesignRequest request;
   std::string alpha = "rotatable";
   std::string gradient;
-  double step = 1.0;
   std::string out;
 };
 
-void run_design(const DesignCli& o) {
+void run_design(DesignCli& o) {
   if (o.factors.empty()) raise_field("--factor", "(none)", "name at least one factor: --factor NAME=LOW:HIGH");
   const std::vector<Factor> factors = parse_factors(o.factors);
-  const std::size_t k = factors.size();
-  if (o.centre_points < -1 || o.centre_points > 1000)
-    raise_field("--center-points", std::to_string(o.centre_points), "must be 0 to 1000");
-  if (o.levels < 0) raise_field("--levels", std::to_string(o.levels), "must be >= 2");
-  auto cp = [&](int def) { return static_cast<std::size_t>(o.centre_points < 0 ? def : o.centre_points); };
-  Eigen::MatrixXd coded;
-  bool randomise = true;
-  if (o.type == "box-behnken") {
-    coded = box_behnken(k, cp(5));
-  } else if (o.type == "ccd") {
-    double alpha = 0.0;
-    if (o.alpha == "rotatable") alpha = rotatable_alpha(k);
-    else if (o.alpha == "face-centred" || o.alpha == "face-centered" || o.alpha == "face") alpha = 1.0;
-    else if (!number(o.alpha, alpha) || !(alpha > 0.0))
-      raise_field("--alpha", o.alpha, "must be rotatable, face-centred or a number > 0");
-    coded = central_composite(k, alpha, cp(6));
-  } else if (o.type == "factorial") {
-    coded = full_factorial(k, static_cast<std::size_t>(o.levels == 0 ? 2 : o.levels), cp(0));
-  } else if (o.type == "steepest-ascent") {
-    randomise = false;  // a path is run in order
-    const auto levels = static_cast<std::size_t>(o.levels == 0 ? 6 : o.levels);
-    if (levels < 2) raise_field("--levels", std::to_string(levels), "a path needs at least 2 levels");
-    Eigen::MatrixXd actual;
-    if (o.gradient.empty()) {
-      actual = steepest_ascent_path(factors, levels);
-    } else {
-      const std::vector<double> g = parse_list(o.gradient, "--gradient");
-      if (g.size() != k)
-        raise_field("--gradient", o.gradient, fmt::format("needs one coefficient per factor ({})", k));
-      actual = steepest_ascent_gradient(factors, Eigen::Map<const Eigen::VectorXd>(g.data(), static_cast<Eigen::Index>(k)),
-                                        o.step, levels);
-    }
-    coded = to_coded(factors, actual);
-  } else {
-    raise_field("--type", o.type, "must be box-behnken, ccd, factorial or steepest-ascent");
-  }
-  const Eigen::MatrixXd actual = to_actual(factors, coded);
-  const auto n = static_cast<std::size_t>(coded.rows());
-  std::vector<std::size_t> run(n);
-  if (randomise) run = random_run_order(n, o.seed);
-  else
-    for (std::size_t i = 0; i < n; ++i) run[i] = i + 1;
-  const std::string csv = run_sheet_csv(factors, coded, actual, run, o.type, randomise, o.seed);
+  DesignRequest& r = o.request;
+  if (o.alpha == "rotatable") r.alpha = 0.0;
+  else if (o.alpha == "face-centred" || o.alpha == "face-centered" || o.alpha == "face") r.alpha = 1.0;
+  else if (const auto a = parse_number(o.alpha); a && *a > 0.0) r.alpha = *a;
+  else raise_field("--alpha", o.alpha, "must be rotatable, face-centred or a number > 0");
+  r.gradient = o.gradient.empty() ? std::vector<double>{} : parse_list(o.gradient, "--gradient");
+  const RunSheet sheet = design_runs(factors, r);
   if (o.out.empty()) {
-    fmt::print("{}", csv);
+    fmt::print("{}", sheet.csv);
   } else {
-    runtime::write_durably(o.out, csv);
-    fmt::print("wrote {} runs ({}, {} factors) to {}\n", n, o.type, k, o.out);
+    runtime::write_durably(o.out, sheet.csv);
+    fmt::print("wrote {} runs ({}, {} factors) to {}\n", sheet.runs, r.type, factors.size(), o.out);
   }
 }
 
@@ -191,20 +122,20 @@ void setup_rsm(CLI::App& app) {
   fit->add_option("--starts", f->starts, "Random starts of the local searches")->capture_default_str();
   fit->add_option("--spread", f->spread, "Solutions to report besides the nearest")->capture_default_str();
   fit->add_option("--seed", f->seed, "Seed of the random starts")->capture_default_str();
-  fit->callback([f] { run_fit(*f); });
+  fit->callback(naming_flags({{"factor", "--factor"}}, [f] { run_fit(*f); }));
 
   auto d = std::make_shared<DesignCli>();
   CLI::App* des = rsm->add_subcommand("design", "Write a run sheet: std order, run order, coded and actual levels");
   des->add_option("--factor", d->factors, "Factor NAME=LOW:HIGH, in order")->required();
-  des->add_option("--type", d->type, "box-behnken (3-7 factors), ccd, factorial or steepest-ascent")->capture_default_str();
-  des->add_option("--center-points", d->centre_points, "Centre runs (default: box-behnken 5, ccd 6, factorial 0)");
-  des->add_option("--seed", d->seed, "Seed of the randomised run order")->capture_default_str();
-  des->add_option("--levels", d->levels, "factorial: levels of each factor (2); steepest-ascent: points on the path (6)");
+  des->add_option("--type", d->request.type, "box-behnken (3-7 factors), ccd, factorial or steepest-ascent")->capture_default_str();
+  des->add_option("--center-points", d->request.centre_points, "Centre runs (default: box-behnken 5, ccd 6, factorial 0)");
+  des->add_option("--seed", d->request.seed, "Seed of the randomised run order")->capture_default_str();
+  des->add_option("--levels", d->request.levels, "factorial: levels of each factor (2); steepest-ascent: points on the path (6)");
   des->add_option("--alpha", d->alpha, "ccd: rotatable, face-centred or a number")->capture_default_str();
   des->add_option("--gradient", d->gradient, "steepest-ascent: first-order coefficients b1,b2,... (coded) to follow from the centre");
-  des->add_option("--step", d->step, "steepest-ascent with --gradient: coded step of the largest-|b| factor")->capture_default_str();
+  des->add_option("--step", d->request.step, "steepest-ascent with --gradient: coded step of the largest-|b| factor")->capture_default_str();
   des->add_option("--out", d->out, "Write the run sheet here (default: standard output)");
-  des->callback([d] { run_design(*d); });
+  des->callback(naming_flags({{"factor", "--factor"}, {"type", "--type"}, {"centre_points", "--center-points"}, {"levels", "--levels"}, {"gradient", "--gradient"}}, [d] { run_design(*d); }));
 }
 
 }  // namespace terra::cli

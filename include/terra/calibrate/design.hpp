@@ -27,6 +27,13 @@ struct Factor {
 /// Throw terra::error(bad_input) unless every factor has a name and low < high (finite).
 void check_factors(const std::vector<Factor>& factors);
 
+/// NAME=LOW:HIGH with finite LOW < HIGH. Throws bad_input naming `factor` (the malformed spec) or
+/// `factor NAME` (a bad number or range); `names` is added to the rule of a malformed spec
+/// (e.g. "NAME restitution, static_friction or rolling_friction").
+auto parse_factor(const std::string& spec, const std::string& names = {}) -> Factor;
+/// Each spec parsed and the factors checked (check_factors).
+auto parse_factors(const std::vector<std::string>& specs) -> std::vector<Factor>;
+
 /// Coded ↔ actual for a whole design (runs × factors).
 auto to_coded(const std::vector<Factor>& factors, const Eigen::MatrixXd& actual) -> Eigen::MatrixXd;
 auto to_actual(const std::vector<Factor>& factors, const Eigen::MatrixXd& coded) -> Eigen::MatrixXd;

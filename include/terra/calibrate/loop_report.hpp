@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "terra/calibrate/design.hpp"
 #include "terra/calibrate/loop.hpp"
 #include "terra/dem/paper_materials.hpp"
 
@@ -24,9 +25,9 @@ struct Sand {
   double rolling_friction = dem::paper::sand_rolling_friction;
 };
 
-/// NAME=LOW:HIGH for one of the three contact parameters, within its physical domain. Throws
-/// bad_input naming `factor`.
-auto parse_factor(const std::string& spec) -> Factor;
+/// NAME=LOW:HIGH (parse_factor) for one of the three contact parameters, within its physical
+/// domain. Throws bad_input naming `factor`.
+auto contact_factor(const std::string& spec) -> Factor;
 /// The factors as given (the paper's GEMM ranges when none), each named once, at least two.
 auto loop_factors(const std::vector<std::string>& specs) -> std::vector<Factor>;
 /// Throws bad_input naming the option (target, levels, centre_points, verify, seeds_per_run,

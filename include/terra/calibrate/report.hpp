@@ -32,4 +32,26 @@ auto run_sheet_csv(const std::vector<Factor>& factors, const Eigen::MatrixXd& co
                    const std::vector<std::size_t>& run, const std::string& type, bool randomise, std::uint64_t seed)
     -> std::string;
 
+/// What a run sheet is asked for: the design (box-behnken, ccd, factorial, steepest-ascent), its
+/// centre points (-1: the design's own 5 or 6, 0 for a factorial), the run order's seed, the
+/// levels (0: the design's own), the ccd's axial distance (0: rotatable), the path's gradient
+/// (empty: along the ranges) and step. Errors name these members.
+struct DesignRequest {
+  std::string type = "box-behnken";
+  int centre_points = -1;
+  std::uint64_t seed = 1;
+  int levels = 0;
+  double alpha = 0.0;
+  std::vector<double> gradient;
+  double step = 1.0;
+};
+
+/// The run sheet of a design: its CSV (run_sheet_csv, in a random run order but for a path) and
+/// the number of runs.
+struct RunSheet {
+  std::string csv;
+  std::size_t runs = 0;
+};
+auto design_runs(const std::vector<Factor>& factors, const DesignRequest& r) -> RunSheet;
+
 }  // namespace terra::calibrate
