@@ -288,37 +288,12 @@ class PyModel {
   io::ModelSpec spec_;
 };
 
-auto parse_fit(const std::vector<std::string>& names) -> std::vector<diagnose::Param> {
-  std::vector<diagnose::Param> out;
-  for (const std::string& n : names) {
-    const auto p = diagnose::find_parameter(n);
-    if (!p) raise_field("fit", n, "is not a base parameter of the model");
-    out.push_back(*p);
-  }
-  return out;
-}
-
 // The options of diagnose and diagnose_batch (the CLI's --fit, --alpha, ... by their Python names).
 auto diagnose_options(const std::vector<std::string>& fit, double alpha, double min_gain, int max_steps, int folds,
                       const std::map<std::string, double>& sigma) -> diagnose::DiagnoseOptions {
-  diagnose::DiagnoseOptions o;
-  o.fit = parse_fit(fit);
-  o.alpha = alpha;
-  o.min_gain = min_gain;
-  o.max_steps = max_steps;
-  if (folds < 2) raise_field("folds", std::to_string(folds), "must be >= 2");
-  o.folds = folds;
-  for (const auto& [name, value] : sigma) {
-    std::size_t c = diagnose::channel_count;
-    for (std::size_t k = 0; k < diagnose::channel_count; ++k)
-      if (name == diagnose::channel_columns[k]) c = k;
-    if (c == diagnose::channel_count)
-      raise_field("sigma", name, "is not a channel (one of drawbar_pull_N, torque_Nm, sinkage_m)");
-    if (!(value > 0.0) || !std::isfinite(value))
-      raise_field("sigma", name + "=" + std::to_string(value), "must be a finite value > 0");
-    o.sigma[c] = value;
-  }
-  return o;
+  diagnose::DiagnoseRequest r{fit, alpha, min_gain, max_steps, folds, {}};
+  for (const auto& kv : sigma) r.sigma.emplace_back(kv);
+  return diagnose::diagnose_options(r);
 }
 
 auto run_diagnose(const PyModel& m, const std::optional<std::string>& data, const std::optional<std::string>& data_text,

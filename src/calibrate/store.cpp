@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "common/json.hpp"
+#include "common/settings.hpp"
 #include "terra/core/error.hpp"
 #include "terra/runtime/store.hpp"
 
@@ -73,12 +74,6 @@ auto parse_header(const std::string& line, StoreSettings& settings) -> bool {
   return true;
 }
 
-auto describe(const StoreSettings& s, const std::string& key) -> std::string {
-  for (const auto& kv : s)
-    if (kv.first == key) return kv.second;
-  return "(absent)";
-}
-
 // The first line of a store: its header, with the settings the caller expects (any when null).
 void check_header(const std::string& line, const std::string& path, const StoreSettings* expected,
                   StoreSettings& found) {
@@ -87,21 +82,15 @@ void check_header(const std::string& line, const std::string& path, const StoreS
                 "is not a terra calibration run store (first line is not its header); restart the store to "
                 "start it afresh, or choose another work directory");
   if (expected == nullptr || found == *expected) return;
-  const StoreSettings& settings = *expected;
-  std::string key;
-  for (const auto& kv : settings)
-    if (describe(found, kv.first) != kv.second) { key = kv.first; break; }
-  if (key.empty())
-    for (const auto& kv : found)
-      if (describe(settings, kv.first) != kv.second) { key = kv.first; break; }
-  if (key.empty())  // the same values, but in another order or with a key repeated
+  const std::string what = settings::difference(found, *expected, /*quote=*/false);
+  if (what.empty())  // the same values, but in another order or with a key repeated
     raise_field("work", path,
                 "holds runs of another calibration (the same settings in another order, or a setting repeated); "
                 "rerun with the same settings to resume, or restart the store to discard those runs");
   raise_field("work", path,
-              fmt::format("holds runs of another calibration (setting '{}' is {} there, {} now); "
-                          "rerun with the same settings to resume, or restart the store to discard those runs",
-                          key, describe(found, key), describe(settings, key)));
+              fmt::format("holds runs of another calibration ({}); rerun with the same settings to resume, or restart the "
+                          "store to discard those runs",
+                          what));
 }
 
 }  // namespace

@@ -28,6 +28,7 @@
 #include "terra/diagnose/synth.hpp"
 #include "terra/diagnose/text.hpp"
 #include "terra/core/error.hpp"
+#include "terra/core/number.hpp"
 
 namespace terra::cli {
 namespace {
@@ -60,62 +61,31 @@ auto apply_speed(Dataset d, const std::string& speed) -> Dataset {
   return with_speed(std::move(d), v.front(), "--speed");
 }
 
-// --sigma drawbar_pull_N=1,sinkage_m=0.001: a stated 1-sigma reading uncertainty per channel.
-auto parse_sigma(const std::string& spec) -> std::array<double, channel_count> {
-  std::array<double, channel_count> out{};
-  if (spec.empty()) return out;
-  for (std::size_t pos = 0; pos <= spec.size();) {
-    const std::size_t comma = std::min(spec.find(',', pos), spec.size());
-    const std::string item = spec.substr(pos, comma - pos);
+// The request of the options: --fit NAME,... and --sigma CHANNEL=VALUE,... split (the library
+// checks the names and the values).
+auto diagnose_options(const DiagnoseCli& o) -> DiagnoseOptions {
+  DiagnoseRequest r;
+  for (std::size_t pos = 0; !o.fit.empty() && pos <= o.fit.size();) {
+    const std::size_t comma = std::min(o.fit.find(',', pos), o.fit.size());
+    r.fit.push_back(o.fit.substr(pos, comma - pos));
+    pos = comma + 1;
+  }
+  for (std::size_t pos = 0; !o.sigma.empty() && pos <= o.sigma.size();) {
+    const std::size_t comma = std::min(o.sigma.find(',', pos), o.sigma.size());
+    const std::string item = o.sigma.substr(pos, comma - pos);
     pos = comma + 1;
     const auto eq = item.find('=');
-    std::size_t c = channel_count;
-    for (std::size_t k = 0; k < channel_count && eq != std::string::npos; ++k)
-      if (item.substr(0, eq) == channel_columns[k]) c = k;
-    if (c == channel_count)
+    const auto x = eq == std::string::npos ? std::nullopt : parse_number(std::string_view(item).substr(eq + 1));
+    if (eq == std::string::npos)
       raise_field("--sigma", item, "must be CHANNEL=VALUE with CHANNEL one of drawbar_pull_N, torque_Nm, sinkage_m");
-    const std::string v = item.substr(eq + 1);
-    char* end = nullptr;
-    const double x = std::strtod(v.c_str(), &end);
-    if (v.empty() || end != v.c_str() + v.size() || !std::isfinite(x) || !(x > 0.0))
-      raise_field("--sigma", item, "the value must be a finite number > 0 (the channel's 1-sigma, in its unit)");
-    if (out[c] > 0.0) raise_field("--sigma", item, "names the channel twice");
-    out[c] = x;
+    if (!x) raise_field("--sigma", item, "the value must be a finite number > 0 (the channel's 1-sigma, in its unit)");
+    r.sigma.emplace_back(item.substr(0, eq), *x);
   }
-  return out;
-}
-
-auto parse_params(const std::string& spec) -> std::vector<Param> {
-  std::vector<Param> out;
-  if (spec.empty()) return out;
-  std::size_t pos = 0;
-  while (pos <= spec.size()) {
-    const std::size_t comma = spec.find(',', pos);
-    const std::string name = spec.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-    pos = comma == std::string::npos ? spec.size() + 1 : comma + 1;
-    const auto p = find_parameter(name);
-    if (!p) {
-      std::string known;
-      for (const ParamInfo& i : parameters)
-        if (!i.effect) known += (known.empty() ? "" : ", ") + std::string(i.name);
-      raise_field("--fit", name, "is not a base parameter (one of: " + known + ")");
-    }
-    if (std::find(out.begin(), out.end(), *p) != out.end()) raise_field("--fit", name, "is named twice");
-    out.push_back(*p);
-  }
-  return out;
-}
-
-auto diagnose_options(const DiagnoseCli& o) -> DiagnoseOptions {
-  DiagnoseOptions opt;
-  opt.fit = parse_params(o.fit);
-  opt.alpha = o.alpha;
-  opt.min_gain = o.min_gain;
-  opt.max_steps = o.max_steps;
-  opt.sigma = parse_sigma(o.sigma);
-  if (o.folds < 2) raise_field("--folds", std::to_string(o.folds), "must be >= 2");
-  opt.folds = o.folds;
-  return opt;
+  r.alpha = o.alpha;
+  r.min_gain = o.min_gain;
+  r.max_steps = o.max_steps;
+  r.folds = o.folds;
+  return diagnose::diagnose_options(r);
 }
 
 void run_batch(const DiagnoseCli& o);
@@ -188,22 +158,8 @@ void run_batch(const DiagnoseCli& o) {
   });
   line.clear();
   const double seconds = line.seconds();
-  if (o.json) {
-    json::Value j;
-    j["batch"] = o.batch;
-    j["files"] = b.files.size();
-    j["resumed"] = r.resumed;
-    j["summary"] = r.summary;
-    j["results"] = r.results;
-    j["seconds"] = seconds;
-    fmt::print("{}\n", json::dump(j, json::Digits::shortest));
-    return;
-  }
-  fmt::print("# terra diagnose --batch {} — {}; {} files, {} done before this run\n", o.batch, describe(b.model),
-             b.files.size(), r.resumed);
-  fmt::print("{}\n", batch_columns);
-  for (const std::string& row : r.rows) fmt::print("{}\n", row);
-  fmt::print("wrote {}\n({:.2f} s)\n", r.summary, seconds);
+  if (o.json) fmt::print("{}\n", batch_json(b, r, seconds));
+  else fmt::print("{}", batch_text(b, r, seconds));
 }
 
 }  // namespace
@@ -243,7 +199,7 @@ void setup_diagnose(CLI::App& app) {
          },
          "Convention of the data's slip column: terra or skid (default: the file's '# slip_convention:' line, else terra)")
       ->type_name("terra|skid");
-  sub->callback([o] { run_diagnose(*o); });
+  sub->callback(naming_flags({{"fit", "--fit"}, {"sigma", "--sigma"}, {"folds", "--folds"}}, [o] { run_diagnose(*o); }));
 }
 
 }  // namespace terra::cli

@@ -15,6 +15,7 @@
 
 #include "common/hash.hpp"
 #include "common/json.hpp"
+#include "common/settings.hpp"
 #include "terra/runtime/store.hpp"
 
 namespace terra::batch {
@@ -38,15 +39,10 @@ inline auto difference(std::string_view there, const Settings& settings) -> std:
   if (j.is_discarded() || !j.is_object()) return not_header;
   const auto tag = j.find("terra_diagnose_batch");
   if (tag == j.end() || !tag->is_number_integer() || tag->get<long long>() != 1) return not_header;
-  for (const auto& [k, v] : settings) {
-    const auto at = j.find(k);
-    if (at == j.end()) return fmt::format("setting '{}' is (absent) there, {} now", k, json::quote(v));
-    if (!at->is_string() || at->get_ref<const std::string&>() != v)
-      return fmt::format("setting '{}' is {} there, {} now", k,
-                         at->is_string() ? json::quote(at->get_ref<const std::string&>()) : at->dump(), json::quote(v));
-  }
-  if (j.size() != settings.size() + 1) return not_header;  // a setting this version does not know
-  return {};
+  Settings found;
+  for (const auto& [k, v] : j.items())
+    if (k != "terra_diagnose_batch") found.emplace_back(k, v.is_string() ? v.get<std::string>() : v.dump());
+  return settings::difference(found, settings, /*quote=*/true);
 }
 
 /// The rows of the files done: DIR/rows.jsonl, a runtime::ResultStore of {"name": NAME, "row": ROW}

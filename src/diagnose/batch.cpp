@@ -141,4 +141,24 @@ auto run_batch(const BatchSpec& spec, const BatchProgress& progress) -> BatchRes
   return res;
 }
 
+auto batch_json(const BatchSpec& spec, const BatchResult& r, double seconds) -> std::string {
+  json::Value j;
+  j["batch"] = spec.dir;
+  j["files"] = spec.files.size();
+  j["resumed"] = r.resumed;
+  j["summary"] = r.summary;
+  j["results"] = r.results;
+  j["seconds"] = seconds;
+  return json::dump(j, json::Digits::shortest);
+}
+
+auto batch_text(const BatchSpec& spec, const BatchResult& r, double seconds) -> std::string {
+  std::string t = fmt::format("# terra diagnose --batch {} — {}; {} files, {} done before this run\n", spec.dir,
+                              spec.model.description(), spec.files.size(), r.resumed);
+  t += std::string(batch_columns) + "\n";
+  for (const std::string& row : r.rows) t += row + "\n";
+  t += fmt::format("wrote {}\n({:.2f} s)\n", r.summary, seconds);
+  return t;
+}
+
 }  // namespace terra::diagnose

@@ -542,6 +542,39 @@ auto refit_range(Param p, const Model<double>& m) -> Bounds {
   return b;
 }
 
+auto diagnose_options(const DiagnoseRequest& r) -> DiagnoseOptions {
+  DiagnoseOptions opt;
+  for (const std::string& name : r.fit) {
+    const auto p = find_parameter(name);
+    if (!p) {
+      std::string known;
+      for (const ParamInfo& i : parameters)
+        if (!i.effect) known += (known.empty() ? "" : ", ") + std::string(i.name);
+      raise_field("fit", name, "is not a base parameter (one of: " + known + ")");
+    }
+    if (std::find(opt.fit.begin(), opt.fit.end(), *p) != opt.fit.end()) raise_field("fit", name, "is named twice");
+    opt.fit.push_back(*p);
+  }
+  opt.alpha = r.alpha;
+  opt.min_gain = r.min_gain;
+  opt.max_steps = r.max_steps;
+  if (r.folds < 2) raise_field("folds", std::to_string(r.folds), "must be >= 2");
+  opt.folds = r.folds;
+  for (const auto& [name, value] : r.sigma) {
+    const std::string item = fmt::format("{}={}", name, value);
+    std::size_t c = channel_count;
+    for (std::size_t k = 0; k < channel_count; ++k)
+      if (name == channel_columns[k]) c = k;
+    if (c == channel_count)
+      raise_field("sigma", item, "must be CHANNEL=VALUE with CHANNEL one of drawbar_pull_N, torque_Nm, sinkage_m");
+    if (!(value > 0.0) || !std::isfinite(value))
+      raise_field("sigma", item, "the value must be a finite number > 0 (the channel's 1-sigma, in its unit)");
+    if (opt.sigma[c] > 0.0) raise_field("sigma", item, "names the channel twice");
+    opt.sigma[c] = value;
+  }
+  return opt;
+}
+
 auto default_candidates() -> std::vector<Param> {
   std::vector<Param> v(candidates.begin(), candidates.end());
   v.insert(v.end(), base_candidates.begin(), base_candidates.end());

@@ -75,4 +75,10 @@ auto value_with_se(double v, double se, bool bound) -> std::string;
 /// " N/m^3", or "" for a dimensionless parameter.
 auto unit_of(Param p) -> std::string;
 
+/// The reports of a batch: one JSON object (the directory, the files, the resumed ones, the
+/// summary, each file's result, the wall time) and the table (a header, batch_columns and a row a
+/// file).
+auto batch_json(const BatchSpec& spec, const BatchResult& r, double seconds) -> std::string;
+auto batch_text(const BatchSpec& spec, const BatchResult& r, double seconds) -> std::string;
+
 }  // namespace terra::diagnose

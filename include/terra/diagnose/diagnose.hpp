@@ -39,6 +39,7 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "terra/diagnose/data.hpp"
@@ -65,6 +66,20 @@ struct DiagnoseOptions {
   int threads = 0;                                 ///< worker threads for a step's candidates (0: one per core)
   FitOptions fit_options{};
 };
+
+/// The options as a front end names them (the CLI's --fit, --sigma, ...; Python's keywords): the
+/// base parameters to refit by name, the channels' stated sigma by column name.
+struct DiagnoseRequest {
+  std::vector<std::string> fit;
+  double alpha = 0.01;
+  double min_gain = 0.10;
+  int max_steps = 3;
+  int folds = 5;
+  std::vector<std::pair<std::string, double>> sigma;
+};
+/// The options of a request. Throws bad_input naming `fit` (not a base parameter, or twice),
+/// `sigma` (not a channel, twice, or not > 0) or `folds` (< 2).
+auto diagnose_options(const DiagnoseRequest& r) -> DiagnoseOptions;
 
 /// Where a channel's noise comes from (see the file's head).
 enum class NoiseSource { absent, column, stated, replicates, differences, pilot };
