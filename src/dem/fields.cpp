@@ -9,6 +9,7 @@
 #include "terra/dem/collision.hpp"
 #include "terra/dem/repose.hpp"
 #include "terra/dem/sand_bed.hpp"
+#include "terra/dem/tire.hpp"
 
 namespace terra::dem {
 
@@ -23,5 +24,6 @@ template void check_rows(const BinSettings&);
 template void check_rows(const ReposeSettings&);
 template void check_rows(const CollisionSetup&);
 template void check_rows(const BenchSettings&);
+template void check_rows(const TireGeometry&);
 
 }  // namespace terra::dem

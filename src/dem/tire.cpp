@@ -1,6 +1,8 @@
 // Tire meshes (tire.hpp).
 #include "terra/dem/tire.hpp"
 
+#include "common/json.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -27,37 +29,62 @@ auto TireGeometry::treaded() -> TireGeometry {
 
 void validate(const TireGeometry& g) {
   auto num = [](double v) { return fmt::format("{}", v); };
-  if (!(g.outer_radius > 0.0 && std::isfinite(g.outer_radius))) raise_field("tire outer radius", num(g.outer_radius), "must be > 0 (m)");
-  if (!(g.width > 0.0 && std::isfinite(g.width))) raise_field("tire width", num(g.width), "must be > 0 (m)");
+  check_rows(g);
   if (!(g.shoulder_radius >= 0.0 && g.shoulder_radius < 0.5 * g.width))
-    raise_field("tire shoulder radius", num(g.shoulder_radius), fmt::format("must satisfy 0 <= r_s < width / 2 = {} m", 0.5 * g.width));
-  if (!(g.shoulder_radius < 0.5 * g.outer_radius)) raise_field("tire shoulder radius", num(g.shoulder_radius), "must be < outer radius / 2");
+    raise_field("shoulder_radius", num(g.shoulder_radius), fmt::format("must satisfy 0 <= r_s < width / 2 = {} m", 0.5 * g.width));
+  if (!(g.shoulder_radius < 0.5 * g.outer_radius)) raise_field("shoulder_radius", num(g.shoulder_radius), "must be < outer radius / 2");
   if (!(g.max_facet > 0.0 && g.max_facet <= 0.1 * g.outer_radius))
-    raise_field("tire max facet", num(g.max_facet), fmt::format("must satisfy 0 < facet <= R / 10 = {} m", 0.1 * g.outer_radius));
-  if (g.grooves < 0 || g.grooves > 1000) raise_field("tire grooves", fmt::format("{}", g.grooves), "must satisfy 0 <= grooves <= 1000");
+    raise_field("max_facet", num(g.max_facet), fmt::format("must satisfy 0 < facet <= R / 10 = {} m", 0.1 * g.outer_radius));
+  if (g.grooves < 0 || g.grooves > 1000) raise_field("grooves", fmt::format("{}", g.grooves), "must satisfy 0 <= grooves <= 1000");
   if (g.grooves > 0) {
     const double pitch = 2.0 * std::numbers::pi * g.outer_radius / g.grooves;
     if (!(g.groove_depth > 0.0 && g.groove_depth < g.outer_radius - g.shoulder_radius - 0.1 * g.outer_radius))
-      raise_field("tire groove depth", num(g.groove_depth), "must be > 0 and leave the carcass (R - r_s - depth > R/10)");
-    if (!(g.draft_deg >= 0.0 && g.draft_deg < 45.0)) raise_field("tire groove draft", num(g.draft_deg), "must satisfy 0 <= draft < 45 deg");
+      raise_field("groove_depth", num(g.groove_depth), "must be > 0 and leave the carcass (R - r_s - depth > R/10)");
     const double lean = g.groove_depth * std::tan(g.draft_deg * std::numbers::pi / 180.0);
     if (!(g.groove_width > 2.0 * lean + 1e-4 && g.groove_width < pitch - 1e-4))
-      raise_field("tire groove width", num(g.groove_width),
+      raise_field("groove_width", num(g.groove_width),
                   fmt::format("must satisfy 2 depth tan(draft) = {:.4g} m < width < pitch = {:.4g} m", 2.0 * lean, pitch));
   }
   if (g.circ_grooves < 0 || g.circ_grooves > 20)
-    raise_field("tire circumferential grooves", fmt::format("{}", g.circ_grooves), "must satisfy 0 <= count <= 20");
+    raise_field("circ_grooves", fmt::format("{}", g.circ_grooves), "must satisfy 0 <= count <= 20");
   if (g.circ_grooves > 0) {
     const double crown = g.width - 2.0 * g.shoulder_radius;
     if (!(g.circ_groove_depth > 0.0 && g.circ_groove_depth < g.outer_radius - g.shoulder_radius - 0.1 * g.outer_radius))
-      raise_field("tire circumferential groove depth", num(g.circ_groove_depth), "must be > 0 and leave the carcass (R - r_s - depth > R/10)");
-    if (!(g.draft_deg >= 0.0 && g.draft_deg < 45.0)) raise_field("tire groove draft", num(g.draft_deg), "must satisfy 0 <= draft < 45 deg");
+      raise_field("circ_groove_depth", num(g.circ_groove_depth), "must be > 0 and leave the carcass (R - r_s - depth > R/10)");
     const double lean = g.circ_groove_depth * std::tan(g.draft_deg * std::numbers::pi / 180.0);
     const double pitch = crown / g.circ_grooves;
     if (!(g.circ_groove_width > 2.0 * lean + 1e-4 && g.circ_groove_width < pitch - 1e-4))
-      raise_field("tire circumferential groove width", num(g.circ_groove_width),
+      raise_field("circ_groove_width", num(g.circ_groove_width),
                   fmt::format("must satisfy 2 depth tan(draft) = {:.4g} m < width < crown / count = {:.4g} m", 2.0 * lean, pitch));
   }
+}
+
+auto tire_of_tread(const std::string& tread, const TireGeometry& carcass) -> TireGeometry {
+  if (tread != "slick" && tread != "treaded") raise_field("tread", tread, "must be slick or treaded");
+  TireGeometry g = tread == "treaded" ? TireGeometry::treaded() : TireGeometry::slick();
+  g.outer_radius = carcass.outer_radius;
+  g.width = carcass.width;
+  g.shoulder_radius = carcass.shoulder_radius;
+  g.max_facet = carcass.max_facet;
+  return g;
+}
+
+auto tire_json(const std::string& tread, const std::string& out, const TireGeometry& g, const TriangleMesh& m) -> std::string {
+  json::Value j;
+  j["tread"] = tread;
+  j["out"] = out;
+  j["triangles"] = m.triangles.size();
+  j["vertices"] = m.vertices.size();
+  j["volume_m3"] = mesh_volume(m);
+  j["outer_radius_m"] = g.outer_radius;
+  j["width_m"] = g.width;
+  j["grooves"] = g.grooves;
+  j["groove_depth_m"] = g.groove_depth;
+  j["groove_width_m"] = g.groove_width;
+  j["circ_grooves"] = g.circ_grooves;
+  j["circ_groove_width_m"] = g.circ_groove_width;
+  j["circ_groove_depth_m"] = g.circ_groove_depth;
+  return json::dump(j, json::Digits::g10);
 }
 
 namespace {

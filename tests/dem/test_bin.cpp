@@ -137,7 +137,7 @@ TEST_CASE("bin: the 205/55 R16 slick and transverse-grooved meshes are closed, o
   // An impossible groove is refused, naming it.
   dem::TireGeometry bad = gt;
   bad.groove_width = 0.05;
-  CHECK_THROWS_WITH(dem::make_tire(bad), Catch::Contains("tire groove width"));
+  CHECK_THROWS_WITH(dem::make_tire(bad), Catch::Contains("field 'groove_width'"));
 }
 
 TEST_CASE("bin: a passenger pattern (circumferential and lateral grooves) is closed, outward, of the stated volume",
@@ -172,7 +172,7 @@ TEST_CASE("bin: a passenger pattern (circumferential and lateral grooves) is clo
   CHECK(dem::mesh_volume(dem::make_tire(t)) == Approx(dem::mesh_volume(passenger)).epsilon(1e-12));
   dem::TireGeometry bad = g;
   bad.circ_groove_width = 0.05;  // 4 × 50 mm does not fit the 155 mm crown
-  CHECK_THROWS_WITH(dem::make_tire(bad), Catch::Contains("tire circumferential groove width"));
+  CHECK_THROWS_WITH(dem::make_tire(bad), Catch::Contains("field 'circ_groove_width'"));
 }
 
 TEST_CASE("bin: the 95 % t quantile matches its table and the large-dof series", "[dem][bin]") {

@@ -134,7 +134,7 @@ check("series has both stages", {row["stage"] for row in rows} == {2.0, 3.0}, se
 
 for args, option, value in ((["bin", "--slip", "1.2"], "--slip", "1.2"), (["bin", "--scale", "huge"], "--scale", "huge"),
                             (["bin", "--tire", "wooden"], "--tire", "wooden"), (["sweep", "--seeds", "0"], "--seeds", "0"),
-                            (["tire", "--tread", "treaded", "--groove-width", "0.5"], "tire groove width", "0.5"),
+                            (["tire", "--tread", "treaded", "--groove-width", "0.5"], "--groove-width", "0.5"),
                             (["bin", "--rubber-friction", "-0.2"], "--rubber-friction", "-0.2"),
                             (["bin", "--rubber-restitution", "0"], "--rubber-restitution", "0"),
                             (["bin", "--ramp-time", "-1"], "--ramp-time", "-1"),

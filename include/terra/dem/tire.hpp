@@ -13,8 +13,12 @@
 // max(transverse depth(θ), circumferential depth(y)), so the mesh stays closed.
 #pragma once
 
+#include <array>
 #include <string>
 
+#include <string>
+
+#include "terra/dem/fields.hpp"
 #include "terra/dem/mesh.hpp"
 
 namespace terra::dem {
@@ -40,6 +44,30 @@ struct TireGeometry {
   static auto slick() -> TireGeometry;
   static auto treaded() -> TireGeometry;
 };
+
+/// The tire's numbers and their own rules (fields.hpp); validate() adds the rules that read other
+/// fields (the shoulder against the width, the grooves against the pitch and the carcass).
+template <>
+struct SettingTable<TireGeometry> {
+  using S = TireGeometry;
+  static constexpr std::array rows{
+      Setting<S>{"outer_radius", &S::outer_radius, rule::above(0.0, "must be > 0 (m)")},
+      Setting<S>{"width", &S::width, rule::above(0.0, "must be > 0 (m)")},
+      Setting<S>{"shoulder_radius", &S::shoulder_radius, rule::in_code("must satisfy 0 <= r_s < width / 2 and < outer radius / 2")},
+      Setting<S>{"groove_depth", &S::groove_depth, rule::in_code("must be > 0 and leave the carcass (R - r_s - depth > R/10)")},
+      Setting<S>{"groove_width", &S::groove_width, rule::in_code("must satisfy 2 depth tan(draft) < width < pitch")},
+      Setting<S>{"draft_deg", &S::draft_deg, rule::range(0.0, false, 45.0, true, "must satisfy 0 <= draft < 45 deg")},
+      Setting<S>{"max_facet", &S::max_facet, rule::in_code("must satisfy 0 < facet <= R / 10")},
+      Setting<S>{"circ_groove_width", &S::circ_groove_width, rule::in_code("must satisfy 2 depth tan(draft) < width < crown / count")},
+      Setting<S>{"circ_groove_depth", &S::circ_groove_depth, rule::in_code("must be > 0 and leave the carcass (R - r_s - depth > R/10)")},
+  };
+};
+
+/// The tire of a tread (slick or treaded) with the carcass of `carcass` (radius, width, shoulder,
+/// facet). Throws bad_input naming `tread`.
+auto tire_of_tread(const std::string& tread, const TireGeometry& carcass) -> TireGeometry;
+/// The JSON object of `terra dem tire --json`: the mesh's counts and volume and the geometry.
+auto tire_json(const std::string& tread, const std::string& out, const TireGeometry& g, const TriangleMesh& m) -> std::string;
 
 /// Check the geometry; throws terra::error(bad_input) naming the first bad field.
 void validate(const TireGeometry& g);
