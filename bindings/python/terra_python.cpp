@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "common/toml.hpp"
+#include "terra/io/state_columns.hpp"
 #include "terra/diagnose/data.hpp"
 #include "terra/diagnose/batch.hpp"
 #include "terra/diagnose/diagnose.hpp"
@@ -40,17 +41,20 @@ using namespace terra;
 
 namespace {
 
-// The CLI's JSON keys (MODEL.md §10), then load_check_N and iterations.
-const std::vector<std::string> state_keys{"slip",           "load_N",    "theta1_rad", "theta_m_rad",  "theta2_rad",
-                                          "sinkage_m",      "drawbar_pull_N", "torque_Nm", "thrust_N", "resistance_N",
-                                          "dp_over_w",      "efficiency", "load_check_N"};
+// The CLI's JSON keys (MODEL.md §10, io::state_columns), then load_check_N and iterations.
+const std::vector<std::string> state_keys = [] {
+  std::vector<std::string> k(io::state_columns.begin(), io::state_columns.end());
+  k.emplace_back("load_check_N");
+  return k;
+}();
 
-constexpr std::size_t state_count = 13;
+constexpr std::size_t state_count = io::state_columns.size() + 1;
 auto values(const WheelState<double>& s, SlipConvention c = SlipConvention::terra) -> std::array<double, state_count> {
-  return {c == SlipConvention::skid ? s.skid : s.slip, s.load,       s.theta1,    s.theta_m,
-          s.theta2,     s.sinkage,    s.drawbar_pull, s.torque,
-          s.thrust,     s.resistance, s.dp_over_w, s.has_efficiency ? s.efficiency : std::nan(""),
-          s.load_check};
+  std::array<double, state_count> v{};
+  const auto cols = io::state_values(s, c);
+  std::copy(cols.begin(), cols.end(), v.begin());
+  v.back() = s.load_check;
+  return v;
 }
 
 // "terra" or "skid" (MODEL.md §1), else ValueError naming the keyword.

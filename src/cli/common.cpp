@@ -58,27 +58,6 @@ auto vehicle_model(ModelOptions mo) -> io::ModelSpec {
   return load(mo);
 }
 
-namespace {
-auto g12(double v) -> std::string { return fmt::format("{:.12g}", v); }  // a CSV cell
-}  // namespace
-
-auto csv_row(const WheelState<double>& s, SlipConvention c) -> std::string {
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}", g12(slip_of(s, c)), g12(s.load), g12(s.theta1), g12(s.theta_m),
-                     g12(s.theta2), g12(s.sinkage), g12(s.drawbar_pull), g12(s.torque), g12(s.thrust),
-                     g12(s.resistance), g12(s.dp_over_w), s.has_efficiency ? g12(s.efficiency) : std::string());
-}
-
-auto json_object(const WheelState<double>& s, SlipConvention c) -> std::string {
-  const double v[] = {slip_of(s, c),  s.load,   s.theta1, s.theta_m,    s.theta2,   s.sinkage,
-                      s.drawbar_pull, s.torque, s.thrust, s.resistance, s.dp_over_w};
-  json::Value j;
-  for (std::size_t i = 0; i < std::size(v); ++i) j[state_columns[i]] = v[i];
-  j["efficiency"] = s.has_efficiency ? json::Value(s.efficiency) : json::Value(nullptr);
-  j["load_check_N"] = s.load_check;
-  j["slip_convention"] = to_string(c);
-  return json::dump(j, json::Digits::g12);
-}
-
 void add_slip_convention(CLI::App& app, SlipConvention& c) {
   app.add_option_function<std::string>(
          "--slip-convention",

@@ -46,16 +46,6 @@ auto vehicle_model(ModelOptions mo) -> io::ModelSpec;
 /// The bundled models directory (installed share/terra/models, or the source tree's models/).
 auto models_dir() -> std::string;
 
-/// The sweep's CSV columns (MODEL.md §10), in order; JSON uses the same keys.
-inline const std::vector<std::string> state_columns{
-    "slip",        "load_N",    "theta1_rad", "theta_m_rad", "theta2_rad", "sinkage_m", "drawbar_pull_N",
-    "torque_Nm",   "thrust_N",  "resistance_N", "dp_over_w", "efficiency"};
-
-/// The values of state_columns for one state, its slip in convention `c`; efficiency is "" (CSV) or
-/// null (JSON) when undefined. The JSON object also names the convention (`slip_convention`).
-auto csv_row(const WheelState<double>& s, SlipConvention c = SlipConvention::terra) -> std::string;
-auto json_object(const WheelState<double>& s, SlipConvention c = SlipConvention::terra) -> std::string;
-
 /// A state's slip in convention c.
 inline auto slip_of(const WheelState<double>& s, SlipConvention c) -> double {
   return c == SlipConvention::skid ? s.skid : s.slip;

@@ -55,7 +55,8 @@ void run_fit(const FitCli& o) {
     if (!o.limits.empty()) {
       const auto c = o.limits.find(':');
       const auto lo = parse_number(std::string_view(o.limits).substr(0, c));
-      const auto hi = c == std::string::npos ? std::nullopt : parse_number(std::string_view(o.limits).substr(c + 1));
+      std::optional<double> hi;
+      if (c != std::string::npos) hi = parse_number(std::string_view(o.limits).substr(c + 1));
       if (!lo || !hi || !(*lo < *hi)) raise_field("--limits", o.limits, "must be LOWER:UPPER with LOWER < UPPER");
       oo.lower = *lo;
       oo.upper = *hi;

@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "terra/io/state_columns.hpp"
 #include "terra/bekker/equilibrium.hpp"
 #include "terra/reference.hpp"
 
@@ -28,7 +29,7 @@ void run_solve(const SolveOptions& o) {
   const WheelState<double> s = o.reference ? reference::solve(spec.model, o.load, slip)
                                            : bekker::solve(spec.model, o.load, slip);
   if (o.json) {
-    fmt::print("{}\n", json_object(s, o.convention));
+    fmt::print("{}\n", io::state_json(s, o.convention));
     return;
   }
   constexpr double deg = 180.0 / pi;

@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "terra/io/state_columns.hpp"
 #include "plot.hpp"
 #include "terra/bekker/sweep.hpp"
 #include "terra/core/error.hpp"
@@ -58,10 +59,10 @@ void run_sweep(const SweepOptions& o) {
   }
   if (!o.out.empty()) {
     std::string csv = slip_convention_comment(conv) + "\n";
-    for (std::size_t k = 0; k < state_columns.size(); ++k) csv += (k ? "," : "") + state_columns[k];
+    csv += io::state_csv_header();
     csv += "\n";
     for (const auto& series : rows)
-      for (const WheelState<double>& s : series) csv += csv_row(s, conv) + "\n";
+      for (const WheelState<double>& s : series) csv += io::state_csv_row(s, conv) + "\n";
     runtime::write_durably(o.out, csv);
     if (!o.quiet) fmt::print("wrote {}\n", o.out);
   }
