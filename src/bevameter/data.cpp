@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -298,5 +300,64 @@ auto soil_toml(const SoilFit& f, const std::string& name, const std::string& sou
   };
   return soil_toml(b, c, f.janosi, file);
 }
+
+auto to_text(const SoilFit& f, const JsonFiles& o) -> std::string {
+  std::string out;
+  const BekkerFit& b = f.bekker;
+  const CoulombFit& c = f.coulomb;
+  std::size_t samples = 0;
+  for (const PlateCurve& p : f.plates) samples += p.sinkage_m.size();
+  std::size_t shear_samples = 0;
+  for (const ShearCurve& s : f.shears) shear_samples += s.displacement_m.size();
+  out += fmt::format("# bevameter fit: {} ({} plates, {} samples), {} ({} normal stresses, {} samples)\n", o.plates, f.plates.size(),
+             samples, o.shear, f.shears.size(), shear_samples);
+  out += fmt::format("{:>12} {:>16} {:>22} {:>8}\n", "plate b [m]", "n (alone)", "k [N/m^(n+2)]", "fitted");
+  for (const PlateFit& p : b.plates)
+    out += fmt::format("{:>12} {:>7.4f} +- {:<6.4f} {:>11.5g} +- {:<8.2g} {:>8}\n", p.width_m, p.n, p.n_se, p.k, p.k_se, p.fit_points);
+  out += fmt::format("{:>16} {:>24}\n", "sigma [Pa]", "tau_max [Pa]");
+  for (std::size_t i = 0; i < f.shears.size(); ++i)
+    out += fmt::format("{:>16.6g} {:>12.6g} +- {:.3g}\n", f.shears[i].normal_stress_Pa, f.janosi.tau_max[i], f.janosi.tau_max_se[i]);
+  out += fmt::format("n     = {:.5g} +- {:.3g}\n", b.n, b.n_se);
+  out += fmt::format("k_c   = {:.6g} +- {:.3g} N/m^(n+1)\n", b.k_c, b.k_c_se);
+  out += fmt::format("k_phi = {:.6g} +- {:.3g} N/m^(n+2)   (RMS ln residual {:.3g}, R^2(log) {:.5f})\n", b.k_phi, b.k_phi_se,
+             b.rms_log_residual, b.r2_log);
+  if (c.c_on_bound) out += fmt::format("c     = 0 (held: the free intercept is {:.4g} Pa)\n", c.c_free);
+  else out += fmt::format("c     = {:.6g} +- {:.3g} Pa\n", c.c, c.c_se);
+  out += fmt::format("phi   = {:.4f} +- {:.3g} deg\n", c.phi_deg, c.phi_se_deg);
+  out += fmt::format("K     = {:.5g} +- {:.3g} m{}   (RMS residual {:.3g} Pa)\n", f.janosi.K, f.janosi.K_se,
+             f.janosi.on_bound ? " (on its search bound)" : "", f.janosi.rms_residual_Pa);
+  if (!o.soil_file.empty()) out += fmt::format("wrote {}\n", o.soil_file);
+  if (!o.plot.empty()) out += fmt::format("wrote {}\n", o.plot);
+  return out;
+}
+
+
+auto fit_figure(const SoilFit& f) -> plot::Figure {
+  plot::Panel pz{"pressure p [kPa]", {}};
+  double z_hi = 0.0;
+  for (const PlateCurve& c : f.plates)
+    for (double z : c.sinkage_m) z_hi = std::max(z_hi, z);
+  const double lo = f.options.min_sinkage_m;
+  const double hi = std::min(f.options.max_sinkage_m, z_hi);
+  for (std::size_t i = 0; i < f.plates.size(); ++i) {
+    const PlateCurve& c = f.plates[i];
+    const LawCurve law = bekker_curve(f.bekker, c.width_m, lo, hi);
+    plot::add_measured_and_fit(pz, static_cast<int>(i), fmt::format("b {} m", c.width_m), c.sinkage_m, c.pressure_Pa,
+                               "Bekker fit", law.x, law.y, 1e3, 1e-3);
+  }
+  plot::Panel tj{"shear stress tau [kPa]", {}};
+  for (std::size_t i = 0; i < f.shears.size(); ++i) {
+    const ShearCurve& c = f.shears[i];
+    double j_hi = 0.0;
+    for (double j : c.displacement_m) j_hi = std::max(j_hi, j);
+    const LawCurve law = janosi_curve(f.janosi.tau_max[i], f.janosi.K, j_hi);
+    plot::add_measured_and_fit(tj, static_cast<int>(i) + 2, fmt::format("{:.4g} kPa", 1e-3 * c.normal_stress_Pa),
+                               c.displacement_m, c.shear_stress_Pa, "Janosi fit", law.x, law.y, 1e3, 1e-3);
+  }
+  return plot::bevameter_figure(fmt::format("n {:.3f}, k_c {:.4g}, k_phi {:.4g}; c {:.4g} Pa, phi {:.2f} deg, K {:.3g} mm", f.bekker.n,
+                                            f.bekker.k_c, f.bekker.k_phi, f.coulomb.c, f.coulomb.phi_deg, 1e3 * f.janosi.K),
+                                std::move(pz), std::move(tj));
+}
+
 
 }  // namespace terra::bevameter

@@ -20,6 +20,8 @@
 #include <string_view>
 #include <vector>
 
+#include "terra/plot/figure.hpp"
+
 #include "terra/bevameter/fit.hpp"
 
 namespace terra::bevameter {
@@ -65,6 +67,10 @@ struct JsonFiles {
   std::string plates, shear, soil_file, plot;
 };
 auto to_json(const SoilFit& f, const JsonFiles& files) -> std::string;
+/// The fit as the text report of `terra bevameter fit` (the files it wrote named at the end).
+auto to_text(const SoilFit& f, const JsonFiles& files) -> std::string;
+/// The p–z samples with the Bekker fit above the τ–j samples with the Janosi fit (as data for terra/plot).
+auto fit_figure(const SoilFit& f) -> plot::Figure;
 
 /// The soil file of the fit (soil_toml of fit.hpp) with the measurements' summary as its header.
 /// density_kg_m3: written as the soil's density (0: not measured; the Bekker law does not use it).
