@@ -15,7 +15,6 @@
 #include "bin_options.hpp"
 #include "commands.hpp"
 #include "common.hpp"
-#include "common/json.hpp"
 #include "terra/core/error.hpp"
 #include "terra/dem/bed_io.hpp"
 #include "terra/dem/bin_report.hpp"
@@ -56,18 +55,7 @@ void run_export(ExportOptions& e) {
     else if (scale != "default" && scale != "paper" && scale != "seed")
       raise_field("--scale", scale, "must be smoke or coarse (the CI-sized test), default or paper (the paper's)");
     const dem::LiggghtsExport x = dem::export_liggghts_repose(rs, seed, o.out, {{"scale", scale}});
-    if (e.json) {
-      json::Value j;
-      j["engine"] = "liggghts";
-      j["experiment"] = "repose";
-      j["out"] = o.out;
-      j["particles"] = x.particles;
-      j["time_step_s"] = x.time_step_s;
-      fmt::print("{}\n", dump(j));
-    } else {
-      fmt::print("LIGGGHTS repose deck: {} spheres, dt {:.4g} s -> {}/in.repose (run: {}/run.sh [RANKS])\n", x.particles,
-                 x.time_step_s, o.out, o.out);
-    }
+    fmt::print("{}", dem::export_report(x, "repose", o.out, {}, scale, 0.0, false, e.json));
     return;
   }
   if (e.experiment != "bin") raise_field("--experiment", e.experiment, "must be bin or repose");
@@ -99,24 +87,7 @@ void run_export(ExportOptions& e) {
   }
   src.meta = dem::bin_meta(o.choice, s.slip, seed);
   const dem::LiggghtsExport x = dem::export_liggghts_bin(s, src, o.out);
-  if (e.json) {
-    json::Value j;
-    j["engine"] = "liggghts";
-    j["experiment"] = "bin";
-    j["out"] = o.out;
-    j["tire"] = o.choice.tire;
-    j["scale"] = scale;
-    j["slip"] = s.slip;
-    j["particles"] = x.particles;
-    j["time_step_s"] = x.time_step_s;
-    j["drive_steps"] = x.drive_steps;
-    j["bed_settled_by"] = src.bed ? "terra" : "liggghts";
-    fmt::print("{}\n", dump(j));
-  } else {
-    fmt::print("LIGGGHTS soil-bin deck: {} spheres ({}), dt {:.4g} s, {} drive steps -> {}/in.bin (run: {}/run.sh [RANKS])\n",
-               x.particles, src.bed ? "terra's settled bed" : "placed and settled by LIGGGHTS", x.time_step_s, x.drive_steps, o.out,
-               o.out);
-  }
+  fmt::print("{}", dem::export_report(x, "bin", o.out, o.choice.tire, scale, s.slip, src.bed != nullptr, e.json));
 }
 
 struct ImportOptions {
@@ -139,21 +110,7 @@ void run_import(const ImportOptions& io) {
     if (io.dirs.size() != 1) raise_field("DIR", fmt::format("{} directories", io.dirs.size()), "a repose import reads one");
     const std::string sc = dem::meta_text(first, "scale", meta0);
     const dem::ReposeSettings rs = (sc == "smoke" || sc == "coarse") ? dem::ReposeSettings::coarse() : dem::ReposeSettings{};
-    const dem::ReposeResult r = dem::import_liggghts_repose(rs, io.dirs[0]);
-    if (io.json) {
-      json::Value j;
-      j["engine"] = "liggghts";
-      j["experiment"] = "repose";
-      j["scale"] = sc;
-      j["particles"] = r.particles;
-      j["silhouette_angle_mean_deg"] = r.silhouette_angle_deg;
-      j["silhouette_angle_sd_deg"] = r.silhouette_angle_sd_deg;
-      j["wall_seconds"] = r.wall_seconds;
-      fmt::print("{}\n", dump(j));
-    } else {
-      fmt::print("LIGGGHTS repose ({} scale): {} spheres, side silhouette {:.3f} +- {:.3f} deg (4 views, 8 flanks)\n", sc, r.particles,
-                 r.silhouette_angle_deg, r.silhouette_angle_sd_deg);
-    }
+    fmt::print("{}", dem::repose_import_report(dem::import_liggghts_repose(rs, io.dirs[0]), sc, io.json));
     return;
   }
   if (experiment != "bin") raise_field("experiment", experiment, "must be bin or repose", meta0);

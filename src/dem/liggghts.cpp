@@ -12,6 +12,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "common/json.hpp"
 #include "terra/dem/bed_io.hpp"
 #include "terra/dem/engine.hpp"
 #include "terra/dem/integrator.hpp"
@@ -944,6 +945,51 @@ auto import_liggghts_sweep(const std::vector<std::string>& dirs, const std::stri
   const fs::path parent = fs::path(csv_path).parent_path();
   runtime::write_durably((parent.empty() ? fs::path("points.csv") : parent / "points.csv").string(), pts);
   return out;
+}
+
+auto export_report(const LiggghtsExport& x, const std::string& experiment, const std::string& dir, const std::string& tire,
+                   const std::string& scale, double slip, bool bed_by_terra, bool json) -> std::string {
+  const bool bin = experiment == "bin";
+  if (json) {
+    json::Value j;
+    j["engine"] = "liggghts";
+    j["experiment"] = experiment;
+    j["out"] = dir;
+    if (bin) {
+      j["tire"] = tire;
+      j["scale"] = scale;
+      j["slip"] = slip;
+    }
+    j["particles"] = x.particles;
+    j["time_step_s"] = x.time_step_s;
+    if (bin) {
+      j["drive_steps"] = x.drive_steps;
+      j["bed_settled_by"] = bed_by_terra ? "terra" : "liggghts";
+    }
+    return json::dump(j, json::Digits::g10) + "\n";
+  }
+  if (!bin)
+    return fmt::format("LIGGGHTS repose deck: {} spheres, dt {:.4g} s -> {}/in.repose (run: {}/run.sh [RANKS])\n", x.particles,
+                       x.time_step_s, dir, dir);
+  return fmt::format("LIGGGHTS soil-bin deck: {} spheres ({}), dt {:.4g} s, {} drive steps -> {}/in.bin (run: {}/run.sh [RANKS])\n",
+                     x.particles, bed_by_terra ? "terra's settled bed" : "placed and settled by LIGGGHTS", x.time_step_s,
+                     x.drive_steps, dir, dir);
+}
+
+auto repose_import_report(const ReposeResult& r, const std::string& scale, bool json) -> std::string {
+  if (json) {
+    json::Value j;
+    j["engine"] = "liggghts";
+    j["experiment"] = "repose";
+    j["scale"] = scale;
+    j["particles"] = r.particles;
+    j["silhouette_angle_mean_deg"] = r.silhouette_angle_deg;
+    j["silhouette_angle_sd_deg"] = r.silhouette_angle_sd_deg;
+    j["wall_seconds"] = r.wall_seconds;
+    return json::dump(j, json::Digits::g10) + "\n";
+  }
+  return fmt::format("LIGGGHTS repose ({} scale): {} spheres, side silhouette {:.3f} +- {:.3f} deg (4 views, 8 flanks)\n", scale,
+                     r.particles, r.silhouette_angle_deg, r.silhouette_angle_sd_deg);
 }
 
 }  // namespace terra::dem

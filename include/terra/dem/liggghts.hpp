@@ -166,4 +166,11 @@ auto import_liggghts_sweep(const std::vector<std::string>& dirs, const std::stri
 /// angle (silhouette_angle with the settings' grain diameter and fit range). Throws bad_input.
 auto import_liggghts_repose(const ReposeSettings& s, const std::string& dir) -> ReposeResult;
 
+/// The report of `terra dem export`: one JSON object (json) or a line naming the deck and how to
+/// run it. experiment: "bin" (tire, scale, slip, bed_by_terra: terra settled the bed) or "repose".
+auto export_report(const LiggghtsExport& x, const std::string& experiment, const std::string& dir, const std::string& tire,
+                   const std::string& scale, double slip, bool bed_by_terra, bool json) -> std::string;
+/// The report of a repose import: the heap's silhouette angle (JSON or a line).
+auto repose_import_report(const ReposeResult& r, const std::string& scale, bool json) -> std::string;
+
 }  // namespace terra::dem
