@@ -78,7 +78,7 @@ set_target_properties(terra_reference PROPERTIES EXPORT_NAME reference POSITION_
 target_link_libraries(terra_reference PUBLIC terra_model PRIVATE GSL::gsl $<BUILD_INTERFACE:terra_warnings>)
 
 # --- terra::io: model files (toml++), the DEM sweep CSV, the model at its points ----------------
-add_library(terra_io src/io/model_file.cpp src/io/sweep_csv.cpp src/io/compare.cpp src/io/state_columns.cpp)
+add_library(terra_io src/io/model_file.cpp src/io/sweep_csv.cpp src/io/compare.cpp src/io/state_columns.cpp src/io/slip_sweep.cpp)
 add_library(terra::io ALIAS terra_io)
 set_target_properties(terra_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(terra_io PUBLIC terra_model PRIVATE fmt::fmt $<BUILD_INTERFACE:terra_warnings>)

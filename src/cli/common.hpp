@@ -51,14 +51,10 @@ inline auto slip_of(const WheelState<double>& s, SlipConvention c) -> double {
   return c == SlipConvention::skid ? s.skid : s.slip;
 }
 
-/// The comment line that opens a CSV whose slips are in convention c (MODEL.md §1, §8).
-inline auto slip_convention_comment(SlipConvention c) -> std::string { return slip_convention_line(c); }
 
 /// Register --slip-convention terra|skid (default terra) on a subcommand.
 void add_slip_convention(CLI::App& app, SlipConvention& c);
 
-/// The axis label of a slip in convention c.
-inline auto slip_label(SlipConvention c) -> std::string { return slip_axis_label(c); }
 
 /// Parse "START:STOP:STEP" (inclusive of STOP) and "N[,N...]". Throw terra::error(bad_input).
 auto parse_range(const std::string& spec, const char* field) -> std::vector<double>;

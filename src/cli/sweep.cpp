@@ -1,15 +1,14 @@
-// terra sweep: slip sweeps for one or more loads, a table, a CSV and a PNG (MODEL.md §10).
+// terra sweep: slip sweeps for one or more loads, a table, a CSV and a PNG (MODEL.md §10; the
+// sweep and its reports are terra/io/slip_sweep.hpp's).
 #include <fmt/format.h>
 
-#include <cmath>
 #include <memory>
 
 #include "commands.hpp"
 #include "common.hpp"
-#include "terra/io/state_columns.hpp"
 #include "plot.hpp"
-#include "terra/bekker/sweep.hpp"
 #include "terra/core/error.hpp"
+#include "terra/io/slip_sweep.hpp"
 
 namespace terra::cli {
 namespace {
@@ -29,72 +28,17 @@ void run_sweep(const SweepOptions& o) {
   const std::vector<double> loads = parse_list(o.loads, "load_N");
   std::vector<Slip> slips;
   for (double x : parse_range(o.slips, "slip")) slips.push_back(Slip::from(o.convention, x));
-  for (double w : loads) spec.check_operating_point(w, slips.front());
-  for (const Slip& i : slips) spec.check_operating_point(loads.front(), i);
-  const SlipConvention conv = o.convention;
-
-  std::vector<std::vector<WheelState<double>>> rows(loads.size());
-  std::vector<std::string> failures;
-  const std::size_t ns = slips.size();
-  bekker::sweep(
-      spec.model, loads.size() * ns, [&](std::size_t k) { return loads[k / ns]; }, [&](std::size_t k) { return slips[k % ns]; },
-      [&](std::size_t k, const bekker::Solution<double>& sol) {
-        if (sol.status == bekker::SolveStatus::ok) rows[k / ns].push_back(sol.state);
-        else failures.push_back(fmt::format("load {} N, slip {}: {}", loads[k / ns], slips[k % ns].in(conv), bekker::failure_reason(sol)));
-      });
-
-  if (!o.quiet) {
-    fmt::print("# {} — slip sweep\n", describe(spec));
-    fmt::print("{:>7} {:>9} {:>9} {:>9} {:>10} {:>10} {:>10} {:>10} {:>8} {:>7}\n", "slip", "load", "theta1",
-               "sinkage", "DP", "torque", "thrust", "resist", "DP/W", "eff");
-    fmt::print("{:>7} {:>9} {:>9} {:>9} {:>10} {:>10} {:>10} {:>10} {:>8} {:>7}\n", "[-]", "[N]", "[deg]", "[mm]",
-               "[N]", "[N m]", "[N]", "[N]", "[-]", "[-]");
-    for (const auto& series : rows) {
-      for (const WheelState<double>& s : series) {
-        fmt::print("{:>7.3f} {:>9.1f} {:>9.3f} {:>9.3f} {:>10.2f} {:>10.2f} {:>10.2f} {:>10.2f} {:>8.4f} {:>7}\n",
-                   slip_of(s, conv), s.load, s.theta1 * 180.0 / pi, s.sinkage * 1e3, s.drawbar_pull, s.torque, s.thrust,
-                   s.resistance, s.dp_over_w, s.has_efficiency ? fmt::format("{:.4f}", s.efficiency) : "-");
-      }
-    }
-  }
+  const io::SlipSweep sw = io::run_slip_sweep(spec, loads, slips);
+  if (!o.quiet) fmt::print("{}", io::sweep_table(sw, describe(spec), o.convention));
   if (!o.out.empty()) {
-    std::string csv = slip_convention_comment(conv) + "\n";
-    csv += io::state_csv_header();
-    csv += "\n";
-    for (const auto& series : rows)
-      for (const WheelState<double>& s : series) csv += io::state_csv_row(s, conv) + "\n";
-    runtime::write_durably(o.out, csv);
+    runtime::write_durably(o.out, io::sweep_csv(sw, o.convention));
     if (!o.quiet) fmt::print("wrote {}\n", o.out);
   }
   if (!o.plot.empty()) {
-    plot::Figure fig;
-    fig.title = describe(spec);
-    fig.xlabel = slip_label(conv);
-    fig.panels = {{"drawbar pull DP [N]", {}}, {"driving torque T [N m]", {}}, {"sinkage z0 [mm]", {}}};
-    for (std::size_t l = 0; l < loads.size(); ++l) {
-      plot::Series dp{fmt::format("W = {:g} N", loads[l]), {}, {}};
-      plot::Series tq = dp;
-      plot::Series z = dp;
-      for (const WheelState<double>& s : rows[l]) {
-        dp.x.push_back(slip_of(s, conv));
-        dp.y.push_back(s.drawbar_pull);
-        tq.x.push_back(slip_of(s, conv));
-        tq.y.push_back(s.torque);
-        z.x.push_back(slip_of(s, conv));
-        z.y.push_back(s.sinkage * 1e3);
-      }
-      fig.panels[0].series.push_back(dp);
-      fig.panels[1].series.push_back(tq);
-      fig.panels[2].series.push_back(z);
-    }
-    plot::write_png(fig, o.plot);
+    plot::write_png(io::sweep_figure(sw, describe(spec), o.convention), o.plot);
     if (!o.quiet) fmt::print("wrote {}\n", o.plot);
   }
-  if (!failures.empty()) {
-    std::string m = fmt::format("{} of {} points could not be solved:", failures.size(), loads.size() * slips.size());
-    for (const auto& f : failures) m += "\n  " + f;
-    raise(errc::wheel_buried, m);
-  }
+  if (!sw.failures.empty()) raise(errc::wheel_buried, io::failure_message(sw));
 }
 
 }  // namespace
