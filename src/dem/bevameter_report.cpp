@@ -48,6 +48,18 @@ auto plates_json(const std::vector<SinkageCurve>& plates) -> json::Value {
   return list;
 }
 
+// n, k_c, k_phi and their standard errors: the first keys of both JSON objects.
+auto bekker_keys(const BekkerFit& b) -> json::Value {
+  json::Value j;
+  j["n"] = b.n;
+  j["n_se"] = b.n_se;
+  j["k_c"] = b.k_c;
+  j["k_c_se"] = b.k_c_se;
+  j["k_phi"] = b.k_phi;
+  j["k_phi_se"] = b.k_phi_se;
+  return j;
+}
+
 // The joint Bekker fit's lines beside n, k_c and k_phi.
 auto bekker_json(const BekkerFit& b) -> json::Value {
   json::Value j;
@@ -253,13 +265,7 @@ auto bevameter_json(const BevameterResult& r, const BevameterReportHead& o) -> s
     speed["mean_change"] = r.speed_check_mean_change;
     speed["rms_change"] = r.speed_check_rms_change;
   }
-  json::Value j;
-  j["n"] = b.n;
-  j["n_se"] = b.n_se;
-  j["k_c"] = b.k_c;
-  j["k_c_se"] = b.k_c_se;
-  j["k_phi"] = b.k_phi;
-  j["k_phi_se"] = b.k_phi_se;
+  json::Value j = bekker_keys(b);
   j["c"] = c.c;
   j["c_se"] = c.c_se;
   j["phi_deg"] = c.phi_deg;
@@ -325,13 +331,7 @@ auto bevameter_text(const BevameterResult& r, const BevameterReportHead& o) -> s
 auto plates_only_json(const BevameterResult& r, const BevameterReportHead& o) -> std::string {
   const BekkerFit& b = r.bekker;
   const double imax = max_inertial_number(r);
-    json::Value j;
-  j["n"] = b.n;
-  j["n_se"] = b.n_se;
-  j["k_c"] = b.k_c;
-  j["k_c_se"] = b.k_c_se;
-  j["k_phi"] = b.k_phi;
-  j["k_phi_se"] = b.k_phi_se;
+  json::Value j = bekker_keys(b);
   j["sinkage_speed_m_s"] = r.settings.sinkage_speed;
   j["max_inertial_number"] = imax;
   j["bekker"] = bekker_json(b);

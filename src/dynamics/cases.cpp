@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <sstream>
 
 #include "common/json.hpp"
+#include "terra/io/csv.hpp"
 
 namespace terra::dynamics {
 namespace {
@@ -25,12 +25,7 @@ auto parse_cases(const std::string& spec, std::span<const char* const> names) ->
   std::string list;
   for (std::size_t k = 0; k < names.size(); ++k) list += (k ? ", " : "") + std::string(names[k]);
   std::vector<std::size_t> out;
-  std::stringstream ss(spec);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    const auto b = item.find_first_not_of(" \t");
-    const auto e = item.find_last_not_of(" \t");
-    item = b == std::string::npos ? std::string() : item.substr(b, e - b + 1);
+  for (const std::string& item : spec.empty() ? std::vector<std::string>{} : io::csv_split(spec)) {
     std::size_t k = 0;
     while (k < names.size() && item != names[k]) ++k;
     if (k == names.size()) raise_field("case", item.empty() ? "''" : item, "must be a list of " + list);

@@ -181,9 +181,7 @@ class Braking {
   /// Validates the model, the vehicle and the command (terra::error, bad_input, naming the field).
   Braking(const Model<double>& model, const VehicleParams& vehicle, const Command& command)
       : model_(model), vehicle_(vehicle), command_(command) {
-    if (const auto v = check_model(model)) raise(errc::bad_input, describe(*v));
-    if (const auto v = check_vehicle(vehicle)) raise(errc::bad_input, describe(*v));
-    if (const auto v = command.check()) raise(errc::bad_input, describe(*v));
+    check_quarter_vehicle(model, vehicle, command);
     radius_ = model.wheel.equivalent_radius() + model.effects.tread_radius;
     load_ = vehicle.vertical_load();
     for (const double s : {-1.0, 0.0})

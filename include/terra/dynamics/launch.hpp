@@ -208,6 +208,15 @@ inline auto fmt_g(double x) -> std::string {
 
 }  // namespace detail
 
+/// The model, the vehicle and the command of a quarter vehicle (Launch, Braking): throws
+/// terra::error(bad_input) naming the first field that breaks its rule.
+template <class Command>
+void check_quarter_vehicle(const Model<double>& model, const VehicleParams& vehicle, const Command& command) {
+  if (const auto v = check_model(model)) raise(errc::bad_input, describe(*v));
+  if (const auto v = check_vehicle(vehicle)) raise(errc::bad_input, describe(*v));
+  if (const auto v = command.check()) raise(errc::bad_input, describe(*v));
+}
+
 /// The quarter vehicle with its torque command, as an Odeint system.
 template <TorqueCommand Command>
 class Launch {
@@ -215,9 +224,7 @@ class Launch {
   /// Validates the model, the vehicle and the command (terra::error, bad_input, naming the field).
   Launch(const Model<double>& model, const VehicleParams& vehicle, const Command& command)
       : model_(model), vehicle_(vehicle), command_(command) {
-    if (const auto v = check_model(model)) raise(errc::bad_input, describe(*v));
-    if (const auto v = check_vehicle(vehicle)) raise(errc::bad_input, describe(*v));
-    if (const auto v = command.check()) raise(errc::bad_input, describe(*v));
+    check_quarter_vehicle(model, vehicle, command);
     radius_ = model.wheel.equivalent_radius() + model.effects.tread_radius;
     load_ = vehicle.vertical_load();
     if (const auto v = check_operating_point(model, load_, 0.0)) raise(errc::bad_input, describe(*v));
