@@ -19,7 +19,7 @@
 
 #include "common/hash.hpp"
 #include "terra/dem/engine.hpp"
-#include "terra/dem/point_store.hpp"
+#include "terra/dem/detail/point_store.hpp"
 #include "terra/core/error.hpp"
 #include "terra/runtime/durable.hpp"
 #include "terra/runtime/store.hpp"

@@ -3,12 +3,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 
 #include "terra/dem/integrator.hpp"
-#include "terra/dem/system.hpp"
+#include "terra/dem/engine.hpp"
 #include "common/json.hpp"
 #include "terra/core/error.hpp"
 
@@ -36,16 +37,24 @@ auto collide(const CollisionSetup& s) -> CollisionResult {
   const double vt = s.speed * std::sin(th);
   const Vec3 dir{std::sin(th), 0.0, -std::cos(th)};  // the first sphere moves along dir, towards −z
 
-  System sys(mt);
+  // The engine with two spheres (or one and the plane z = 0): no gravity, a box around them.
+  EngineSettings es;
+  const double extent = 20.0 * s.radius;
+  es.box = {{-extent, -extent, -extent}, {extent, extent, extent}, false, false};
+  es.skin = 0.1 * s.radius;
+  Engine sys(mt, es);
   if (s.plane) {
-    sys.add_sphere({0.0, 0.0, s.radius}, s.radius, ball, s.speed * dir, {0.0, s.spin, 0.0});
+    sys.add_sphere(1, {0.0, 0.0, s.radius}, s.radius, ball, s.speed * dir, {0.0, s.spin, 0.0});
     sys.add_plane({}, {0.0, 0.0, 1.0}, wall);
   } else {
-    sys.add_sphere({0.0, 0.0, s.radius}, s.radius, ball, 0.5 * s.speed * dir, {0.0, s.spin, 0.0});
-    sys.add_sphere({0.0, 0.0, -s.radius}, s.radius, ball, -0.5 * s.speed * dir, {0.0, s.spin, 0.0});
+    sys.add_sphere(1, {0.0, 0.0, s.radius}, s.radius, ball, 0.5 * s.speed * dir, {0.0, s.spin, 0.0});
+    sys.add_sphere(2, {0.0, 0.0, -s.radius}, s.radius, ball, -0.5 * s.speed * dir, {0.0, s.spin, 0.0});
   }
+  sys.prepare();
   const ParticleStore& p = sys.particles();
-  const double m_eff = s.plane ? p.mass[0] : 0.5 * p.mass[0];
+  const auto first = [&] { return sys.index_of(1); };
+  const auto second = [&] { return sys.index_of(2); };
+  const double m_eff = s.plane ? p.mass[first()] : 0.5 * p.mass[first()];
   const double r_eff = s.plane ? s.radius : 0.5 * s.radius;
 
   CollisionResult r;
@@ -55,23 +64,24 @@ auto collide(const CollisionSetup& s) -> CollisionResult {
   const double dt = r.hertz_contact_time / s.steps_per_contact;
   r.time_step = dt;
 
-  // The bodies touch at t = 0 (δ = 0): contact starts exactly then.
+  // The bodies touch at t = 0 (δ = 0): contact starts exactly then. The overlap from the
+  // positions, the normal force from the contact force on the first sphere (no gravity).
   const std::size_t max_steps = 1000 * static_cast<std::size_t>(s.steps_per_contact);
   double last_overlap = 0.0;
   bool touched = false;
   bool separated = false;
   for (std::size_t k = 1; k <= max_steps; ++k) {
     sys.step(dt);
-    const auto c = sys.contacts();
-    if (!c.empty()) {
+    const Vec3 d = s.plane ? p.position[first()] : p.position[first()] - p.position[second()];
+    const double gap = s.plane ? d.z - s.radius : norm(d) - 2.0 * s.radius;  // −δ
+    if (gap < 0.0) {
       touched = true;
-      if (c[0].overlap > r.max_overlap) r.max_overlap = c[0].overlap;
-      if (c[0].normal_force > r.max_force) r.max_force = c[0].normal_force;
-      last_overlap = c[0].overlap;
+      const Vec3 n = s.plane ? Vec3{0.0, 0.0, 1.0} : (1.0 / norm(d)) * d;
+      r.max_overlap = std::max(r.max_overlap, -gap);
+      r.max_force = std::max(r.max_force, dot(p.force[first()], n));
+      last_overlap = -gap;
     } else if (touched) {
-      // δ crossed zero during this step: interpolate linearly on the overlap from the positions
-      const Vec3 d = s.plane ? p.position[0] : p.position[0] - p.position[1];
-      const double gap = s.plane ? d.z - s.radius : norm(d) - 2.0 * s.radius;  // = −δ >= 0
+      // δ crossed zero during this step: interpolate linearly on the overlap
       r.contact_time = (static_cast<double>(k) - 1.0 + last_overlap / (last_overlap + gap)) * dt;
       r.steps = k;
       separated = true;
@@ -81,11 +91,11 @@ auto collide(const CollisionSetup& s) -> CollisionResult {
   if (!separated)
     raise(errc::no_convergence, fmt::format("dem collide: the bodies did not separate within {} steps", max_steps));
 
-  const Vec3 vrel = s.plane ? p.velocity[0] : p.velocity[0] - p.velocity[1];
+  const Vec3 vrel = s.plane ? p.velocity[first()] : p.velocity[first()] - p.velocity[second()];
   r.restitution = vrel.z / vn;
   r.tangential_restitution = vt > 0.0 ? vrel.x / vt : std::numeric_limits<double>::quiet_NaN();
-  r.spin_out = p.angular_velocity[0].y;
-  r.tangential_velocity_out = p.velocity[0].x;
+  r.spin_out = p.angular_velocity[first()].y;
+  r.tangential_velocity_out = p.velocity[first()].x;
   return r;
 }
 

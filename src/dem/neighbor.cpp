@@ -1,5 +1,5 @@
 // Linked cells and the half Verlet list (see neighbor.hpp).
-#include "terra/dem/neighbor.hpp"
+#include "terra/dem/detail/neighbor.hpp"
 
 #include <fmt/format.h>
 

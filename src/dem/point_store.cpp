@@ -1,5 +1,5 @@
 // The sweep point store (point_store.hpp): a runtime::ResultStore whose records are CSV rows.
-#include "terra/dem/point_store.hpp"
+#include "terra/dem/detail/point_store.hpp"
 
 #include <fmt/format.h>
 

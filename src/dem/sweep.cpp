@@ -9,7 +9,7 @@
 #include <memory>
 #include <mutex>
 
-#include "terra/dem/point_store.hpp"
+#include "terra/dem/detail/point_store.hpp"
 #include "terra/dem/tire.hpp"
 #include "terra/core/error.hpp"
 #include "terra/runtime/durable.hpp"

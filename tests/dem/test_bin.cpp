@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "terra/dem/bin.hpp"
-#include "terra/dem/point_store.hpp"
+#include "terra/dem/detail/point_store.hpp"
 #include "terra/dem/sand_bed.hpp"
 #include "terra/dem/tire.hpp"
 #include "terra/core/error.hpp"

@@ -11,7 +11,7 @@
 #include "terra/dem/history.hpp"
 #include "terra/dem/integrator.hpp"
 #include "terra/dem/material.hpp"
-#include "terra/dem/system.hpp"
+#include "terra/dem/engine.hpp"
 #include "terra/core/error.hpp"
 
 namespace dem = terra::dem;
@@ -79,9 +79,18 @@ auto reference_restitution(double e) -> double {
 
 // One sphere resting at its static Hertz overlap on the plane z = 0 under gravity.
 struct OnPlane {
-  dem::System sys;
+  dem::Engine sys;
   double height = 0.0;  // centre height R − δ0
 };
+
+// The engine's settings for a few spheres: a box periodic in x and y (a rolling sphere wraps), skin R/10.
+auto few_spheres(double r, const Vec3& gravity, bool periodic) -> dem::EngineSettings {
+  dem::EngineSettings es;
+  es.box = {{-20.0 * r, -20.0 * r, -20.0 * r}, {20.0 * r, 20.0 * r, 20.0 * r}, periodic, periodic};
+  es.gravity = gravity;
+  es.skin = 0.1 * r;
+  return es;
+}
 
 auto on_plane(double friction, double rolling, const Vec3& v, double omega_y_over_v) -> OnPlane {
   const double r = 5e-3, e = 1e8, nu = 0.3, rho = 2650.0;
@@ -92,10 +101,9 @@ auto on_plane(double friction, double rolling, const Vec3& v, double omega_y_ove
   const double m = rho * 4.0 / 3.0 * std::numbers::pi * r * r * r;
   const double estar = e / (1.0 - nu * nu);
   const double d0 = std::pow(3.0 * m * g0 / (4.0 * estar * std::sqrt(r)), 2.0 / 3.0);
-  OnPlane p{dem::System(mt), r - d0};
-  p.sys.add_sphere({0.0, 0.0, p.height}, r, ball, v, {0.0, omega_y_over_v * v.x / p.height, 0.0});
+  OnPlane p{dem::Engine(mt, few_spheres(r, {0.0, 0.0, -g0}, true)), r - d0};
+  p.sys.add_sphere(1, {0.0, 0.0, p.height}, r, ball, v, {0.0, omega_y_over_v * v.x / p.height, 0.0});
   p.sys.add_plane({}, {0.0, 0.0, 1.0}, wall);
-  p.sys.set_gravity({0.0, 0.0, -g0});
   return p;
 }
 
@@ -339,14 +347,13 @@ TEST_CASE("Rolling torque of seed Eq. 26: each body's own spin direction, lever 
 TEST_CASE("Momentum: an oblique, spinning, frictional two-sphere collision conserves P and L") {
   // The seed's rolling law (each body's own spin) does not conserve L, as EDEM's does not; the
   // relative-spin variant (LIGGGHTS cdt) does, and checks the rest of the law and the torques.
-  using Law = dem::Contact<dem::HertzNormal, dem::MindlinTangential, dem::ViscousDamping,
-                           dem::RelativeConstantTorqueRolling>;
+  using Law = dem::HertzMindlinRelativeRolling;
   dem::MaterialTable mt;
   const auto a = mt.add({48e9, 0.2, 2800.0});
   mt.set_pair(a, a, {0.5, 0.4, 0.1});
-  dem::BasicSystem<Law> sys(mt);
-  sys.add_sphere({0.0, 0.0, 0.01}, 0.01, a, {1.0, 0.3, -2.0}, {5.0, 20.0, -3.0});
-  sys.add_sphere({0.002, 0.0, -0.01}, 0.01, a, {-1.0, 0.0, 2.0}, {0.0, -20.0, 1.0});
+  dem::BasicEngine<Law> sys(mt, few_spheres(0.01, {}, false));
+  sys.add_sphere(1, {0.0, 0.0, 0.01}, 0.01, a, {1.0, 0.3, -2.0}, {5.0, 20.0, -3.0});
+  sys.add_sphere(2, {0.002, 0.0, -0.01}, 0.01, a, {-1.0, 0.0, 2.0}, {0.0, -20.0, 1.0});
   auto totals = [&sys]() {
     const dem::ParticleStore& s = sys.particles();
     Vec3 p{}, l{};
@@ -360,7 +367,7 @@ TEST_CASE("Momentum: an oblique, spinning, frictional two-sphere collision conse
   bool touched = false;
   for (int k = 0; k < 4000; ++k) {
     sys.step(2e-8);
-    touched = touched || !sys.contacts().empty();
+    touched = touched || sys.stats().sphere_contacts > 0;
   }
   CHECK(touched);
   const auto [p1, l1] = totals();
@@ -369,15 +376,15 @@ TEST_CASE("Momentum: an oblique, spinning, frictional two-sphere collision conse
 }
 
 TEST_CASE("Laws compose at compile time: a frictionless, undamped Hertz law") {
-  using Elastic = dem::Contact<dem::HertzNormal, dem::NoTangential, dem::NoDamping, dem::NoRolling>;
+  using Elastic = dem::HertzElastic;
   dem::MaterialTable mt;
   const auto a = mt.add({48e9, 0.2, 2800.0});
   mt.set_pair(a, a, {0.2, 0.5, 0.1});  // ignored by this law
-  dem::BasicSystem<Elastic> sys(mt);
-  sys.add_sphere({0.0, 0.0, 0.01}, 0.01, a, {0.0, 0.0, -10.0});
-  sys.add_sphere({0.0, 0.0, -0.01}, 0.01, a, {0.0, 0.0, 10.0});
+  dem::BasicEngine<Elastic> sys(mt, few_spheres(0.01, {}, false));
+  sys.add_sphere(1, {0.0, 0.0, 0.01}, 0.01, a, {0.0, 0.0, -10.0});
+  sys.add_sphere(2, {0.0, 0.0, -0.01}, 0.01, a, {0.0, 0.0, 10.0});
   const double dt = dem::hertz_contact_time(sys.particles().mass[0] / 2.0, 0.005, 48e9 / (2.0 * 0.96), 20.0) / 200.0;
   for (int k = 0; k < 400; ++k) sys.step(dt);
-  CHECK(sys.contacts().empty());
-  CHECK(sys.particles().velocity[0].z == Approx(10.0).epsilon(1e-6));
+  CHECK(sys.stats().sphere_contacts == 0);
+  CHECK(sys.particles().velocity[sys.index_of(1)].z == Approx(10.0).epsilon(1e-6));
 }

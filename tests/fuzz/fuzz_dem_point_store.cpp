@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "terra/dem/point_store.hpp"
+#include "terra/dem/detail/point_store.hpp"
 #include "fuzz_common.hpp"
 
 namespace {

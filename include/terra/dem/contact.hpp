@@ -220,5 +220,10 @@ struct Contact {
 
 /// The seed's model: EDEM Hertz–Mindlin (no-slip) with constant directional rolling friction.
 using HertzMindlin = Contact<HertzNormal, MindlinTangential, ViscousDamping, ConstantTorqueRolling>;
+/// The same with the rolling torque on the relative spin (LIGGGHTS' cdt form): conserves angular
+/// momentum, as the paper's per-body form does not.
+using HertzMindlinRelativeRolling = Contact<HertzNormal, MindlinTangential, ViscousDamping, RelativeConstantTorqueRolling>;
+/// Frictionless, undamped Hertz spheres (an elastic check of the integration).
+using HertzElastic = Contact<HertzNormal, NoTangential, NoDamping, NoRolling>;
 
 }  // namespace terra::dem

@@ -50,7 +50,7 @@
 #include "terra/dem/history.hpp"
 #include "terra/dem/material.hpp"
 #include "terra/dem/mesh.hpp"
-#include "terra/dem/neighbor.hpp"
+#include "terra/dem/detail/neighbor.hpp"
 #include "terra/dem/particle.hpp"
 #include "terra/dem/walls.hpp"
 
@@ -139,7 +139,6 @@ class BasicEngine {
   void set_plane_velocity(std::size_t plane, const Vec3& v);
   void set_cylinder_velocity(std::size_t cylinder, const Vec3& v);
   void set_threads(int threads);
-  void set_scheme(ForceScheme s) noexcept { settings_.scheme = s; }
 
   /// Build the neighbour list and evaluate the forces at t (no history advance); step() does
   /// this itself on its first call.
@@ -170,9 +169,7 @@ class BasicEngine {
   [[nodiscard]] auto cylinder_load(std::size_t cylinder) const -> const WallLoad& {
     return cylinder_load_.at(cylinder);
   }
-  [[nodiscard]] auto mesh_count() const noexcept -> std::size_t { return meshes_.size(); }
   [[nodiscard]] auto mesh(std::size_t m) const -> const MeshWall& { return meshes_.at(m).wall; }
-  [[nodiscard]] auto mesh_topology(std::size_t m) const -> const MeshTopology& { return meshes_.at(m).topology; }
   [[nodiscard]] auto mesh_load(std::size_t m) const -> const WallLoad& { return mesh_load_.at(m); }
   [[nodiscard]] auto settings() const noexcept -> const EngineSettings& { return settings_; }
   [[nodiscard]] auto materials() const noexcept -> const MaterialTable& { return materials_; }
@@ -255,7 +252,10 @@ class BasicEngine {
 
 /// The seed's model on many spheres.
 using Engine = BasicEngine<HertzMindlin>;
+/// The engine is compiled for these laws (engine.cpp); another law needs its own instantiation.
 extern template class BasicEngine<HertzMindlin>;
+extern template class BasicEngine<HertzMindlinRelativeRolling>;
+extern template class BasicEngine<HertzElastic>;
 
 /// The Rayleigh rule for the time step: fraction × the smallest Rayleigh time of any sphere
 /// (integrator.hpp's rayleigh_fraction is EDEM's usual 0.2).

@@ -1,8 +1,8 @@
 // terra::dem contact geometry: what a contact law sees of a sphere on a sphere and of a sphere on a
 // wall (plane, cylinder, mesh). One statement, used by the engine's force pass (engine.cpp, with
-// the periodic image and its structure-of-arrays rows) and by the single-contact code of
-// forces.hpp, so the two cannot drift apart. Pure functions on values; the callers test contact
-// first, because each clears its own history on separation.
+// the periodic image and its structure-of-arrays rows) and by the unit tests of the laws. Pure
+// functions on values; the callers test contact first, because each clears its own history on
+// separation.
 #pragma once
 
 #include <cmath>

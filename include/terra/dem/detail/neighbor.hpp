@@ -1,3 +1,5 @@
+// Internal to terra::dem (detail/: not part of the API a user builds an experiment on; it may
+// change without notice).
 // terra::dem neighbour search: a linked-cell grid over a box periodic in x and/or y (z is always
 // open), particles counting-sorted by cell, and a half Verlet list with a skin (each pair once).
 //

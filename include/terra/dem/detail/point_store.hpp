@@ -1,3 +1,5 @@
+// Internal to terra::dem (detail/: not part of the API a user builds an experiment on; it may
+// change without notice).
 // terra::dem a store of finished points for long sweeps: a CSV file whose first line names the
 // settings it was made with (`# key: ...`), then a header, then one row per finished point,
 // each appended with one write and fsync(2) before the point counts as done. Reopening resumes:
