@@ -11,7 +11,7 @@ target_link_libraries(c_consumer PRIVATE terra::c)
 # Every other installed target, each called once (terra::dem when the installed terra has it).
 add_executable(components_consumer components_consumer.cpp)
 target_link_libraries(components_consumer PRIVATE terra::io terra::reference terra::autodiff terra::bevameter
-                                                  terra::diagnose terra::calibrate terra::dynamics)
+                                                  terra::diagnose terra::calibrate terra::dynamics terra::vehicle)
 if(TARGET terra::dem)
   target_link_libraries(components_consumer PRIVATE terra::dem terra::calibrate_repose)
   target_compile_definitions(components_consumer PRIVATE TERRA_CONSUMER_DEM)

@@ -13,6 +13,7 @@
 #include <terra/diagnose/diagnose.hpp>
 #include <terra/diagnose/fit.hpp>
 #include <terra/diagnose/synth.hpp>
+#include <terra/dynamics/cases.hpp>
 #include <terra/dynamics/launch.hpp>
 #include <terra/io/model_file.hpp>
 #include <terra/reference.hpp>
@@ -151,6 +152,14 @@ int main(int argc, char** argv) {
         terra::dynamics::simulate(terra::dynamics::Launch(model, vp, terra::dynamics::TorqueStep{1000.0}), o);
     check(s.size() == 501 && s.back().v > vp.v0 && s.back().x > 0.0 && s.back().slip > 0.0,
           "dynamics launch simulation");
+  }
+
+  // terra::vehicle: the braking cases and their CSV: a brake step stops the car on the sand.
+  {
+    terra::dynamics::BrakeSettings bs;
+    const terra::dynamics::BrakeRun r = terra::dynamics::run_brake_case(model, bs, terra::dynamics::BrakeCaseKind::step);
+    const std::string t = terra::dynamics::brake_table({r}, bs, "consumer");
+    check(r.summary.stopped && r.summary.stopping_distance > 0.0 && t.find("step") != std::string::npos, "vehicle braking case");
   }
 
   std::printf("components consumer: %d failed\n", failures);
