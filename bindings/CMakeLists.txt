@@ -49,7 +49,7 @@ if(TERRA_BUILD_PYTHON)
   set_target_properties(terra_python PROPERTIES OUTPUT_NAME terra LIBRARY_OUTPUT_DIRECTORY
                                                 ${PROJECT_BINARY_DIR}/python)
   target_link_libraries(terra_python PRIVATE terra_model terra_autodiff terra_io terra_diagnose terra_runtime terra_bevameter
-                                           terra_dynamics fmt::fmt
+                                           terra_dynamics terra_vehicle fmt::fmt
                                            terra_warnings)
   target_compile_definitions(terra_python PRIVATE TERRA_VERSION="${PROJECT_VERSION}"
                                                   TERRA_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

@@ -25,7 +25,7 @@
 #include "terra/diagnose/parameters.hpp"
 #include "terra/diagnose/report.hpp"
 #include "terra/diagnose/synth.hpp"
-#include "terra/dynamics/braking.hpp"
+#include "terra/dynamics/cases.hpp"
 #include "terra/autodiff.hpp"
 #include "terra/bevameter/data.hpp"
 #include "terra/bekker/equilibrium.hpp"
@@ -410,13 +410,12 @@ auto run_brake(const PyModel& m, const std::string& which, double v0, double mas
   s.abs.cutoff_speed = cutoff;
   s.options.dt = dt;
   s.options.max_time = max_time;
-  std::size_t k = 0;
-  while (k < dynamics::brake_case_names.size() && which != dynamics::brake_case_names[k]) ++k;
-  if (k == dynamics::brake_case_names.size()) raise_field("case", which, "must be step, ramp or abs");
+  const std::vector<std::size_t> k = dynamics::parse_cases(which, dynamics::brake_case_names);
+  if (k.size() != 1) raise_field("case", which, "must be one of step, ramp, abs");
   dynamics::BrakeRun r;
   {
     py::gil_scoped_release release;
-    r = dynamics::run_brake_case(m.spec().model, s, static_cast<dynamics::BrakeCaseKind>(k));
+    r = dynamics::run_brake_case(m.spec().model, s, static_cast<dynamics::BrakeCaseKind>(k.front()));
   }
   const std::size_t n = r.samples.size();
   auto column = [&](auto get) {
@@ -446,6 +445,66 @@ auto run_brake(const PyModel& m, const std::string& which, double v0, double mas
   d["final_sinkage_m"] = r.summary.final_sinkage;
   d["lock_time_s"] = r.summary.lock_time >= 0.0 ? py::object(py::float_(r.summary.lock_time)) : py::object(py::none());
   d["slip_convention"] = "skid";
+  d["samples"] = samples;
+  return d;
+}
+
+// terra launch's cases (terra/dynamics/cases.hpp): the summary and the samples as numpy arrays.
+auto run_launch(const PyModel& m, const std::string& which, double mass, double inertia, double load, double torque, double ramp,
+                const std::optional<double>& ramp_from, double target_slip, double kp, double ki, double v0, double power,
+                double duration, double dt_out, const std::string& slip_convention) -> py::dict {
+  const SlipConvention conv = convention_of(slip_convention);
+  dynamics::LaunchSettings s;
+  s.vehicle.mass = mass;
+  s.vehicle.inertia = inertia;
+  s.vehicle.load = load;
+  s.vehicle.v0 = v0;
+  s.vehicle.motor_power = power;
+  s.torque = torque;
+  s.ramp = ramp;
+  s.ramp_from = ramp_from;
+  s.target_slip = target_slip;
+  s.kp = kp;
+  s.ki = ki;
+  s.integration.duration = duration;
+  s.integration.dt_out = dt_out;
+  const std::vector<std::size_t> k = dynamics::parse_cases(which, dynamics::launch_case_names);
+  if (k.size() != 1) raise_field("case", which, "must be one of step, ramp, controller");
+  dynamics::LaunchRuns runs;
+  {
+    py::gil_scoped_release release;
+    runs = dynamics::run_launch_cases(m.spec().model, s, {static_cast<dynamics::LaunchCaseKind>(k.front())});
+  }
+  if (!runs.failures.empty()) raise(*runs.failure_code, dynamics::failure_message(runs, 1));
+  const std::vector<dynamics::Sample>& q = runs.runs.front().samples;
+  auto column = [&](auto get) {
+    py::array_t<double> a(static_cast<py::ssize_t>(q.size()));
+    double* p = a.mutable_data();
+    for (std::size_t i = 0; i < q.size(); ++i) p[i] = get(q[i]);
+    return a;
+  };
+  const auto slip = [conv](const dynamics::Sample& x) { return conv == SlipConvention::skid ? skid_from_terra(x.slip) : x.slip; };
+  py::dict samples;
+  samples["time_s"] = column([](const dynamics::Sample& x) { return x.t; });
+  samples["speed_mps"] = column([](const dynamics::Sample& x) { return x.v; });
+  samples["wheel_speed_radps"] = column([](const dynamics::Sample& x) { return x.omega; });
+  samples["distance_m"] = column([](const dynamics::Sample& x) { return x.x; });
+  samples["slip"] = column(slip);
+  samples["drawbar_pull_N"] = column([](const dynamics::Sample& x) { return x.drawbar_pull; });
+  samples["soil_torque_Nm"] = column([](const dynamics::Sample& x) { return x.soil_torque; });
+  samples["motor_torque_Nm"] = column([](const dynamics::Sample& x) { return x.motor_torque; });
+  samples["sinkage_m"] = column([](const dynamics::Sample& x) { return x.sinkage; });
+  double peak = -1.0;
+  for (const dynamics::Sample& x : q) peak = std::max(peak, slip(x));
+  py::dict d;
+  d["case"] = which;
+  d["load_N"] = runs.load;
+  d["ramp_from_Nm"] = runs.ramp_from;
+  d["peak_slip"] = peak;
+  d["final_speed_mps"] = q.back().v;
+  d["distance_m"] = q.back().x;
+  d["final_wheel_speed_radps"] = q.back().omega;
+  d["slip_convention"] = to_string(conv);
   d["samples"] = samples;
   return d;
 }
@@ -541,6 +600,12 @@ PYBIND11_MODULE(terra, mod) {
           py::arg("dt") = 1e-3, py::arg("max_time") = 60.0,
           "`terra brake`: a quarter vehicle braking from v0 (case step, ramp or abs): the summary and the samples "
           "(numpy arrays, slip in the skid convention). Releases the GIL.");
+  mod.def("launch", &run_launch, py::arg("model"), py::arg("case") = "step", py::arg("mass") = 400.0, py::arg("inertia") = 1.5,
+          py::arg("load") = 0.0, py::arg("torque") = 1000.0, py::arg("ramp") = 1.0, py::arg("ramp_from") = std::nullopt,
+          py::arg("target_slip") = 0.3, py::arg("kp") = 2000.0, py::arg("ki") = 20000.0, py::arg("v0") = 0.1,
+          py::arg("power") = 30000.0, py::arg("duration") = 4.0, py::arg("dt_out") = 1e-3, py::arg("slip_convention") = "terra",
+          "`terra launch`: a quarter vehicle launching (case step, ramp or controller; ramp_from None: the creep torque): "
+          "the summary and the samples (numpy arrays, slip in slip_convention). Releases the GIL.");
   mod.def("synth", &run_synth, py::arg("model"), py::arg("loads"), py::arg("slips"),
           py::arg("channels") = std::vector<std::string>{"drawbar_pull", "torque", "sinkage"}, py::arg("noise") = 0.02,
           py::arg("seed") = 1, py::arg("missing") = 0.0, py::arg("write_sigma") = true,

@@ -311,6 +311,27 @@ def test_slip_conventions_and_the_locked_wheel(dry):
     assert wong.solve(load=1000, slip=-1, slip_convention="skid")["sinkage_m"] != lock["sinkage_m"]
 
 
+def test_launch_cases_speed_up_and_the_controller_holds_its_slip():
+    lete = terra.Model.from_files([os.path.join(terra.models_dir, "soils", "lete_sand.toml"),
+                                   os.path.join(terra.models_dir, "wheels", "205_55_R16_slick.toml")])
+    runs = {c: terra.launch(lete, case=c, duration=2.0, dt_out=0.01) for c in ("step", "ramp", "controller")}
+    for c, r in runs.items():
+        s = r["samples"]
+        assert len(s["time_s"]) == 201 and s["speed_mps"][-1] > s["speed_mps"][0] and r["slip_convention"] == "terra", c
+        assert r["distance_m"] == pytest.approx(s["distance_m"][-1]) and r["distance_m"] > 0.0, c
+    # the controller holds its target over the second half (the CLI's |i - target| column)
+    s = runs["controller"]["samples"]
+    late = s["slip"][s["time_s"] >= 1.0]
+    assert abs(float(late.mean()) - 0.3) < 1e-3
+    assert runs["ramp"]["ramp_from_Nm"] > 0.0  # the creep torque
+    skid = terra.launch(lete, case="step", duration=0.5, slip_convention="skid")
+    assert skid["slip_convention"] == "skid" and max(skid["samples"]["slip"]) <= 1.0
+    with pytest.raises(ValueError, match="mass"):
+        terra.launch(lete, mass=-1.0)
+    with pytest.raises(ValueError, match="case"):
+        terra.launch(lete, case="coast")
+
+
 def test_brake_cases_stop_and_the_lock_stops_soonest():
     lete = terra.Model.from_files([os.path.join(terra.models_dir, "soils", "lete_sand.toml"),
                                    os.path.join(terra.models_dir, "wheels", "205_55_R16_slick.toml")])
