@@ -393,6 +393,15 @@ auto run_diagnose_batch(const PyModel& m, const std::vector<std::string>& data, 
   return d;
 }
 
+// One field of a vehicle run's samples as a numpy array.
+template <class Sample, class Get>
+auto sample_column(const std::vector<Sample>& samples, Get get) -> py::array_t<double> {
+  py::array_t<double> a(static_cast<py::ssize_t>(samples.size()));
+  double* p = a.mutable_data();
+  for (std::size_t i = 0; i < samples.size(); ++i) p[i] = get(samples[i]);
+  return a;
+}
+
 // terra brake's cases (terra/dynamics/braking.hpp): the summary and the samples as numpy arrays.
 auto run_brake(const PyModel& m, const std::string& which, double v0, double mass, double inertia, double load,
                double brake_torque, double ramp, double target_skid, double kp, double ki, double cutoff, double dt,
@@ -417,13 +426,7 @@ auto run_brake(const PyModel& m, const std::string& which, double v0, double mas
     py::gil_scoped_release release;
     r = dynamics::run_brake_case(m.spec().model, s, static_cast<dynamics::BrakeCaseKind>(k.front()));
   }
-  const std::size_t n = r.samples.size();
-  auto column = [&](auto get) {
-    py::array_t<double> a(static_cast<py::ssize_t>(n));
-    double* p = a.mutable_data();
-    for (std::size_t i = 0; i < n; ++i) p[i] = get(r.samples[i]);
-    return a;
-  };
+  const auto column = [&r](auto get) { return sample_column(r.samples, get); };
   py::dict samples;
   samples["time_s"] = column([](const dynamics::BrakeSample& q) { return q.t; });
   samples["speed_mps"] = column([](const dynamics::BrakeSample& q) { return q.v; });
@@ -477,12 +480,7 @@ auto run_launch(const PyModel& m, const std::string& which, double mass, double 
   }
   if (!runs.failures.empty()) raise(*runs.failure_code, dynamics::failure_message(runs, 1));
   const std::vector<dynamics::Sample>& q = runs.runs.front().samples;
-  auto column = [&](auto get) {
-    py::array_t<double> a(static_cast<py::ssize_t>(q.size()));
-    double* p = a.mutable_data();
-    for (std::size_t i = 0; i < q.size(); ++i) p[i] = get(q[i]);
-    return a;
-  };
+  const auto column = [&q](auto get) { return sample_column(q, get); };
   const auto slip = [conv](const dynamics::Sample& x) { return conv == SlipConvention::skid ? skid_from_terra(x.slip) : x.slip; };
   py::dict samples;
   samples["time_s"] = column([](const dynamics::Sample& x) { return x.t; });
