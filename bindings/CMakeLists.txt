@@ -73,3 +73,8 @@ if(TERRA_BUILD_PYTHON)
     set_tests_properties("python: example" PROPERTIES ENVIRONMENT "${python_env}")
   endif()
 endif()
+
+# --- FMU ------------------------------------------------------------------------------------------
+if(TERRA_BUILD_FMU)
+  add_subdirectory(fmu)
+endif()

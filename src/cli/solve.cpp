@@ -18,6 +18,7 @@ struct SolveOptions {
   double load = 1000.0;
   double slip = 0.2;
   bool json = false;
+  bool exact = false;
   bool reference = false;
   SlipConvention convention = SlipConvention::terra;
 };
@@ -29,7 +30,7 @@ void run_solve(const SolveOptions& o) {
   const WheelState<double> s = o.reference ? reference::solve(spec.model, o.load, slip)
                                            : bekker::solve(spec.model, o.load, slip);
   if (o.json) {
-    fmt::print("{}\n", io::state_json(s, o.convention));
+    fmt::print("{}\n", io::state_json(s, o.convention, o.exact));
     return;
   }
   constexpr double deg = 180.0 / pi;
@@ -69,7 +70,11 @@ void setup_solve(CLI::App& app) {
                   "(omega r - v)/max(v, omega r) in [-1, 1] (-1: locked)")
       ->required();
   add_slip_convention(*sub, o->convention);
-  sub->add_flag("--json", o->json, "Print one JSON object keyed like the sweep's CSV columns");
+  CLI::Option* json = sub->add_flag("--json", o->json, "Print one JSON object keyed like the sweep's CSV columns");
+  sub->add_flag("--exact", o->exact,
+                "With --json: every number as the shortest text that reads back to the same double (default: 12 "
+                "significant digits)")
+      ->needs(json);
   sub->add_flag("--reference", o->reference,
                 "Use the slow reference path (GSL adaptive quadrature and Brent) instead of the fast one");
   sub->callback([o] { run_solve(*o); });

@@ -44,14 +44,14 @@ auto state_csv_row(const WheelState<double>& s, SlipConvention c) -> std::string
   return row;
 }
 
-auto state_json(const WheelState<double>& s, SlipConvention c) -> std::string {
+auto state_json(const WheelState<double>& s, SlipConvention c, bool exact) -> std::string {
   const auto v = state_values(s, c);
   json::Value j;
   for (std::size_t k = 0; k + 1 < v.size(); ++k) j[state_columns[k]] = v[k];
   j["efficiency"] = s.has_efficiency ? json::Value(s.efficiency) : json::Value(nullptr);
   j["load_check_N"] = s.load_check;
   j["slip_convention"] = to_string(c);
-  return json::dump(j, json::Digits::g12);
+  return json::dump(j, exact ? json::Digits::shortest : json::Digits::g12);
 }
 
 }  // namespace terra::io

@@ -23,7 +23,8 @@ auto state_values(const WheelState<double>& s, SlipConvention c = SlipConvention
 auto state_csv_header() -> std::string;
 auto state_csv_row(const WheelState<double>& s, SlipConvention c = SlipConvention::terra) -> std::string;
 /// One JSON object: state_columns (efficiency null where undefined), load_check_N and the
-/// slip convention's name.
-auto state_json(const WheelState<double>& s, SlipConvention c = SlipConvention::terra) -> std::string;
+/// slip convention's name; 12 significant digits, or with `exact` the shortest text of each double
+/// that reads back to it.
+auto state_json(const WheelState<double>& s, SlipConvention c = SlipConvention::terra, bool exact = false) -> std::string;
 
 }  // namespace terra::io
