@@ -2,9 +2,14 @@
 
 # --- C API ----------------------------------------------------------------------------------------
 if(TERRA_BUILD_C)
+# The soname carries the header's TERRA_API_VERSION (libterra_c.so.3), which counts the changes of its
+# structs and signatures; the file is libterra_c.so.API.MINOR.PATCH.
+file(STRINGS c/terra.h api_line REGEX "^#define TERRA_API_VERSION [0-9]+")
+string(REGEX REPLACE "^#define TERRA_API_VERSION ([0-9]+).*" "\\1" TERRA_API_VERSION "${api_line}")
 add_library(terra_c SHARED c/terra_c.cpp)
 add_library(terra::c ALIAS terra_c)
-set_target_properties(terra_c PROPERTIES EXPORT_NAME c VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+set_target_properties(terra_c PROPERTIES EXPORT_NAME c VERSION ${TERRA_API_VERSION}.${PROJECT_VERSION_MINOR}.${PROJECT_VERSION_PATCH}
+                                         SOVERSION ${TERRA_API_VERSION}
                                          C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden)
 target_include_directories(terra_c PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/c>
                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -14,6 +14,15 @@
  * allocate and never lets an exception cross this boundary; every function returns a status and,
  * when given a buffer, writes a message naming the field, its value and the rule it breaks.
  * Status values match the C++ library's terra::errc and are stable.
+ *
+ * Versions. TERRA_API_VERSION counts the changes of this header's structs and signatures; the
+ * shared library's soname carries it (libterra_c.so.3 for version 3), so a program built against
+ * another version does not load a library it does not fit. A caller that loads the library by other
+ * means (dlopen, an FFI) checks first that its structs are the library's:
+ *
+ *   if (TERRA_CHECK_ABI(msg, sizeof msg) != TERRA_OK) { puts(msg); ... }
+ *
+ * which refuses a header of another version, or structs of other sizes, naming which.
  */
 #ifndef TERRA_H
 #define TERRA_H
@@ -119,6 +128,17 @@ typedef struct terra_state {
 } terra_state;
 
 typedef struct terra_model terra_model; /* opaque, immutable */
+
+/* Whether the caller's header is this library's: its TERRA_API_VERSION and the sizes of its structs
+ * as the caller was compiled with them (TERRA_CHECK_ABI passes them). TERRA_OK, or TERRA_BAD_INPUT
+ * with the first difference named. */
+TERRA_API terra_status terra_check_abi(int api_version, size_t params_size, size_t state_size, size_t brake_settings_size,
+                                       size_t brake_summary_size, char* message, size_t message_size);
+#define TERRA_CHECK_ABI(message, message_size)                                                                     \
+  terra_check_abi(TERRA_API_VERSION, sizeof(terra_params), sizeof(terra_state), sizeof(terra_brake_settings),     \
+                  sizeof(terra_brake_summary), (message), (message_size))
+/* The library's TERRA_API_VERSION. */
+TERRA_API int terra_api_version(void);
 
 /* Library version ("0.1.0") and a status's name ("bad_input"). */
 TERRA_API const char* terra_version(void);

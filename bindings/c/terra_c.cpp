@@ -157,6 +157,34 @@ auto make(const terra::Model<double>& m, terra_model** out) -> terra_status {
 
 extern "C" {
 
+terra_status terra_check_abi(int api_version, std::size_t params_size, std::size_t state_size,
+                             std::size_t brake_settings_size, std::size_t brake_summary_size, char* message,
+                             std::size_t message_size) {
+  const auto differs = [&](const char* what, std::size_t theirs, std::size_t ours) {
+    if (message != nullptr && message_size > 0)
+      std::snprintf(message, message_size, "%s: the caller's is %zu bytes, this library's (TERRA_API_VERSION %d, %s) "
+                    "%zu: rebuild the caller against this library's terra.h", what, theirs, TERRA_API_VERSION,
+                    TERRA_VERSION, ours);
+    return TERRA_BAD_INPUT;
+  };
+  if (api_version != TERRA_API_VERSION) {
+    if (message != nullptr && message_size > 0)
+      std::snprintf(message, message_size, "field 'api_version' = %d: this library (%s) is TERRA_API_VERSION %d: "
+                    "rebuild the caller against its terra.h", api_version, TERRA_VERSION, TERRA_API_VERSION);
+    return TERRA_BAD_INPUT;
+  }
+  if (params_size != sizeof(terra_params)) return differs("sizeof(terra_params)", params_size, sizeof(terra_params));
+  if (state_size != sizeof(terra_state)) return differs("sizeof(terra_state)", state_size, sizeof(terra_state));
+  if (brake_settings_size != sizeof(terra_brake_settings))
+    return differs("sizeof(terra_brake_settings)", brake_settings_size, sizeof(terra_brake_settings));
+  if (brake_summary_size != sizeof(terra_brake_summary))
+    return differs("sizeof(terra_brake_summary)", brake_summary_size, sizeof(terra_brake_summary));
+  if (message != nullptr && message_size > 0) message[0] = '\0';
+  return TERRA_OK;
+}
+
+int terra_api_version(void) { return TERRA_API_VERSION; }
+
 const char* terra_version(void) { return TERRA_VERSION; }
 
 const char* terra_status_name(terra_status status) { return terra::errc_name(static_cast<terra::errc>(status)); }

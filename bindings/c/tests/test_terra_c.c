@@ -30,6 +30,35 @@ static terra_model* shared_model;
 static double serial[points];
 static double threaded[thread_count][points];
 
+/* The structs of terra.h at TERRA_API_VERSION 2 (6e92d33), as a caller built against that header
+ * holds them: before the slip conventions (no skid in the state, no braked_shear in the contact, five
+ * effects fewer). */
+typedef struct {
+  int pressure_law;
+  double n, k_c, k_phi, k_c_prime, k_phi_prime, cohesion, friction_angle_deg, shear_modulus, density;
+} v2_soil;
+typedef struct {
+  double radius, width, lug_height, equivalence_coefficient;
+} v2_wheel;
+typedef struct {
+  double a, b, c;
+} v2_contact;
+typedef struct {
+  double slip_sinkage, stress_peak_shift, exit_rebound, bulldozing, tread_radius, slip_shear_modulus, rate, lug_thrust;
+} v2_effects;
+typedef struct {
+  v2_soil soil;
+  v2_wheel wheel;
+  v2_contact contact;
+  v2_effects effects;
+  double speed_m_s;
+} v2_params;
+typedef struct {
+  double slip, load, theta1, theta_m, theta2, sinkage, drawbar_pull, torque, thrust, resistance, load_check, dp_over_w,
+      efficiency;
+  int has_efficiency, iterations;
+} v2_state;
+
 static double slip_of(int k) { return -0.5 + 1.4 * k / (points - 1); }
 
 static void* worker(void* arg) {
@@ -221,6 +250,28 @@ int main(int argc, char** argv) {
   st = terra_model_from_params(&p, &bad, msg, sizeof msg);
   CHECK(st == TERRA_BAD_INPUT && strstr(msg, "wheel.radius"), "%s", msg);
   CHECK(strcmp(terra_version(), "") != 0, "version");
+
+  /* The ABI check: this header passes, an older one is refused by its version or by its sizes. */
+  {
+    char abi[TERRA_MESSAGE_SIZE];
+    CHECK(TERRA_CHECK_ABI(abi, sizeof abi) == TERRA_OK && abi[0] == '\0', "this header's ABI refused: %s", abi);
+    CHECK(terra_api_version() == TERRA_API_VERSION, "api version %d", terra_api_version());
+    CHECK(terra_check_abi(2, sizeof(v2_params), sizeof(v2_state), sizeof(terra_brake_settings),
+                          sizeof(terra_brake_summary), abi, sizeof abi) == TERRA_BAD_INPUT &&
+              strstr(abi, "api_version") != NULL && strstr(abi, "= 2") != NULL,
+          "a version-2 header: %s", abi);
+    CHECK(sizeof(v2_params) != sizeof(terra_params) && sizeof(v2_state) != sizeof(terra_state), "v2 sizes");
+    CHECK(terra_check_abi(TERRA_API_VERSION, sizeof(v2_params), sizeof(terra_state), sizeof(terra_brake_settings),
+                          sizeof(terra_brake_summary), abi, sizeof abi) == TERRA_BAD_INPUT &&
+              strstr(abi, "sizeof(terra_params)") != NULL,
+          "version-2 params under this version's number: %s", abi);
+    CHECK(terra_check_abi(TERRA_API_VERSION, sizeof(terra_params), sizeof(v2_state), sizeof(terra_brake_settings),
+                          sizeof(terra_brake_summary), abi, sizeof abi) == TERRA_BAD_INPUT &&
+              strstr(abi, "sizeof(terra_state)") != NULL,
+          "a version-2 state: %s", abi);
+    CHECK(terra_check_abi(TERRA_API_VERSION, sizeof(terra_params), sizeof(terra_state), sizeof(terra_brake_settings) - 8,
+                          sizeof(terra_brake_summary), NULL, 0) == TERRA_BAD_INPUT, "a short brake settings, no buffer");
+  }
 
   /* threads: one model, four threads, the same answers as one thread */
   shared_model = m;
