@@ -49,10 +49,17 @@ if(TERRA_BUILD_PYTHON)
   set(PYBIND11_FINDPYTHON ON)
   find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 2.6 CONFIG REQUIRED)
+  # The package terra: build/python/terra/{__init__.py,_terra*.so} (PYTHONPATH=build/python), the
+  # extension terra._terra re-exported by bindings/python/terra/__init__.py.
   pybind11_add_module(terra_python NO_EXTRAS python/terra_python.cpp)
   target_include_directories(terra_python PRIVATE ${PROJECT_SOURCE_DIR}/src)  # common/toml.hpp
-  set_target_properties(terra_python PROPERTIES OUTPUT_NAME terra LIBRARY_OUTPUT_DIRECTORY
-                                                ${PROJECT_BINARY_DIR}/python)
+  set_target_properties(terra_python PROPERTIES OUTPUT_NAME _terra LIBRARY_OUTPUT_DIRECTORY
+                                                ${PROJECT_BINARY_DIR}/python/terra)
+  configure_file(python/terra/__init__.py ${PROJECT_BINARY_DIR}/python/terra/__init__.py COPYONLY)
+  file(GLOB _terra_stale_module ${PROJECT_BINARY_DIR}/python/terra.*.so)  # the module before it was a package
+  if(_terra_stale_module)
+    file(REMOVE ${_terra_stale_module})
+  endif()
   target_link_libraries(terra_python PRIVATE terra_model terra_autodiff terra_io terra_diagnose terra_runtime terra_bevameter
                                            terra_dynamics terra_vehicle fmt::fmt
                                            terra_warnings)

@@ -526,12 +526,25 @@ auto run_synth(const PyModel& m, const std::vector<double>& loads, const std::ve
   return diagnose::to_csv(diagnose::synthesize(m.spec().model, o));
 }
 
+// The bundled model files of Model.default(): the source tree's models/ for the build tree
+// (build/python/terra), the package's own terra/models once installed (set by terra/__init__.py).
+// Read and written with the GIL held.
+std::string models_dir = TERRA_MODELS_DIR;
+
 }  // namespace
 
-PYBIND11_MODULE(terra, mod) {
+// The extension terra._terra; the package terra (bindings/python/terra/__init__.py) re-exports it.
+PYBIND11_MODULE(_terra, mod) {
   mod.doc() = "terra: how a wheel or tire behaves on sand and soft soil (Bekker-Wong-Janosi model)";
   mod.attr("__version__") = TERRA_VERSION;
-  mod.attr("models_dir") = TERRA_MODELS_DIR;
+  mod.attr("models_dir") = models_dir;
+  mod.def(
+      "_set_models_dir",
+      [self = py::handle(mod)](const std::string& d) {  // borrowed: an extension module is never unloaded
+        models_dir = d;
+        self.attr("models_dir") = d;
+      },
+      py::arg("path"), "The directory of Model.default()'s model files (terra/__init__.py: the package's models/)");
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -549,7 +562,7 @@ PYBIND11_MODULE(terra, mod) {
       .def_static(
           "default",
           [](const std::vector<std::string>& set) {
-            const std::string d = TERRA_MODELS_DIR;
+            const std::string d = models_dir;
             return PyModel::from_files({d + "/soils/dry_sand.toml", d + "/wheels/205_55_R16_slick.toml",
                                         d + "/contact/seed_paper.toml"},
                                        set);
