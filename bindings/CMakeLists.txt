@@ -65,6 +65,16 @@ if(TERRA_BUILD_PYTHON)
                                            terra_warnings)
   target_compile_definitions(terra_python PRIVATE TERRA_VERSION="${PROJECT_VERSION}"
                                                   TERRA_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+  # Installed as the package terra with its own copy of the model files (terra/models: what
+  # Model.default() and terra.models_dir use there), in the install component `python` (the
+  # wheel of bindings/python/build_backend installs that component alone). The default is where
+  # Debian's python3 looks under the prefix /usr (the .deb, CPACK_PACKAGING_INSTALL_PREFIX).
+  set(TERRA_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+      "Where the Python package terra is installed, relative to the install prefix")
+  install(TARGETS terra_python LIBRARY DESTINATION ${TERRA_PYTHON_INSTALL_DIR}/terra COMPONENT python)
+  install(FILES python/terra/__init__.py DESTINATION ${TERRA_PYTHON_INSTALL_DIR}/terra COMPONENT python)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/ DESTINATION ${TERRA_PYTHON_INSTALL_DIR}/terra/models COMPONENT python
+          FILES_MATCHING PATTERN "*.toml" PATTERN "*.md")
   if(TERRA_BUILD_TESTS AND TARGET terra_cli)
     add_test(NAME "python: pytest" COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
                                            ${CMAKE_CURRENT_SOURCE_DIR}/python/tests)
