@@ -137,3 +137,42 @@ configure_package_config_file(src/cmake/terraConfig.cmake.in ${PROJECT_BINARY_DI
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/terraConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/terraConfig.cmake ${PROJECT_BINARY_DIR}/terraConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/terra)
+
+# --- the .deb: cpack -G DEB in a release build directory (tests/packaging/check.sh) ---------------
+# Everything installed above, under /usr: the CLI, the libraries, headers and CMake package files,
+# the model files (share/terra/models, where the CLI finds them beside bin/) and the Python package
+# with its own models/ (TERRA_PYTHON_INSTALL_DIR, bindings/CMakeLists.txt). Depends: the shared
+# libraries' packages (dpkg-shlibdeps), the -dev packages of terraConfig.cmake's find_dependency
+# calls (Threads and OpenMP come with the compiler), the CLI's PLplot driver (loaded at run time,
+# unseen by dpkg-shlibdeps) and the Python the extension was built for.
+set(TERRA_PACKAGE_CONTACT "terra maintainers <terra@localhost>" CACHE STRING "The .deb's Maintainer field")
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME terra)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_CONTACT "${TERRA_PACKAGE_CONTACT}")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_STRIP_FILES ON)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # terra_<version>_<arch>.deb
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(_terra_deb_depends "libeigen3-dev (>= 3.3)" "libboost-dev (>= 1.74)" libgsl-dev libfmt-dev "nlohmann-json3-dev (>= 3)")
+if(TERRA_BUILD_CLI)
+  list(APPEND _terra_deb_depends plplot-driver-cairo fonts-dejavu-core)
+endif()
+if(TERRA_DEB_PYTHON_DEPENDS)
+  list(APPEND _terra_deb_depends "${TERRA_DEB_PYTHON_DEPENDS}")
+  if(IS_ABSOLUTE "${TERRA_PYTHON_INSTALL_DIR}")
+    set(TERRA_DEB_PYTHON_PACKAGE ${TERRA_PYTHON_INSTALL_DIR}/terra)
+  else()
+    set(TERRA_DEB_PYTHON_PACKAGE ${CPACK_PACKAGING_INSTALL_PREFIX}/${TERRA_PYTHON_INSTALL_DIR}/terra)
+  endif()
+  configure_file(src/cmake/deb-prerm.in ${PROJECT_BINARY_DIR}/deb/prerm @ONLY
+                 FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+  set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${PROJECT_BINARY_DIR}/deb/prerm)
+endif()
+list(JOIN _terra_deb_depends ", " CPACK_DEBIAN_PACKAGE_DEPENDS)
+if(TERRA_BUILD_DEM)
+  set(CPACK_DEBIAN_PACKAGE_SUGGESTS "liggghts, openmpi-bin")  # runs the decks terra dem export writes
+endif()
+include(CPack)

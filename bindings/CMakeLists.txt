@@ -75,6 +75,10 @@ if(TERRA_BUILD_PYTHON)
   install(FILES python/terra/__init__.py DESTINATION ${TERRA_PYTHON_INSTALL_DIR}/terra COMPONENT python)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/ DESTINATION ${TERRA_PYTHON_INSTALL_DIR}/terra/models COMPONENT python
           FILES_MATCHING PATTERN "*.toml" PATTERN "*.md")
+  # the .deb's (top-level CMakeLists.txt, CPack): the extension loads in this Python minor version only
+  math(EXPR _terra_python_next "${Python_VERSION_MINOR} + 1")
+  set(TERRA_DEB_PYTHON_DEPENDS "python3 (>= ${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}), python3 (<< ${Python_VERSION_MAJOR}.${_terra_python_next}), python3-numpy"
+      PARENT_SCOPE)
   if(TERRA_BUILD_TESTS AND TARGET terra_cli)
     add_test(NAME "python: pytest" COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
                                            ${CMAKE_CURRENT_SOURCE_DIR}/python/tests)
