@@ -110,7 +110,9 @@ void setup_dem_bevameter(CLI::App& dem) {
   auto o = std::make_shared<BevameterOptions>();
   CLI::App* c = dem.add_subcommand(
       "bevameter", "Virtual bevameter on the bin's sand: plate sinkage and direct shear -> a terra soil file (Bekker, Janosi, Mohr-Coulomb)");
-  c->add_option("--scale", o->scale, "smoke (CI), default or paper: the sand bed of terra dem bin")->capture_default_str();
+  c->add_option("--scale", o->scale, "smoke (CI), default or paper: the sand bed of terra dem bin ('seed' is read as paper)")
+      ->capture_default_str()
+      ->transform([](std::string s) { return s == "seed" ? std::string("paper") : s; });
   c->add_option("--seed", o->seed, "Seed of the bed")->capture_default_str();
   c->add_option("--threads", o->threads, "Threads: the runs in parallel, the rest inside each run")->capture_default_str();
   c->add_option("--out", o->out, "The soil file (TOML, MODEL.md section 9)")->capture_default_str();

@@ -108,7 +108,7 @@ void run_bin_cli(const BinOptions& o) {
     fmt::print("{}\n", dem::bin_json({tire, scale, base, res.particles, seconds}, runs, res.points, o.sweep, res.resumed));
     return;
   }
-  fmt::print("# dem {} (seed 5.1): {}; {} spheres of R {} mm; {} seed{}; {:.0f} s\n", o.sweep ? "sweep" : "bin", title,
+  fmt::print("# dem {} (paper 5.1): {}; {} spheres of R {} mm; {} seed{}; {:.0f} s\n", o.sweep ? "sweep" : "bin", title,
              res.particles, 1e3 * base.sand.radius, o.seeds, o.seeds > 1 ? "s" : "", seconds);
   fmt::print("# sand-rubber e {} mus {} mur {}; drive ramp {} s; sinkage from the mean surface + r and (touch) from the "
              "centre height of first contact\n",

@@ -13,8 +13,11 @@ void add_bin_options(CLI::App* c, const std::shared_ptr<BinOptions>& b) {
   c->add_option("--tire", b->choice.tire, "slick, treaded (P4x66: 4 circumferential grooves 10 mm and 66 lateral 6 mm wide, 8 mm deep), or FILE.stl (axle along y through the origin)")
       ->capture_default_str();
   c->add_option("--stl-scale", b->choice.stl_scale, "Scale of the STL's coordinates to metres (0.001 for millimetres)")->capture_default_str();
-  c->add_option("--scale", b->choice.scale, "smoke (CI), default (minutes a point on 2 cores) or seed (the seed's 5 m bin of R 2 mm)")
-      ->capture_default_str();
+  c->add_option("--scale", b->choice.scale,
+                "smoke (CI), default (minutes a point on 2 cores) or paper (the paper's 5 m bin of R 2 mm; 'seed' is read as "
+                "paper)")
+      ->capture_default_str()
+      ->transform([](std::string s) { return s == "seed" ? std::string("paper") : s; });
   c->add_option("--seeds", b->seeds, "Repetitions with different beds: seeds first-seed, first-seed + 1, ...")->capture_default_str();
   c->add_option("--first-seed", b->first_seed, "Seed of the first bed")->capture_default_str();
   c->add_option("--speed", b->choice.speed, "Forward speed v, m/s (default: the scale's; the seed used 5)");

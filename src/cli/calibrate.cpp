@@ -104,7 +104,7 @@ void run_calibrate_repose(const CalibrateCli& o) {
     if (o.coarse) raise_field("--coarse", "true", "applies to --response dem only");
     extra.emplace_back("response", "quadratic");
     extra.emplace_back("noise", num(o.noise));
-    desc = fmt::format("seed Table 3 quadratic + noise sd {:g} deg (test stand-in for DEM)", o.noise);
+    desc = fmt::format("paper Table 3 quadratic + noise sd {:g} deg (test stand-in for DEM)", o.noise);
     response = quadratic_response(factors, o.noise, o.delay, sand);
   } else {
     raise_field("--response", o.response, "must be dem or quadratic (a test and demo stand-in)");
@@ -150,10 +150,10 @@ void setup_calibrate(CLI::App& app) {
   rep->add_option("--factor", o->factors,
                   "Factor NAME=LOW:HIGH, the path's bounds; NAME restitution, static_friction or rolling_friction, "
                   "at least two (default: the seed's GEMM ranges 0.15:0.75, 0.44:2.5, 0.05:0.3)");
-  rep->add_option("--levels", o->levels, "Levels on the path of steepest ascent (seed Table 2: 6)")->capture_default_str();
-  rep->add_option("--center-points", o->centre_points, "Centre runs of the Box-Behnken design (seed Table 3: 5)")
+  rep->add_option("--levels", o->levels, "Levels on the path of steepest ascent (paper Table 2: 6)")->capture_default_str();
+  rep->add_option("--center-points", o->centre_points, "Centre runs of the Box-Behnken design (paper Table 3: 5)")
       ->capture_default_str();
-  rep->add_option("--verify", o->verify, "Repeated runs at the optimum (seed §3.3.4: 4)")->capture_default_str();
+  rep->add_option("--verify", o->verify, "Repeated runs at the optimum (paper §3.3.4: 4)")->capture_default_str();
   rep->add_option("--seeds-per-run", o->seeds_per_run, "Runs (seeds) averaged at each path level and design point")
       ->capture_default_str();
   rep->add_option("--seed", o->seed, "Base seed of the runs")->capture_default_str();

@@ -77,8 +77,9 @@ auto bin_types(const SandBedSettings& s) -> Types {
 
 const char* rolling_note =
     "# Rolling friction: LIGGGHTS' constant directional torque model (rolling_friction cdt) stands for\n"
-    "# terra's Eq. 26 (the seed's EDEM law). Both give a torque of magnitude mu_r F_n R against the\n"
-    "# rolling. They differ in three ways: cdt takes the direction of the RELATIVE angular velocity\n"
+    "# terra's Eq. 26 (the paper's EDEM law), but it is NOT the same physics, so this deck's results\n"
+    "# differ from terra's run: Eq. 26 brakes each body with mu_r F_n R_k, cdt with mu_r F_n R*, half\n"
+    "# that between equal grains. They differ in three ways: cdt takes the direction of the RELATIVE angular velocity\n"
     "# w_i - w_j (torsionTorque on: the whole of it, the torsion about the normal included, as Eq. 26\n"
     "# brakes the whole spin; LIGGGHTS' default leaves the torsion out) and the effective radius R* =\n"
     "# R_i R_j / (R_i + R_j) with F_n = k_n delta_n, and gives the two bodies equal and opposite\n"
@@ -203,7 +204,7 @@ auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, con
     out.tire_start_z_m = tire_start_height(bed, s.start_x, r, hw, surface + r);
   } else {
     if (sb.radius_spread != 0.0)
-      raise_field("radius spread", num(sb.radius_spread), "must be 0 when LIGGGHTS settles the bed (the seed's monodisperse sand)");
+      raise_field("radius spread", num(sb.radius_spread), "must be 0 when LIGGGHTS settles the bed (the paper's monodisperse sand)");
     // the Rayleigh step of the smallest sphere, as settle_bed takes it
     out.time_step_s = sb.rayleigh_fraction * rayleigh_time(sb.radius * (1.0 - sb.radius_spread), sb.density, sb.youngs_modulus, sb.poisson);
   }
@@ -260,7 +261,7 @@ auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, con
   const Types t = bin_types(sb);
   std::string o;
   o += fmt::format(
-      "# terra soil bin (seed 5.1) for LIGGGHTS 3.8: {} spheres of R {} m (+-{} %), a {} x {} m steel bin,\n"
+      "# terra soil bin (paper 5.1) for LIGGGHTS 3.8: {} spheres of R {} m (+-{} %), a {} x {} m steel bin,\n"
       "# the tire (tire.stl, outer radius {:.4f} m) under W = {} N at v = {} m/s, slip {} (omega = {:.6g} rad/s).\n"
       "# Written by `terra dem export --engine liggghts`; run with ./run.sh [RANKS]; read back with\n"
       "# `terra dem import --engine liggghts DIR`. Every number below comes from terra's BinSettings.\n"
@@ -404,7 +405,7 @@ auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, con
       "# speed differs from the lowering speed), until over a monitor interval |mean F_z - W| < 5 % W and\n"
       "# |mean z'| < {} m/s, at least 0.05 s after the release (checked at the monitor steps: the release time\n"
       "# is the first such step after it, up to one interval late). approach.txt has every step of the stage:\n"
-      "# its first row with F_z > 0 is the touch height z_touch (seed 5.3), its first with F_z >= W the release.\n",
+      "# its first row with F_z > 0 is the touch height z_touch (paper 5.3), its first with F_z >= W the release.\n",
       s.lower_speed, s.load, s.tire_mass / s.lower_time_constant, s.rest_velocity);
   o += "fix appr all print 1 \"${t} ${z} ${fz}\" screen no file approach.txt title \"# t_s z_m vertical_force_N\"\n";
   o += "run 0 post no\n";
@@ -511,7 +512,7 @@ auto export_liggghts_repose(const ReposeSettings& s, std::uint64_t seed, const s
   const std::uint64_t max_checks = static_cast<std::uint64_t>(std::ceil(s.max_time / (static_cast<double>(check) * dt))) + 1;
   std::string o;
   o += fmt::format(
-      "# terra angle of repose, cylinder method (seed 3.3.1), for LIGGGHTS 3.8: {} spheres of R {} m from\n"
+      "# terra angle of repose, cylinder method (paper 3.3.1), for LIGGGHTS 3.8: {} spheres of R {} m from\n"
       "# terra's fill (seed {}) in a steel cylinder of {} m inner diameter (cylinder.stl, 128 facets: terra's is\n"
       "# exact), settled, the cylinder lifted at {} m/s until its rim is above every sphere, the heap rested\n"
       "# (kinetic energy < {} x N m g R, checked every {} steps), written to heap.dump. Read back with\n"

@@ -143,7 +143,7 @@ auto repose_text(const ReposeSeries& series, const ReposeSettings& st, const Rep
   const double mean = series.angle_mean_deg, sd = series.angle_sd_deg;
   const double sil_mean = series.silhouette_mean_deg, sil_sd = series.silhouette_sd_deg;
   std::string out;
-  out += fmt::format("# dem repose (cylinder method, seed 3.3.1){}: e {}, mu_s {}, mu_r {}; {} spheres of R {} mm, "
+  out += fmt::format("# dem repose (cylinder method, paper 3.3.1){}: e {}, mu_s {}, mu_r {}; {} spheres of R {} mm, "
              "cylinder {} mm filled to {} mm, lifted at {:.3g} m/s; dt {:.3g} s\n",
              h.coarse ? ", coarse" : "", st.restitution, st.static_friction, st.rolling_friction, results[0].particles,
              1e3 * st.radius, 1e3 * st.cylinder_diameter, 1e3 * st.fill_height, st.lift_speed, results[0].time_step_s);
