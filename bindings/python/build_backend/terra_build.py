@@ -174,6 +174,7 @@ def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):
         for name, data, _ in files:
             record.write("%s,%s,%d\n" % (name, _record_hash(data), len(data)))
         record.write(dist + "/RECORD,,\n")
+        Path(wheel_directory).mkdir(parents=True, exist_ok=True)
         out = Path(wheel_directory) / wheel_name
         tmp = out.with_suffix(".tmp")
         with zipfile.ZipFile(tmp, "w") as zf:
@@ -199,6 +200,7 @@ def build_sdist(sdist_directory, config_settings=None):
             if p.is_file() and not rel.parts[0].startswith(("build", ".git")) and "__pycache__" not in rel.parts:
                 names.append(rel.as_posix())
     name = base + ".tar.gz"
+    Path(sdist_directory).mkdir(parents=True, exist_ok=True)  # pip makes it; a direct call may not
     path = Path(sdist_directory) / name
 
     def clean(ti):
