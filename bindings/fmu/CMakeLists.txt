@@ -56,6 +56,7 @@ add_custom_command(
   COMMENT "Writing terra_wheel.fmu"
   VERBATIM)
 add_custom_target(terra_fmu ALL DEPENDS ${TERRA_FMU_FILE})
+install(FILES ${TERRA_FMU_FILE} DESTINATION ${CMAKE_INSTALL_DATADIR}/terra)
 
 if(TERRA_BUILD_TESTS)
   enable_language(C)
