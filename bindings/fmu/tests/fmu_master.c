@@ -213,31 +213,22 @@ static void ok(fmi2Status s, const char* what) {
   if (s != fmi2OK) fail("%s returned %d (%s)", what, (int)s, last_message);
 }
 
-static double get_real(fmi2Component c, const char* name) {
-  const var* v = lookup(name);
-  fmi2Real x = 0;
-  ok(fmi.GetReal(c, &v->vr, 1, &x), name);
-  return x;
-}
-static void set_real(fmi2Component c, const char* name, double x) {
-  const var* v = lookup(name);
-  ok(fmi.SetReal(c, &v->vr, 1, &x), name);
-}
-static int get_integer(fmi2Component c, const char* name) {
-  const var* v = lookup(name);
-  fmi2Integer x = 0;
-  ok(fmi.GetInteger(c, &v->vr, 1, &x), name);
-  return x;
-}
-static void set_integer(fmi2Component c, const char* name, int x) {
-  const var* v = lookup(name);
-  ok(fmi.SetInteger(c, &v->vr, 1, &x), name);
-}
-static void set_boolean(fmi2Component c, const char* name, int x) {
-  const var* v = lookup(name);
-  fmi2Boolean b = x ? fmi2True : fmi2False;
-  ok(fmi.SetBoolean(c, &v->vr, 1, &b), name);
-}
+/* get_real / set_real, get_integer / set_integer, get_boolean / set_boolean: one variable by name. */
+#define ACCESSORS(T, KIND, get, set)                                           \
+  static inline T get(fmi2Component c, const char* name) {                     \
+    const var* v = lookup(name);                                               \
+    T x = 0;                                                                   \
+    ok(fmi.Get##KIND(c, &v->vr, 1, &x), name);                                 \
+    return x;                                                                  \
+  }                                                                            \
+  static inline void set(fmi2Component c, const char* name, T x) {             \
+    const var* v = lookup(name);                                               \
+    ok(fmi.Set##KIND(c, &v->vr, 1, &x), name);                                 \
+  }
+ACCESSORS(fmi2Real, Real, get_real, set_real)
+ACCESSORS(fmi2Integer, Integer, get_integer, set_integer)
+ACCESSORS(fmi2Boolean, Boolean, get_boolean, set_boolean)
+#undef ACCESSORS
 
 /* Every declared variable can be read and holds its declared start; no value reference beyond the
  * declared ones exists. */
