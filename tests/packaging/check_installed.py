@@ -56,6 +56,17 @@ for k, v in cli.items():
         same = v == w
     check(same, "solve %s: Python %r, CLI %r" % (k, w, v))
 
+# the named soils without the repository: a bundled soil and tire by name, against the CLI on the
+# installed package's own files
+lete = terra.Model.named(soil="lete_sand", wheel="205_55_R16_treaded").solve(load=3000, slip=0.3)
+files = [os.path.join(terra.models_dir, f) for f in ("soils/lete_sand.toml", "wheels/205_55_R16_treaded.toml",
+                                                     "contact/seed_paper.toml")]
+cli_lete = json.loads(subprocess.run([a.cli, "solve", "--model", *files, "--load", "3000", "--slip", "0.3", "--json",
+                                      "--exact"], check=True, capture_output=True, text=True).stdout)
+check(lete["drawbar_pull_N"] == cli_lete["drawbar_pull_N"] and "lete_sand" in terra.bundled()["soils"],
+      "Model.named(soil='lete_sand', wheel='205_55_R16_treaded'): %r against the CLI's %r"
+      % (lete["drawbar_pull_N"], cli_lete["drawbar_pull_N"]))
+
 version = subprocess.run([a.cli, "--version"], check=True, capture_output=True, text=True).stdout.strip()
 check(terra.__version__ == version, "terra.__version__ %s == terra --version %s" % (terra.__version__, version))
 if a.pip:

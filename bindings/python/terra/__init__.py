@@ -23,3 +23,31 @@ for _n in __all__:
     except (AttributeError, TypeError):
         pass
 del _n
+
+
+def bundled():
+    """The bundled model files by kind: {'soils': ['clayey_soil', 'dry_sand', ...], 'wheels': [...],
+    'contact': [...]} (the names Model.named takes; the files are under models_dir)."""
+    out = {}
+    for kind in ("soils", "wheels", "contact"):
+        d = _os.path.join(models_dir, kind)
+        out[kind] = sorted(f[:-5] for f in _os.listdir(d) if f.endswith(".toml")) if _os.path.isdir(d) else []
+    return out
+
+
+def _named(soil="dry_sand", wheel="205_55_R16_slick", contact="seed_paper", set=()):
+    """A model of bundled files by name, e.g. Model.named(soil="lete_sand", wheel="205_55_R16_treaded");
+    the defaults are Model.default()'s. `set` as Model.from_files'. A name that is not bundled raises
+    ValueError listing the bundled ones."""
+    files = []
+    names = bundled()
+    for kind, name in (("soils", soil), ("wheels", wheel), ("contact", contact)):
+        if name not in names[kind]:
+            raise ValueError(f"field '{kind[:-1] if kind != 'contact' else kind}' = '{name}': must be a bundled "
+                             f"{kind} file, one of {', '.join(names[kind])} (in {_os.path.join(models_dir, kind)})")
+        files.append(_os.path.join(models_dir, kind, name + ".toml"))
+    return Model.from_files(files, set=list(set))
+
+
+Model.named = staticmethod(_named)  # noqa: F405 (Model comes from _terra)
+__all__ += ["bundled"]

@@ -345,3 +345,16 @@ def test_brake_cases_stop_and_the_lock_stops_soonest():
         terra.brake(lete, case="abs", target_skid=0.2)
     with pytest.raises(ValueError, match="case"):
         terra.brake(lete, case="coast")
+
+
+def test_named_bundled_models():
+    names = terra.bundled()
+    assert {"dry_sand", "lete_sand"} <= set(names["soils"]) and "205_55_R16_treaded" in names["wheels"]
+    assert terra.Model.named().solve(load=1000, slip=0.2) == terra.Model.default().solve(load=1000, slip=0.2)
+    m = terra.Model.named(soil="lete_sand", wheel="205_55_R16_treaded", set=["soil.n=0.8"])
+    f = terra.Model.from_files([os.path.join(terra.models_dir, p) for p in
+                                ("soils/lete_sand.toml", "wheels/205_55_R16_treaded.toml", "contact/seed_paper.toml")],
+                               set=["soil.n=0.8"])
+    assert m.solve(load=3000, slip=0.3) == f.solve(load=3000, slip=0.3)
+    with pytest.raises(ValueError, match=r"field 'soil' = 'mud': must be a bundled soils file, one of .*lete_sand"):
+        terra.Model.named(soil="mud")
