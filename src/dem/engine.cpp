@@ -914,7 +914,7 @@ auto rayleigh_step(const ParticleStore& p, const MaterialTable& mt, double fract
 }
 
 template class BasicEngine<HertzMindlin>;
-template class BasicEngine<HertzMindlinRelativeRolling>;
+template class BasicEngine<HertzMindlinCdt>;
 template class BasicEngine<HertzElastic>;
 
 }  // namespace terra::dem

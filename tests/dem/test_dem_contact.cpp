@@ -325,10 +325,14 @@ TEST_CASE("Rolling torque of seed Eq. 26: each body's own spin direction, lever 
   CHECK(t.i.x == 0.0);
   CHECK(t.j.z == Approx(0.25 * fn));   // −μr F_sn ω̂_j, ω̂_j = −z
   CHECK(t.j.y == 0.0);
-  const dem::RollingTorque r = dem::RelativeConstantTorqueRolling{}(g, p, fn);  // ω_rel = (0, 4, 2)
-  CHECK(r.i.y == Approx(-0.25 * fn * 4.0 / std::sqrt(20.0)));
-  CHECK(r.i.z == Approx(-0.25 * fn * 2.0 / std::sqrt(20.0)));
-  CHECK(norm(r.i + r.j) == 0.0);  // equal and opposite
+  g.radius_eff = 1.2e-3;  // R* of R 2 and 3 mm
+  const dem::RollingTorque r = dem::CdtRolling{.torsion = true}(g, p, fn);  // ω_rel = (0, 4, 2)
+  CHECK(g.arm_i * r.i.y == Approx(-0.25 * fn * g.radius_eff * 4.0 / std::sqrt(20.0)));
+  CHECK(g.arm_i * r.i.z == Approx(-0.25 * fn * g.radius_eff * 2.0 / std::sqrt(20.0)));
+  CHECK(norm(g.arm_i * r.i + g.arm_j * r.j) < 1e-18);  // equal and opposite torques
+  const dem::RollingTorque q = dem::CdtRolling{}(g, p, fn);  // torsion off: the normal (z) part removed
+  CHECK(g.arm_i * q.i.y == Approx(-0.25 * fn * g.radius_eff * 4.0 / std::sqrt(20.0)));
+  CHECK(q.i.z == 0.0);
   g.spin_j = {};
   CHECK(norm(dem::ConstantTorqueRolling{}(g, p, fn).j) == 0.0);  // a body at rest gets none
   // composed: torque_k = arm_k (τ_k − n × F_τ); with no tangential force, arm_k τ_k
@@ -346,12 +350,12 @@ TEST_CASE("Rolling torque of seed Eq. 26: each body's own spin direction, lever 
 
 TEST_CASE("Momentum: an oblique, spinning, frictional two-sphere collision conserves P and L") {
   // The seed's rolling law (each body's own spin) does not conserve L, as EDEM's does not; the
-  // relative-spin variant (LIGGGHTS cdt) does, and checks the rest of the law and the torques.
-  using Law = dem::HertzMindlinRelativeRolling;
+  // relative-spin law (LIGGGHTS cdt, with its torsion) does, and checks the rest of the law and the torques.
+  using Law = dem::HertzMindlinCdt;
   dem::MaterialTable mt;
   const auto a = mt.add({48e9, 0.2, 2800.0});
   mt.set_pair(a, a, {0.5, 0.4, 0.1});
-  dem::BasicEngine<Law> sys(mt, few_spheres(0.01, {}, false));
+  dem::BasicEngine<Law> sys(mt, few_spheres(0.01, {}, false), Law{.rolling = {.torsion = true}});
   sys.add_sphere(1, {0.0, 0.0, 0.01}, 0.01, a, {1.0, 0.3, -2.0}, {5.0, 20.0, -3.0});
   sys.add_sphere(2, {0.002, 0.0, -0.01}, 0.01, a, {-1.0, 0.0, 2.0}, {0.0, -20.0, 1.0});
   auto totals = [&sys]() {
@@ -387,4 +391,116 @@ TEST_CASE("Laws compose at compile time: a frictionless, undamped Hertz law") {
   for (int k = 0; k < 400; ++k) sys.step(dt);
   CHECK(sys.stats().sphere_contacts == 0);
   CHECK(sys.particles().velocity[sys.index_of(1)].z == Approx(10.0).epsilon(1e-6));
+}
+
+// Two spheres with fixed centres and a fixed overlap, μs = 0, no gravity: the rolling laws alone
+// turn them, and each stops (or not) where the constant torque says. Integrated through the
+// composed law as the engine calls it (torque_i, torque_j), explicit Euler at T/20000.
+namespace {
+template <class Law>
+struct SpinPair {
+  double r = 2e-3, overlap = 1e-5, mu_r = 0.3;
+  double inertia = 0.4 * (2650.0 * 4.0 / 3.0 * 3.141592653589793 * 8e-9) * 4e-6;  // 2/5 m r², r = 2 mm
+  bool wall = false;  // j a plane: R* = R_i, arm_j = 0, ω_j = 0
+  Law law{};
+
+  struct Run {
+    double stop_i = -1.0, stop_j = -1.0;  // the first time ω·axis crosses 0 (-1: never)
+    Vec3 spin_i, spin_j;                  // at the end
+    double force = 0.0, arm = 0.0, radius_eff = 0.0;
+  };
+  auto run(Vec3 wi, Vec3 wj, double duration, double dt) const -> Run {
+    dem::ContactGeometry g;
+    g.normal = {1.0, 0.0, 0.0};
+    g.overlap = overlap;
+    g.radius_eff = wall ? r : r / 2.0;
+    g.mass_eff = 1e-4;
+    g.arm_i = r - (wall ? overlap : overlap / 2.0);
+    g.arm_j = wall ? 0.0 : r - overlap / 2.0;
+    dem::PairCoefficients p;
+    p.youngs_eff = 1e8;
+    p.shear_eff = 4e7;
+    p.friction = 0.0;
+    p.rolling_friction = mu_r;
+    dem::ContactHistory h;
+    const Vec3 ai = wi, aj = wj;  // the initial axes
+    Run out;
+    out.arm = g.arm_i;
+    out.radius_eff = g.radius_eff;
+    for (double t = 0.0; t < duration; t += dt) {
+      g.spin_i = wi;
+      g.spin_j = wall ? Vec3{} : wj;
+      const dem::ContactForce c = law(g, p, h, dt);
+      out.force = c.normal_elastic;
+      const Vec3 wi1 = wi + (dt / inertia) * c.torque_i;
+      const Vec3 wj1 = wall ? wj : wj + (dt / inertia) * c.torque_j;
+      if (out.stop_i < 0.0 && dot(wi, ai) > 0.0 && dot(wi1, ai) <= 0.0) out.stop_i = t + dt;
+      if (out.stop_j < 0.0 && dot(wj, aj) > 0.0 && dot(wj1, aj) <= 0.0) out.stop_j = t + dt;
+      wi = wi1;
+      wj = wj1;
+    }
+    out.spin_i = wi;
+    out.spin_j = wj;
+    return out;
+  }
+};
+using Eq26 = dem::Contact<dem::HertzNormal, dem::MindlinTangential, dem::ViscousDamping, dem::ConstantTorqueRolling>;
+using Cdt = dem::Contact<dem::HertzNormal, dem::MindlinTangential, dem::ViscousDamping, dem::CdtRolling>;
+}  // namespace
+
+TEST_CASE("Rolling laws, analytic stops: the same spin, opposite spins, a torsional spin, a sphere on a plane") {
+  const double w0 = 50.0;  // rad/s
+  const Vec3 y{0.0, w0, 0.0}, x{w0, 0.0, 0.0};
+  SpinPair<Eq26> eq26;
+  SpinPair<Cdt> cdt;
+  SpinPair<Cdt> cdt_torsion;
+  cdt_torsion.law.rolling.torsion = true;
+  // Eq. 26's stop, I ω0 / (μr F a), from the contact's own force and arm
+  const auto probe = eq26.run(y, y, 1e-12, 1e-12);
+  const double t26 = eq26.inertia * w0 / (eq26.mu_r * probe.force * probe.arm);
+  const double dt = t26 / 20000.0;
+  REQUIRE(probe.force > 0.0);
+
+  SECTION("the same spin: Eq. 26 stops each at I w0/(mu_r F a); cdt never brakes them") {
+    const auto a = eq26.run(y, y, 1.5 * t26, dt);
+    CHECK(a.stop_i == Approx(t26).epsilon(0.01));
+    CHECK(a.stop_j == Approx(t26).epsilon(0.01));
+    const auto b = cdt.run(y, y, 3.0 * t26, dt);
+    CHECK(b.stop_i < 0.0);
+    CHECK(b.spin_i == y);
+    CHECK(b.spin_j == y);
+  }
+  SECTION("opposite spins: cdt's stop is a/R* times Eq. 26's, both at once") {
+    const auto a = eq26.run(y, -y, 1.5 * t26, dt);
+    CHECK(a.stop_i == Approx(t26).epsilon(0.01));
+    CHECK(a.stop_j == Approx(t26).epsilon(0.01));
+    const auto b = cdt.run(y, -y, 3.0 * t26, dt);
+    const double expected = t26 * probe.arm / probe.radius_eff;  // ≈ 2 t26 between equal spheres
+    CHECK(expected == Approx(2.0 * t26).epsilon(0.01));
+    CHECK(b.stop_i == Approx(expected).epsilon(0.01));
+    CHECK(b.stop_j == Approx(expected).epsilon(0.01));
+  }
+  SECTION("a torsional spin: Eq. 26 brakes the one turning; cdt with torsion shares it, both ending at w0/2") {
+    const auto a = eq26.run(x, Vec3{}, 1.5 * t26, dt);
+    CHECK(a.stop_i == Approx(t26).epsilon(0.01));
+    CHECK(norm(a.spin_j) == 0.0);
+    const double t_share = eq26.inertia * (w0 / 2.0) / (eq26.mu_r * probe.force * probe.radius_eff);
+    const auto b = cdt_torsion.run(x, Vec3{}, 2.0 * t_share, t_share / 20000.0);
+    CHECK(b.spin_i.x == Approx(w0 / 2.0).epsilon(0.01));
+    CHECK(b.spin_j.x == Approx(w0 / 2.0).epsilon(0.01));
+    CHECK(b.spin_i.x + b.spin_j.x == Approx(w0).epsilon(1e-12));  // angular momentum kept
+    const auto c = cdt.run(x, Vec3{}, 2.0 * t_share, t_share / 20000.0);  // LIGGGHTS' default: no torsion torque
+    CHECK(c.spin_i == x);
+    CHECK(norm(c.spin_j) == 0.0);
+  }
+  SECTION("a sphere spinning on a plane: Eq. 26 with the arm a, cdt with R* = R") {
+    eq26.wall = cdt.wall = true;
+    const auto pa = eq26.run(y, Vec3{}, 1e-12, 1e-12);
+    const double ta = eq26.inertia * w0 / (eq26.mu_r * pa.force * pa.arm);
+    const auto a = eq26.run(y, Vec3{}, 1.5 * ta, ta / 20000.0);
+    CHECK(a.stop_i == Approx(ta).epsilon(0.01));
+    const double tc = cdt.inertia * w0 / (cdt.mu_r * pa.force * cdt.r);
+    const auto b = cdt.run(y, Vec3{}, 1.5 * tc, tc / 20000.0);
+    CHECK(b.stop_i == Approx(tc).epsilon(0.01));
+  }
 }

@@ -162,18 +162,24 @@ struct ConstantTorqueRolling {
   }
 };
 
-/// The same torque along the *relative* angular velocity ω_i − ω_j (LIGGGHTS `rolling_friction
-/// cdt`): τ_i = −μr F_sn R_i ω̂_rel, τ_j = +μr F_sn R_j ω̂_rel — equal and opposite for equal
-/// arms, so angular momentum is conserved; spheres rolling together do not brake each other.
-struct RelativeConstantTorqueRolling {
-  double omega_min = 1e-12;  ///< rad/s
+/// LIGGGHTS' `rolling_friction cdt` as LIGGGHTS 3.8 computes it (rolling_model_cdt.h): with the
+/// relative spin w = ω_i − ω_j, t = μr F_n R* ŵ, R* = R_i R_j / (R_i + R_j) between spheres and R_i
+/// on a wall (ContactGeometry::radius_eff), F_n the elastic normal force; without torsion
+/// (LIGGGHTS' default, `torsionTorque off`) t's component along the normal is removed after the
+/// direction is taken, so its magnitude is μr F_n R* |w_t| / |w|. Body i gets −t, body j +t:
+/// angular momentum is conserved, and spheres turning together are not braked. Between equal
+/// spheres R* = R/2: half Eq. 26's torque. (Returned per unit lever arm, as every rolling law.)
+struct CdtRolling {
+  bool torsion = false;  ///< LIGGGHTS' torsionTorque
   [[nodiscard]] auto operator()(const ContactGeometry& g, const PairCoefficients& p, double normal_elastic) const
       noexcept -> RollingTorque {
+    if (p.rolling_friction == 0.0) return {};
     const Vec3 w = g.spin_i - g.spin_j;
-    const double w2 = norm2(w);
-    if (!(w2 > omega_min * omega_min) || p.rolling_friction == 0.0) return {};
-    const Vec3 t = (-p.rolling_friction * normal_elastic / std::sqrt(w2)) * w;
-    return {t, -1.0 * t};
+    const double wm = std::sqrt(norm2(w));
+    if (!(wm > 0.0)) return {};
+    Vec3 t = (p.rolling_friction * normal_elastic * g.radius_eff / wm) * w;
+    if (!torsion) t = t - dot(t, g.normal) * g.normal;
+    return {(-1.0 / g.arm_i) * t, g.arm_j > 0.0 ? (1.0 / g.arm_j) * t : Vec3{}};
   }
 };
 
@@ -220,9 +226,9 @@ struct Contact {
 
 /// The seed's model: EDEM Hertz–Mindlin (no-slip) with constant directional rolling friction.
 using HertzMindlin = Contact<HertzNormal, MindlinTangential, ViscousDamping, ConstantTorqueRolling>;
-/// The same with the rolling torque on the relative spin (LIGGGHTS' cdt form): conserves angular
-/// momentum, as the paper's per-body form does not.
-using HertzMindlinRelativeRolling = Contact<HertzNormal, MindlinTangential, ViscousDamping, RelativeConstantTorqueRolling>;
+/// The same with LIGGGHTS' `rolling_friction cdt` exactly (CdtRolling): the law of a LIGGGHTS run;
+/// it conserves angular momentum, as the paper's per-body form does not.
+using HertzMindlinCdt = Contact<HertzNormal, MindlinTangential, ViscousDamping, CdtRolling>;
 /// Frictionless, undamped Hertz spheres (an elastic check of the integration).
 using HertzElastic = Contact<HertzNormal, NoTangential, NoDamping, NoRolling>;
 

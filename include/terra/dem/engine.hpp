@@ -254,7 +254,7 @@ class BasicEngine {
 using Engine = BasicEngine<HertzMindlin>;
 /// The engine is compiled for these laws (engine.cpp); another law needs its own instantiation.
 extern template class BasicEngine<HertzMindlin>;
-extern template class BasicEngine<HertzMindlinRelativeRolling>;
+extern template class BasicEngine<HertzMindlinCdt>;
 extern template class BasicEngine<HertzElastic>;
 
 /// The Rayleigh rule for the time step: fraction × the smallest Rayleigh time of any sphere
