@@ -56,6 +56,7 @@ void run_export(ExportOptions& e) {
       raise_field("--scale", scale, "must be smoke or coarse (the CI-sized test), default or paper (the paper's)");
     const dem::LiggghtsExport x = dem::export_liggghts_repose(rs, seed, o.out, {{"scale", scale}});
     fmt::print("{}", dem::export_report(x, "repose", o.out, {}, scale, 0.0, false, e.json));
+    fmt::print(stderr, "terra dem export: {}\n", dem::export_physics_warning);
     return;
   }
   if (e.experiment != "bin") raise_field("--experiment", e.experiment, "must be bin or repose");
@@ -88,6 +89,7 @@ void run_export(ExportOptions& e) {
   src.meta = dem::bin_meta(o.choice, s.slip, seed);
   const dem::LiggghtsExport x = dem::export_liggghts_bin(s, src, o.out);
   fmt::print("{}", dem::export_report(x, "bin", o.out, o.choice.tire, scale, s.slip, src.bed != nullptr, e.json));
+  fmt::print(stderr, "terra dem export: {}\n", dem::export_physics_warning);
 }
 
 struct ImportOptions {

@@ -36,6 +36,7 @@ deck = os.path.join(tmp, "bin30")
 r = run("export", "--engine", "liggghts", "--experiment", "bin", "--tire", "slick", "--slip", "0.3", "--scale", "smoke",
         "--out", deck, "--work", beds, "--json")
 check("export bin exit 0", r.returncode == 0, r.stderr)
+check("export says the deck runs other physics", "rolling_friction cdt" in r.stderr and "Eq. 26" in r.stderr, r.stderr)
 x = json.loads(r.stdout) if r.returncode == 0 else {}
 check("export bin json", x.get("particles", 0) > 3000 and x.get("bed_settled_by") == "terra" and x.get("drive_steps", 0) > 1000, x)
 for f in ("in.bin", "bed.data", "tire.stl", "terra.meta", "run.sh", "job.slurm"):
@@ -62,6 +63,7 @@ check("bed.data atoms", bed_atoms == x.get("particles"), (bed_atoms, x.get("part
 rdeck = os.path.join(tmp, "repose")
 r = run("export", "--engine", "liggghts", "--experiment", "repose", "--scale", "coarse", "--out", rdeck, "--json")
 check("export repose exit 0", r.returncode == 0, r.stderr)
+check("export repose says the deck runs other physics", "rolling_friction cdt" in r.stderr, r.stderr)
 rx = json.loads(r.stdout) if r.returncode == 0 else {}
 check("export repose json", rx.get("particles", 0) > 500, rx)
 for f in ("in.repose", "fill.data", "cylinder.stl", "terra.meta", "run.sh", "job.slurm"):
