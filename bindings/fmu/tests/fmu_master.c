@@ -365,22 +365,31 @@ static void bad_parameter(const char* kind, const char* name, const char* value)
   fmi.FreeInstance(c);
 }
 
-/* A quarter vehicle braking on the wheel FMU, explicit Euler at 1 kHz (a master's simplest loop):
- * m dv/dt = DP, I domega/dt = -T_brake - T_soil while omega > 0; the wheel locks where omega
- * would cross 0 and the brake holds the soil's torque. */
-static void brake(double v0, double mass, double inertia, double brake_torque, const char* model) {
+/* The wheel of a quarter vehicle: model_file, the slip from the speeds, the load; initialized, then
+ * rolling at v0 at slip 0 (r is the radius of the model read, as the FMU's parameter holds it). */
+static fmi2Component quarter_vehicle(const char* model, double load, double v0, double* r) {
   fmi2Component c = instantiate(fmi2CoSimulation);
   initialize(c);
   const var* file = lookup("model_file");
   ok(fmi.SetString(c, &file->vr, 1, &model), "model_file");
   set_boolean(c, "slip_from_speeds", 1);
-  const double load = mass * 9.81, dt = 1e-3;
-  const double r = get_real(c, "wheel.radius");
-  double v = v0, omega = v0 / r, x = 0.0, t = 0.0, lock_time = -1.0, peak_sinkage = 0.0;
   set_real(c, "load", load);
-  set_real(c, "v", v);
-  set_real(c, "omega", omega);
   ok(fmi.ExitInitializationMode(c), "fmi2ExitInitializationMode");
+  *r = get_real(c, "wheel.radius") + get_real(c, "wheel.tread.equivalence_coefficient") * get_real(c, "wheel.tread.lug_height") +
+       get_real(c, "effects.tread_radius");
+  set_real(c, "v", v0);
+  set_real(c, "omega", v0 / *r);
+  return c;
+}
+
+/* A quarter vehicle braking on the wheel FMU, explicit Euler at 1 kHz (a master's simplest loop):
+ * m dv/dt = DP, I domega/dt = -T_brake - T_soil while omega > 0; the wheel locks where omega
+ * would cross 0 and the brake holds the soil's torque. */
+static void brake(double v0, double mass, double inertia, double brake_torque, const char* model) {
+  double r = 0.0;
+  fmi2Component c = quarter_vehicle(model, mass * 9.81, v0, &r);
+  const double dt = 1e-3;
+  double v = v0, omega = v0 / r, x = 0.0, t = 0.0, lock_time = -1.0, peak_sinkage = 0.0;
   long steps = 0;
   while (v > 0.0 && t < 60.0) {
     set_real(c, "v", v);
@@ -416,18 +425,10 @@ static void brake(double v0, double mass, double inertia, double brake_torque, c
 /* A quarter vehicle launching on the wheel FMU, explicit Euler at 1 kHz: m dv/dt = DP,
  * I domega/dt = min(T_max, P / omega) - T_soil, from a creeping v0 at slip 0. */
 static void launch(double v0, double mass, double inertia, double t_max, double power, double duration, const char* model) {
-  fmi2Component c = instantiate(fmi2CoSimulation);
-  initialize(c);
-  const var* file = lookup("model_file");
-  ok(fmi.SetString(c, &file->vr, 1, &model), "model_file");
-  set_boolean(c, "slip_from_speeds", 1);
-  const double load = mass * 9.81, dt = 1e-3;
-  const double r = get_real(c, "wheel.radius");
+  double r = 0.0;
+  fmi2Component c = quarter_vehicle(model, mass * 9.81, v0, &r);
+  const double dt = 1e-3;
   double v = v0, omega = v0 / r, x = 0.0, peak_skid = 0.0;
-  set_real(c, "load", load);
-  set_real(c, "v", v);
-  set_real(c, "omega", omega);
-  ok(fmi.ExitInitializationMode(c), "fmi2ExitInitializationMode");
   const long steps = lround(duration / dt);
   for (long k = 0; k < steps; ++k) {
     set_real(c, "v", v);
