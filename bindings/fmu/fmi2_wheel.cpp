@@ -37,7 +37,6 @@ struct Instance {
   std::string resources;  // the FMU's resources directory ("" when the master gave none)
   Values values;
   std::vector<std::optional<double>> set_value;  // per variable: what the master set (parameters)
-  std::optional<std::string> set_file;
   bool model_ready = false;   // values.model is built from the file and the sets, and valid
   bool outputs_ready = false; // the outputs belong to the current inputs
   Phase phase = Phase::instantiated;
@@ -95,7 +94,7 @@ auto build_model(Instance& in) -> fmi2Status {
   if (in.model_ready) return fmi2OK;
   try {
     Values& x = in.values;
-    const std::string files = in.set_file.value_or("");
+    const std::string files = x.model_file;
     if (!files.empty()) {
       std::vector<std::string> paths;
       std::size_t start = 0;
@@ -297,7 +296,6 @@ fmi2Status fmi2Reset(fmi2Component c) {
   return guarded(c, [&](Instance& in) {
     in.values = terra::fmu::default_values();
     in.set_value.assign(terra::fmu::variables().size(), std::nullopt);
-    in.set_file.reset();
     in.model_ready = in.outputs_ready = false;
     in.phase = Phase::instantiated;
     in.time = 0.0;
@@ -347,7 +345,6 @@ fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
       if (v == nullptr) return fmi2Error;
       const std::string s = value[k] != nullptr ? value[k] : "";
       v->set_string(in.values, s);
-      in.set_file = s;
       in.model_ready = in.outputs_ready = false;
     }
     return fmi2OK;

@@ -53,6 +53,9 @@ auto real(std::string name, unsigned vr, Causality c, std::string description, s
   return v;
 }
 
+// The radius the slip is written in (MODEL.md §1): the wheel's equivalent radius plus tread_radius.
+auto slip_radius(const Model<double>& m) -> double { return m.wheel.equivalent_radius() + m.effects.tread_radius; }
+
 auto build() -> std::vector<Variable> {
   std::vector<Variable> out;
   unsigned r = 0;  // value references, numbered per type
@@ -169,8 +172,7 @@ auto guid() -> const char* { return terra_fmu_guid; }
 auto default_values() -> Values {
   Values x;
   x.model = io::parse_model(default_model_text(), "the FMU's default model").model;
-  const double r = x.model.wheel.equivalent_radius() + x.model.effects.tread_radius;
-  x.omega = x.v / ((1.0 - x.slip) * r);  // the driving slip 0.2 from the speeds too
+  x.omega = x.v / ((1.0 - x.slip) * slip_radius(x.model));  // the driving slip 0.2 from the speeds too
   return x;
 }
 
@@ -184,7 +186,7 @@ auto slip_of(const Values& x, std::string& message) -> std::optional<Slip> {
     }
     return Slip::from(x.slip_convention == 1 ? SlipConvention::skid : SlipConvention::terra, x.slip);
   }
-  const double r = x.model.wheel.equivalent_radius() + x.model.effects.tread_radius;
+  const double r = slip_radius(x.model);
   const auto bad = [&](const char* name, double value, const char* rule) {
     std::snprintf(buf, sizeof buf, "input '%s' = %.10g: %s", name, value, rule);
     message = buf;
