@@ -21,7 +21,7 @@ auto repose_response(const dem::ReposeSettings& base, const std::vector<Factor>&
 
 auto repose_store_settings(const dem::ReposeSettings& s) -> StoreSettings {
   auto num = [](double v) { return fmt::format("{}", v); };  // shortest round trip
-  return {{"repose.restitution", num(s.restitution)},
+  StoreSettings out{{"repose.restitution", num(s.restitution)},
           {"repose.static_friction", num(s.static_friction)},
           {"repose.rolling_friction", num(s.rolling_friction)},
           {"repose.radius", num(s.radius)},
@@ -51,6 +51,12 @@ auto repose_store_settings(const dem::ReposeSettings& s) -> StoreSettings {
           {"repose.lift_energy_ratio", num(s.lift_energy_ratio)},
           {"repose.lift_time", num(s.lift_time)},
           {"repose.max_time", num(s.max_time)}};
+  // Eq. 26's stores keep the settings they had before the law could be chosen
+  if (s.rolling_law != dem::RollingLaw::eq26 || s.rolling_torsion) {
+    out.push_back({"repose.rolling_law", dem::rolling_law_name(s.rolling_law)});
+    out.push_back({"repose.rolling_torsion", s.rolling_torsion ? "true" : "false"});
+  }
+  return out;
 }
 
 }  // namespace terra::calibrate

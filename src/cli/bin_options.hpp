@@ -27,6 +27,9 @@ struct BinOptions {
   bool sweep = false;
 };
 
+/// --rolling-law eq26|cdt and --rolling-torsion, on every DEM command (terra/dem/contact.hpp).
+void add_rolling_law(CLI::App& app, dem::RollingLaw& law, bool& torsion);
+
 /// Register the options every soil-bin command shares.
 void add_bin_options(CLI::App* c, const std::shared_ptr<BinOptions>& b);
 

@@ -47,6 +47,8 @@ struct CalibrateCli {
   std::string response = "dem";
   double noise = 0.544;
   double delay = 0.0;
+  std::string rolling_law = "eq26";  // the DEM's (terra/dem/contact.hpp)
+  bool rolling_torsion = false;
 };
 
 // The options the answer depends on, as a command line (for the material file's provenance; --work,
@@ -58,6 +60,8 @@ auto provenance(const CalibrateCli& o, const std::vector<Factor>& factors) -> st
                           o.levels, o.centre_points, o.verify, o.seeds_per_run, o.seed, num(o.tolerance)));
   if (o.no_refine) c.emplace_back("--no-refine");
   if (o.coarse) c.emplace_back("--coarse");
+  if (o.rolling_law != "eq26") c.push_back("--rolling-law " + o.rolling_law);
+  if (o.rolling_torsion) c.emplace_back("--rolling-torsion");
   if (o.response != "dem") c.push_back(fmt::format("--response {} --noise {}", o.response, num(o.noise)));
   return c;
 }
@@ -89,6 +93,9 @@ void run_calibrate_repose(const CalibrateCli& o) {
     dem::ReposeSettings base = o.coarse ? dem::ReposeSettings::coarse() : dem::ReposeSettings{};
     base.threads = 1;  // one run per job; a one-thread run is bit-for-bit repeatable
     if (!o.floor.empty()) base.floor_contact = o.floor == "sand" ? dem::ReposeSettings::Floor::sand : dem::ReposeSettings::Floor::steel;
+    base.rolling_law = dem::parse_rolling_law(o.rolling_law, "--rolling-law");
+    base.rolling_torsion = o.rolling_torsion;
+    dem::validate(base);
     sand = {base.radius, base.density, base.youngs_modulus, base.poisson, base.restitution, base.static_friction,
             base.rolling_friction};
     extra.emplace_back("response", "dem");
@@ -166,6 +173,13 @@ void setup_calibrate(CLI::App& app) {
   rep->add_option("--floor", o->floor,
                   "What the heaps lie on: steel, or sand (the sand's own contact, moving with the factors; default: the "
                   "scale's, sand at full size, steel with --coarse)");
+#ifdef TERRA_HAVE_REPOSE
+  rep->add_option("--rolling-law", o->rolling_law,
+                  "Rolling law of the DEM's contacts: eq26 (the paper's Eq. 26, the default) or cdt (LIGGGHTS' "
+                  "rolling_friction cdt: the law that an exported deck runs)")
+      ->type_name("eq26|cdt");
+  rep->add_flag("--rolling-torsion", o->rolling_torsion, "With --rolling-law cdt: brake the spin about the normal too (torsionTorque on)");
+#endif
   rep->add_option("--jobs", o->jobs, "DEM runs in parallel, one thread each (default: the number of cores)");
   rep->add_option("--work", o->work, "Directory of the run store (runs.jsonl), result.json, report.txt")
       ->capture_default_str();
@@ -189,6 +203,7 @@ void setup_calibrate(CLI::App& app) {
                                {"seeds_per_run", "--seeds-per-run"},
                                {"tolerance", "--tolerance"},
                                {"jobs", "--jobs"},
+                               {"rolling_torsion", "--rolling-torsion"},
                                {"work", "--work"}},
                               [o] { run_calibrate_repose(*o); }));
 }

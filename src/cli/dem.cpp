@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "bin_options.hpp"
 #include "commands.hpp"
 #include "common.hpp"
 #include "plot.hpp"
@@ -104,6 +105,8 @@ struct ReposeOptions {
   std::string monitor;  // prefix: PREFIX.seed<k>.csv
   std::string floor;    // empty: the scale's (sand at full size, steel with --coarse)
   bool progress = false;
+  dem::RollingLaw rolling_law = dem::RollingLaw::eq26;
+  bool rolling_torsion = false;
 };
 
 void check_output_file(const std::string& option, const std::string& path) {
@@ -139,6 +142,8 @@ void run_repose_cli(const ReposeOptions& o) {
   o.set->apply(st);
   st.fill_from_settled = o.fill_settled;
   if (!o.floor.empty()) st.floor_contact = o.floor == "sand" ? dem::ReposeSettings::Floor::sand : dem::ReposeSettings::Floor::steel;
+  st.rolling_law = o.rolling_law;
+  st.rolling_torsion = o.rolling_torsion;
   dem::validate(st);
   const std::size_t n = static_cast<std::size_t>(o.seeds);
   Progress line(o.progress);
@@ -196,8 +201,10 @@ void setup_dem(CLI::App& app) {
          "(two spheres: both spin alike, the contact slips at 2 R W)");
   c->add_option("--steps", o->s.steps_per_contact, "Time steps per Hertz contact time (dt = t_c / steps)")
       ->capture_default_str();
+  add_rolling_law(*c, o->s.rolling_law, o->s.rolling_torsion);
   c->add_flag("--json", o->json, "Print one JSON object");
   FlagNames cf = cs.flags();
+  cf.emplace_back("rolling_torsion", "--rolling-torsion");
   cf.emplace_back("steps_per_contact", "--steps");
   c->callback(naming_flags(cf, [o] { run_collide(*o); }));
 
@@ -219,12 +226,14 @@ void setup_dem(CLI::App& app) {
   bs.add("poisson", "Poisson's ratio nu");
   bs.add("restitution", "Coefficient of restitution e");
   bs.add("friction", "Static friction mu_s (spheres and floor)");
-  bs.add("rolling_friction", "Rolling friction mu_r (constant torque)");
+  bs.add("rolling_friction", "Rolling friction mu_r (the torque's coefficient; the law: --rolling-law)");
   bs.add("gravity", "Gravity along -z, m/s^2");
+  add_rolling_law(*bc, b->s.rolling_law, b->s.rolling_torsion);
   bc->add_flag("--json", b->json, "Print one JSON object");
   bc->add_flag("--progress", b->progress, "Progress lines on stderr even when it is not a terminal");
   FlagNames bf = bs.flags();
   for (const char* f : {"data", "steps", "threads", "vtk"}) bf.emplace_back(f, std::string("--") + f);
+  bf.emplace_back("rolling_torsion", "--rolling-torsion");
   bf.emplace_back("replicate_x", "--replicate");
   bf.emplace_back("replicate_y", "--replicate");
   bc->callback(naming_flags(bf, [b] { run_bench(*b); }));
@@ -279,9 +288,11 @@ void setup_dem(CLI::App& app) {
          "--fill-friction");
   rs.add("fill_rolling_friction",
          "Sand-sand rolling friction while the column fills and settles (-1: the sand's own)");
+  add_rolling_law(*rc, r->rolling_law, r->rolling_torsion);
   rc->add_flag("--progress", r->progress, "Progress lines on stderr even when it is not a terminal");
   FlagNames rf = rs.flags();
   rf.emplace_back("threads", "--threads");
+  rf.emplace_back("rolling_torsion", "--rolling-torsion");
   rc->callback(naming_flags(rf, [r] { run_repose_cli(*r); }));
 }
 

@@ -54,9 +54,12 @@ void run_export(ExportOptions& e) {
     if (scale == "smoke" || scale == "coarse") rs = dem::ReposeSettings::coarse();
     else if (scale != "default" && scale != "paper" && scale != "seed")
       raise_field("--scale", scale, "must be smoke or coarse (the CI-sized test), default or paper (the paper's)");
-    const dem::LiggghtsExport x = dem::export_liggghts_repose(rs, seed, o.out, {{"scale", scale}});
+    rs.rolling_law = o.choice.rolling_law;
+    rs.rolling_torsion = o.choice.rolling_torsion;
+    const dem::LiggghtsExport x = dem::export_liggghts_repose(
+        rs, seed, o.out,
+        {{"scale", scale}, {"rolling_law", dem::rolling_law_name(rs.rolling_law)}, {"rolling_torsion", rs.rolling_torsion ? "true" : "false"}});
     fmt::print("{}", dem::export_report(x, "repose", o.out, {}, scale, 0.0, false, e.json));
-    fmt::print(stderr, "terra dem export: {}\n", dem::export_physics_warning);
     return;
   }
   if (e.experiment != "bin") raise_field("--experiment", e.experiment, "must be bin or repose");
@@ -89,7 +92,6 @@ void run_export(ExportOptions& e) {
   src.meta = dem::bin_meta(o.choice, s.slip, seed);
   const dem::LiggghtsExport x = dem::export_liggghts_bin(s, src, o.out);
   fmt::print("{}", dem::export_report(x, "bin", o.out, o.choice.tire, scale, s.slip, src.bed != nullptr, e.json));
-  fmt::print(stderr, "terra dem export: {}\n", dem::export_physics_warning);
 }
 
 struct ImportOptions {
@@ -111,7 +113,11 @@ void run_import(const ImportOptions& io) {
   if (experiment == "repose") {
     if (io.dirs.size() != 1) raise_field("DIR", fmt::format("{} directories", io.dirs.size()), "a repose import reads one");
     const std::string sc = dem::meta_text(first, "scale", meta0);
-    const dem::ReposeSettings rs = (sc == "smoke" || sc == "coarse") ? dem::ReposeSettings::coarse() : dem::ReposeSettings{};
+    dem::ReposeSettings rs = (sc == "smoke" || sc == "coarse") ? dem::ReposeSettings::coarse() : dem::ReposeSettings{};
+    // decks exported before the law could be chosen ran cdt with torsion
+    rs.rolling_law = first.contains("rolling_law") ? dem::parse_rolling_law(dem::meta_text(first, "rolling_law", meta0), "rolling_law")
+                                                   : dem::RollingLaw::cdt;
+    rs.rolling_torsion = first.contains("rolling_torsion") ? dem::meta_text(first, "rolling_torsion", meta0) == "true" : true;
     fmt::print("{}", dem::repose_import_report(dem::import_liggghts_repose(rs, io.dirs[0]), sc, io.json));
     return;
   }

@@ -48,6 +48,8 @@ auto bin_settings(const BinChoice& c) -> BinSettings {
     if (!(c.grain_radius > 0.0 && c.grain_radius <= 0.05)) raise_field("grain_radius", num(c.grain_radius), "must satisfy 0 < R <= 0.05 (m)");
     s.sand.radius = c.grain_radius;
   }
+  s.sand.rolling_law = c.rolling_law;
+  s.sand.rolling_torsion = c.rolling_torsion;
   s.load = c.load;
   s.tire_mass = c.tire_mass;
   check_rows(s.sand);  // the rows' own rules, named by the settings (validate adds the rest)
@@ -56,7 +58,11 @@ auto bin_settings(const BinChoice& c) -> BinSettings {
 }
 
 auto bed_label(const BinChoice& c) -> std::string {
-  return given(c.grain_radius) ? fmt::format("{}_R{:.4g}mm", c.scale, 1e3 * c.grain_radius) : c.scale;
+  // Eq. 26's beds keep the names they had before the law could be chosen
+  std::string label = given(c.grain_radius) ? fmt::format("{}_R{:.4g}mm", c.scale, 1e3 * c.grain_radius) : c.scale;
+  if (c.rolling_law != RollingLaw::eq26) label += std::string("_") + rolling_law_name(c.rolling_law);
+  if (c.rolling_torsion) label += "_torsion";
+  return label;
 }
 
 auto bed_file(const std::string& work, const std::string& label, std::uint64_t seed) -> std::string {
@@ -87,7 +93,9 @@ auto bin_meta(const BinChoice& c, double slip, std::uint64_t seed) -> std::map<s
           {"rubber_rolling_friction", meta_value(c.rubber_rolling_friction)},
           {"ramp_time", meta_value(c.drive_ramp_time)},
           {"sand_rolling_friction", meta_value(c.sand_rolling_friction)},
-          {"bin_length", meta_value(c.bin_length)}};
+          {"bin_length", meta_value(c.bin_length)},
+          {"rolling_law", rolling_law_name(c.rolling_law)},
+          {"rolling_torsion", c.rolling_torsion ? "true" : "false"}};
 }
 
 auto read_bin_choice(const std::map<std::string, std::string>& m, const std::string& file) -> BinChoice {
@@ -103,6 +111,9 @@ auto read_bin_choice(const std::map<std::string, std::string>& m, const std::str
   c.drive_ramp_time = meta_number(m, "ramp_time", file);
   c.sand_rolling_friction = meta_number(m, "sand_rolling_friction", file);
   c.bin_length = meta_number(m, "bin_length", file);
+  // decks exported before the law could be chosen ran cdt with torsion (torsionTorque on)
+  c.rolling_law = m.contains("rolling_law") ? parse_rolling_law(meta_text(m, "rolling_law", file), "rolling_law") : RollingLaw::cdt;
+  c.rolling_torsion = m.contains("rolling_torsion") ? meta_text(m, "rolling_torsion", file) == "true" : true;
   return c;
 }
 
@@ -404,6 +415,8 @@ auto bin_json(const BinReportHead& h, const std::vector<BinRunView>& runs, const
   rubber["static_friction"] = base.sand.rubber_static_friction;
   rubber["rolling_friction"] = base.sand.rubber_rolling_friction;
   j["rubber"] = std::move(rubber);
+  j["rolling_law"] = rolling_law_name(base.sand.rolling_law);
+  j["rolling_torsion"] = base.sand.rolling_torsion;
   j["seconds"] = h.seconds;
   json::Value list = json::Value::array();
   for (const BinRunView& r : runs) list.push_back(run_json(r));

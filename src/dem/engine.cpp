@@ -913,7 +913,24 @@ auto rayleigh_step(const ParticleStore& p, const MaterialTable& mt, double fract
   return fraction * t;
 }
 
-template class BasicEngine<HertzMindlin>;
+auto rolling_key(RollingLaw law, bool torsion) -> std::string {
+  if (law == RollingLaw::eq26) return torsion ? "; rolling eq26 torsion" : "";
+  return torsion ? "; rolling cdt torsion" : "; rolling cdt";
+}
+
+void check_rolling_law(RollingLaw law, bool torsion) {
+  if (torsion && law != RollingLaw::cdt)
+    raise_field("rolling_torsion", "true", fmt::format("applies to the cdt rolling law only (the law is {})", rolling_law_name(law)));
+}
+
+auto parse_rolling_law(std::string_view text, std::string_view field) -> RollingLaw {
+  if (text == "eq26") return RollingLaw::eq26;
+  if (text == "cdt") return RollingLaw::cdt;
+  raise_field(std::string(field), std::string(text),
+              "must be eq26 (the paper's Eq. 26: each body's own spin braked) or cdt (LIGGGHTS' rolling_friction cdt: the relative spin, R*)");
+}
+
+template class BasicEngine<HertzMindlinRolling>;
 template class BasicEngine<HertzMindlinCdt>;
 template class BasicEngine<HertzElastic>;
 

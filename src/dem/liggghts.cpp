@@ -75,18 +75,28 @@ auto bin_types(const SandBedSettings& s) -> Types {
   return t;
 }
 
-const char* rolling_note =
-    "# Rolling friction: LIGGGHTS' constant directional torque model (rolling_friction cdt) stands for\n"
-    "# terra's Eq. 26 (the paper's EDEM law), but it is NOT the same physics, so this deck's results\n"
-    "# differ from terra's run: Eq. 26 brakes each body with mu_r F_n R_k, cdt with mu_r F_n R*, half\n"
-    "# that between equal grains. They differ in three ways: cdt takes the direction of the RELATIVE angular velocity\n"
-    "# w_i - w_j (torsionTorque on: the whole of it, the torsion about the normal included, as Eq. 26\n"
-    "# brakes the whole spin; LIGGGHTS' default leaves the torsion out) and the effective radius R* =\n"
-    "# R_i R_j / (R_i + R_j) with F_n = k_n delta_n, and gives the two bodies equal and opposite\n"
-    "# torques; Eq. 26 takes each body's OWN angular velocity and its own radius R_k and does not\n"
-    "# conserve angular momentum. On a wall (R_j infinite, w_j = 0) the two agree but for the torsion.\n";
+// LIGGGHTS has the cdt law and not Eq. 26: an Eq. 26 run is not exported (never a deck of other
+// physics in silence); a cdt run is written with terra's torsion flag.
+void require_cdt(RollingLaw law) {
+  if (law != RollingLaw::cdt)
+    raise_field("rolling_law", rolling_law_name(law),
+                "has no LIGGGHTS counterpart (LIGGGHTS 3.8's rolling_friction cdt brakes the relative spin with R*; "
+                "the paper's Eq. 26 brakes each body's own spin with its own radius): export a run of --rolling-law cdt");
+}
 
-auto material_block(const Types& t, const std::string& what) -> std::string {
+auto torsion_word(bool torsion) -> const char* { return torsion ? "on" : "off"; }
+
+auto rolling_note(bool torsion) -> std::string {
+  return fmt::format(
+      "# Rolling friction: LIGGGHTS' constant directional torque model (rolling_friction cdt), the law terra\n"
+      "# ran (--rolling-law cdt{}): the torque mu_r F_n R* along the RELATIVE angular velocity w_i - w_j,\n"
+      "# R* = R_i R_j / (R_i + R_j) between spheres and R_i on a wall, F_n = k_n delta_n the elastic normal\n"
+      "# force, equal and opposite on the two bodies; torsionTorque {}: the spin about the normal {}.\n",
+      torsion ? " --rolling-torsion" : "", torsion_word(torsion),
+      torsion ? "is braked too" : "is left out (the direction is taken from the whole w, then its normal part removed)");
+}
+
+auto material_block(const Types& t, const std::string& what, bool torsion) -> std::string {
   std::string o;
   o += fmt::format("# Materials (atom types): {}\n", what);
   o += fmt::format("fix m1 all property/global youngsModulus peratomtype {} {} {} {}\n", num(t.E[0]), num(t.E[1]), num(t.E[2]), num(t.E[3]));
@@ -96,9 +106,9 @@ auto material_block(const Types& t, const std::string& what) -> std::string {
   o += "fix m3 all property/global coefficientRestitution peratomtypepair 4" + pair_matrix(t.e) + "\n";
   o += "fix m4 all property/global coefficientFriction peratomtypepair 4" + pair_matrix(t.mu) + "\n";
   o += "fix m5 all property/global coefficientRollingFriction peratomtypepair 4" + pair_matrix(t.mur) + "\n";
-  o += rolling_note;
-  o += "pair_style gran model hertz tangential history rolling_friction cdt torsionTorque on\n"
-       "pair_coeff * *\n";
+  o += rolling_note(torsion);
+  o += fmt::format("pair_style gran model hertz tangential history rolling_friction cdt torsionTorque {}\npair_coeff * *\n",
+                   torsion_word(torsion));
   return o;
 }
 
@@ -178,6 +188,7 @@ void write_ascii_stl(const std::string& path, const TriangleMesh& m, const std::
 
 auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, const std::string& dir) -> LiggghtsExport {
   validate(s);
+  require_cdt(s.sand.rolling_law);
   if (src.tire == nullptr || src.tire->triangles.empty()) raise_field("tire", "0 triangles", "must be a closed mesh");
   const TriangleMesh& tire = *src.tire;
   const double r = tire_outer_radius(tire);
@@ -287,7 +298,7 @@ auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, con
     o += fmt::format("region box block {} {} {} {} 0 {} units box\ncreate_box 4 box\n", g17(x_lo), g17(x_hi), g17(-y_half), g17(y_half), g17(z_hi));
   }
   o += fmt::format("neighbor {} bin\nneigh_modify delay 0\n", g17(0.5 * sb.radius));
-  o += material_block(t, "1 sand, 2 steel (bin), 3 rubber (tire), 4 the ghost sphere of the tire's vertical motion");
+  o += material_block(t, "1 sand, 2 steel (bin), 3 rubber (tire), 4 the ghost sphere of the tire's vertical motion", sb.rolling_torsion);
   o += fmt::format("timestep {}\n", g17(dt));
   if (src.bed == nullptr) {
     // A jittered simple cubic lattice at terra's fill fraction: LIGGGHTS' random insertion (fix
@@ -311,11 +322,12 @@ auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, con
   o += "group sand type 1\n";
   o += "# The bin: five steel planes (make_bin_engine)\n";
   const std::string wall = "wall/gran model hertz tangential history rolling_friction cdt primitive type 2";
-  o += fmt::format("fix floor sand {} zplane 0.0 torsionTorque on\n", wall);
-  o += fmt::format("fix end0 sand {} xplane 0.0 torsionTorque on\n", wall);
-  o += fmt::format("fix end1 sand {} xplane {} torsionTorque on\n", wall, g17(sb.length));
-  o += fmt::format("fix side0 sand {} yplane {} torsionTorque on\n", wall, g17(-0.5 * sb.width));
-  o += fmt::format("fix side1 sand {} yplane {} torsionTorque on\n", wall, g17(0.5 * sb.width));
+  const char* tq = torsion_word(sb.rolling_torsion);
+  o += fmt::format("fix floor sand {} zplane 0.0 torsionTorque {}\n", wall, tq);
+  o += fmt::format("fix end0 sand {} xplane 0.0 torsionTorque {}\n", wall, tq);
+  o += fmt::format("fix end1 sand {} xplane {} torsionTorque {}\n", wall, g17(sb.length), tq);
+  o += fmt::format("fix side0 sand {} yplane {} torsionTorque {}\n", wall, g17(-0.5 * sb.width), tq);
+  o += fmt::format("fix side1 sand {} yplane {} torsionTorque {}\n", wall, g17(0.5 * sb.width), tq);
   o += fmt::format("fix grav sand gravity {} vector 0.0 0.0 -1.0\n", gravity);
   o += "fix integ all nve/sphere\n"
        "compute rke all erotate/sphere\n"
@@ -369,7 +381,8 @@ auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, con
        "# the side discs' sliver facets have angles below 5 degrees\n";
   o += "fix tire all mesh/surface/stress file tire.stl type 3 move ${x0} 0.0 ${z0} curvature 5 curvature_tolerant yes "
        "reference_point ${x0} 0.0 ${z0}\n";
-  o += "fix tirewall sand wall/gran model hertz tangential history rolling_friction cdt mesh n_meshes 1 meshes tire torsionTorque on\n";
+  o += fmt::format("fix tirewall sand wall/gran model hertz tangential history rolling_friction cdt mesh n_meshes 1 meshes tire torsionTorque {}\n",
+                   torsion_word(sb.rolling_torsion));
   const double ghost_r = sb.radius;
   o += fmt::format("create_atoms 4 single ${{x0}} 0.0 ${{z0}} units box\ngroup ghost type 4\n");
   o += fmt::format("set group ghost diameter {} density {}\n", g17(2.0 * ghost_r), g17(s.tire_mass / (4.0 / 3.0 * std::numbers::pi * std::pow(ghost_r, 3))));
@@ -458,6 +471,7 @@ auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, con
 auto export_liggghts_repose(const ReposeSettings& s, std::uint64_t seed, const std::string& dir, std::map<std::string, std::string> meta)
     -> LiggghtsExport {
   validate(s);
+  require_cdt(s.rolling_law);
   if (s.fill_from_settled) raise_field("fill from settled", "true", "is not exported (the count would come from a first LIGGGHTS run)");
   if (s.fill_static_friction >= 0.0 || s.fill_rolling_friction >= 0.0)
     raise_field("fill friction", num(std::max(s.fill_static_friction, s.fill_rolling_friction)),
@@ -537,12 +551,13 @@ auto export_liggghts_repose(const ReposeSettings& s, std::uint64_t seed, const s
   o += "fix m4 all property/global coefficientFriction peratomtypepair 3" + pm(s.static_friction, s.wall_static_friction, fp.friction) + "\n";
   o += "fix m5 all property/global coefficientRollingFriction peratomtypepair 3" +
        pm(s.rolling_friction, s.wall_rolling_friction, fp.rolling_friction) + "\n";
-  o += rolling_note;
-  o += "pair_style gran model hertz tangential history rolling_friction cdt torsionTorque on\npair_coeff * *\n";
+  const char* tq = torsion_word(s.rolling_torsion);
+  o += rolling_note(s.rolling_torsion);
+  o += fmt::format("pair_style gran model hertz tangential history rolling_friction cdt torsionTorque {}\npair_coeff * *\n", tq);
   o += fmt::format("timestep {}\n", g17(dt));
-  o += "fix floor all wall/gran model hertz tangential history rolling_friction cdt primitive type 3 zplane 0.0 torsionTorque on\n";
+  o += fmt::format("fix floor all wall/gran model hertz tangential history rolling_friction cdt primitive type 3 zplane 0.0 torsionTorque {}\n", tq);
   o += "fix cyl all mesh/surface file cylinder.stl type 2\n";
-  o += "fix cylwall all wall/gran model hertz tangential history rolling_friction cdt mesh n_meshes 1 meshes cyl torsionTorque on\n";
+  o += fmt::format("fix cylwall all wall/gran model hertz tangential history rolling_friction cdt mesh n_meshes 1 meshes cyl torsionTorque {}\n", tq);
   o += fmt::format("fix grav all gravity {} vector 0.0 0.0 -1.0\nfix integ all nve/sphere\n", gravity);
   o += "compute rke all erotate/sphere\ncompute tke all ke\ncompute rad all property/atom radius\nvariable top atom z+c_rad\ncompute top all reduce max v_top\n";
   o += fmt::format("variable tnow equal step*{}\nvariable kin equal c_tke+c_rke\n", g17(dt));

@@ -120,6 +120,8 @@ auto repose_json(const ReposeSeries& series, const ReposeSettings& st, const Rep
   settings["fill_rolling_friction"] = st.fill_rolling_friction;
   settings["fit_inner"] = st.fit_inner;
   settings["fit_outer"] = st.fit_outer;
+  settings["rolling_law"] = std::string(rolling_law_name(st.rolling_law));
+  settings["rolling_torsion"] = st.rolling_torsion;
   settings["time_step_s"] = results[0].time_step_s;
   json::Value j;
   j["angle_mean_deg"] = series.angle_mean_deg;

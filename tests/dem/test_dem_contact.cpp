@@ -348,6 +348,35 @@ TEST_CASE("Rolling torque of seed Eq. 26: each body's own spin direction, lever 
   CHECK(c.torque_j.z == Approx(g.arm_j * 0.25 * c.normal_elastic));
 }
 
+TEST_CASE("The rolling law chosen per run (--rolling-law) is each law bit for bit, and its names parse (bad ones refused)") {
+  dem::ContactGeometry g;
+  g.normal = {0.6, 0.0, 0.8};
+  g.arm_i = 2e-3;
+  g.arm_j = 3e-3;
+  g.radius_eff = 1.2e-3;
+  g.spin_i = {1.0, 4.0, -0.5};
+  g.spin_j = {0.3, -2.0, 2.0};
+  dem::PairCoefficients p;
+  p.rolling_friction = 0.283;
+  const double fn = 3.7;
+  auto same = [](const dem::RollingTorque& a, const dem::RollingTorque& b) {
+    return a.i.x == b.i.x && a.i.y == b.i.y && a.i.z == b.i.z && a.j.x == b.j.x && a.j.y == b.j.y && a.j.z == b.j.z;
+  };
+  CHECK(same(dem::rolling_contact(dem::RollingLaw::eq26).rolling(g, p, fn), dem::ConstantTorqueRolling{}(g, p, fn)));
+  CHECK(same(dem::rolling_contact(dem::RollingLaw::cdt).rolling(g, p, fn), dem::CdtRolling{}(g, p, fn)));
+  CHECK(same(dem::rolling_contact(dem::RollingLaw::cdt, true).rolling(g, p, fn), dem::CdtRolling{.torsion = true}(g, p, fn)));
+  CHECK_FALSE(same(dem::CdtRolling{}(g, p, fn), dem::CdtRolling{.torsion = true}(g, p, fn)));  // the flag is read
+  CHECK(dem::parse_rolling_law("eq26", "f") == dem::RollingLaw::eq26);
+  CHECK(dem::parse_rolling_law("cdt", "f") == dem::RollingLaw::cdt);
+  CHECK_THROWS_WITH(dem::parse_rolling_law("CDT", "--rolling-law"), Catch::Contains("'--rolling-law'") && Catch::Contains("eq26"));
+  CHECK_THROWS_WITH(dem::check_rolling_law(dem::RollingLaw::eq26, true), Catch::Contains("rolling_torsion"));
+  CHECK_NOTHROW(dem::check_rolling_law(dem::RollingLaw::cdt, true));
+  // Eq. 26's store keys are those of the runs stored before the law could be chosen
+  CHECK(dem::rolling_key(dem::RollingLaw::eq26, false).empty());
+  CHECK(dem::rolling_key(dem::RollingLaw::cdt, false) == "; rolling cdt");
+  CHECK(dem::rolling_key(dem::RollingLaw::cdt, true) == "; rolling cdt torsion");
+}
+
 TEST_CASE("Momentum: an oblique, spinning, frictional two-sphere collision conserves P and L") {
   // The seed's rolling law (each body's own spin) does not conserve L, as EDEM's does not; the
   // relative-spin law (LIGGGHTS cdt, with its torsion) does, and checks the rest of the law and the torques.

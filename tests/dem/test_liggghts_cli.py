@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """`terra dem export --engine liggghts` and `terra dem import --engine liggghts`: the decks of the
-soil bin (smoke scale, terra's settled bed) and of the coarse repose test are written with their
-files; with LIGGGHTS on PATH (CI installs it: .ci/install-deps) both decks run for 200 steps
+soil bin (smoke scale, terra's settled bed) and of the coarse repose test, run under
+`--rolling-law cdt` (LIGGGHTS' law), are written with their files and the law's torsion flag; an
+export of the default law (the paper's Eq. 26, which LIGGGHTS lacks) exits 2 naming the rolling
+law and writes nothing; with LIGGGHTS on PATH (CI installs it: .ci/install-deps) both decks run for 200 steps
 (`-var probe 200`) and the bin's monitors have rows; without it this test FAILS, naming the
 missing program (never a silent pass). The import of a run whose monitor files hold known values
 gives the keys of `terra dem bin --json` and exactly those values (the steady means, the sinkage
@@ -33,15 +35,28 @@ beds = os.path.join(tmp, "beds")
 deck = os.path.join(tmp, "bin30")
 
 # --- export ---------------------------------------------------------------------------------------
+# the paper's Eq. 26 has no LIGGGHTS counterpart: never a deck of other physics in silence
+for exp in ("bin", "repose"):
+    eq26 = os.path.join(tmp, "eq26_" + exp)
+    r = run("export", "--engine", "liggghts", "--experiment", exp, "--slip", "0.3", "--scale", "smoke", "--out", eq26, "--work", beds)
+    check("export of Eq. 26 (%s) exits 2" % exp, r.returncode == 2, (r.returncode, r.stderr))
+    check("... naming the rolling law and cdt", "'--rolling-law' = eq26" in r.stderr and "export a run of --rolling-law cdt" in r.stderr,
+          r.stderr)
+    check("... writing no deck", not os.path.exists(os.path.join(eq26, "in." + exp)), eq26)
 r = run("export", "--engine", "liggghts", "--experiment", "bin", "--tire", "slick", "--slip", "0.3", "--scale", "smoke",
-        "--out", deck, "--work", beds, "--json")
+        "--out", deck, "--work", beds, "--json", "--rolling-law", "cdt")
 check("export bin exit 0", r.returncode == 0, r.stderr)
-check("export says the deck runs other physics", "rolling_friction cdt" in r.stderr and "Eq. 26" in r.stderr, r.stderr)
+check("export bin: no warning (the deck runs terra's law)", r.stderr.strip() == "" or "warning" not in r.stderr, r.stderr)
 x = json.loads(r.stdout) if r.returncode == 0 else {}
 check("export bin json", x.get("particles", 0) > 3000 and x.get("bed_settled_by") == "terra" and x.get("drive_steps", 0) > 1000, x)
 for f in ("in.bin", "bed.data", "tire.stl", "terra.meta", "run.sh", "job.slurm"):
     check("bin file " + f, os.path.isfile(os.path.join(deck, f)), os.listdir(deck) if os.path.isdir(deck) else deck)
 text = open(os.path.join(deck, "in.bin")).read() if os.path.isfile(os.path.join(deck, "in.bin")) else ""
+commands = "\n".join(l for l in text.splitlines() if not l.startswith("#"))
+check("deck: torsion off as run (no --rolling-torsion)", "torsionTorque on" not in commands and commands.count("torsionTorque off") == 7,
+      commands.count("torsionTorque off"))
+meta_text = open(os.path.join(deck, "terra.meta")).read() if os.path.isfile(os.path.join(deck, "terra.meta")) else ""
+check("terra.meta names the law", "rolling_law cdt\n" in meta_text and "rolling_torsion false\n" in meta_text, meta_text[-400:])
 for needle in ("rolling_friction cdt", "mesh/surface/stress file tire.stl type 3", "read_data bed.data", "xplane 0.0",
                "coefficientRollingFriction peratomtypepair 4 0.283", "fix mon all print", "move/mesh mesh tire rotate/variable"):
     check("deck has " + needle, needle in text)
@@ -61,9 +76,13 @@ if os.path.isfile(os.path.join(deck, "bed.data")):
 check("bed.data atoms", bed_atoms == x.get("particles"), (bed_atoms, x.get("particles")))
 
 rdeck = os.path.join(tmp, "repose")
-r = run("export", "--engine", "liggghts", "--experiment", "repose", "--scale", "coarse", "--out", rdeck, "--json")
+r = run("export", "--engine", "liggghts", "--experiment", "repose", "--scale", "coarse", "--out", rdeck, "--json",
+        "--rolling-law", "cdt", "--rolling-torsion")
 check("export repose exit 0", r.returncode == 0, r.stderr)
-check("export repose says the deck runs other physics", "rolling_friction cdt" in r.stderr, r.stderr)
+rtext = open(os.path.join(rdeck, "in.repose")).read() if os.path.isfile(os.path.join(rdeck, "in.repose")) else ""
+rcommands = "\n".join(l for l in rtext.splitlines() if not l.startswith("#"))
+check("repose deck: torsion on as run (--rolling-torsion)", "torsionTorque off" not in rcommands and rcommands.count("torsionTorque on") == 3,
+      rcommands.count("torsionTorque on"))
 rx = json.loads(r.stdout) if r.returncode == 0 else {}
 check("export repose json", rx.get("particles", 0) > 500, rx)
 for f in ("in.repose", "fill.data", "cylinder.stl", "terra.meta", "run.sh", "job.slurm"):
@@ -157,6 +176,10 @@ for args, name in ((("export", "--engine", "lammps", "--out", os.path.join(tmp, 
                      "--work", beds), "--tire"),
                    (("export", "--engine", "liggghts", "--experiment", "repose", "--scale", "default", "--seeds", "3", "--out",
                      os.path.join(tmp, "x")), "--seeds"),
+                   (("export", "--engine", "liggghts", "--scale", "smoke", "--rolling-law", "edem", "--out", os.path.join(tmp, "x")),
+                    "--rolling-law"),
+                   (("export", "--engine", "liggghts", "--scale", "smoke", "--rolling-torsion", "--out", os.path.join(tmp, "x")),
+                    "--rolling-torsion"),
                    (("import", "--engine", "lammps", deck), "--engine"),
                    (("import", "--engine", "liggghts", os.path.join(tmp, "nowhere")), "nowhere")):
     r = run(*args)

@@ -34,8 +34,10 @@ auto small() -> dem::ReposeSettings {
 }
 
 // The text of the LIGGGHTS repose deck (in.repose) exported for `s` into `dir` (emptied first).
-auto repose_deck(const dem::ReposeSettings& s, const std::filesystem::path& dir) -> std::string {
+// The deck of a cdt run of s (LIGGGHTS has no Eq. 26: an Eq. 26 run is refused, tested below).
+auto repose_deck(dem::ReposeSettings s, const std::filesystem::path& dir) -> std::string {
   std::filesystem::remove_all(dir);
+  s.rolling_law = dem::RollingLaw::cdt;
   (void)dem::export_liggghts_repose(s, 1, dir.string());
   std::ifstream in(dir / "in.repose");
   std::ostringstream text;
@@ -262,6 +264,17 @@ TEST_CASE("repose: the LIGGGHTS deck starts the lift as the run does", "[dem][re
   CHECK(timed.find("jump SELF settled\n") == std::string::npos);
   s.lift_time = 0.0;
   CHECK(deck(s).find("jump SELF settled\n") != std::string::npos);
+  // the law as run: torsion off (LIGGGHTS' default) or on; an Eq. 26 run has no LIGGGHTS counterpart
+  CHECK(rest.find("rolling_friction cdt torsionTorque off\n") != std::string::npos);
+  CHECK(rest.find("torsionTorque on") == std::string::npos);
+  dem::ReposeSettings twist = dem::ReposeSettings::coarse();
+  twist.rolling_law = dem::RollingLaw::cdt;
+  twist.rolling_torsion = true;
+  CHECK(deck(twist).find("torsionTorque off") == std::string::npos);
+  std::filesystem::remove_all(dir);
+  CHECK_THROWS_WITH(dem::export_liggghts_repose(dem::ReposeSettings::coarse(), 1, dir.string()),
+                    Catch::Contains("'rolling_law' = eq26") && Catch::Contains("--rolling-law cdt"));
+  CHECK_FALSE(std::filesystem::exists(dir / "in.repose"));
   std::filesystem::remove_all(dir);
 }
 

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <string>
 
+#include "terra/dem/contact.hpp"
 #include "terra/dem/fields.hpp"
 
 namespace terra::dem {
@@ -25,6 +26,8 @@ struct CollisionSetup {
                                 ///< two spheres: both spin alike, so the contact slips at 2 R spin
                                 ///< (Chung & Ooi Test 7)
   int steps_per_contact = 50;   ///< dt = t_c / steps_per_contact, t_c the Hertz time at V cos θ
+  RollingLaw rolling_law = RollingLaw::eq26;  ///< contact.hpp
+  bool rolling_torsion = false;               ///< cdt's torsionTorque
 };
 /// The collision's numbers and their own rules (fields.hpp); validate() adds the steps per contact.
 template <>

@@ -11,6 +11,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <string_view>
 
 #include "terra/dem/material.hpp"
 #include "terra/dem/vec3.hpp"
@@ -183,6 +185,37 @@ struct CdtRolling {
   }
 };
 
+/// The rolling law of a run (`--rolling-law`): the paper's Eq. 26 (ConstantTorqueRolling, EDEM's
+/// standard rolling friction) or LIGGGHTS' `rolling_friction cdt` (CdtRolling).
+enum class RollingLaw : unsigned char { eq26, cdt };
+
+/// "eq26" or "cdt".
+[[nodiscard]] constexpr auto rolling_law_name(RollingLaw law) noexcept -> const char* {
+  return law == RollingLaw::cdt ? "cdt" : "eq26";
+}
+
+/// The part of a store key (beds, points, heaps) that names the rolling law: "" for Eq. 26, so
+/// that the keys of runs stored before the law could be chosen keep their meaning, and
+/// "; rolling cdt" (" torsion" added with the flag) for cdt.
+[[nodiscard]] auto rolling_key(RollingLaw law, bool torsion) -> std::string;
+/// Throws terra::error(bad_input) naming rolling_torsion when the flag is set for Eq. 26 (cdt only).
+void check_rolling_law(RollingLaw law, bool torsion);
+/// Parse "eq26" or "cdt"; throws terra::error(bad_input) naming `field` for anything else.
+[[nodiscard]] auto parse_rolling_law(std::string_view text, std::string_view field) -> RollingLaw;
+
+/// The rolling law chosen per run: Eq. 26 or cdt (with its torsion flag). The choice is a run
+/// constant, so the branch per contact is always predicted; no virtual call. With law = eq26 it
+/// is ConstantTorqueRolling bit for bit.
+struct ChosenRolling {
+  RollingLaw law = RollingLaw::eq26;
+  ConstantTorqueRolling eq26{};
+  CdtRolling cdt{};
+  [[nodiscard]] auto operator()(const ContactGeometry& g, const PairCoefficients& p, double normal_elastic) const
+      noexcept -> RollingTorque {
+    return law == RollingLaw::cdt ? cdt(g, p, normal_elastic) : eq26(g, p, normal_elastic);
+  }
+};
+
 /// No rolling resistance.
 struct NoRolling {
   [[nodiscard]] auto operator()(const ContactGeometry&, const PairCoefficients&, double) const noexcept
@@ -229,6 +262,15 @@ using HertzMindlin = Contact<HertzNormal, MindlinTangential, ViscousDamping, Con
 /// The same with LIGGGHTS' `rolling_friction cdt` exactly (CdtRolling): the law of a LIGGGHTS run;
 /// it conserves angular momentum, as the paper's per-body form does not.
 using HertzMindlinCdt = Contact<HertzNormal, MindlinTangential, ViscousDamping, CdtRolling>;
+/// Hertz–Mindlin with the rolling law chosen per run (ChosenRolling): the law of terra's DEM
+/// experiments (Engine); rolling_contact makes it.
+using HertzMindlinRolling = Contact<HertzNormal, MindlinTangential, ViscousDamping, ChosenRolling>;
+[[nodiscard]] constexpr auto rolling_contact(RollingLaw law, bool torsion = false) noexcept -> HertzMindlinRolling {
+  HertzMindlinRolling c;
+  c.rolling.law = law;
+  c.rolling.cdt.torsion = torsion;
+  return c;
+}
 /// Frictionless, undamped Hertz spheres (an elastic check of the integration).
 using HertzElastic = Contact<HertzNormal, NoTangential, NoDamping, NoRolling>;
 

@@ -250,10 +250,11 @@ class BasicEngine {
   bool ready_ = false;   // list built and forces at t valid
 };
 
-/// The seed's model on many spheres.
-using Engine = BasicEngine<HertzMindlin>;
+/// The paper's model on many spheres, with the rolling law chosen per run (rolling_contact; Eq. 26
+/// by default).
+using Engine = BasicEngine<HertzMindlinRolling>;
 /// The engine is compiled for these laws (engine.cpp); another law needs its own instantiation.
-extern template class BasicEngine<HertzMindlin>;
+extern template class BasicEngine<HertzMindlinRolling>;
 extern template class BasicEngine<HertzMindlinCdt>;
 extern template class BasicEngine<HertzElastic>;
 

@@ -170,13 +170,6 @@ auto import_liggghts_repose(const ReposeSettings& s, const std::string& dir) -> 
 /// run it. experiment: "bin" (tire, scale, slip, bed_by_terra: terra settled the bed) or "repose".
 auto export_report(const LiggghtsExport& x, const std::string& experiment, const std::string& dir, const std::string& tire,
                    const std::string& scale, double slip, bool bed_by_terra, bool json) -> std::string;
-/// The warning an export prints (stderr): the deck's rolling law is LIGGGHTS' cdt, not the paper's
-/// Eq. 26 that terra ran, so the two codes run other physics (the deck's own note says how).
-inline constexpr const char* export_physics_warning =
-    "warning: the deck runs LIGGGHTS' rolling_friction cdt (the relative spin and R*: half Eq. 26's torque between "
-    "equal grains, none between grains turning together), while terra runs the paper's Eq. 26: its results are not "
-    "terra's (the note at the top of the deck)";
-
 /// The report of a repose import: the heap's silhouette angle (JSON or a line).
 auto repose_import_report(const ReposeResult& r, const std::string& scale, bool json) -> std::string;
 

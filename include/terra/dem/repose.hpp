@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "terra/dem/fill.hpp"
+#include "terra/dem/contact.hpp"
 #include "terra/dem/fields.hpp"
 #include "terra/dem/material.hpp"
 #include "terra/dem/paper_materials.hpp"
@@ -99,6 +100,10 @@ struct ReposeSettings {
   double lift_time = -1.0;
   double max_time = 5.0;             ///< simulated-time cap, s (past it the run fails, never a silent answer)
   int threads = 1;                   ///< OpenMP threads inside one run
+  /// The rolling law of every contact (contact.hpp): the paper's Eq. 26 or LIGGGHTS' cdt, whose
+  /// torsion flag (torsionTorque) applies to cdt only.
+  RollingLaw rolling_law = RollingLaw::eq26;
+  bool rolling_torsion = false;
 
   /// The CI-sized test: fewer, larger particles in a proportionally scaled cylinder.
   static auto coarse() -> ReposeSettings;

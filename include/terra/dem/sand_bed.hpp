@@ -65,6 +65,10 @@ struct SandBedSettings {
   double settle_energy_ratio = 1e-4;  ///< rest: kinetic energy per sphere < ratio × m̄ g R̄
   double max_settle_time = 4.0;       ///< s; past it the settling fails (never a silent answer)
   int threads = 1;
+  // The rolling law of every contact (contact.hpp): the paper's Eq. 26 or LIGGGHTS' cdt, whose
+  // torsion flag (LIGGGHTS' torsionTorque) applies to cdt only. Another law settles another bed.
+  RollingLaw rolling_law = RollingLaw::eq26;
+  bool rolling_torsion = false;
 
   static auto smoke() -> SandBedSettings;
   static auto default_scale() -> SandBedSettings;
