@@ -52,10 +52,8 @@ auto repose_store_settings(const dem::ReposeSettings& s) -> StoreSettings {
           {"repose.lift_time", num(s.lift_time)},
           {"repose.max_time", num(s.max_time)}};
   // Eq. 26's stores keep the settings they had before the law could be chosen
-  if (s.rolling_law != dem::RollingLaw::eq26 || s.rolling_torsion) {
-    out.push_back({"repose.rolling_law", dem::rolling_law_name(s.rolling_law)});
-    out.push_back({"repose.rolling_torsion", s.rolling_torsion ? "true" : "false"});
-  }
+  if (!s.contact.is_default())
+    for (const auto& [k, v] : dem::contact_meta(s.contact)) out.push_back({"repose." + k, v});
   return out;
 }
 

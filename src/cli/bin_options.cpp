@@ -8,19 +8,28 @@
 
 namespace terra::cli {
 
-void add_rolling_law(CLI::App& app, dem::RollingLaw& law, bool& torsion) {
+void add_contact_options(CLI::App& app, dem::ContactChoice& c) {
   app.add_option_function<std::string>(
-         "--rolling-law", [&law](const std::string& v) { law = dem::parse_rolling_law(v, "--rolling-law"); },
+         "--rolling-law", [&c](const std::string& v) { c.rolling = dem::parse_rolling_law(v, "--rolling-law"); },
          "Rolling law of every contact: eq26 (the paper's Eq. 26, EDEM's: each body's own spin braked with its own "
          "radius; the default) or cdt (LIGGGHTS' rolling_friction cdt: the relative spin braked with R*; what an "
          "exported deck runs)")
       ->type_name("eq26|cdt");
-  app.add_flag("--rolling-torsion", torsion, "With --rolling-law cdt: brake the spin about the normal too (LIGGGHTS' torsionTorque on)");
+  app.add_flag("--rolling-torsion", c.torsion, "With --rolling-law cdt: brake the spin about the normal too (LIGGGHTS' torsionTorque on)");
+  app.add_option_function<std::string>(
+         "--tangential-cap", [&c](const std::string& v) { c.tangential = dem::parse_tangential_cap(v, "--tangential-cap"); },
+         "Coulomb cap of the tangential force: total (spring plus damping capped at mu_s F_n; the default) or liggghts "
+         "(LIGGGHTS' history model: the spring capped at mu_s |F_n|, no damping while sliding)")
+      ->type_name("total|liggghts");
+}
+
+auto contact_flags() -> FlagNames {
+  return {{"rolling_law", "--rolling-law"}, {"rolling_torsion", "--rolling-torsion"}, {"tangential_cap", "--tangential-cap"}};
 }
 
 void add_bin_options(CLI::App* c, const std::shared_ptr<BinOptions>& b) {
   add_slip_convention(*c, b->convention);
-  add_rolling_law(*c, b->choice.rolling_law, b->choice.rolling_torsion);
+  add_contact_options(*c, b->choice.contact);
   c->add_option("--tire", b->choice.tire, "slick, treaded (P4x66: 4 circumferential grooves 10 mm and 66 lateral 6 mm wide, 8 mm deep), or FILE.stl (axle along y through the origin)")
       ->capture_default_str();
   c->add_option("--stl-scale", b->choice.stl_scale, "Scale of the STL's coordinates to metres (0.001 for millimetres)")->capture_default_str();
@@ -71,6 +80,7 @@ auto bin_flags(bool sweep) -> FlagNames {
           {"grain_radius", "--grain-radius"},
           {"rolling_law", "--rolling-law"},
           {"rolling_torsion", "--rolling-torsion"},
+          {"tangential_cap", "--tangential-cap"},
           {"seeds", "--seeds"},
           {"threads", "--threads"},
           {"slips", sweep ? "--slips" : "--slip"}};

@@ -27,8 +27,11 @@ struct BinOptions {
   bool sweep = false;
 };
 
-/// --rolling-law eq26|cdt and --rolling-torsion, on every DEM command (terra/dem/contact.hpp).
-void add_rolling_law(CLI::App& app, dem::RollingLaw& law, bool& torsion);
+/// --rolling-law eq26|cdt, --rolling-torsion and --tangential-cap total|liggghts, on every DEM
+/// command (terra/dem/contact.hpp).
+void add_contact_options(CLI::App& app, dem::ContactChoice& c);
+/// Their flags, for naming_flags.
+auto contact_flags() -> FlagNames;
 
 /// Register the options every soil-bin command shares.
 void add_bin_options(CLI::App* c, const std::shared_ptr<BinOptions>& b);

@@ -17,7 +17,9 @@
 #include "terra/calibrate/loop_report.hpp"
 #include "terra/calibrate/store.hpp"
 #include "terra/core/error.hpp"
+#include "terra/dem/contact.hpp"
 #ifdef TERRA_HAVE_REPOSE
+#include "bin_options.hpp"
 #include "terra/calibrate/repose.hpp"
 #endif
 
@@ -47,8 +49,7 @@ struct CalibrateCli {
   std::string response = "dem";
   double noise = 0.544;
   double delay = 0.0;
-  std::string rolling_law = "eq26";  // the DEM's (terra/dem/contact.hpp)
-  bool rolling_torsion = false;
+  dem::ContactChoice contact;  // the DEM's contact law (terra/dem/contact.hpp)
 };
 
 // The options the answer depends on, as a command line (for the material file's provenance; --work,
@@ -60,8 +61,10 @@ auto provenance(const CalibrateCli& o, const std::vector<Factor>& factors) -> st
                           o.levels, o.centre_points, o.verify, o.seeds_per_run, o.seed, num(o.tolerance)));
   if (o.no_refine) c.emplace_back("--no-refine");
   if (o.coarse) c.emplace_back("--coarse");
-  if (o.rolling_law != "eq26") c.push_back("--rolling-law " + o.rolling_law);
-  if (o.rolling_torsion) c.emplace_back("--rolling-torsion");
+  if (o.contact.rolling != dem::RollingLaw::eq26) c.push_back(std::string("--rolling-law ") + dem::rolling_law_name(o.contact.rolling));
+  if (o.contact.torsion) c.emplace_back("--rolling-torsion");
+  if (o.contact.tangential != dem::TangentialCap::total)
+    c.push_back(std::string("--tangential-cap ") + dem::tangential_cap_name(o.contact.tangential));
   if (o.response != "dem") c.push_back(fmt::format("--response {} --noise {}", o.response, num(o.noise)));
   return c;
 }
@@ -93,8 +96,7 @@ void run_calibrate_repose(const CalibrateCli& o) {
     dem::ReposeSettings base = o.coarse ? dem::ReposeSettings::coarse() : dem::ReposeSettings{};
     base.threads = 1;  // one run per job; a one-thread run is bit-for-bit repeatable
     if (!o.floor.empty()) base.floor_contact = o.floor == "sand" ? dem::ReposeSettings::Floor::sand : dem::ReposeSettings::Floor::steel;
-    base.rolling_law = dem::parse_rolling_law(o.rolling_law, "--rolling-law");
-    base.rolling_torsion = o.rolling_torsion;
+    base.contact = o.contact;
     dem::validate(base);
     sand = {base.radius, base.density, base.youngs_modulus, base.poisson, base.restitution, base.static_friction,
             base.rolling_friction};
@@ -174,11 +176,7 @@ void setup_calibrate(CLI::App& app) {
                   "What the heaps lie on: steel, or sand (the sand's own contact, moving with the factors; default: the "
                   "scale's, sand at full size, steel with --coarse)");
 #ifdef TERRA_HAVE_REPOSE
-  rep->add_option("--rolling-law", o->rolling_law,
-                  "Rolling law of the DEM's contacts: eq26 (the paper's Eq. 26, the default) or cdt (LIGGGHTS' "
-                  "rolling_friction cdt: the law that an exported deck runs)")
-      ->type_name("eq26|cdt");
-  rep->add_flag("--rolling-torsion", o->rolling_torsion, "With --rolling-law cdt: brake the spin about the normal too (torsionTorque on)");
+  add_contact_options(*rep, o->contact);
 #endif
   rep->add_option("--jobs", o->jobs, "DEM runs in parallel, one thread each (default: the number of cores)");
   rep->add_option("--work", o->work, "Directory of the run store (runs.jsonl), result.json, report.txt")
@@ -203,7 +201,9 @@ void setup_calibrate(CLI::App& app) {
                                {"seeds_per_run", "--seeds-per-run"},
                                {"tolerance", "--tolerance"},
                                {"jobs", "--jobs"},
+                               {"rolling_law", "--rolling-law"},
                                {"rolling_torsion", "--rolling-torsion"},
+                               {"tangential_cap", "--tangential-cap"},
                                {"work", "--work"}},
                               [o] { run_calibrate_repose(*o); }));
 }

@@ -105,8 +105,7 @@ struct ReposeOptions {
   std::string monitor;  // prefix: PREFIX.seed<k>.csv
   std::string floor;    // empty: the scale's (sand at full size, steel with --coarse)
   bool progress = false;
-  dem::RollingLaw rolling_law = dem::RollingLaw::eq26;
-  bool rolling_torsion = false;
+  dem::ContactChoice contact;
 };
 
 void check_output_file(const std::string& option, const std::string& path) {
@@ -142,8 +141,7 @@ void run_repose_cli(const ReposeOptions& o) {
   o.set->apply(st);
   st.fill_from_settled = o.fill_settled;
   if (!o.floor.empty()) st.floor_contact = o.floor == "sand" ? dem::ReposeSettings::Floor::sand : dem::ReposeSettings::Floor::steel;
-  st.rolling_law = o.rolling_law;
-  st.rolling_torsion = o.rolling_torsion;
+  st.contact = o.contact;
   dem::validate(st);
   const std::size_t n = static_cast<std::size_t>(o.seeds);
   Progress line(o.progress);
@@ -201,10 +199,10 @@ void setup_dem(CLI::App& app) {
          "(two spheres: both spin alike, the contact slips at 2 R W)");
   c->add_option("--steps", o->s.steps_per_contact, "Time steps per Hertz contact time (dt = t_c / steps)")
       ->capture_default_str();
-  add_rolling_law(*c, o->s.rolling_law, o->s.rolling_torsion);
+  add_contact_options(*c, o->s.contact);
   c->add_flag("--json", o->json, "Print one JSON object");
   FlagNames cf = cs.flags();
-  cf.emplace_back("rolling_torsion", "--rolling-torsion");
+  for (const auto& f : contact_flags()) cf.push_back(f);
   cf.emplace_back("steps_per_contact", "--steps");
   c->callback(naming_flags(cf, [o] { run_collide(*o); }));
 
@@ -228,12 +226,12 @@ void setup_dem(CLI::App& app) {
   bs.add("friction", "Static friction mu_s (spheres and floor)");
   bs.add("rolling_friction", "Rolling friction mu_r (the torque's coefficient; the law: --rolling-law)");
   bs.add("gravity", "Gravity along -z, m/s^2");
-  add_rolling_law(*bc, b->s.rolling_law, b->s.rolling_torsion);
+  add_contact_options(*bc, b->s.contact);
   bc->add_flag("--json", b->json, "Print one JSON object");
   bc->add_flag("--progress", b->progress, "Progress lines on stderr even when it is not a terminal");
   FlagNames bf = bs.flags();
   for (const char* f : {"data", "steps", "threads", "vtk"}) bf.emplace_back(f, std::string("--") + f);
-  bf.emplace_back("rolling_torsion", "--rolling-torsion");
+  for (const auto& f : contact_flags()) bf.push_back(f);
   bf.emplace_back("replicate_x", "--replicate");
   bf.emplace_back("replicate_y", "--replicate");
   bc->callback(naming_flags(bf, [b] { run_bench(*b); }));
@@ -288,11 +286,11 @@ void setup_dem(CLI::App& app) {
          "--fill-friction");
   rs.add("fill_rolling_friction",
          "Sand-sand rolling friction while the column fills and settles (-1: the sand's own)");
-  add_rolling_law(*rc, r->rolling_law, r->rolling_torsion);
+  add_contact_options(*rc, r->contact);
   rc->add_flag("--progress", r->progress, "Progress lines on stderr even when it is not a terminal");
   FlagNames rf = rs.flags();
   rf.emplace_back("threads", "--threads");
-  rf.emplace_back("rolling_torsion", "--rolling-torsion");
+  for (const auto& f : contact_flags()) rf.push_back(f);
   rc->callback(naming_flags(rf, [r] { run_repose_cli(*r); }));
 }
 

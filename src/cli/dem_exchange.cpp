@@ -54,11 +54,12 @@ void run_export(ExportOptions& e) {
     if (scale == "smoke" || scale == "coarse") rs = dem::ReposeSettings::coarse();
     else if (scale != "default" && scale != "paper" && scale != "seed")
       raise_field("--scale", scale, "must be smoke or coarse (the CI-sized test), default or paper (the paper's)");
-    rs.rolling_law = o.choice.rolling_law;
-    rs.rolling_torsion = o.choice.rolling_torsion;
-    const dem::LiggghtsExport x = dem::export_liggghts_repose(
-        rs, seed, o.out,
-        {{"scale", scale}, {"rolling_law", dem::rolling_law_name(rs.rolling_law)}, {"rolling_torsion", rs.rolling_torsion ? "true" : "false"}});
+    rs.contact = o.choice.contact;
+    dem::validate(rs);
+    dem::check_liggghts_law(rs.contact);
+    std::map<std::string, std::string> meta = dem::contact_meta(rs.contact);
+    meta["scale"] = scale;
+    const dem::LiggghtsExport x = dem::export_liggghts_repose(rs, seed, o.out, meta);
     fmt::print("{}", dem::export_report(x, "repose", o.out, {}, scale, 0.0, false, e.json));
     return;
   }
@@ -71,6 +72,7 @@ void run_export(ExportOptions& e) {
   s.sand.threads = o.threads;
   dem::validate(s);
   const dem::TriangleMesh tire = dem::tire_mesh(o.choice);
+  dem::check_liggghts_law(s.sand.contact);  // before a bed is settled for a deck that cannot be written
   std::error_code ec;
   fs::create_directories(o.out, ec);
   if (ec || !fs::is_directory(o.out)) raise_field("--out", o.out, "must be a directory that can be created");
@@ -114,10 +116,7 @@ void run_import(const ImportOptions& io) {
     if (io.dirs.size() != 1) raise_field("DIR", fmt::format("{} directories", io.dirs.size()), "a repose import reads one");
     const std::string sc = dem::meta_text(first, "scale", meta0);
     dem::ReposeSettings rs = (sc == "smoke" || sc == "coarse") ? dem::ReposeSettings::coarse() : dem::ReposeSettings{};
-    // decks exported before the law could be chosen ran cdt with torsion
-    rs.rolling_law = first.contains("rolling_law") ? dem::parse_rolling_law(dem::meta_text(first, "rolling_law", meta0), "rolling_law")
-                                                   : dem::RollingLaw::cdt;
-    rs.rolling_torsion = first.contains("rolling_torsion") ? dem::meta_text(first, "rolling_torsion", meta0) == "true" : true;
+    rs.contact = dem::read_contact_meta(first, meta0);
     fmt::print("{}", dem::repose_import_report(dem::import_liggghts_repose(rs, io.dirs[0]), sc, io.json));
     return;
   }

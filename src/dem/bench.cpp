@@ -2,6 +2,7 @@
 #include "terra/dem/bench.hpp"
 
 #include "common/json.hpp"
+#include "contact_json.hpp"
 
 #include <fmt/format.h>
 #include <time.h>
@@ -31,7 +32,7 @@ void validate(const BenchSettings& s) {
   if (!(s.steps >= 1 && s.steps <= 1000000000)) raise_field("steps", num(static_cast<double>(s.steps)), "must satisfy 1 <= steps <= 1e9");
   if (!(s.threads >= 1 && s.threads <= 1024)) raise_field("threads", num(s.threads), "must satisfy 1 <= threads <= 1024");
   if (!(s.replicate_x >= 1 && s.replicate_x <= 64)) raise_field("replicate_x", num(s.replicate_x), "must satisfy 1 <= NX <= 64");
-  check_rolling_law(s.rolling_law, s.rolling_torsion);
+  check_contact(s.contact);
   if (!(s.replicate_y >= 1 && s.replicate_y <= 64)) raise_field("replicate_y", num(s.replicate_y), "must satisfy 1 <= NY <= 64");
   check_rows(s);
   if (!s.vtk.empty()) {
@@ -68,7 +69,7 @@ auto run_bench(const BenchSettings& s, const BenchProgress& progress) -> BenchRe
   es.skin = s.skin;
   es.threads = s.threads;
   es.scheme = s.buffers ? ForceScheme::buffers : ForceScheme::gather;
-  Engine eng(mt, es, rolling_contact(s.rolling_law, s.rolling_torsion));
+  Engine eng(mt, es, chosen_contact(s.contact));
   for (const BedAtom& a : bed.atoms) eng.add_sphere(a.id, a.x, 0.5 * a.diameter, static_cast<MaterialId>(a.type - 1), a.v, a.w);
   eng.add_plane({0.0, 0.0, bed.lo.z}, {0.0, 0.0, 1.0}, 0);  // the frictional floor, material of type 1
 
@@ -113,8 +114,7 @@ auto bench_json(const BenchSettings& s, const BenchResult& r) -> std::string {
   j["steps"] = s.steps;
   j["threads"] = s.threads;
   j["scheme"] = scheme;
-  j["rolling_law"] = rolling_law_name(s.rolling_law);
-  j["rolling_torsion"] = s.rolling_torsion;
+  add_contact_json(j, s.contact);
   j["replicate"] = {s.replicate_x, s.replicate_y};
   j["dt_s"] = s.dt;
   j["rayleigh_fraction"] = s.dt / r.rayleigh_step_s;

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "common/json.hpp"
+#include "contact_json.hpp"
 #include "terra/core/error.hpp"
 #include "terra/dem/fields.hpp"
 #include "terra/dem/tire.hpp"
@@ -48,8 +49,7 @@ auto bin_settings(const BinChoice& c) -> BinSettings {
     if (!(c.grain_radius > 0.0 && c.grain_radius <= 0.05)) raise_field("grain_radius", num(c.grain_radius), "must satisfy 0 < R <= 0.05 (m)");
     s.sand.radius = c.grain_radius;
   }
-  s.sand.rolling_law = c.rolling_law;
-  s.sand.rolling_torsion = c.rolling_torsion;
+  s.sand.contact = c.contact;
   s.load = c.load;
   s.tire_mass = c.tire_mass;
   check_rows(s.sand);  // the rows' own rules, named by the settings (validate adds the rest)
@@ -60,8 +60,9 @@ auto bin_settings(const BinChoice& c) -> BinSettings {
 auto bed_label(const BinChoice& c) -> std::string {
   // Eq. 26's beds keep the names they had before the law could be chosen
   std::string label = given(c.grain_radius) ? fmt::format("{}_R{:.4g}mm", c.scale, 1e3 * c.grain_radius) : c.scale;
-  if (c.rolling_law != RollingLaw::eq26) label += std::string("_") + rolling_law_name(c.rolling_law);
-  if (c.rolling_torsion) label += "_torsion";
+  if (c.contact.rolling != RollingLaw::eq26) label += std::string("_") + rolling_law_name(c.contact.rolling);
+  if (c.contact.torsion) label += "_torsion";
+  if (c.contact.tangential != TangentialCap::total) label += std::string("_") + tangential_cap_name(c.contact.tangential);
   return label;
 }
 
@@ -80,7 +81,7 @@ auto tire_mesh(const BinChoice& c) -> TriangleMesh {
 }
 
 auto bin_meta(const BinChoice& c, double slip, std::uint64_t seed) -> std::map<std::string, std::string> {
-  return {{"tire", c.tire},
+  std::map<std::string, std::string> m{{"tire", c.tire},
           {"stl_scale", fmt::format("{:.17g}", c.stl_scale)},
           {"scale", c.scale},
           {"slip", fmt::format("{:.17g}", slip)},
@@ -93,9 +94,9 @@ auto bin_meta(const BinChoice& c, double slip, std::uint64_t seed) -> std::map<s
           {"rubber_rolling_friction", meta_value(c.rubber_rolling_friction)},
           {"ramp_time", meta_value(c.drive_ramp_time)},
           {"sand_rolling_friction", meta_value(c.sand_rolling_friction)},
-          {"bin_length", meta_value(c.bin_length)},
-          {"rolling_law", rolling_law_name(c.rolling_law)},
-          {"rolling_torsion", c.rolling_torsion ? "true" : "false"}};
+          {"bin_length", meta_value(c.bin_length)}};
+  m.merge(contact_meta(c.contact));
+  return m;
 }
 
 auto read_bin_choice(const std::map<std::string, std::string>& m, const std::string& file) -> BinChoice {
@@ -112,8 +113,7 @@ auto read_bin_choice(const std::map<std::string, std::string>& m, const std::str
   c.sand_rolling_friction = meta_number(m, "sand_rolling_friction", file);
   c.bin_length = meta_number(m, "bin_length", file);
   // decks exported before the law could be chosen ran cdt with torsion (torsionTorque on)
-  c.rolling_law = m.contains("rolling_law") ? parse_rolling_law(meta_text(m, "rolling_law", file), "rolling_law") : RollingLaw::cdt;
-  c.rolling_torsion = m.contains("rolling_torsion") ? meta_text(m, "rolling_torsion", file) == "true" : true;
+  c.contact = read_contact_meta(m, file);
   return c;
 }
 
@@ -415,8 +415,7 @@ auto bin_json(const BinReportHead& h, const std::vector<BinRunView>& runs, const
   rubber["static_friction"] = base.sand.rubber_static_friction;
   rubber["rolling_friction"] = base.sand.rubber_rolling_friction;
   j["rubber"] = std::move(rubber);
-  j["rolling_law"] = rolling_law_name(base.sand.rolling_law);
-  j["rolling_torsion"] = base.sand.rolling_torsion;
+  add_contact_json(j, base.sand.contact);
   j["seconds"] = h.seconds;
   json::Value list = json::Value::array();
   for (const BinRunView& r : runs) list.push_back(run_json(r));

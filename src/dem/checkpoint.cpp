@@ -270,7 +270,7 @@ void BasicEngine<Law>::load_checkpoint(const std::string& path) {
   ready_ = true;  // the forces at t came with the file
 }
 
-template void BasicEngine<HertzMindlinRolling>::save_checkpoint(const std::string& path);
-template void BasicEngine<HertzMindlinRolling>::load_checkpoint(const std::string& path);
+template void BasicEngine<HertzMindlinChosen>::save_checkpoint(const std::string& path);
+template void BasicEngine<HertzMindlinChosen>::load_checkpoint(const std::string& path);
 
 }  // namespace terra::dem

@@ -11,6 +11,7 @@
 #include "terra/dem/integrator.hpp"
 #include "terra/dem/engine.hpp"
 #include "common/json.hpp"
+#include "contact_json.hpp"
 #include "terra/core/error.hpp"
 
 namespace terra::dem {
@@ -19,7 +20,7 @@ void validate(const CollisionSetup& s) {
   check_rows(s);
   if (!(s.steps_per_contact >= 10 && s.steps_per_contact <= 100000))
     raise_field("steps_per_contact", fmt::format("{}", s.steps_per_contact), "must satisfy 10 <= steps <= 100000");
-  check_rolling_law(s.rolling_law, s.rolling_torsion);
+  check_contact(s.contact);
 }
 
 auto collide(const CollisionSetup& s) -> CollisionResult {
@@ -43,7 +44,7 @@ auto collide(const CollisionSetup& s) -> CollisionResult {
   const double extent = 20.0 * s.radius;
   es.box = {{-extent, -extent, -extent}, {extent, extent, extent}, false, false};
   es.skin = 0.1 * s.radius;
-  Engine sys(mt, es, rolling_contact(s.rolling_law, s.rolling_torsion));
+  Engine sys(mt, es, chosen_contact(s.contact));
   if (s.plane) {
     sys.add_sphere(1, {0.0, 0.0, s.radius}, s.radius, ball, s.speed * dir, {0.0, s.spin, 0.0});
     sys.add_plane({}, {0.0, 0.0, 1.0}, wall);
@@ -112,8 +113,7 @@ auto collision_json(const CollisionSetup& s, const CollisionResult& r) -> std::s
   j["restitution_in"] = s.restitution;
   j["friction"] = s.friction;
   j["rolling_friction"] = s.rolling_friction;
-  j["rolling_law"] = rolling_law_name(s.rolling_law);
-  j["rolling_torsion"] = s.rolling_torsion;
+  add_contact_json(j, s.contact);
   j["spin_in_rad_s"] = s.spin;
   j["max_overlap_m"] = r.max_overlap;
   j["max_force_N"] = r.max_force;

@@ -863,6 +863,16 @@ void BasicEngine<Law>::step(double dt) {
 }
 
 template <class Law>
+void BasicEngine<Law>::clear_histories() {
+  std::fill(xi_.begin(), xi_.end(), Vec3{});
+  std::fill(plane_xi_.begin(), plane_xi_.end(), Vec3{});
+  std::fill(cyl_xi_.begin(), cyl_xi_.end(), Vec3{});
+  for (detail::MeshSlot& m : mesh_slot_) m.xi = Vec3{};
+  carried_.clear();
+  ready_ = false;  // the forces at t are those of the old histories
+}
+
+template <class Law>
 auto BasicEngine<Law>::neighbor_pairs() const -> std::vector<PairKey> {
   std::vector<PairKey> out;
   if (!listed_) return out;
@@ -913,24 +923,7 @@ auto rayleigh_step(const ParticleStore& p, const MaterialTable& mt, double fract
   return fraction * t;
 }
 
-auto rolling_key(RollingLaw law, bool torsion) -> std::string {
-  if (law == RollingLaw::eq26) return torsion ? "; rolling eq26 torsion" : "";
-  return torsion ? "; rolling cdt torsion" : "; rolling cdt";
-}
-
-void check_rolling_law(RollingLaw law, bool torsion) {
-  if (torsion && law != RollingLaw::cdt)
-    raise_field("rolling_torsion", "true", fmt::format("applies to the cdt rolling law only (the law is {})", rolling_law_name(law)));
-}
-
-auto parse_rolling_law(std::string_view text, std::string_view field) -> RollingLaw {
-  if (text == "eq26") return RollingLaw::eq26;
-  if (text == "cdt") return RollingLaw::cdt;
-  raise_field(std::string(field), std::string(text),
-              "must be eq26 (the paper's Eq. 26: each body's own spin braked) or cdt (LIGGGHTS' rolling_friction cdt: the relative spin, R*)");
-}
-
-template class BasicEngine<HertzMindlinRolling>;
+template class BasicEngine<HertzMindlinChosen>;
 template class BasicEngine<HertzMindlinCdt>;
 template class BasicEngine<HertzElastic>;
 

@@ -75,15 +75,6 @@ auto bin_types(const SandBedSettings& s) -> Types {
   return t;
 }
 
-// LIGGGHTS has the cdt law and not Eq. 26: an Eq. 26 run is not exported (never a deck of other
-// physics in silence); a cdt run is written with terra's torsion flag.
-void require_cdt(RollingLaw law) {
-  if (law != RollingLaw::cdt)
-    raise_field("rolling_law", rolling_law_name(law),
-                "has no LIGGGHTS counterpart (LIGGGHTS 3.8's rolling_friction cdt brakes the relative spin with R*; "
-                "the paper's Eq. 26 brakes each body's own spin with its own radius): export a run of --rolling-law cdt");
-}
-
 auto torsion_word(bool torsion) -> const char* { return torsion ? "on" : "off"; }
 
 auto rolling_note(bool torsion) -> std::string {
@@ -168,6 +159,21 @@ auto loop_guard(const std::string& var, std::uint64_t n) -> std::string { return
 
 }  // namespace
 
+// LIGGGHTS has the cdt law and not Eq. 26, and its own tangential cap: a run of other choices is
+// not exported (never a deck of other physics in silence); a cdt run is written with terra's
+// torsion flag.
+void check_liggghts_law(const ContactChoice& c) {
+  if (c.rolling != RollingLaw::cdt)
+    raise_field("rolling_law", rolling_law_name(c.rolling),
+                "has no LIGGGHTS counterpart (LIGGGHTS 3.8's rolling_friction cdt brakes the relative spin with R*; "
+                "the paper's Eq. 26 brakes each body's own spin with its own radius): export a run of --rolling-law cdt "
+                "--tangential-cap liggghts");
+  if (c.tangential != TangentialCap::liggghts)
+    raise_field("tangential_cap", tangential_cap_name(c.tangential),
+                "is not LIGGGHTS' (its tangential history model caps the spring alone at mu_s |F_n| and drops the "
+                "damping while sliding): export a run of --tangential-cap liggghts");
+}
+
 void write_ascii_stl(const std::string& path, const TriangleMesh& m, const std::string& solid_name) {
   std::string o = "solid " + solid_name + "\n";
   for (const auto& t : m.triangles) {
@@ -188,7 +194,7 @@ void write_ascii_stl(const std::string& path, const TriangleMesh& m, const std::
 
 auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, const std::string& dir) -> LiggghtsExport {
   validate(s);
-  require_cdt(s.sand.rolling_law);
+  check_liggghts_law(s.sand.contact);
   if (src.tire == nullptr || src.tire->triangles.empty()) raise_field("tire", "0 triangles", "must be a closed mesh");
   const TriangleMesh& tire = *src.tire;
   const double r = tire_outer_radius(tire);
@@ -298,7 +304,7 @@ auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, con
     o += fmt::format("region box block {} {} {} {} 0 {} units box\ncreate_box 4 box\n", g17(x_lo), g17(x_hi), g17(-y_half), g17(y_half), g17(z_hi));
   }
   o += fmt::format("neighbor {} bin\nneigh_modify delay 0\n", g17(0.5 * sb.radius));
-  o += material_block(t, "1 sand, 2 steel (bin), 3 rubber (tire), 4 the ghost sphere of the tire's vertical motion", sb.rolling_torsion);
+  o += material_block(t, "1 sand, 2 steel (bin), 3 rubber (tire), 4 the ghost sphere of the tire's vertical motion", sb.contact.torsion);
   o += fmt::format("timestep {}\n", g17(dt));
   if (src.bed == nullptr) {
     // A jittered simple cubic lattice at terra's fill fraction: LIGGGHTS' random insertion (fix
@@ -322,7 +328,7 @@ auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, con
   o += "group sand type 1\n";
   o += "# The bin: five steel planes (make_bin_engine)\n";
   const std::string wall = "wall/gran model hertz tangential history rolling_friction cdt primitive type 2";
-  const char* tq = torsion_word(sb.rolling_torsion);
+  const char* tq = torsion_word(sb.contact.torsion);
   o += fmt::format("fix floor sand {} zplane 0.0 torsionTorque {}\n", wall, tq);
   o += fmt::format("fix end0 sand {} xplane 0.0 torsionTorque {}\n", wall, tq);
   o += fmt::format("fix end1 sand {} xplane {} torsionTorque {}\n", wall, g17(sb.length), tq);
@@ -382,7 +388,7 @@ auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, con
   o += "fix tire all mesh/surface/stress file tire.stl type 3 move ${x0} 0.0 ${z0} curvature 5 curvature_tolerant yes "
        "reference_point ${x0} 0.0 ${z0}\n";
   o += fmt::format("fix tirewall sand wall/gran model hertz tangential history rolling_friction cdt mesh n_meshes 1 meshes tire torsionTorque {}\n",
-                   torsion_word(sb.rolling_torsion));
+                   torsion_word(sb.contact.torsion));
   const double ghost_r = sb.radius;
   o += fmt::format("create_atoms 4 single ${{x0}} 0.0 ${{z0}} units box\ngroup ghost type 4\n");
   o += fmt::format("set group ghost diameter {} density {}\n", g17(2.0 * ghost_r), g17(s.tire_mass / (4.0 / 3.0 * std::numbers::pi * std::pow(ghost_r, 3))));
@@ -471,7 +477,7 @@ auto export_liggghts_bin(const BinSettings& s, const LiggghtsBinSource& src, con
 auto export_liggghts_repose(const ReposeSettings& s, std::uint64_t seed, const std::string& dir, std::map<std::string, std::string> meta)
     -> LiggghtsExport {
   validate(s);
-  require_cdt(s.rolling_law);
+  check_liggghts_law(s.contact);
   if (s.fill_from_settled) raise_field("fill from settled", "true", "is not exported (the count would come from a first LIGGGHTS run)");
   if (s.fill_static_friction >= 0.0 || s.fill_rolling_friction >= 0.0)
     raise_field("fill friction", num(std::max(s.fill_static_friction, s.fill_rolling_friction)),
@@ -551,8 +557,8 @@ auto export_liggghts_repose(const ReposeSettings& s, std::uint64_t seed, const s
   o += "fix m4 all property/global coefficientFriction peratomtypepair 3" + pm(s.static_friction, s.wall_static_friction, fp.friction) + "\n";
   o += "fix m5 all property/global coefficientRollingFriction peratomtypepair 3" +
        pm(s.rolling_friction, s.wall_rolling_friction, fp.rolling_friction) + "\n";
-  const char* tq = torsion_word(s.rolling_torsion);
-  o += rolling_note(s.rolling_torsion);
+  const char* tq = torsion_word(s.contact.torsion);
+  o += rolling_note(s.contact.torsion);
   o += fmt::format("pair_style gran model hertz tangential history rolling_friction cdt torsionTorque {}\npair_coeff * *\n", tq);
   o += fmt::format("timestep {}\n", g17(dt));
   o += fmt::format("fix floor all wall/gran model hertz tangential history rolling_friction cdt primitive type 3 zplane 0.0 torsionTorque {}\n", tq);

@@ -323,7 +323,7 @@ void validate(const ReposeSettings& s) {
   require(s.floor_contact == ReposeSettings::Floor::steel || s.floor_contact == ReposeSettings::Floor::sand, "floor_contact",
           static_cast<double>(static_cast<int>(s.floor_contact)), "must be steel or sand");
   require(s.threads >= 1 && s.threads <= 1024, "threads", s.threads, "must satisfy 1 <= threads <= 1024");
-  check_rolling_law(s.rolling_law, s.rolling_torsion);
+  check_contact(s.contact);
 }
 
 auto repose_particle_count(const ReposeSettings& s) -> std::size_t {
@@ -377,7 +377,7 @@ auto run_repose_count(const ReposeSettings& s, std::uint64_t seed, const ReposeP
   es.gravity = {0.0, 0.0, -gravity};
   es.skin = 0.2 * s.radius;
   es.threads = s.threads;
-  Engine eng(mt, es, rolling_contact(s.rolling_law, s.rolling_torsion));
+  Engine eng(mt, es, chosen_contact(s.contact));
   for (std::size_t k = 0; k < fill.size(); ++k)
     eng.add_sphere(static_cast<std::uint32_t>(k), fill[k].x, fill[k].radius, sand);
   eng.add_plane({0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}, floor);

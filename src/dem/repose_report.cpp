@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/json.hpp"
+#include "contact_json.hpp"
 #include "terra/dem/bed_io.hpp"
 
 namespace terra::dem {
@@ -120,8 +121,7 @@ auto repose_json(const ReposeSeries& series, const ReposeSettings& st, const Rep
   settings["fill_rolling_friction"] = st.fill_rolling_friction;
   settings["fit_inner"] = st.fit_inner;
   settings["fit_outer"] = st.fit_outer;
-  settings["rolling_law"] = std::string(rolling_law_name(st.rolling_law));
-  settings["rolling_torsion"] = st.rolling_torsion;
+  add_contact_json(settings, st.contact);
   settings["time_step_s"] = results[0].time_step_s;
   json::Value j;
   j["angle_mean_deg"] = series.angle_mean_deg;

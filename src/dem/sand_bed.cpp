@@ -60,7 +60,7 @@ void validate(const SandBedSettings& s) {
   if (!(s.width >= 5.0 * d)) raise_field("width", num(s.width), fmt::format("must be >= 5 grain diameters ({} m)", 5.0 * d));
   if (!(s.depth >= 2.0 * d)) raise_field("depth", num(s.depth), fmt::format("must be >= 2 grain diameters ({} m)", 2.0 * d));
   if (!(s.threads >= 1 && s.threads <= 1024)) raise_field("threads", num(s.threads), "must satisfy 1 <= threads <= 1024");
-  check_rolling_law(s.rolling_law, s.rolling_torsion);
+  check_contact(s.contact);
   const double n = s.length * s.width * s.depth * s.bulk_fraction / mean_volume(s);
   if (!(n < 2e7)) raise_field("particles", num(n), "must be < 2e7 (from the bin and the grain size)");
 }
@@ -92,7 +92,7 @@ auto make_bin_engine(const SandBedSettings& s) -> Engine {
   es.gravity = {0.0, 0.0, -gravity};
   es.skin = 0.2 * s.radius;
   es.threads = s.threads;
-  Engine e(sand_materials(s), es, rolling_contact(s.rolling_law, s.rolling_torsion));
+  Engine e(sand_materials(s), es, chosen_contact(s.contact));
   e.add_plane({0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}, steel_material);
   e.add_plane({0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, steel_material);
   e.add_plane({s.length, 0.0, 0.0}, {-1.0, 0.0, 0.0}, steel_material);
@@ -136,7 +136,7 @@ auto bed_key(const SandBedSettings& s, std::uint64_t seed) -> std::string {
       seed, s.radius, s.radius_spread, s.density, s.youngs_modulus, s.poisson, s.restitution, s.static_friction,
       s.rolling_friction, s.wall_youngs_modulus, s.wall_poisson, s.wall_density, s.wall_restitution,
       s.wall_static_friction, s.wall_rolling_friction, s.length, s.width, s.depth, s.bulk_fraction, s.rayleigh_fraction,
-      s.settle_energy_ratio) + rolling_key(s.rolling_law, s.rolling_torsion);
+      s.settle_energy_ratio) + contact_key(s.contact);
 }
 
 namespace {

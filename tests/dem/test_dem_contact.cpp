@@ -362,19 +362,66 @@ TEST_CASE("The rolling law chosen per run (--rolling-law) is each law bit for bi
   auto same = [](const dem::RollingTorque& a, const dem::RollingTorque& b) {
     return a.i.x == b.i.x && a.i.y == b.i.y && a.i.z == b.i.z && a.j.x == b.j.x && a.j.y == b.j.y && a.j.z == b.j.z;
   };
-  CHECK(same(dem::rolling_contact(dem::RollingLaw::eq26).rolling(g, p, fn), dem::ConstantTorqueRolling{}(g, p, fn)));
-  CHECK(same(dem::rolling_contact(dem::RollingLaw::cdt).rolling(g, p, fn), dem::CdtRolling{}(g, p, fn)));
-  CHECK(same(dem::rolling_contact(dem::RollingLaw::cdt, true).rolling(g, p, fn), dem::CdtRolling{.torsion = true}(g, p, fn)));
+  CHECK(same(dem::chosen_contact({}).rolling(g, p, fn), dem::ConstantTorqueRolling{}(g, p, fn)));
+  CHECK(same(dem::chosen_contact({.rolling = dem::RollingLaw::cdt}).rolling(g, p, fn), dem::CdtRolling{}(g, p, fn)));
+  CHECK(same(dem::chosen_contact({.rolling = dem::RollingLaw::cdt, .torsion = true}).rolling(g, p, fn),
+             dem::CdtRolling{.torsion = true}(g, p, fn)));
   CHECK_FALSE(same(dem::CdtRolling{}(g, p, fn), dem::CdtRolling{.torsion = true}(g, p, fn)));  // the flag is read
   CHECK(dem::parse_rolling_law("eq26", "f") == dem::RollingLaw::eq26);
   CHECK(dem::parse_rolling_law("cdt", "f") == dem::RollingLaw::cdt);
   CHECK_THROWS_WITH(dem::parse_rolling_law("CDT", "--rolling-law"), Catch::Contains("'--rolling-law'") && Catch::Contains("eq26"));
-  CHECK_THROWS_WITH(dem::check_rolling_law(dem::RollingLaw::eq26, true), Catch::Contains("rolling_torsion"));
-  CHECK_NOTHROW(dem::check_rolling_law(dem::RollingLaw::cdt, true));
-  // Eq. 26's store keys are those of the runs stored before the law could be chosen
-  CHECK(dem::rolling_key(dem::RollingLaw::eq26, false).empty());
-  CHECK(dem::rolling_key(dem::RollingLaw::cdt, false) == "; rolling cdt");
-  CHECK(dem::rolling_key(dem::RollingLaw::cdt, true) == "; rolling cdt torsion");
+  CHECK(dem::parse_tangential_cap("liggghts", "f") == dem::TangentialCap::liggghts);
+  CHECK_THROWS_WITH(dem::parse_tangential_cap("spring", "--tangential-cap"), Catch::Contains("'--tangential-cap'"));
+  CHECK_THROWS_WITH(dem::check_contact({.torsion = true}), Catch::Contains("rolling_torsion"));
+  CHECK_NOTHROW(dem::check_contact({.rolling = dem::RollingLaw::cdt, .torsion = true}));
+  // the defaults' store keys are those of the runs stored before the law could be chosen
+  CHECK(dem::contact_key({}).empty());
+  CHECK(dem::contact_key({.rolling = dem::RollingLaw::cdt}) == "; rolling cdt");
+  CHECK(dem::contact_key({.rolling = dem::RollingLaw::cdt, .torsion = true, .tangential = dem::TangentialCap::liggghts}) ==
+        "; rolling cdt torsion; tangential liggghts");
+  // terra.meta round trip; a deck from before the keys ran cdt, torsion on, LIGGGHTS' cap
+  const dem::ContactChoice c{dem::RollingLaw::cdt, false, dem::TangentialCap::liggghts};
+  const dem::ContactChoice back = dem::read_contact_meta(dem::contact_meta(c), "terra.meta");
+  CHECK((back.rolling == c.rolling && back.torsion == c.torsion && back.tangential == c.tangential));
+  const dem::ContactChoice old = dem::read_contact_meta({}, "terra.meta");
+  CHECK((old.rolling == dem::RollingLaw::cdt && old.torsion && old.tangential == dem::TangentialCap::liggghts));
+  CHECK_THROWS_WITH(dem::read_contact_meta({{"tangential_cap", "x"}}, "d/terra.meta"),
+                    Catch::Contains("tangential_cap") && Catch::Contains("d/terra.meta"));
+}
+
+TEST_CASE("LIGGGHTS' tangential cap: the spring alone against mu_s |F_n|, no damping while sliding, the spring projected") {
+  dem::ContactGeometry g;
+  g.normal = {0.0, 0.0, 1.0};
+  g.overlap = 1e-6;
+  g.radius_eff = 1e-3;
+  g.mass_eff = 1e-3;
+  g.velocity = {0.02, 0.0, 0.0};
+  dem::PairCoefficients p;
+  p.shear_eff = 4e8;
+  p.beta = -0.2;
+  const double kt = 8.0 * p.shear_eff * std::sqrt(g.radius_eff * g.overlap);
+  const double gt = dem::ViscousDamping{}(p.beta, kt, g.mass_eff);
+  const double dt = 1e-6;
+  // sticking: spring + damping, δ_τ advanced and projected (its normal part dropped, length not kept)
+  p.friction = 1e6;
+  dem::ContactHistory h{{1e-7, 0.0, 1e-8}};
+  const Vec3 f = dem::LiggghtsTangential{}(g, p, 1.0, dem::ViscousDamping{}, h, dt);
+  CHECK(h.tangential_overlap.x == Approx(1e-7 + 0.02 * dt));
+  CHECK(h.tangential_overlap.z == 0.0);
+  CHECK(f.x == Approx(-kt * (1e-7 + 0.02 * dt) - gt * 0.02));
+  // sliding: |F| = mu_s |F_n| along -δ_τ (no damping), also under net tension; δ_τ truncated to it
+  p.friction = 0.3;
+  for (const double fn : {0.05, -0.05}) {
+    dem::ContactHistory s{{1e-6, 1e-6, 0.0}};
+    const Vec3 fs = dem::LiggghtsTangential{}(g, p, fn, dem::ViscousDamping{}, s, dt);
+    CHECK(norm(fs) == Approx(0.3 * 0.05));
+    CHECK(norm(fs + kt * s.tangential_overlap) < 1e-15);
+    const Vec3 xi{1e-6 + 0.02 * dt, 1e-6, 0.0};
+    CHECK(norm(cross(fs, xi)) < 1e-12 * norm(fs) * norm(xi));  // along the spring, not the damping
+  }
+  // the default cap (total): spring + damping capped at mu_s max(F_n, 0): none under tension
+  dem::ContactHistory t{{1e-6, 1e-6, 0.0}};
+  CHECK(norm(dem::MindlinTangential{}(g, p, -0.05, dem::ViscousDamping{}, t, dt)) == 0.0);
 }
 
 TEST_CASE("Momentum: an oblique, spinning, frictional two-sphere collision conserves P and L") {

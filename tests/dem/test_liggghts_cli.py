@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """`terra dem export --engine liggghts` and `terra dem import --engine liggghts`: the decks of the
 soil bin (smoke scale, terra's settled bed) and of the coarse repose test, run under
-`--rolling-law cdt` (LIGGGHTS' law), are written with their files and the law's torsion flag; an
+`--rolling-law cdt --tangential-cap liggghts` (LIGGGHTS' law), are written with their files and the law's torsion flag; an
 export of the default law (the paper's Eq. 26, which LIGGGHTS lacks) exits 2 naming the rolling
-law and writes nothing; with LIGGGHTS on PATH (CI installs it: .ci/install-deps) both decks run for 200 steps
+law and writes nothing, as does one of terra's own tangential cap; with LIGGGHTS on PATH (CI installs it: .ci/install-deps) both decks run for 200 steps
 (`-var probe 200`) and the bin's monitors have rows; without it this test FAILS, naming the
 missing program (never a silent pass). The import of a run whose monitor files hold known values
 gives the keys of `terra dem bin --json` and exactly those values (the steady means, the sinkage
@@ -42,9 +42,14 @@ for exp in ("bin", "repose"):
     check("export of Eq. 26 (%s) exits 2" % exp, r.returncode == 2, (r.returncode, r.stderr))
     check("... naming the rolling law and cdt", "'--rolling-law' = eq26" in r.stderr and "export a run of --rolling-law cdt" in r.stderr,
           r.stderr)
+    r = run("export", "--engine", "liggghts", "--experiment", exp, "--slip", "0.3", "--scale", "smoke", "--out", eq26, "--work", beds,
+            "--rolling-law", "cdt")
+    check("export of terra's tangential cap (%s) exits 2 naming it" % exp,
+          r.returncode == 2 and "'--tangential-cap' = total" in r.stderr and "--tangential-cap liggghts" in r.stderr, r.stderr)
     check("... writing no deck", not os.path.exists(os.path.join(eq26, "in." + exp)), eq26)
 r = run("export", "--engine", "liggghts", "--experiment", "bin", "--tire", "slick", "--slip", "0.3", "--scale", "smoke",
-        "--out", deck, "--work", beds, "--json", "--rolling-law", "cdt")
+        "--out", deck, "--work", beds, "--json", "--rolling-law", "cdt",
+        "--tangential-cap", "liggghts")
 check("export bin exit 0", r.returncode == 0, r.stderr)
 check("export bin: no warning (the deck runs terra's law)", r.stderr.strip() == "" or "warning" not in r.stderr, r.stderr)
 x = json.loads(r.stdout) if r.returncode == 0 else {}
@@ -56,7 +61,8 @@ commands = "\n".join(l for l in text.splitlines() if not l.startswith("#"))
 check("deck: torsion off as run (no --rolling-torsion)", "torsionTorque on" not in commands and commands.count("torsionTorque off") == 7,
       commands.count("torsionTorque off"))
 meta_text = open(os.path.join(deck, "terra.meta")).read() if os.path.isfile(os.path.join(deck, "terra.meta")) else ""
-check("terra.meta names the law", "rolling_law cdt\n" in meta_text and "rolling_torsion false\n" in meta_text, meta_text[-400:])
+check("terra.meta names the law", "rolling_law cdt\n" in meta_text and "rolling_torsion false\n" in meta_text
+      and "tangential_cap liggghts\n" in meta_text, meta_text[-400:])
 for needle in ("rolling_friction cdt", "mesh/surface/stress file tire.stl type 3", "read_data bed.data", "xplane 0.0",
                "coefficientRollingFriction peratomtypepair 4 0.283", "fix mon all print", "move/mesh mesh tire rotate/variable"):
     check("deck has " + needle, needle in text)
@@ -77,7 +83,7 @@ check("bed.data atoms", bed_atoms == x.get("particles"), (bed_atoms, x.get("part
 
 rdeck = os.path.join(tmp, "repose")
 r = run("export", "--engine", "liggghts", "--experiment", "repose", "--scale", "coarse", "--out", rdeck, "--json",
-        "--rolling-law", "cdt", "--rolling-torsion")
+        "--rolling-law", "cdt", "--rolling-torsion", "--tangential-cap", "liggghts")
 check("export repose exit 0", r.returncode == 0, r.stderr)
 rtext = open(os.path.join(rdeck, "in.repose")).read() if os.path.isfile(os.path.join(rdeck, "in.repose")) else ""
 rcommands = "\n".join(l for l in rtext.splitlines() if not l.startswith("#"))

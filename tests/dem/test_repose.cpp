@@ -37,7 +37,8 @@ auto small() -> dem::ReposeSettings {
 // The deck of a cdt run of s (LIGGGHTS has no Eq. 26: an Eq. 26 run is refused, tested below).
 auto repose_deck(dem::ReposeSettings s, const std::filesystem::path& dir) -> std::string {
   std::filesystem::remove_all(dir);
-  s.rolling_law = dem::RollingLaw::cdt;
+  s.contact.rolling = dem::RollingLaw::cdt;
+  s.contact.tangential = dem::TangentialCap::liggghts;
   (void)dem::export_liggghts_repose(s, 1, dir.string());
   std::ifstream in(dir / "in.repose");
   std::ostringstream text;
@@ -268,8 +269,7 @@ TEST_CASE("repose: the LIGGGHTS deck starts the lift as the run does", "[dem][re
   CHECK(rest.find("rolling_friction cdt torsionTorque off\n") != std::string::npos);
   CHECK(rest.find("torsionTorque on") == std::string::npos);
   dem::ReposeSettings twist = dem::ReposeSettings::coarse();
-  twist.rolling_law = dem::RollingLaw::cdt;
-  twist.rolling_torsion = true;
+  twist.contact = {dem::RollingLaw::cdt, true, dem::TangentialCap::liggghts};
   CHECK(deck(twist).find("torsionTorque off") == std::string::npos);
   std::filesystem::remove_all(dir);
   CHECK_THROWS_WITH(dem::export_liggghts_repose(dem::ReposeSettings::coarse(), 1, dir.string()),

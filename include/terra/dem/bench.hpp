@@ -31,8 +31,7 @@ struct BenchSettings {
   double friction = 0.5;
   double rolling_friction = 0.1;
   double gravity = 9.81;  ///< m/s², along −z
-  RollingLaw rolling_law = RollingLaw::eq26;  ///< contact.hpp; cdt is LIGGGHTS' in.bench -var rf cdt
-  bool rolling_torsion = false;
+  ContactChoice contact;  ///< the contact law's choices (contact.hpp: --rolling-law, --rolling-torsion, --tangential-cap)
 };
 /// The bench's numbers and their own rules (fields.hpp); validate() adds the data file, the steps,
 /// threads and tiles, and the VTK's directory.

@@ -39,8 +39,7 @@ struct BinChoice {
   double sand_rolling_friction = unset;  ///< another value settles another bed
   double bin_length = unset;             ///< m; the drive ends as far from the far wall as the scale's
   double grain_radius = unset;           ///< m; another value settles another bed
-  RollingLaw rolling_law = RollingLaw::eq26;  ///< contact.hpp; another law settles another bed
-  bool rolling_torsion = false;          ///< cdt's torsionTorque
+  ContactChoice contact;  ///< the contact law's choices (contact.hpp: --rolling-law, --rolling-torsion, --tangential-cap)
 };
 
 /// The scale's settings (smoke, default, paper; "seed" is read as paper) with the choice's

@@ -26,8 +26,7 @@ struct CollisionSetup {
                                 ///< two spheres: both spin alike, so the contact slips at 2 R spin
                                 ///< (Chung & Ooi Test 7)
   int steps_per_contact = 50;   ///< dt = t_c / steps_per_contact, t_c the Hertz time at V cos θ
-  RollingLaw rolling_law = RollingLaw::eq26;  ///< contact.hpp
-  bool rolling_torsion = false;               ///< cdt's torsionTorque
+  ContactChoice contact;  ///< the contact law's choices (contact.hpp: --rolling-law, --rolling-torsion, --tangential-cap)
 };
 /// The collision's numbers and their own rules (fields.hpp); validate() adds the steps per contact.
 template <>

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <string>
 #include <string_view>
 
@@ -134,6 +135,35 @@ struct MindlinTangential {
   }
 };
 
+/// LIGGGHTS 3.8's tangential history model (tangential_model_history.h), for the cross-check with
+/// a LIGGGHTS run (`--tangential-cap liggghts`): δ_τ is advanced by v_τ dt and then projected onto
+/// the tangent plane (its length not kept); the spring alone, S_τ |δ_τ|, is compared with
+/// μs |F_n| (the absolute value: friction under net normal tension too); while it slides the
+/// force is the capped spring without damping, and δ_τ is truncated to it; while it sticks, the
+/// spring plus the damping −γ_τ v_τ (so the force may exceed μs |F_n| by the damping).
+struct LiggghtsTangential {
+  template <class Damping>
+  auto operator()(const ContactGeometry& g, const PairCoefficients& p, double normal_force, const Damping& damping,
+                  ContactHistory& h, double dt) const noexcept -> Vec3 {
+    const Vec3& n = g.normal;
+    const Vec3 vt = project_to_plane(g.velocity, n);
+    Vec3 xi = h.tangential_overlap + dt * vt;
+    xi -= dot(xi, n) * n;
+    const double kt = 8.0 * p.shear_eff * std::sqrt(g.radius_eff * g.overlap);
+    Vec3 ft = -kt * xi;
+    const double spring = kt * std::sqrt(norm2(xi));
+    const double cap = p.friction * std::abs(normal_force);
+    if (spring > cap) {
+      ft = spring > 0.0 ? (cap / spring) * ft : Vec3{};
+      xi = (-1.0 / kt) * ft;
+    } else {
+      ft -= damping(p.beta, kt, g.mass_eff) * vt;
+    }
+    h.tangential_overlap = xi;
+    return ft;
+  }
+};
+
 /// Frictionless contacts.
 struct NoTangential {
   template <class Damping>
@@ -188,20 +218,45 @@ struct CdtRolling {
 /// The rolling law of a run (`--rolling-law`): the paper's Eq. 26 (ConstantTorqueRolling, EDEM's
 /// standard rolling friction) or LIGGGHTS' `rolling_friction cdt` (CdtRolling).
 enum class RollingLaw : unsigned char { eq26, cdt };
+/// The tangential cap of a run (`--tangential-cap`): total (MindlinTangential: spring plus damping
+/// capped at μs max(F_n, 0)) or liggghts (LiggghtsTangential: the spring capped at μs |F_n|, no
+/// damping while sliding).
+enum class TangentialCap : unsigned char { total, liggghts };
 
-/// "eq26" or "cdt".
 [[nodiscard]] constexpr auto rolling_law_name(RollingLaw law) noexcept -> const char* {
   return law == RollingLaw::cdt ? "cdt" : "eq26";
 }
+[[nodiscard]] constexpr auto tangential_cap_name(TangentialCap cap) noexcept -> const char* {
+  return cap == TangentialCap::liggghts ? "liggghts" : "total";
+}
 
-/// The part of a store key (beds, points, heaps) that names the rolling law: "" for Eq. 26, so
-/// that the keys of runs stored before the law could be chosen keep their meaning, and
-/// "; rolling cdt" (" torsion" added with the flag) for cdt.
-[[nodiscard]] auto rolling_key(RollingLaw law, bool torsion) -> std::string;
+/// The contact law's choices of a run: the rolling law, cdt's torsion flag (LIGGGHTS'
+/// torsionTorque; cdt only) and the tangential cap. The defaults are the paper's model.
+struct ContactChoice {
+  RollingLaw rolling = RollingLaw::eq26;
+  bool torsion = false;
+  TangentialCap tangential = TangentialCap::total;
+  [[nodiscard]] constexpr auto is_default() const noexcept -> bool {
+    return rolling == RollingLaw::eq26 && !torsion && tangential == TangentialCap::total;
+  }
+};
+
+/// The part of a store key (beds, points, heaps) that names the choices: "" for the defaults, so
+/// that the keys of runs stored before the law could be chosen keep their meaning, else e.g.
+/// "; rolling cdt torsion; tangential liggghts" (each part only where it is not the default).
+[[nodiscard]] auto contact_key(const ContactChoice& c) -> std::string;
 /// Throws terra::error(bad_input) naming rolling_torsion when the flag is set for Eq. 26 (cdt only).
-void check_rolling_law(RollingLaw law, bool torsion);
+void check_contact(const ContactChoice& c);
 /// Parse "eq26" or "cdt"; throws terra::error(bad_input) naming `field` for anything else.
 [[nodiscard]] auto parse_rolling_law(std::string_view text, std::string_view field) -> RollingLaw;
+/// Parse "total" or "liggghts"; throws terra::error(bad_input) naming `field` for anything else.
+[[nodiscard]] auto parse_tangential_cap(std::string_view text, std::string_view field) -> TangentialCap;
+
+/// The terra.meta keys of a run's contact choices: rolling_law, rolling_torsion, tangential_cap (also
+/// the calibration store's). read_contact_meta reads them back (bad_input naming the key and the
+/// file for a bad value); a deck exported before they were written ran cdt with torsion on.
+auto contact_meta(const ContactChoice& c) -> std::map<std::string, std::string>;
+auto read_contact_meta(const std::map<std::string, std::string>& meta, const std::string& file) -> ContactChoice;
 
 /// The rolling law chosen per run: Eq. 26 or cdt (with its torsion flag). The choice is a run
 /// constant, so the branch per contact is always predicted; no virtual call. With law = eq26 it
@@ -213,6 +268,18 @@ struct ChosenRolling {
   [[nodiscard]] auto operator()(const ContactGeometry& g, const PairCoefficients& p, double normal_elastic) const
       noexcept -> RollingTorque {
     return law == RollingLaw::cdt ? cdt(g, p, normal_elastic) : eq26(g, p, normal_elastic);
+  }
+};
+
+/// The tangential law chosen per run, as ChosenRolling: MindlinTangential (total) bit for bit by
+/// default, or LiggghtsTangential.
+struct ChosenTangential {
+  TangentialCap cap = TangentialCap::total;
+  template <class Damping>
+  auto operator()(const ContactGeometry& g, const PairCoefficients& p, double normal_force, const Damping& damping,
+                  ContactHistory& h, double dt) const noexcept -> Vec3 {
+    return cap == TangentialCap::liggghts ? LiggghtsTangential{}(g, p, normal_force, damping, h, dt)
+                                          : MindlinTangential{}(g, p, normal_force, damping, h, dt);
   }
 };
 
@@ -262,13 +329,14 @@ using HertzMindlin = Contact<HertzNormal, MindlinTangential, ViscousDamping, Con
 /// The same with LIGGGHTS' `rolling_friction cdt` exactly (CdtRolling): the law of a LIGGGHTS run;
 /// it conserves angular momentum, as the paper's per-body form does not.
 using HertzMindlinCdt = Contact<HertzNormal, MindlinTangential, ViscousDamping, CdtRolling>;
-/// Hertz–Mindlin with the rolling law chosen per run (ChosenRolling): the law of terra's DEM
-/// experiments (Engine); rolling_contact makes it.
-using HertzMindlinRolling = Contact<HertzNormal, MindlinTangential, ViscousDamping, ChosenRolling>;
-[[nodiscard]] constexpr auto rolling_contact(RollingLaw law, bool torsion = false) noexcept -> HertzMindlinRolling {
-  HertzMindlinRolling c;
-  c.rolling.law = law;
-  c.rolling.cdt.torsion = torsion;
+/// Hertz–Mindlin with the rolling law and the tangential cap chosen per run (ChosenRolling,
+/// ChosenTangential): the law of terra's DEM experiments (Engine); chosen_contact makes it.
+using HertzMindlinChosen = Contact<HertzNormal, ChosenTangential, ViscousDamping, ChosenRolling>;
+[[nodiscard]] constexpr auto chosen_contact(const ContactChoice& choice) noexcept -> HertzMindlinChosen {
+  HertzMindlinChosen c;
+  c.tangential.cap = choice.tangential;
+  c.rolling.law = choice.rolling;
+  c.rolling.cdt.torsion = choice.torsion;
   return c;
 }
 /// Frictionless, undamped Hertz spheres (an elastic check of the integration).

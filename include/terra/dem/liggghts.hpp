@@ -55,6 +55,11 @@ struct LiggghtsExport {
   double tire_start_z_m = 0.0;     ///< 0 when LIGGGHTS settles the bed (computed in the deck)
 };
 
+/// A deck runs LIGGGHTS' own law: cdt (with the run's torsion flag) and its tangential cap. Throws
+/// terra::error(bad_input) naming rolling_law (Eq. 26 has no LIGGGHTS counterpart) or tangential_cap
+/// for a run of other choices, pointing to the ones to run: never a deck of other physics in silence.
+void check_liggghts_law(const ContactChoice& c);
+
 /// Write DIR/in.bin, DIR/tire.stl, DIR/bed.data (with a terra bed), DIR/terra.meta, DIR/run.sh and
 /// DIR/job.slurm. Throws terra::error(bad_input) naming the field for bad settings, io when a
 /// file cannot be written.

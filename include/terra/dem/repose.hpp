@@ -102,8 +102,7 @@ struct ReposeSettings {
   int threads = 1;                   ///< OpenMP threads inside one run
   /// The rolling law of every contact (contact.hpp): the paper's Eq. 26 or LIGGGHTS' cdt, whose
   /// torsion flag (torsionTorque) applies to cdt only.
-  RollingLaw rolling_law = RollingLaw::eq26;
-  bool rolling_torsion = false;
+  ContactChoice contact;  ///< the contact law's choices (contact.hpp: --rolling-law, --rolling-torsion, --tangential-cap)
 
   /// The CI-sized test: fewer, larger particles in a proportionally scaled cylinder.
   static auto coarse() -> ReposeSettings;

@@ -67,8 +67,7 @@ struct SandBedSettings {
   int threads = 1;
   // The rolling law of every contact (contact.hpp): the paper's Eq. 26 or LIGGGHTS' cdt, whose
   // torsion flag (LIGGGHTS' torsionTorque) applies to cdt only. Another law settles another bed.
-  RollingLaw rolling_law = RollingLaw::eq26;
-  bool rolling_torsion = false;
+  ContactChoice contact;  ///< the contact law's choices (contact.hpp: --rolling-law, --rolling-torsion, --tangential-cap)
 
   static auto smoke() -> SandBedSettings;
   static auto default_scale() -> SandBedSettings;
