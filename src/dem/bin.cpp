@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -157,7 +156,6 @@ auto run_bin(const BinSettings& s, const TriangleMesh& tire, const SettledBed& b
 
   Engine e = make_bin_engine(s.sand);
   e.load_checkpoint(bed.checkpoint);
-  if (std::getenv("TERRA_CLEAR_HISTORY")) e.clear_histories();
   const double t0 = e.time();
   BinResult res;
   res.particles = e.size();

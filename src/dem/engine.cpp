@@ -863,16 +863,6 @@ void BasicEngine<Law>::step(double dt) {
 }
 
 template <class Law>
-void BasicEngine<Law>::clear_histories() {
-  std::fill(xi_.begin(), xi_.end(), Vec3{});
-  std::fill(plane_xi_.begin(), plane_xi_.end(), Vec3{});
-  std::fill(cyl_xi_.begin(), cyl_xi_.end(), Vec3{});
-  for (detail::MeshSlot& m : mesh_slot_) m.xi = Vec3{};
-  carried_.clear();
-  ready_ = false;  // the forces at t are those of the old histories
-}
-
-template <class Law>
 auto BasicEngine<Law>::neighbor_pairs() const -> std::vector<PairKey> {
   std::vector<PairKey> out;
   if (!listed_) return out;

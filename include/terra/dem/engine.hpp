@@ -157,9 +157,6 @@ class BasicEngine {
   /// Replace the particles and histories by a checkpoint's (same materials and planes).
   /// Throws terra::error(io) for an unreadable or malformed file, bad_input for a mismatch.
   void load_checkpoint(const std::string& path);
-  /// Forget every contact's tangential history (δ_τ = 0): the state of a bed read by a code that
-  /// stores none, as LIGGGHTS' read_data of an exported bed.
-  void clear_histories();
 
   [[nodiscard]] auto particles() const noexcept -> const ParticleStore& { return p_; }
   [[nodiscard]] auto ids() const noexcept -> std::span<const std::uint32_t> { return id_; }
