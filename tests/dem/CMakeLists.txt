@@ -37,6 +37,11 @@ if(TARGET terra_cli)
   add_test(NAME "dem: liggghts export/import cli" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_liggghts_cli.py
                                                        $<TARGET_FILE:terra_cli> ${PROJECT_SOURCE_DIR}/models)
   set_tests_properties("dem: liggghts export/import cli" PROPERTIES TIMEOUT 600)
+  # LIGGGHTS' rolling_friction cdt against the analytic stops terra's CdtRolling meets (two spheres
+  # with fixed centres: the same spin, opposite spins, a torsional spin with torsionTorque on and
+  # off; a sphere on a plane), within 1 %; fails naming LIGGGHTS when it is not on PATH.
+  add_test(NAME "dem: liggghts rolling law, analytic stops" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_liggghts_rolling.py)
+  set_tests_properties("dem: liggghts rolling law, analytic stops" PROPERTIES TIMEOUT 300)
   # A sweep killed (SIGKILL) at a random moment and resumed: nothing finished lost, the same answer.
   # Release only: it runs six smoke points (the sanitizer build runs the bin cli test above).
   if(NOT TERRA_SANITIZE)
