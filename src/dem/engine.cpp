@@ -658,10 +658,10 @@ auto BasicEngine<Law>::row_data() noexcept -> RowData {
 }
 
 template <class Law>
-template <bool Update, bool Kick>
-[[gnu::flatten]] void BasicEngine<Law>::pass_gather(double dt, double half) {
+template <bool Update, bool Kick, class L>
+[[gnu::flatten]] void BasicEngine<Law>::pass_gather(double dt, double half, const L& law_in) {
   const RowData D = row_data();
-  const Law law = law_;
+  const L law = law_in;
   const Vec3 g = settings_.gravity;
   Vec3* const force = p_.force.data();
   Vec3* const torque = p_.torque.data();
@@ -715,10 +715,10 @@ template <bool Update, bool Kick>
 }
 
 template <class Law>
-template <bool Update, bool Kick>
-[[gnu::flatten]] void BasicEngine<Law>::pass_buffers(double dt, double half) {
+template <bool Update, bool Kick, class L>
+[[gnu::flatten]] void BasicEngine<Law>::pass_buffers(double dt, double half, const L& law_in) {
   const RowData D = row_data();
-  const Law law = law_;
+  const L law = law_in;
   const std::size_t n = D.n;
   const auto nt = static_cast<std::size_t>(settings_.threads);
   if (buf_f_.size() != (nt - 1) * n) {
@@ -787,13 +787,15 @@ template <bool Update, bool Kick>
 template <class Law>
 void BasicEngine<Law>::force_pass(bool update, double dt, double half) {
   const bool gather = settings_.scheme == ForceScheme::gather;
-  if (update) {
-    if (gather) pass_gather<true, true>(dt, half);
-    else pass_buffers<true, true>(dt, half);
-  } else {
-    if (gather) pass_gather<false, false>(0.0, 0.0);
-    else pass_buffers<false, false>(0.0, 0.0);
-  }
+  with_concrete_law(law_, [&](const auto& law) {
+    if (update) {
+      if (gather) pass_gather<true, true>(dt, half, law);
+      else pass_buffers<true, true>(dt, half, law);
+    } else {
+      if (gather) pass_gather<false, false>(0.0, 0.0, law);
+      else pass_buffers<false, false>(0.0, 0.0, law);
+    }
+  });
 }
 
 template <class Law>

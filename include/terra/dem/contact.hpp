@@ -339,6 +339,24 @@ using HertzMindlinChosen = Contact<HertzNormal, ChosenTangential, ViscousDamping
   c.rolling.cdt.torsion = choice.torsion;
   return c;
 }
+/// Call f with the concrete law that a chosen one stands for (HertzMindlin, HertzMindlinCdt, and
+/// both with LiggghtsTangential): the engine's force pass is compiled for each, so the choice costs
+/// one branch per pass, none per contact. Any other law is passed as it is.
+template <class Law, class F>
+decltype(auto) with_concrete_law(const Law& law, F&& f) {
+  return f(law);
+}
+template <class F>
+decltype(auto) with_concrete_law(const HertzMindlinChosen& c, F&& f) {
+  const bool cdt = c.rolling.law == RollingLaw::cdt;
+  if (c.tangential.cap == TangentialCap::liggghts) {
+    if (cdt) return f(Contact<HertzNormal, LiggghtsTangential, ViscousDamping, CdtRolling>{.rolling = c.rolling.cdt});
+    return f(Contact<HertzNormal, LiggghtsTangential, ViscousDamping, ConstantTorqueRolling>{.rolling = c.rolling.eq26});
+  }
+  if (cdt) return f(HertzMindlinCdt{.rolling = c.rolling.cdt});
+  return f(HertzMindlin{.rolling = c.rolling.eq26});
+}
+
 /// Frictionless, undamped Hertz spheres (an elastic check of the integration).
 using HertzElastic = Contact<HertzNormal, NoTangential, NoDamping, NoRolling>;
 

@@ -196,10 +196,11 @@ class BasicEngine {
     Vec3 xi;  ///< δ_τ of the contact seen from a
   };
   auto row_data() noexcept -> detail::RowData;
-  template <bool Update, bool Kick>
-  void pass_gather(double dt, double half);
-  template <bool Update, bool Kick>
-  void pass_buffers(double dt, double half);
+  // L: the concrete law of the pass (with_concrete_law: a chosen law's pass is compiled per choice)
+  template <bool Update, bool Kick, class L>
+  void pass_gather(double dt, double half, const L& law_in);
+  template <bool Update, bool Kick, class L>
+  void pass_buffers(double dt, double half, const L& law_in);
   void force_pass(bool update, double dt, double half);
   void collect_histories();
   void sum_wall_loads();
