@@ -9,13 +9,15 @@
 # run after an interruption, computes only what is missing. A point is 10-15 min of one idle core.
 # TREADED (default `treaded`) is the treaded tire given to --tire: `terra dem tire --tread treaded`
 # writes the same mesh as an STL, which is how the calibration ran it (validation/dem/bin §6).
-# SLIPS (default 0:0.6:0.2) are the sweep's slips besides the 30 % point.
+# SLIPS (default 0:0.6:0.2) are the sweep's slips besides the 30 % point; MORE_SLIPS (default
+# 0.1:0.8:0.35) the treaded tire's further ones, a third store.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 terra=$(realpath "${1:-build/terra}")
 work=$(realpath -m "${2:-/tmp/terra_bin_calibrated}")
 treaded=${TREADED:-treaded}
 slips=${SLIPS:-0:0.6:0.2}  # the sweep's slips besides 0.3 (a shorter range gathers what has finished)
+more=${MORE_SLIPS:-0.1:0.8:0.35}  # the treaded tire's further slips (0.1, 0.45, 0.8; two points at a time)
 out=$here/calibrated
 mkdir -p "$work" "$out"
 for t in slick treaded; do
@@ -27,25 +29,36 @@ for t in slick treaded; do
   nice -n 10 "$terra" dem sweep --scale default --tire "$tire" --slips 0.3 --out "$work/${t}_30" \
     --work "$work/beds" --threads 1 --progress &
   wait
+  # the treaded tire's sweep filled in (issue 30: five points named nothing at the Bonferroni level)
+  stores="$work/${t}_sweep/sweep.csv $work/${t}_30/sweep.csv"
+  if [ "$t" = treaded ]; then
+    nice -n 10 "$terra" dem sweep --scale default --tire "$tire" --slips "$more" --out "$work/${t}_more" \
+      --work "$work/beds" --threads 2 --progress
+    stores="$stores $work/${t}_more/sweep.csv"
+  fi
   mkdir -p "$out/$t"
   # one sweep.csv, rows in slip order (both stores share the header)
-  python3 - "$work/${t}_sweep/sweep.csv" "$work/${t}_30/sweep.csv" "$out/$t/sweep.csv" <<'EOF'
+  python3 - $stores "$out/$t/sweep.csv" <<'EOF'
 import csv, sys
 rows, header = [], None
-for src in sys.argv[1:3]:
+for src in sys.argv[1:-1]:
     r = list(csv.reader(open(src)))
     header = header or r[0]
     assert r[0] == header, (src, r[0], header)
     rows += r[1:]
 rows.sort(key=lambda x: float(x[0]))
-with open(sys.argv[3] + ".tmp", "w", newline="") as f:
+with open(sys.argv[-1] + ".tmp", "w", newline="") as f:
     csv.writer(f, lineterminator="\n").writerows([header] + rows)
-import os; os.replace(sys.argv[3] + ".tmp", sys.argv[3])
+import os; os.replace(sys.argv[-1] + ".tmp", sys.argv[-1])
 EOF
-  for s in sweep 30; do cp "$work/${t}_$s/points.csv" "$out/$t/points_$s.csv"; done
-  cp "$work/${t}_sweep"/series_slip*_seed1.csv "$work/${t}_30"/series_slip*_seed1.csv "$out/$t/"
-  python3 "$here/../sweep_to_data.py" "$out/$t/sweep.csv" "$out/${t}_data.csv" \
-    "terra dem sweep --scale default --tire $t --slips $slips and --slips 0.3 (bed seed 1, friction 0.20)"
+  made="terra dem sweep --scale default --tire $t --slips $slips and --slips 0.3"
+  for s in sweep 30 more; do
+    [ -d "$work/${t}_$s" ] || continue
+    cp "$work/${t}_$s/points.csv" "$out/$t/points_$s.csv"
+    cp "$work/${t}_$s"/series_slip*_seed1.csv "$out/$t/"
+  done
+  [ "$t" = treaded ] && made="$made and --slips $more --threads 2"
+  python3 "$here/../sweep_to_data.py" "$out/$t/sweep.csv" "$out/${t}_data.csv" "$made (bed seed 1, friction 0.20)"
 done
 cd "$out"
 # the plot is optional (matplotlib); the tables are not
