@@ -110,6 +110,26 @@ if lig:
     check("import of an unfinished run exits 2", r.returncode == 2, (r.returncode, r.stderr))
     check("... naming stages.txt", "stages.txt" in r.stderr, r.stderr)
 
+# --- the paper's bin (R 2 mm, the 5 m bin) under cdt: the deck starts under mpirun -np 2 ----------
+seed_deck = os.path.join(tmp, "paper30")
+r = run("export", "--engine", "liggghts", "--experiment", "bin", "--tire", "slick", "--slip", "0.3", "--scale", "paper",
+        "--rolling-law", "cdt", "--tangential-cap", "liggghts", "--out", seed_deck, "--json")
+check("export paper exit 0", r.returncode == 0, r.stderr)
+px = json.loads(r.stdout) if r.returncode == 0 else {}
+check("export paper: 5.4 million spheres, bed settled by LIGGGHTS", px.get("particles", 0) > 5000000 and px.get("bed_settled_by") == "liggghts",
+      px)
+for f in ("in.bin", "tire.stl", "terra.meta", "run.sh", "job.slurm"):
+    check("paper file " + f, os.path.isfile(os.path.join(seed_deck, f)))
+mpirun = shutil.which("mpirun")
+check("mpirun on PATH (install it: .ci/install-deps installs openmpi-bin)", mpirun is not None, os.environ.get("PATH"))
+if lig and mpirun:
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    p = subprocess.run([mpirun, "--oversubscribe", "-np", "2", lig, "-in", "in.bin", "-var", "probe", "5", "-log", "log.probe"],
+                       cwd=seed_deck, capture_output=True, text=True, timeout=600, env=env)
+    check("the paper's deck starts under mpirun -np 2 (5 steps)", p.returncode == 0 and "ERROR" not in p.stdout
+          and "on 2 procs for 5 steps with %d atoms" % px.get("particles", -1) in p.stdout, (p.stdout + p.stderr)[-1500:])
+shutil.rmtree(seed_deck, ignore_errors=True)
+
 # --- import of known values ----------------------------------------------------------------------
 # A run's files as the deck writes them, with values chosen: the tire lowered to z_lo, then driven
 # from start_x at 2 m/s with a pull of 100 + 10 k N alternating, torque 50 N m, z = z_lo.
