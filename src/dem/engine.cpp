@@ -185,6 +185,13 @@ void BasicEngine<Law>::set_mesh_motion(std::size_t mesh, const Vec3& v, const Ve
 }
 
 template <class Law>
+void BasicEngine<Law>::steer_mesh(std::size_t mesh, const Vec3& v, const Vec3& omega) {
+  const bool ready = ready_;
+  set_mesh_motion(mesh, v, omega);
+  ready_ = ready;
+}
+
+template <class Law>
 void BasicEngine<Law>::size_wall_arrays() {
   const std::size_t walls = wall_count();
   const std::size_t n = p_.size();

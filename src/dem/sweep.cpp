@@ -166,9 +166,15 @@ auto run_sweep(const SweepSpec& spec, const SweepHooks& hooks) -> SweepResult {
     const std::size_t b = static_cast<std::size_t>(std::find(seeds.begin(), seeds.end(), jobs[k].seed) - seeds.begin());
     const std::string csv = (fs::path(spec.out) / fmt::format("series_slip{}_seed{}.csv", slip_tag(jobs[k].slip), jobs[k].seed)).string();
     const std::string tmp = csv + ".part";
+    // a point in flight is checkpointed beside its series (a store's sweep resumes it after a kill)
+    BinCheckpoint ck;
+    if (store) {
+      ck.path = csv + ".ckpt";
+      ck.key = fmt::format("{}; slip {:.17g}; seed {}", sweep_key(spec.base, spec.tire, spec.tire_name), jobs[k].slip, jobs[k].seed);
+    }
     run.result = run_bin(run.settings, spec.tire, beds[b], [&](std::string_view stage, double t, double x) {
       say(fmt::format("dem bin: slip {} seed {} {} t = {:.3f} s x = {:.3f} m", jobs[k].slip, jobs[k].seed, stage, t, x));
-    }, tmp);
+    }, tmp, ck);
     runtime::commit_durably(tmp, csv);  // the series is complete only once the run is
     if (hooks.finished) {
       const std::lock_guard<std::mutex> lock(hook_lock);

@@ -66,7 +66,42 @@ check("resume did not rerun stored points", d.get("resumed_points") == len(at_ki
       (d.get("resumed_points"), len(d.get("runs", []))))
 key = lambda row: row.split(",")[:-1]  # every column but the wall time
 check("final points equal the uninterrupted ones", sorted(map(key, final)) == sorted(map(key, ref)), (final, ref))
-left = [f for f in os.listdir(b) if f.endswith(".part") or f.endswith(".tmp")]
+left = [f for f in os.listdir(b) if f.endswith(".part") or f.endswith(".tmp") or ".ckpt" in f]
 check("no partial files left", not left, left)
+
+# A point killed in flight (SIGKILL mid-drive) resumes from its last checkpoint (every 0.05 s of
+# simulated time), not from its lowering, and ends with the bytes of the uninterrupted run.
+c = os.path.join(tmp, "C")
+argc = [TERRA, "dem", "sweep", "--scale", "smoke", "--slips", "0.2", "--out", c, "--work", beds, "--json", "--progress", "--no-plot"]
+series = os.path.join(c, "series_slip0.200_seed1.csv")
+
+
+def driving():
+    try:
+        with open(series + ".part") as f:
+            drive_rows = sum(1 for line in f if line.rstrip().endswith(",3"))
+    except FileNotFoundError:
+        return False
+    return drive_rows >= 10 and os.path.exists(series + ".ckpt.run")
+
+
+killed, delay = kill_when(argc, driving, rng, 0.5, poll=0.02)
+print("mid-drive kill: killed %s after 10 drive samples + %.2f s" % (killed, delay), flush=True)
+check("killed mid-drive (the point not finished)", killed and not os.path.exists(series), (killed, os.listdir(c)))
+check("a checkpoint was left", os.path.exists(series + ".ckpt.run"), os.listdir(c))
+r = subprocess.run(argc, capture_output=True, text=True, timeout=900)
+check("mid-drive resume exit 0", r.returncode == 0, r.stderr[-2000:])
+# the progress lines are thinned to about one a second: a restart from the lowering shows one of it
+check("resumed from the checkpoint, not from the lowering", " lower t = " not in r.stderr and " drive t = " in r.stderr,
+      r.stderr[:600])
+ref_series = open(os.path.join(a, "series_slip0.200_seed1.csv"), "rb").read()
+check("the resumed point's series equals the uninterrupted one byte for byte",
+      os.path.exists(series) and open(series, "rb").read() == ref_series, len(ref_series))
+crow, _ = rows(os.path.join(c, "points.csv"))
+aref = [row for row in ref if row.startswith("0.2")]
+check("its point equals the uninterrupted one (every column but the wall time)",
+      len(crow) == 1 and len(aref) == 1 and key(crow[0]) == key(aref[0]), (crow, aref))
+left = [f for f in os.listdir(c) if f.endswith(".part") or f.endswith(".tmp") or ".ckpt" in f]
+check("the checkpoint removed once the point is stored", not left, left)
 
 finish()

@@ -198,12 +198,29 @@ auto steady_verdict(const DriftTest& pull, const DriftTest& sinkage) -> bool;
 
 using BinProgress = std::function<void(std::string_view stage, double time_s, double x_m)>;
 
+/// A running point's checkpoint: taken every bin_checkpoint_interval_s of simulated time as
+/// PATH.run (run_bin's own state and the result so far) and PATH.<step>.engine (the engine's); a
+/// run given the same path and key resumes from it, to the same bytes as an uninterrupted run. The
+/// key names the run (its settings, tire, bed, slip and seed): a checkpoint of another key is
+/// replaced. Empty path: none taken (the run is the same).
+struct BinCheckpoint {
+  std::string path;
+  std::string key;
+};
+/// Every run re-neighbours its engine at these simulated times (the checkpoints' barrier), so that
+/// a run's result does not depend on whether it was checkpointed or resumed.
+inline constexpr double bin_checkpoint_interval_s = 0.05;
+
 /// One run on the bed `bed` (settle_bed with the same sand settings). `tire` is the tire mesh
 /// with its axle along y through the origin (make_tire or an STL). With monitor_csv, the samples
-/// are also written there as they are taken. Throws terra::error(bad_input) naming the field,
-/// no_convergence when the tire does not come to rest under the load by max_lower_time.
+/// are also written there as they are taken (a resumed run writes the ones before first). Throws
+/// terra::error(bad_input) naming the field, no_convergence when the tire does not come to rest
+/// under the load by max_lower_time, io for a damaged checkpoint (naming it). A finished run
+/// removes its checkpoint.
 auto run_bin(const BinSettings& s, const TriangleMesh& tire, const SettledBed& bed, const BinProgress& progress = {},
-             const std::string& monitor_csv = {}) -> BinResult;
+             const std::string& monitor_csv = {}, const BinCheckpoint& checkpoint = {}) -> BinResult;
+/// Remove a checkpoint's files (PATH.run and PATH.*.engine).
+void remove_bin_checkpoint(const std::string& path);
 
 /// Write the flow field as legacy VTK structured points (vectors "velocity", scalars "samples").
 void write_flow_vtk(const std::string& path, const FlowField& f, double y_mid = 0.0);

@@ -135,6 +135,11 @@ class BasicEngine {
   /// Prescribed motion of a mesh from now on: translation v (m/s) of its point, rotation ω (rad/s,
   /// world frame) about it.
   void set_mesh_motion(std::size_t mesh, const Vec3& v, const Vec3& omega);
+  /// The same for a motion updated every step (a servo, a ramp), keeping the forces at t, which
+  /// were computed with the motion before: the new velocity enters the contacts from the next force
+  /// pass, as under LIGGGHTS' fix move/mesh. set_mesh_motion recomputes them before the next step
+  /// (a whole force pass more).
+  void steer_mesh(std::size_t mesh, const Vec3& v, const Vec3& omega);
   /// Prescribed translation of a wall (m/s): its point moves by v dt per step from now on.
   void set_plane_velocity(std::size_t plane, const Vec3& v);
   void set_cylinder_velocity(std::size_t cylinder, const Vec3& v);
