@@ -229,7 +229,9 @@ auto state_bytes(const std::string& key, const BinRunState& q, const BinResult& 
   w.put(r.touch_z_m), w.put(r.surface_z_m), w.put(r.reference_z_m), w.put(r.omega_rad_s), w.put(r.time_step_s);
   w.put(r.lowered_sinkage_m), w.put(r.lowered_sinkage_touch_m), w.put(r.t_drive_s), w.put(r.t_steady_s);
   w.put(static_cast<std::uint64_t>(r.particles));
-  w.vec(r.series);
+  w.put(static_cast<std::uint64_t>(r.series.size()));
+  for (const BinSample& b : r.series)  // field by field: no padding bytes in the file
+    w.put(b.t), w.put(b.x), w.put(b.z), w.put(b.force_x), w.put(b.force_z), w.put(b.torque), w.put(b.sinkage), w.put(b.stage);
   w.put(r.flow.x0), w.put(r.flow.cell), w.put(r.flow.nx), w.put(r.flow.nz);
   w.vec(r.flow.vx), w.vec(r.flow.vz), w.vec(r.flow.hits);
   w.put(static_cast<std::uint64_t>(r.trajectories.size()));
@@ -263,7 +265,12 @@ auto read_state(const std::string& bytes, const std::string& file, const std::st
   std::uint64_t particles = 0;
   in.get(particles);
   r.particles = static_cast<std::size_t>(particles);
-  in.vec(r.series);
+  std::uint64_t ns = 0;
+  in.get(ns);
+  if (ns > bytes.size() / 60) raise(errc::io, fmt::format("{}: truncated bin point checkpoint", file));
+  r.series.resize(static_cast<std::size_t>(ns));
+  for (BinSample& b : r.series)
+    in.get(b.t), in.get(b.x), in.get(b.z), in.get(b.force_x), in.get(b.force_z), in.get(b.torque), in.get(b.sinkage), in.get(b.stage);
   in.get(r.flow.x0), in.get(r.flow.cell), in.get(r.flow.nx), in.get(r.flow.nz);
   in.vec(r.flow.vx), in.vec(r.flow.vz), in.vec(r.flow.hits);
   std::uint64_t nt = 0;

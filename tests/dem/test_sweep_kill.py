@@ -104,4 +104,14 @@ check("its point equals the uninterrupted one (every column but the wall time)",
 left = [f for f in os.listdir(c) if f.endswith(".part") or f.endswith(".tmp") or ".ckpt" in f]
 check("the checkpoint removed once the point is stored", not left, left)
 
+# a damaged checkpoint of a point is refused naming its file (exit 2), never a silent restart
+d = os.path.join(tmp, "D")
+os.makedirs(d)
+with open(os.path.join(d, "series_slip0.100_seed1.csv.ckpt.run"), "wb") as f:
+    f.write(b"TERRABIN\x01\x00")
+r = subprocess.run([TERRA, "dem", "sweep", "--scale", "smoke", "--slips", "0.1", "--out", d, "--work", beds, "--no-plot"],
+                   capture_output=True, text=True, timeout=900)
+check("a damaged point checkpoint exits 2 naming it", r.returncode == 2 and "series_slip0.100_seed1.csv.ckpt.run" in r.stderr,
+      (r.returncode, r.stderr[-600:]))
+
 finish()
