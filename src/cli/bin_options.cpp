@@ -65,7 +65,7 @@ void add_bin_options(CLI::App* c, const std::shared_ptr<BinOptions>& b) {
 }
 
 auto bin_flags(bool sweep) -> FlagNames {
-  return {{"tire", "--tire"},
+  FlagNames f{{"tire", "--tire"},
           {"stl_scale", "--stl-scale"},
           {"scale", "--scale"},
           {"speed", "--speed"},
@@ -78,12 +78,11 @@ auto bin_flags(bool sweep) -> FlagNames {
           {"tire_mass", "--tire-mass"},
           {"bin_length", "--bin-length"},
           {"grain_radius", "--grain-radius"},
-          {"rolling_law", "--rolling-law"},
-          {"rolling_torsion", "--rolling-torsion"},
-          {"tangential_cap", "--tangential-cap"},
           {"seeds", "--seeds"},
           {"threads", "--threads"},
           {"slips", sweep ? "--slips" : "--slip"}};
+  for (const auto& c : contact_flags()) f.push_back(c);
+  return f;
 }
 
 }  // namespace terra::cli

@@ -193,19 +193,13 @@ void setup_calibrate(CLI::App& app) {
       ->capture_default_str();
   rep->add_option("--delay", o->delay, "Test/demo option: seconds each --response quadratic run sleeps")
       ->capture_default_str();
-  rep->callback(naming_flags({{"target", "--target"},
-                               {"factor", "--factor"},
-                               {"levels", "--levels"},
-                               {"centre_points", "--center-points"},
-                               {"verify", "--verify"},
-                               {"seeds_per_run", "--seeds-per-run"},
-                               {"tolerance", "--tolerance"},
-                               {"jobs", "--jobs"},
-                               {"rolling_law", "--rolling-law"},
-                               {"rolling_torsion", "--rolling-torsion"},
-                               {"tangential_cap", "--tangential-cap"},
-                               {"work", "--work"}},
-                              [o] { run_calibrate_repose(*o); }));
+  FlagNames flags{{"target", "--target"},         {"factor", "--factor"},   {"levels", "--levels"},
+                  {"centre_points", "--center-points"}, {"verify", "--verify"}, {"seeds_per_run", "--seeds-per-run"},
+                  {"tolerance", "--tolerance"},   {"jobs", "--jobs"},       {"work", "--work"}};
+#ifdef TERRA_HAVE_REPOSE
+  for (const auto& f : contact_flags()) flags.push_back(f);
+#endif
+  rep->callback(naming_flags(flags, [o] { run_calibrate_repose(*o); }));
 }
 
 }  // namespace terra::cli

@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <cstring>
 #include <fstream>
-#include <sstream>
 #include <type_traits>
 
 #include "terra/core/scalar.hpp"
@@ -174,6 +173,7 @@ struct BinRunState {
 
 constexpr char run_magic[8] = {'T', 'E', 'R', 'R', 'A', 'B', 'I', 'N'};
 constexpr std::uint32_t run_version = 1;
+constexpr std::size_t sample_bytes = 7 * sizeof(double) + sizeof(int);  // a BinSample as written
 
 struct Writer {
   std::string b;
@@ -267,7 +267,7 @@ auto read_state(const std::string& bytes, const std::string& file, const std::st
   r.particles = static_cast<std::size_t>(particles);
   std::uint64_t ns = 0;
   in.get(ns);
-  if (ns > bytes.size() / 60) raise(errc::io, fmt::format("{}: truncated bin point checkpoint", file));
+  if (ns > bytes.size() / sample_bytes) raise(errc::io, fmt::format("{}: truncated bin point checkpoint", file));
   r.series.resize(static_cast<std::size_t>(ns));
   for (BinSample& b : r.series)
     in.get(b.t), in.get(b.x), in.get(b.z), in.get(b.force_x), in.get(b.force_z), in.get(b.torque), in.get(b.sinkage), in.get(b.stage);
@@ -285,15 +285,6 @@ auto read_state(const std::string& bytes, const std::string& file, const std::st
   return true;
 }
 
-auto read_bytes(const std::string& path, std::string& out) -> bool {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return false;
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  out = ss.str();
-  return true;
-}
-
 }  // namespace
 
 auto run_bin(const BinSettings& s, const TriangleMesh& tire, const SettledBed& bed, const BinProgress& progress,
@@ -307,15 +298,19 @@ auto run_bin(const BinSettings& s, const TriangleMesh& tire, const SettledBed& b
   BinRunState q;
   BinResult res;
   Engine e = make_bin_engine(s.sand);
+  // The tire at q.centre (its body frame is the mesh less the centre, so a resumed run places it
+  // at the saved centre before its engine checkpoint restores the pose).
+  auto place_tire = [&] {
+    TriangleMesh placed = tire;
+    for (Vec3& v : placed.vertices) v += q.centre;
+    return e.add_mesh(placed, q.centre, rubber_material, true, "tire");
+  };
   // A checkpoint of this run (the same key) resumes it; another run's is replaced as this one goes.
   const std::string state_path = checkpoint.path.empty() ? std::string() : checkpoint.path + ".run";
   bool resumed = false;
   if (!state_path.empty()) {
-    std::string bytes;
-    if (read_bytes(state_path, bytes) && read_state(bytes, state_path, checkpoint.key, q, res)) {
-      TriangleMesh placed = tire;
-      for (Vec3& v : placed.vertices) v += q.centre;
-      (void)e.add_mesh(placed, q.centre, rubber_material, true, "tire");
+    if (std::filesystem::exists(state_path) && read_state(runtime::read_text(state_path), state_path, checkpoint.key, q, res)) {
+      (void)place_tire();
       const std::string engine_path = fmt::format("{}.{}.engine", checkpoint.path, q.engine_steps);
       e.load_checkpoint(engine_path);
       if (e.steps() != q.engine_steps)
@@ -341,9 +336,7 @@ auto run_bin(const BinSettings& s, const TriangleMesh& tire, const SettledBed& b
     // The tire 2 mm above the highest centre height at which a cylinder of radius r over its width
     // could touch a sphere (so that the lowering finds z_touch from above).
     q.centre = {s.start_x, 0.0, tire_start_height(e.particles(), s.start_x, r, tire_half_width(tire), res.reference_z_m)};
-    TriangleMesh placed = tire;
-    for (Vec3& v : placed.vertices) v += q.centre;
-    tm = e.add_mesh(placed, q.centre, rubber_material, true, "tire");
+    tm = place_tire();
     q.next_checkpoint = bin_checkpoint_interval_s;
   }
   const double omega = s.speed / ((1.0 - s.slip) * r);

@@ -258,9 +258,9 @@ void check_contact(const ContactChoice& c);
 auto contact_meta(const ContactChoice& c) -> std::map<std::string, std::string>;
 auto read_contact_meta(const std::map<std::string, std::string>& meta, const std::string& file) -> ContactChoice;
 
-/// The rolling law chosen per run: Eq. 26 or cdt (with its torsion flag). The choice is a run
-/// constant, so the branch per contact is always predicted; no virtual call. With law = eq26 it
-/// is ConstantTorqueRolling bit for bit.
+/// The rolling law chosen per run: Eq. 26 or cdt (with its torsion flag); with law = eq26 it is
+/// ConstantTorqueRolling bit for bit. A law to call directly: the engine does not branch per
+/// contact, it runs the concrete law the choice stands for (with_concrete_law, below).
 struct ChosenRolling {
   RollingLaw law = RollingLaw::eq26;
   ConstantTorqueRolling eq26{};

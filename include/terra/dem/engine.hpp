@@ -256,8 +256,8 @@ class BasicEngine {
   bool ready_ = false;   // list built and forces at t valid
 };
 
-/// The paper's model on many spheres, with the rolling law chosen per run (rolling_contact; Eq. 26
-/// by default).
+/// The paper's model on many spheres, with the contact law's choices made per run (chosen_contact;
+/// the paper's by default).
 using Engine = BasicEngine<HertzMindlinChosen>;
 /// The engine is compiled for these laws (engine.cpp); another law needs its own instantiation.
 extern template class BasicEngine<HertzMindlinChosen>;

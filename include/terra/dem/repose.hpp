@@ -100,8 +100,6 @@ struct ReposeSettings {
   double lift_time = -1.0;
   double max_time = 5.0;             ///< simulated-time cap, s (past it the run fails, never a silent answer)
   int threads = 1;                   ///< OpenMP threads inside one run
-  /// The rolling law of every contact (contact.hpp): the paper's Eq. 26 or LIGGGHTS' cdt, whose
-  /// torsion flag (torsionTorque) applies to cdt only.
   ContactChoice contact;  ///< the contact law's choices (contact.hpp: --rolling-law, --rolling-torsion, --tangential-cap)
 
   /// The CI-sized test: fewer, larger particles in a proportionally scaled cylinder.

@@ -65,9 +65,9 @@ struct SandBedSettings {
   double settle_energy_ratio = 1e-4;  ///< rest: kinetic energy per sphere < ratio × m̄ g R̄
   double max_settle_time = 4.0;       ///< s; past it the settling fails (never a silent answer)
   int threads = 1;
-  // The rolling law of every contact (contact.hpp): the paper's Eq. 26 or LIGGGHTS' cdt, whose
-  // torsion flag (LIGGGHTS' torsionTorque) applies to cdt only. Another law settles another bed.
-  ContactChoice contact;  ///< the contact law's choices (contact.hpp: --rolling-law, --rolling-torsion, --tangential-cap)
+  /// The contact law's choices (contact.hpp: --rolling-law, --rolling-torsion, --tangential-cap);
+  /// other choices settle another bed.
+  ContactChoice contact;
 
   static auto smoke() -> SandBedSettings;
   static auto default_scale() -> SandBedSettings;
