@@ -12,6 +12,7 @@
 #include <limits>
 #include <numbers>
 
+#include "contact_batch.hpp"
 #include "terra/dem/geometry.hpp"
 #include "terra/dem/integrator.hpp"
 #include "terra/core/error.hpp"
@@ -211,12 +212,18 @@ void BasicEngine<Law>::sum_wall_loads() {
   const std::size_t nc = cylinders_.size();
   for (std::size_t w = 0; w < wall_count(); ++w) {
     WallLoad l;
+    // Without a branch per sphere: a slot not touched adds zero (its stale values times 0, finite).
+    const Vec3* const f = wall_f_.data() + w * n;
+    const Vec3* const t = wall_t_.data() + w * n;
+    const std::uint8_t* const touch = wall_touch_.data() + w * n;
+    std::size_t contacts = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      if (wall_touch_[w * n + i] == 0) continue;
-      l.force += wall_f_[w * n + i];
-      l.torque += wall_t_[w * n + i];
-      ++l.contacts;
+      const double on = touch[i];
+      l.force += on * f[i];
+      l.torque += on * t[i];
+      contacts += touch[i];
     }
+    l.contacts = contacts;
     if (w < np) plane_load_[w] = l;
     else if (w < np + nc) cylinder_load_[w - np] = l;
     else mesh_load_[w - np - nc] = l;
@@ -447,16 +454,27 @@ struct RowData {
 }  // namespace detail
 
 namespace {
+using detail::batch_law_of;
+using detail::batch_size;
+using detail::BatchLaw;
+using detail::ContactBatch;
+using detail::copy_lane;
+using detail::run_batch;
 using detail::MeshCandidate;
 using detail::MeshSlot;
 using detail::MeshState;
 using detail::RowData;
 
+// Contacts counted per thread (summed once per pass).
+struct Counts {
+  std::size_t sphere = 0, plane = 0, cylinder = 0, mesh = 0;
+};
+
+// Sphere i's half-list pairs, one after the other with the scalar law (sphere_contacts), or
+// collected into a ContactBatch (batched_rows, below).
 template <bool Update, class Law, class Sink, class Miss>
-[[gnu::always_inline]] inline void contact_row(const RowData& D, const Law& law, double dt, std::size_t i, Vec3& fi,
-                                               Vec3& ti, std::size_t& n_sphere, std::size_t& n_plane,
-                                               std::size_t& n_cyl, std::size_t& n_mesh, Sink&& sink,
-                                               Miss&& no_contact) {
+[[gnu::always_inline]] inline void sphere_contacts(const RowData& D, const Law& law, double dt, std::size_t i, Vec3& fi,
+                                                   Vec3& ti, Counts& counts, Sink&& sink, Miss&& no_contact) {
   const Vec3 xi = D.x[i];
   const double ri = D.r[i];
   const double mi = D.m[i];
@@ -482,8 +500,20 @@ template <bool Update, class Law, class Sink, class Miss>
     fi += c.force;
     ti += c.torque_i;
     sink(k, j, -c.force, c.torque_j);
-    ++n_sphere;
+    ++counts.sphere;
   }
+}
+
+// Sphere i's walls: planes, cylinders, meshes.
+template <bool Update, class Law>
+[[gnu::always_inline]] inline void wall_contacts(const RowData& D, const Law& law, double dt, std::size_t i, Vec3& fi,
+                                                 Vec3& ti, Counts& counts) {
+  const Vec3 xi = D.x[i];
+  const double ri = D.r[i];
+  const double mi = D.m[i];
+  const Vec3 vi = D.v[i];
+  const Vec3 wi = D.w[i];
+  ContactGeometry geo;
   // Walls: geometry.hpp's wall geometry, the law as for a plane (R_j, m_j infinite). Each (wall, sphere)
   // slot of wall_f/wall_t gets the force on the wall and its moment about the wall's point,
   // −((x_i − p) × F_i + τ_i) (so that sphere + wall conserve angular momentum).
@@ -513,7 +543,7 @@ template <bool Update, class Law, class Sink, class Miss>
     }
     sphere_wall_geometry(pl.normal, delta, hgt, ri, mi, vi, wi, pl.velocity, geo);
     wall_contact(pl.material, pl.point, pxi, slot);
-    ++n_plane;
+    ++counts.plane;
   }
   for (std::size_t q = 0; q < D.ncylinders; ++q) {
     const CylinderWall& cw = D.cylinders[q];
@@ -529,7 +559,7 @@ template <bool Update, class Law, class Sink, class Miss>
     }
     sphere_wall_geometry(normal, delta, arm, ri, mi, vi, wi, cw.velocity, geo);
     wall_contact(cw.material, cw.point, cxi, slot);
-    ++n_cyl;
+    ++counts.cylinder;
   }
   if (D.nmeshes == 0) return;
   // Meshes: the contacts among the candidates (mesh.hpp's rules; a point found twice, as rounding
@@ -602,9 +632,161 @@ template <bool Update, class Law, class Sink, class Miss>
     D.wall_t[slot] += -(cross(xi - W.point, c.force) + c.torque_i);
     D.wall_touch[slot] = 1;
     next[h] = {H.point_body, hist.tangential_overlap, H.mesh};
-    ++n_mesh;
+    ++counts.mesh;
   }
   if constexpr (Update) std::copy(next.begin(), next.end(), old);
+}
+
+// The rows of a force pass for a law the batch kernel has (contact_batch.hpp), inside the parallel
+// region: each thread walks its rows (the static schedule of a row loop, as without batches),
+// collects the touching pairs of consecutive rows into one batch, runs the kernel when the batch
+// is full, and then finishes those rows in order: their pairs' results in entry order, their walls,
+// finish(i, fi, ti). Every sum is made in the same order as the row loop's (the kernel equals the
+// scalar law bit for bit), so the results are those of sphere_contacts. start(i) is the row's
+// first force (gravity, or zero). The loop has no barrier at its end: the caller places one.
+template <bool Update, class Law, class Start, class Sink, class Miss, class Finish>
+[[gnu::always_inline]] inline void batched_rows(const RowData& D, const Law& law, const BatchLaw& kernel, double dt,
+                                                std::int64_t nn, Counts& counts, Start&& start, Sink&& sink,
+                                                Miss&& no_contact, Finish&& finish) {
+  ContactBatch b;
+  std::array<std::uint32_t, batch_size> entry{};  // list entry and partner of each batch lane
+  std::array<std::uint32_t, batch_size> partner{};
+  constexpr std::size_t max_rows = 2 * batch_size;
+  std::array<std::uint32_t, max_rows> rows{};
+  std::array<std::uint32_t, max_rows + 1> first{};
+  std::size_t nrows = 0;
+  auto flush = [&] {
+    first[nrows] = static_cast<std::uint32_t>(b.n);
+    if (b.n > 0) {
+      // The touching pairs' bodies and coefficients (a loop without unpredictable branches).
+      for (std::size_t r = 0; r < nrows; ++r) {
+        const std::size_t i = rows[r];
+        const double ri = D.r[i];
+        const double mi = D.m[i];
+        const Vec3 vi = D.v[i];
+        const Vec3 wi = D.w[i];
+        for (std::uint32_t c = first[r]; c < first[r + 1]; ++c) {
+          const std::uint32_t j = partner[c];
+          b.ri[c] = ri;
+          b.rj[c] = D.r[j];
+          b.mi[c] = mi;
+          b.mj[c] = D.m[j];
+          const Vec3 vj = D.v[j];
+          const Vec3 wj = D.w[j];
+          b.vix[c] = vi.x, b.viy[c] = vi.y, b.viz[c] = vi.z;
+          b.vjx[c] = vj.x, b.vjy[c] = vj.y, b.vjz[c] = vj.z;
+          b.wix[c] = wi.x, b.wiy[c] = wi.y, b.wiz[c] = wi.z;
+          b.wjx[c] = wj.x, b.wjy[c] = wj.y, b.wjz[c] = wj.z;
+          const PairCoefficients& pc = D.single != nullptr ? *D.single : D.mt->pair(D.mat[i], D.mat[j]);
+          b.youngs[c] = pc.youngs_eff;
+          b.shear[c] = pc.shear_eff;
+          b.beta[c] = pc.beta;
+          b.mu[c] = pc.friction;
+          b.mu_r[c] = pc.rolling_friction;
+        }
+      }
+      for (std::size_t c = b.n; c % 4 != 0; ++c) copy_lane(b, b.n - 1, c);  // padding: finite, ignored
+      run_batch(b, kernel, dt);
+    }
+    for (std::size_t r = 0; r < nrows; ++r) {
+      const std::size_t i = rows[r];
+      Vec3 fi = start(i);
+      Vec3 ti{};
+      for (std::uint32_t c = first[r]; c < first[r + 1]; ++c) {
+        const Vec3 f{b.fx[c], b.fy[c], b.fz[c]};
+        if constexpr (Update) D.xi[entry[c]] = Vec3{b.hx[c], b.hy[c], b.hz[c]};
+        fi += f;
+        ti += Vec3{b.tix[c], b.tiy[c], b.tiz[c]};
+        sink(entry[c], partner[c], -f, Vec3{b.tjx[c], b.tjy[c], b.tjz[c]});
+      }
+      counts.sphere += first[r + 1] - first[r];
+      wall_contacts<Update>(D, law, dt, i, fi, ti, counts);
+      finish(i, fi, ti);
+    }
+    b.n = 0;
+    nrows = 0;
+  };
+  TERRA_OMP(omp for schedule(static) nowait)
+  for (std::int64_t ii = 0; ii < nn; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    const std::uint32_t k0 = D.start[i];
+    const std::uint32_t k1 = D.start[i + 1];
+    if (b.n + (k1 - k0) > batch_size || nrows == max_rows) flush();
+    if (k1 - k0 > batch_size) {  // a row longer than a batch (a large sphere among small ones): scalar
+      Vec3 fi = start(i);
+      Vec3 ti{};
+      sphere_contacts<Update>(D, law, dt, i, fi, ti, counts, sink, no_contact);
+      wall_contacts<Update>(D, law, dt, i, fi, ti, counts);
+      finish(i, fi, ti);
+      continue;
+    }
+    first[nrows] = static_cast<std::uint32_t>(b.n);
+    rows[nrows++] = static_cast<std::uint32_t>(i);
+    // Every entry is written into the next lane, and the lane kept only where the pair touches:
+    // no branch per entry (about one in three does not touch, a test the predictor misses). The
+    // history is read into the lane and cleared (the flush writes back the touching pairs'), the
+    // reaction slot cleared (the flush's sink fills the touching pairs').
+    const Vec3 xi = D.x[i];
+    const double ri = D.r[i];
+    for (std::uint32_t k = k0; k < k1; ++k) {
+      const std::uint32_t j = D.nj[k];
+      const Vec3 d = xi - D.x[j] - D.shifts[D.image[k]];
+      const double dist2 = norm2(d);
+      const double rsum = ri + D.r[j];
+      const std::size_t c = b.n;
+      entry[c] = k;
+      partner[c] = j;
+      b.dx[c] = d.x;
+      b.dy[c] = d.y;
+      b.dz[c] = d.z;
+      b.dist2[c] = dist2;
+      const Vec3 h = D.xi[k];
+      b.hx[c] = h.x;
+      b.hy[c] = h.y;
+      b.hz[c] = h.z;
+      if constexpr (Update) D.xi[k] = Vec3{};  // separation clears the history
+      no_contact(k);
+      // apart, or coincident centres (no normal): not a contact
+      b.n += static_cast<std::size_t>((dist2 < rsum * rsum) & (dist2 > 0.0));
+    }
+  }
+  flush();
+}
+
+// The rows of a force pass inside its parallel region, batched where the kernel has the law and
+// the settings allow (batch), else one pair after the other; no barrier at the end.
+template <bool Update, class Law, class Start, class Sink, class Miss, class Finish>
+[[gnu::always_inline]] inline void force_rows(const RowData& D, const Law& law, bool batch, double dt, std::int64_t nn,
+                                              Counts& counts, Start&& start, Sink&& sink, Miss&& no_contact,
+                                              Finish&& finish) {
+  if constexpr (batch_law_of<Law>::available) {
+    if (batch) {
+      batched_rows<Update>(D, law, batch_law_of<Law>::of(law), dt, nn, counts, start, sink, no_contact, finish);
+      return;
+    }
+  }
+  TERRA_OMP(omp for schedule(static) nowait)
+  for (std::int64_t ii = 0; ii < nn; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    Vec3 fi = start(i);
+    Vec3 ti{};
+    sphere_contacts<Update>(D, law, dt, i, fi, ti, counts, sink, no_contact);
+    wall_contacts<Update>(D, law, dt, i, fi, ti, counts);
+    finish(i, fi, ti);
+  }
+}
+
+// Each thread's counts into the pass's totals.
+inline void add_counts(const Counts& c, std::size_t& sphere, std::size_t& plane, std::size_t& cylinder,
+                       std::size_t& mesh) {
+  TERRA_OMP(omp atomic)
+  sphere += c.sphere;
+  TERRA_OMP(omp atomic)
+  plane += c.plane;
+  TERRA_OMP(omp atomic)
+  cylinder += c.cylinder;
+  TERRA_OMP(omp atomic)
+  mesh += c.mesh;
 }
 
 // The last loop of a force pass, inside its parallel region: each sphere's force and torque
@@ -687,24 +869,23 @@ template <bool Update, bool Kick, class L>
   const auto nn = static_cast<std::int64_t>(D.n);
   TERRA_OMP(omp parallel num_threads(settings_.threads))
   {
-    TERRA_OMP(omp for schedule(static) reduction(+ : n_sphere, n_plane, n_cyl, n_mesh))
-    for (std::int64_t ii = 0; ii < nn; ++ii) {
-      const auto i = static_cast<std::size_t>(ii);
-      Vec3 fi = D.m[i] * g;
-      Vec3 ti{};
-      contact_row<Update>(
-          D, law, dt, i, fi, ti, n_sphere, n_plane, n_cyl, n_mesh,
-          [&](std::uint32_t k, std::uint32_t, const Vec3& f, const Vec3& t) {
-            fj[k] = f;
-            tj[k] = t;
-          },
-          [&](std::uint32_t k) {
-            fj[k] = Vec3{};
-            tj[k] = Vec3{};
-          });
-      force[i] = fi;
-      torque[i] = ti;
-    }
+    Counts counts;
+    force_rows<Update>(
+        D, law, settings_.batch, dt, nn, counts, [&](std::size_t i) { return D.m[i] * g; },
+        [&](std::uint32_t k, std::uint32_t, const Vec3& f, const Vec3& t) {
+          fj[k] = f;
+          tj[k] = t;
+        },
+        [&](std::uint32_t k) {
+          fj[k] = Vec3{};
+          tj[k] = Vec3{};
+        },
+        [&](std::size_t i, const Vec3& fi, const Vec3& ti) {
+          force[i] = fi;
+          torque[i] = ti;
+        });
+    add_counts(counts, n_sphere, n_plane, n_cyl, n_mesh);
+    TERRA_OMP(omp barrier)
     // Reactions on j, in entry order (fixed: the same sums for any thread count), then the kick.
     complete_and_kick<Kick>(nn, force, torque, vel, omega, inv_m, inv_i, half, [&](std::size_t j, Vec3& f, Vec3& t) {
       for (std::uint32_t r = rstart[j]; r < rstart[j + 1]; ++r) {
@@ -761,21 +942,20 @@ template <bool Update, bool Kick, class L>
       std::fill(bt, bt + n, Vec3{});
     }
     TERRA_OMP(omp barrier)
-    TERRA_OMP(omp for schedule(static) reduction(+ : n_sphere, n_plane, n_cyl, n_mesh))
-    for (std::int64_t ii = 0; ii < nn; ++ii) {
-      const auto i = static_cast<std::size_t>(ii);
-      Vec3 fi{};
-      Vec3 ti{};
-      contact_row<Update>(
-          D, law, dt, i, fi, ti, n_sphere, n_plane, n_cyl, n_mesh,
-          [&](std::uint32_t, std::uint32_t j, const Vec3& f, const Vec3& tq) {
-            bf[j] += f;
-            bt[j] += tq;
-          },
-          [](std::uint32_t) {});
-      bf[i] += fi;
-      bt[i] += ti;
-    }
+    Counts counts;
+    force_rows<Update>(
+        D, law, settings_.batch, dt, nn, counts, [](std::size_t) { return Vec3{}; },
+        [&](std::uint32_t, std::uint32_t j, const Vec3& f, const Vec3& tq) {
+          bf[j] += f;
+          bt[j] += tq;
+        },
+        [](std::uint32_t) {},
+        [&](std::size_t i, const Vec3& fi, const Vec3& ti) {
+          bf[i] += fi;
+          bt[i] += ti;
+        });
+    add_counts(counts, n_sphere, n_plane, n_cyl, n_mesh);
+    TERRA_OMP(omp barrier)
     // Reduce in thread order, then kick.
     complete_and_kick<Kick>(nn, force, torque, vel, omega, inv_m, inv_i, half, [&](std::size_t j, Vec3& f, Vec3& tq) {
       for (std::size_t q = 0; q + 1 < nt; ++q) {

@@ -2,10 +2,11 @@
 # many-sphere engine (cell list, periodic images, conservation, a poured bed, threads,
 # checkpoint/restart, bed files), the walls (cylinder, moving planes, monitors), the repose
 # workflow, and the `terra dem collide` / `bench` / `repose` command lines.
-add_executable(terra_dem_tests test_dem_contact.cpp test_dem_engine.cpp test_dem_walls.cpp test_dem_mesh.cpp test_repose.cpp test_bin.cpp
+add_executable(terra_dem_tests test_dem_contact.cpp test_dem_batch.cpp test_dem_engine.cpp test_dem_walls.cpp test_dem_mesh.cpp test_repose.cpp test_bin.cpp
                                test_bevameter.cpp
                                $<TARGET_OBJECTS:terra_catch_main>)
 target_link_libraries(terra_dem_tests PRIVATE terra_dem Catch2::Catch2 terra_warnings)
+target_include_directories(terra_dem_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the batch kernel (src/dem/contact_batch.hpp)
 # (each case takes seconds in Release; the timeout leaves room for the sanitizer build, several times slower)
 # A test case's name must not hold ';': CMake splits the name there into names that match no case
 # (--warn NoTests makes such an entry fail rather than pass without running).
