@@ -69,6 +69,7 @@ auto run_bench(const BenchSettings& s, const BenchProgress& progress) -> BenchRe
   es.skin = s.skin;
   es.threads = s.threads;
   es.scheme = s.buffers ? ForceScheme::buffers : ForceScheme::gather;
+  es.batch = s.batch;
   Engine eng(mt, es, chosen_contact(s.contact));
   for (const BedAtom& a : bed.atoms) eng.add_sphere(a.id, a.x, 0.5 * a.diameter, static_cast<MaterialId>(a.type - 1), a.v, a.w);
   eng.add_plane({0.0, 0.0, bed.lo.z}, {0.0, 0.0, 1.0}, 0);  // the frictional floor, material of type 1
@@ -114,6 +115,7 @@ auto bench_json(const BenchSettings& s, const BenchResult& r) -> std::string {
   j["steps"] = s.steps;
   j["threads"] = s.threads;
   j["scheme"] = scheme;
+  j["batch"] = s.batch;
   add_contact_json(j, s.contact);
   j["replicate"] = {s.replicate_x, s.replicate_y};
   j["dt_s"] = s.dt;
@@ -138,6 +140,7 @@ auto bench_text(const BenchSettings& s, const BenchResult& r) -> std::string {
   out += fmt::format("# dem bench: {} spheres ({} x {} tiles of {}), {} steps of {} s ({:.3g} of the Rayleigh time), {} thread{}, {} scheme\n",
              r.particles, s.replicate_x, s.replicate_y, s.data, s.steps, s.dt, s.dt / r.rayleigh_step_s, s.threads,
              s.threads == 1 ? "" : "s", scheme);
+  out += fmt::format("{:<28} {:>14}\n", "contacts", s.batch ? "in batches" : "one by one");
   out += fmt::format("{:<28} {:>14.6g}\n", "particle-steps per second", rate);
   out += fmt::format("{:<28} {:>14.6g}\n", "ns per particle-step", 1e9 / rate);
   out += fmt::format("{:<28} {:>14.6g}\n", "seconds (steps only)", r.seconds);

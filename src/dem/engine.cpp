@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -202,6 +203,24 @@ void BasicEngine<Law>::size_wall_arrays() {
   plane_load_.resize(planes_.size());
   cylinder_load_.resize(cylinders_.size());
   mesh_load_.resize(meshes_.size());
+  mark_wall_histories();
+}
+
+template <class Law>
+void BasicEngine<Law>::mark_wall_histories() {
+  // From the histories themselves, after anything that resizes or reorders them; the passes keep
+  // the marks (a sphere's history with a wall it does not touch is cleared only where marked).
+  const std::size_t n = p_.size();
+  wall_hist_.assign((planes_.size() + cylinders_.size()) * n, 0);
+  auto mark = [&](const std::vector<Vec3>& xi, std::size_t offset) {
+    for (std::size_t k = 0; k < xi.size() && offset + k < wall_hist_.size(); ++k)
+      wall_hist_[offset + k] = (std::bit_cast<std::uint64_t>(xi[k].x) | std::bit_cast<std::uint64_t>(xi[k].y) |
+                                std::bit_cast<std::uint64_t>(xi[k].z)) != 0
+                                   ? 1
+                                   : 0;
+  };
+  mark(plane_xi_, 0);
+  mark(cyl_xi_, planes_.size() * n);
 }
 
 template <class Law>
@@ -286,6 +305,7 @@ void BasicEngine<Law>::rebuild() {
   };
   permute_blocks(plane_xi_, planes_.size());
   permute_blocks(cyl_xi_, cylinders_.size());
+  mark_wall_histories();
   if (!meshes_.empty()) {
     std::vector<detail::MeshSlot> slots(n * mesh_slots);
     for (std::size_t k = 0; k < n; ++k)
@@ -409,6 +429,12 @@ void BasicEngine<Law>::build_mesh_lists() {
       }
     }
     mesh_start_[i + 1] = static_cast<std::uint32_t>(mesh_cand_.size());
+    // A sphere without candidates has no mesh contact until the next build: its slots are emptied
+    // here once (as its next pass would), and the passes skip it (contact_row). The slots in use
+    // are always the first ones.
+    detail::MeshSlot* const slot = mesh_slot_.data() + i * mesh_slots;
+    if (mesh_start_[i + 1] == mesh_start_[i] && slot[0].mesh != detail::MeshSlot{}.mesh)
+      std::fill(slot, slot + mesh_slots, detail::MeshSlot{});
   }
   xm0_ = p_.position;
   stats_.mesh_candidates = mesh_cand_.size();
@@ -446,6 +472,7 @@ struct RowData {
   Vec3* wall_f;              // [(planes + cylinders + mesh) * n + i]
   Vec3* wall_t;
   std::uint8_t* wall_touch;
+  std::uint8_t* wall_hist;   // [(planes + cylinders) * n + i]: 0 where that history is +0
   std::size_t n;
   const PairCoefficients* single;  // the one pair's coefficients when there is one material
   const MaterialTable* mt;
@@ -464,6 +491,16 @@ using detail::MeshCandidate;
 using detail::MeshSlot;
 using detail::MeshState;
 using detail::RowData;
+
+// A wall history cleared at separation, touched only where it is marked (not +0): most spheres are
+// far from most walls, and a load or store of 24 bytes per wall and sphere and step is memory
+// traffic for nothing.
+[[gnu::always_inline]] inline void clear_history(Vec3& xi, std::uint8_t& marked) {
+  if (marked != 0) {
+    xi = Vec3{};
+    marked = 0;
+  }
+}
 
 // Contacts counted per thread (summed once per pass).
 struct Counts {
@@ -537,12 +574,13 @@ template <bool Update, class Law>
     Vec3& pxi = D.plane_xi[q * D.n + i];
     const std::size_t slot = q * D.n + i;
     if (!(delta > 0.0)) {
-      if constexpr (Update) pxi = Vec3{};
+      if constexpr (Update) clear_history(pxi, D.wall_hist[slot]);
       D.wall_touch[slot] = 0;
       continue;
     }
     sphere_wall_geometry(pl.normal, delta, hgt, ri, mi, vi, wi, pl.velocity, geo);
     wall_contact(pl.material, pl.point, pxi, slot);
+    if constexpr (Update) D.wall_hist[slot] = 1;
     ++counts.plane;
   }
   for (std::size_t q = 0; q < D.ncylinders; ++q) {
@@ -553,32 +591,33 @@ template <bool Update, class Law>
     double delta = 0.0;
     double arm = 0.0;
     if (!sphere_cylinder_contact(xi, ri, cw, normal, delta, arm)) {
-      if constexpr (Update) cxi = Vec3{};
+      if constexpr (Update) clear_history(cxi, D.wall_hist[slot]);
       D.wall_touch[slot] = 0;
       continue;
     }
     sphere_wall_geometry(normal, delta, arm, ri, mi, vi, wi, cw.velocity, geo);
     wall_contact(cw.material, cw.point, cxi, slot);
+    if constexpr (Update) D.wall_hist[slot] = 1;
     ++counts.cylinder;
   }
   if (D.nmeshes == 0) return;
   // Meshes: the contacts among the candidates (mesh.hpp's rules; a point found twice, as rounding
   // can make it at a shared edge or vertex, counts once), each with the history of the nearest
   // previous contact point on the same mesh within r/2.
+  // Most spheres have no candidate (they are far from every mesh): for them nothing but the touch
+  // flags is written; the wall slots' forces are left as they are (summed only where touching; the
+  // first hit sets them).
   const std::size_t base = D.nplanes + D.ncylinders;
-  for (std::size_t q = 0; q < D.nmeshes; ++q) {
-    const std::size_t slot = (base + q) * D.n + i;
-    D.wall_f[slot] = Vec3{};
-    D.wall_t[slot] = Vec3{};
-    D.wall_touch[slot] = 0;
-  }
+  for (std::size_t q = 0; q < D.nmeshes; ++q) D.wall_touch[(base + q) * D.n + i] = 0;
+  if (D.mesh_start[i] == D.mesh_start[i + 1]) return;  // its slots are empty (build_mesh_lists)
+  MeshSlot* const old = D.mesh_slot + i * mesh_slots;
   struct Hit {
     std::uint32_t mesh;
     Vec3 normal;      // world
     Vec3 point_body;  // the contact point, body frame
     double dist;
   };
-  std::array<Hit, mesh_slots> hits{};
+  std::array<Hit, mesh_slots> hits;  // the first nh are set
   std::size_t nh = 0;
   std::uint32_t current = 0xffffffffU;
   Vec3 bc;
@@ -599,7 +638,6 @@ template <bool Update, class Law>
     if (seen || nh == mesh_slots) continue;
     hits[nh++] = {mc.mesh, mul(M.wall.rotation, nb), pb, dist};
   }
-  MeshSlot* const old = D.mesh_slot + i * mesh_slots;
   std::array<MeshSlot, mesh_slots> next{};
   unsigned used = 0;
   for (std::size_t h = 0; h < nh; ++h) {
@@ -628,6 +666,10 @@ template <bool Update, class Law>
     fi += c.force;
     ti += c.torque_i;
     const std::size_t slot = (base + H.mesh) * D.n + i;
+    if (D.wall_touch[slot] == 0) {  // the first hit on this mesh: the sums start from zero
+      D.wall_f[slot] = Vec3{};
+      D.wall_t[slot] = Vec3{};
+    }
     D.wall_f[slot] += -c.force;
     D.wall_t[slot] += -(cross(xi - W.point, c.force) + c.torque_i);
     D.wall_touch[slot] = 1;
@@ -840,6 +882,7 @@ auto BasicEngine<Law>::row_data() noexcept -> RowData {
   D.wall_f = wall_f_.data();
   D.wall_t = wall_t_.data();
   D.wall_touch = wall_touch_.data();
+  D.wall_hist = wall_hist_.data();
   D.n = p_.size();
   D.single = materials_.size() == 1 ? &materials_.pair(0, 0) : nullptr;
   D.mt = &materials_;

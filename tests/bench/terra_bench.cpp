@@ -33,6 +33,9 @@
 //   BM_vehicle_4_wheels_1kHz_braking_to_lock  4 braked wheels (terra/dynamics/braking.hpp) from 10 m/s,
 //                              a brake ramp to 3000 N m in 0.5 s: 0.4 s turning braked, then locked
 //                              and sliding; RK4 at 1 ms, 1 s; real_time_factor >= 50 is <= 2 % of a core
+//   BM_dem_bed_batched, BM_dem_bed_one_by_one  the DEM engine, 100 steps of the settled 20,825-sphere
+//                              bed on one thread: contacts in batches of four against one pair after
+//                              the other (the same results); counter "particle_steps_per_second"
 // Counter "iters": mean W evaluations per solve (WheelState::iterations).
 //
 // At startup the binary compares fast and reference solves at the 61 slips and prints the largest
@@ -40,6 +43,9 @@
 // Both go to stdout with the console format and to stderr otherwise, so that
 // --benchmark_format=json keeps stdout valid JSON; they are also in the JSON "context" (accuracy)
 // and --benchmark_out=F.json works as usual.
+#if defined(TERRA_BENCH_DEM_DATA)
+#include "terra/dem/bench.hpp"
+#endif
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -374,6 +380,32 @@ void BM_vehicle_adaptive(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+#if defined(TERRA_BENCH_DEM_DATA)
+// The DEM engine on the settled 20,825-sphere bed of validation/dem/bench (`terra dem bench`'s
+// case), 100 steps an iteration on one thread, timed without reading the bed: the contacts in
+// batches of four (the fast path) and one pair after the other (the reference path, the same
+// results to the bit). Counter "particle_steps_per_second".
+void run_dem(benchmark::State& state, bool batch) {
+  terra::dem::BenchSettings s;
+  s.data = TERRA_BENCH_DEM_DATA;
+  s.steps = 100;
+  s.batch = batch;
+  double seconds = 0.0;
+  double particle_steps = 0.0;
+  for (auto _ : state) {
+    const terra::dem::BenchResult r = terra::dem::run_bench(s);
+    state.SetIterationTime(r.seconds);
+    seconds += r.seconds;
+    particle_steps += static_cast<double>(r.particles) * static_cast<double>(s.steps);
+  }
+  state.counters["particle_steps_per_second"] = particle_steps / seconds;
+}
+void BM_dem_bed_batched(benchmark::State& state) { run_dem(state, true); }
+void BM_dem_bed_one_by_one(benchmark::State& state) { run_dem(state, false); }
+BENCHMARK(BM_dem_bed_batched)->Unit(benchmark::kMillisecond)->UseManualTime();
+BENCHMARK(BM_dem_bed_one_by_one)->Unit(benchmark::kMillisecond)->UseManualTime();
+#endif
+
 BENCHMARK(BM_solve_warm)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_solve_warm_theta1)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_solve_cold)->Unit(benchmark::kNanosecond);
@@ -584,5 +616,10 @@ auto main(int argc, char** argv) -> int {
                  veh_lock * 1e3, 100.0 * veh_lock);
   if (std::isfinite(veh) && std::isfinite(veh_ad))
     std::fprintf(notes, "ratio adaptive Dopri5 / fixed RK4 = %.2fx\n", veh_ad / veh);
+  const double dem_batch = reporter.seconds_per_iteration("BM_dem_bed_batched");
+  const double dem_one = reporter.seconds_per_iteration("BM_dem_bed_one_by_one");
+  if (std::isfinite(dem_batch) && std::isfinite(dem_one))
+    std::fprintf(notes, "DEM bed, 20825 spheres, 1 thread: %.3g particle-steps/s in batches, %.3g one by one, ratio %.2fx\n",
+                 20825.0 * 100.0 / dem_batch, 20825.0 * 100.0 / dem_one, dem_one / dem_batch);
   return 0;
 }

@@ -81,6 +81,13 @@ check("bench bed: 20825 spheres", d.get("particles") == 20825, d.get("particles"
 check("bench bed: about 4.2 contacts per sphere", 4.15 <= d.get("contacts_per_particle", 0) < 4.25,
       d.get("contacts_per_particle"))
 check("bench bed: floor contacts", d.get("floor_contacts", 0) > 1000, d.get("floor_contacts"))
+check("bench bed: batch by default", d.get("batch") is True, d.get("batch"))
+# The contacts one pair after the other (the reference path): the same state to the printed digits.
+r = run("--data", bed, "--steps", "5", "--threads", "2", "--json", "--one-by-one")
+e = json.loads(r.stdout) if r.returncode == 0 else {}
+check("--one-by-one", r.returncode == 0 and e.get("batch") is False, r.stdout + r.stderr)
+check("--one-by-one: the same kinetic energy", e.get("kinetic_energy_J") == d.get("kinetic_energy_J"),
+      (e.get("kinetic_energy_J"), d.get("kinetic_energy_J")))
 
 bad = os.path.join(tmp, "bad.data")
 with open(bad, "w") as f:

@@ -24,6 +24,7 @@ struct BenchSettings {
   int replicate_x = 1;   ///< tiles of the bed along x and y (periodic)
   int replicate_y = 1;
   bool buffers = false;  ///< the per-thread buffers force scheme instead of gather
+  bool batch = true;     ///< the contacts in batches (EngineSettings::batch); false: one pair after the other
   std::string vtk;       ///< write the final state here (legacy VTK) when not empty
   double youngs_modulus = 2e8;
   double poisson = 0.3;

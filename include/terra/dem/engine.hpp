@@ -214,6 +214,7 @@ class BasicEngine {
   void collect_histories();
   void sum_wall_loads();
   void size_wall_arrays();
+  void mark_wall_histories();
   void build_mesh_lists();
   [[nodiscard]] auto wall_count() const noexcept -> std::size_t {
     return planes_.size() + cylinders_.size() + meshes_.size();
@@ -239,6 +240,7 @@ class BasicEngine {
   std::vector<Vec3> wall_f_;             // [(planes + cylinders + mesh) * n + i]: force on the wall from i
   std::vector<Vec3> wall_t_;             // the same for its moment about the wall's point
   std::vector<std::uint8_t> wall_touch_;  // the same: 1 when touching
+  std::vector<std::uint8_t> wall_hist_;   // [(planes + cylinders) * n + i]: 0 where that wall's δ_τ is +0
   std::vector<WallLoad> plane_load_;
   std::vector<WallLoad> cylinder_load_;
   CellGrid grid_;
