@@ -173,9 +173,9 @@ printf "%-44s %-22s %-22s\n" "terra dem bench (threads)" "$(fmt "${med[terra1]:-
 printf "%-44s %-22s %-22s\n" "LIGGGHTS 3.8 rolling_friction cdt (ranks)" "$(fmt "${med[liggghts1]:-}") ($(fmt "${bst[liggghts1]:-}"))" "$(fmt "${med[liggghts2]:-}") ($(fmt "${bst[liggghts2]:-}"))"
 printf "%-44s %-22s %-22s\n" "LAMMPS pair granular, sds rolling (ranks)" "$(fmt "${med[lammps1]:-}") ($(fmt "${bst[lammps1]:-}"))" "$(fmt "${med[lammps2]:-}") ($(fmt "${bst[lammps2]:-}"))"
 echo
-echo "terra / LIGGGHTS per core: 1 core $(ratio "${med[terra1]:-}" "${med[liggghts1]:-}"), 2 cores $(ratio "${med[terra2]:-}" "${med[liggghts2]:-}")   (goal >= 1.5)"
+echo "terra / LIGGGHTS per core: 1 core $(ratio "${med[terra1]:-}" "${med[liggghts1]:-}"), 2 cores $(ratio "${med[terra2]:-}" "${med[liggghts2]:-}")   (goal >= 2.0 on 1 core, issue 34)"
 echo "terra / LAMMPS per core:   1 core $(ratio "${med[terra1]:-}" "${med[lammps1]:-}"), 2 cores $(ratio "${med[terra2]:-}" "${med[lammps2]:-}")"
-echo "terra 2 threads / 1 thread: $(ratio "${med[terra2]:-}" "${med[terra1]:-}")   (goal >= 1.8)"
+echo "terra 2 threads / 1 thread: $(ratio "${med[terra2]:-}" "${med[terra1]:-}")   (goal >= 1.9)"
 for k in "${!note[@]}"; do echo "note: ${note[$k]}"; done
 [ "$busy_runs" -gt 0 ] && echo "note: $busy_runs run(s) found no idle window within ${quiet_max} s: their figures are low"
 
