@@ -430,7 +430,7 @@ void BasicEngine<Law>::build_mesh_lists() {
     }
     mesh_start_[i + 1] = static_cast<std::uint32_t>(mesh_cand_.size());
     // A sphere without candidates has no mesh contact until the next build: its slots are emptied
-    // here once (as its next pass would), and the passes skip it (contact_row). The slots in use
+    // here once (as its next pass would), and the passes skip it (wall_contacts). The slots in use
     // are always the first ones.
     detail::MeshSlot* const slot = mesh_slot_.data() + i * mesh_slots;
     if (mesh_start_[i + 1] == mesh_start_[i] && slot[0].mesh != detail::MeshSlot{}.mesh)
@@ -502,6 +502,12 @@ using detail::RowData;
   }
 }
 
+// Whether a half-list pair whose centres are d apart (dist2 = |d|²) touches: not apart, and not
+// coincident (no normal). Without a branch of its own, for the batches' collection.
+[[gnu::always_inline]] inline auto touching(double dist2, double rsum) -> bool {
+  return (dist2 < rsum * rsum) & (dist2 > 0.0);
+}
+
 // Contacts counted per thread (summed once per pass).
 struct Counts {
   std::size_t sphere = 0, plane = 0, cylinder = 0, mesh = 0;
@@ -523,8 +529,7 @@ template <bool Update, class Law, class Sink, class Miss>
     const Vec3 d = xi - D.x[j] - D.shifts[D.image[k]];
     const double dist2 = norm2(d);
     const double rj = D.r[j];
-    const double rsum = ri + rj;
-    if (!(dist2 < rsum * rsum && dist2 > 0.0)) {  // apart (or coincident centres: no normal)
+    if (!touching(dist2, ri + rj)) {
       if constexpr (Update) D.xi[k] = Vec3{};  // separation clears the history
       no_contact(k);
       continue;
@@ -679,6 +684,18 @@ template <bool Update, class Law>
   if constexpr (Update) std::copy(next.begin(), next.end(), old);
 }
 
+// One row with the scalar law: its pairs, its walls, finish(i, fi, ti); start(i) its first force.
+template <bool Update, class Law, class Start, class Sink, class Miss, class Finish>
+[[gnu::always_inline]] inline void scalar_row(const RowData& D, const Law& law, double dt, std::size_t i,
+                                              Counts& counts, Start&& start, Sink&& sink, Miss&& no_contact,
+                                              Finish&& finish) {
+  Vec3 fi = start(i);
+  Vec3 ti{};
+  sphere_contacts<Update>(D, law, dt, i, fi, ti, counts, sink, no_contact);
+  wall_contacts<Update>(D, law, dt, i, fi, ti, counts);
+  finish(i, fi, ti);
+}
+
 // The rows of a force pass for a law the batch kernel has (contact_batch.hpp), inside the parallel
 // region: each thread walks its rows (the static schedule of a row loop, as without batches),
 // collects the touching pairs of consecutive rows into one batch, runs the kernel when the batch
@@ -754,12 +771,8 @@ template <bool Update, class Law, class Start, class Sink, class Miss, class Fin
     const std::uint32_t k0 = D.start[i];
     const std::uint32_t k1 = D.start[i + 1];
     if (b.n + (k1 - k0) > batch_size || nrows == max_rows) flush();
-    if (k1 - k0 > batch_size) {  // a row longer than a batch (a large sphere among small ones): scalar
-      Vec3 fi = start(i);
-      Vec3 ti{};
-      sphere_contacts<Update>(D, law, dt, i, fi, ti, counts, sink, no_contact);
-      wall_contacts<Update>(D, law, dt, i, fi, ti, counts);
-      finish(i, fi, ti);
+    if (k1 - k0 > batch_size) {  // a row longer than a batch (a large sphere among small ones)
+      scalar_row<Update>(D, law, dt, i, counts, start, sink, no_contact, finish);
       continue;
     }
     first[nrows] = static_cast<std::uint32_t>(b.n);
@@ -788,8 +801,7 @@ template <bool Update, class Law, class Start, class Sink, class Miss, class Fin
       b.hz[c] = h.z;
       if constexpr (Update) D.xi[k] = Vec3{};  // separation clears the history
       no_contact(k);
-      // apart, or coincident centres (no normal): not a contact
-      b.n += static_cast<std::size_t>((dist2 < rsum * rsum) & (dist2 > 0.0));
+      b.n += static_cast<std::size_t>(touching(dist2, rsum));
     }
   }
   flush();
@@ -808,14 +820,8 @@ template <bool Update, class Law, class Start, class Sink, class Miss, class Fin
     }
   }
   TERRA_OMP(omp for schedule(static) nowait)
-  for (std::int64_t ii = 0; ii < nn; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
-    Vec3 fi = start(i);
-    Vec3 ti{};
-    sphere_contacts<Update>(D, law, dt, i, fi, ti, counts, sink, no_contact);
-    wall_contacts<Update>(D, law, dt, i, fi, ti, counts);
-    finish(i, fi, ti);
-  }
+  for (std::int64_t ii = 0; ii < nn; ++ii)
+    scalar_row<Update>(D, law, dt, static_cast<std::size_t>(ii), counts, start, sink, no_contact, finish);
 }
 
 // Each thread's counts into the pass's totals.

@@ -385,10 +385,12 @@ void BM_vehicle_adaptive(benchmark::State& state) {
 // case), 100 steps an iteration on one thread, timed without reading the bed: the contacts in
 // batches of four (the fast path) and one pair after the other (the reference path, the same
 // results to the bit). Counter "particle_steps_per_second".
+constexpr long long dem_steps = 100;
+std::size_t dem_particles = 0;  // the bed's, as the last run read it (for the summary line)
 void run_dem(benchmark::State& state, bool batch) {
   terra::dem::BenchSettings s;
   s.data = TERRA_BENCH_DEM_DATA;
-  s.steps = 100;
+  s.steps = dem_steps;
   s.batch = batch;
   double seconds = 0.0;
   double particle_steps = 0.0;
@@ -397,6 +399,7 @@ void run_dem(benchmark::State& state, bool batch) {
     state.SetIterationTime(r.seconds);
     seconds += r.seconds;
     particle_steps += static_cast<double>(r.particles) * static_cast<double>(s.steps);
+    dem_particles = r.particles;
   }
   state.counters["particle_steps_per_second"] = particle_steps / seconds;
 }
@@ -616,10 +619,13 @@ auto main(int argc, char** argv) -> int {
                  veh_lock * 1e3, 100.0 * veh_lock);
   if (std::isfinite(veh) && std::isfinite(veh_ad))
     std::fprintf(notes, "ratio adaptive Dopri5 / fixed RK4 = %.2fx\n", veh_ad / veh);
+#if defined(TERRA_BENCH_DEM_DATA)
   const double dem_batch = reporter.seconds_per_iteration("BM_dem_bed_batched");
   const double dem_one = reporter.seconds_per_iteration("BM_dem_bed_one_by_one");
+  const double dem_work = static_cast<double>(dem_particles) * static_cast<double>(dem_steps);
   if (std::isfinite(dem_batch) && std::isfinite(dem_one))
-    std::fprintf(notes, "DEM bed, 20825 spheres, 1 thread: %.3g particle-steps/s in batches, %.3g one by one, ratio %.2fx\n",
-                 20825.0 * 100.0 / dem_batch, 20825.0 * 100.0 / dem_one, dem_one / dem_batch);
+    std::fprintf(notes, "DEM bed, %zu spheres, 1 thread: %.3g particle-steps/s in batches, %.3g one by one, ratio %.2fx\n",
+                 dem_particles, dem_work / dem_batch, dem_work / dem_one, dem_one / dem_batch);
+#endif
   return 0;
 }
