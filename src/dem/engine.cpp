@@ -40,6 +40,24 @@ auto thread_id() noexcept -> int {
 #endif
 }
 
+auto team_size() noexcept -> std::size_t {
+#if defined(_OPENMP)
+  return static_cast<std::size_t>(omp_get_num_threads());
+#else
+  return 1;
+#endif
+}
+
+/// Thread t's rows of a force pass on n rows shared by nt threads: contiguous, in thread order,
+/// the first n % nt threads one row more (OpenMP's static schedule, written out: the ownership of
+/// reactions, own_, is computed for it).
+auto row_range(std::size_t n, std::size_t nt, std::size_t t) noexcept -> std::pair<std::size_t, std::size_t> {
+  const std::size_t q = n / nt;
+  const std::size_t r = n % nt;
+  const std::size_t s = t * q + std::min(t, r);
+  return {s, s + q + (t < r ? 1 : 0)};
+}
+
 template <class T>
 void permute(std::vector<T>& v, std::span<const std::uint32_t> order, std::vector<T>& scratch) {
   scratch.resize(v.size());
@@ -259,6 +277,30 @@ void BasicEngine<Law>::collect_histories() {
       if (!(xi_[k] == Vec3{})) carried_.push_back({id_[i], id_[list_.j[k]], xi_[k]});
 }
 
+// own_[j] = 1 where every list entry naming j lies in one thread's rows of the force pass
+// (row_range for settings_.threads): its reactions can be summed straight into racc_[j].
+template <class Law>
+void BasicEngine<Law>::mark_owned_reactions() {
+  const std::size_t n = p_.size();
+  const auto nt = static_cast<std::size_t>(std::max(settings_.threads, 1));
+  own_.assign(n, 1);
+  racc_.assign(n, Vec3{});
+  tacc_.assign(n, Vec3{});
+  own_threads_ = settings_.threads;
+  if (list_.rstart.size() != n + 1) return;
+  // entry_end[t]: the end of thread t's entries
+  std::vector<std::uint32_t> entry_end(nt);
+  for (std::size_t t = 0; t < nt; ++t) entry_end[t] = list_.start[row_range(n, nt, t).second];
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::uint32_t r0 = list_.rstart[j];
+    const std::uint32_t r1 = list_.rstart[j + 1];
+    if (r0 == r1) continue;
+    const std::uint32_t first = list_.rentry[r0];
+    const auto t = static_cast<std::size_t>(std::upper_bound(entry_end.begin(), entry_end.end(), first) - entry_end.begin());
+    own_[j] = static_cast<std::uint8_t>(t < nt && list_.rentry[r1 - 1] < entry_end[t]);
+  }
+}
+
 template <class Law>
 void BasicEngine<Law>::rebuild() {
   const std::size_t n = p_.size();
@@ -320,6 +362,7 @@ void BasicEngine<Law>::rebuild() {
   xi_.assign(m, Vec3{});
   fj_.resize(m);
   tj_.resize(m);
+  mark_owned_reactions();
   // Carry the histories through the permutation by id: the pair is in a's row or in b's row.
   for (const Carried& c : carried_) {
     if (c.a >= index_of_.size() || c.b >= index_of_.size()) continue;
@@ -531,7 +574,7 @@ template <bool Update, class Law, class Sink, class Miss>
     const double rj = D.r[j];
     if (!touching(dist2, ri + rj)) {
       if constexpr (Update) D.xi[k] = Vec3{};  // separation clears the history
-      no_contact(k);
+      no_contact(k, j);
       continue;
     }
     sphere_sphere_geometry(d, dist2, ri, rj, mi, D.m[j], vi, D.v[j], wi, D.w[j], geo);
@@ -765,9 +808,8 @@ template <bool Update, class Law, class Start, class Sink, class Miss, class Fin
     b.n = 0;
     nrows = 0;
   };
-  TERRA_OMP(omp for schedule(static) nowait)
-  for (std::int64_t ii = 0; ii < nn; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
+  const auto [r0, r1] = row_range(static_cast<std::size_t>(nn), team_size(), static_cast<std::size_t>(thread_id()));
+  for (std::size_t i = r0; i < r1; ++i) {
     const std::uint32_t k0 = D.start[i];
     const std::uint32_t k1 = D.start[i + 1];
     if (b.n + (k1 - k0) > batch_size || nrows == max_rows) flush();
@@ -800,7 +842,7 @@ template <bool Update, class Law, class Start, class Sink, class Miss, class Fin
       b.hy[c] = h.y;
       b.hz[c] = h.z;
       if constexpr (Update) D.xi[k] = Vec3{};  // separation clears the history
-      no_contact(k);
+      no_contact(k, j);
       b.n += static_cast<std::size_t>(touching(dist2, rsum));
     }
   }
@@ -819,9 +861,8 @@ template <bool Update, class Law, class Start, class Sink, class Miss, class Fin
       return;
     }
   }
-  TERRA_OMP(omp for schedule(static) nowait)
-  for (std::int64_t ii = 0; ii < nn; ++ii)
-    scalar_row<Update>(D, law, dt, static_cast<std::size_t>(ii), counts, start, sink, no_contact, finish);
+  const auto [r0, r1] = row_range(static_cast<std::size_t>(nn), team_size(), static_cast<std::size_t>(thread_id()));
+  for (std::size_t i = r0; i < r1; ++i) scalar_row<Update>(D, law, dt, i, counts, start, sink, no_contact, finish);
 }
 
 // Each thread's counts into the pass's totals.
@@ -911,6 +952,10 @@ template <bool Update, bool Kick, class L>
   Vec3* const tj = tj_.data();
   const std::uint32_t* const rstart = list_.rstart.data();
   const std::uint32_t* const rentry = list_.rentry.data();
+  if (own_threads_ != settings_.threads) mark_owned_reactions();
+  Vec3* const racc = racc_.data();
+  Vec3* const tacc = tacc_.data();
+  const std::uint8_t* const own = own_.data();
   std::size_t n_sphere = 0;
   std::size_t n_plane = 0;
   std::size_t n_cyl = 0;
@@ -918,16 +963,28 @@ template <bool Update, bool Kick, class L>
   const auto nn = static_cast<std::int64_t>(D.n);
   TERRA_OMP(omp parallel num_threads(settings_.threads))
   {
+    // The reactions on j, R_j, are summed from zero in entry order and then added to j's row:
+    // straight into racc[j] where every row that names j is one thread's (own_: those rows are
+    // walked in order, so the same sums), else through the per-entry slots fj/tj, gathered below.
+    // A team smaller than asked for (OMP_DYNAMIC) takes the slots for every j.
+    const bool owned = team_size() == static_cast<std::size_t>(settings_.threads);
     Counts counts;
     force_rows<Update>(
         D, law, settings_.batch, dt, nn, counts, [&](std::size_t i) { return D.m[i] * g; },
-        [&](std::uint32_t k, std::uint32_t, const Vec3& f, const Vec3& t) {
-          fj[k] = f;
-          tj[k] = t;
+        [&](std::uint32_t k, std::uint32_t j, const Vec3& f, const Vec3& t) {
+          if (owned && own[j] != 0) {
+            racc[j] += f;
+            tacc[j] += t;
+          } else {
+            fj[k] = f;
+            tj[k] = t;
+          }
         },
-        [&](std::uint32_t k) {
-          fj[k] = Vec3{};
-          tj[k] = Vec3{};
+        [&](std::uint32_t k, std::uint32_t j) {
+          if (!(owned && own[j] != 0)) {
+            fj[k] = Vec3{};
+            tj[k] = Vec3{};
+          }
         },
         [&](std::size_t i, const Vec3& fi, const Vec3& ti) {
           force[i] = fi;
@@ -935,13 +992,24 @@ template <bool Update, bool Kick, class L>
         });
     add_counts(counts, n_sphere, n_plane, n_cyl, n_mesh);
     TERRA_OMP(omp barrier)
-    // Reactions on j, in entry order (fixed: the same sums for any thread count), then the kick.
+    // f_j = (j's row) + R_j, for any thread count the same sums; then the kick.
     complete_and_kick<Kick>(nn, force, torque, vel, omega, inv_m, inv_i, half, [&](std::size_t j, Vec3& f, Vec3& t) {
-      for (std::uint32_t r = rstart[j]; r < rstart[j + 1]; ++r) {
-        const std::uint32_t k = rentry[r];
-        f += fj[k];
-        t += tj[k];
+      Vec3 rf{};
+      Vec3 rt{};
+      if (owned && own[j] != 0) {
+        rf = racc[j];
+        rt = tacc[j];
+        racc[j] = Vec3{};
+        tacc[j] = Vec3{};
+      } else {
+        for (std::uint32_t r = rstart[j]; r < rstart[j + 1]; ++r) {
+          const std::uint32_t k = rentry[r];
+          rf += fj[k];
+          rt += tj[k];
+        }
       }
+      f += rf;
+      t += rt;
     });
   }
   stats_.sphere_contacts = n_sphere;
@@ -998,7 +1066,7 @@ template <bool Update, bool Kick, class L>
           bf[j] += f;
           bt[j] += tq;
         },
-        [](std::uint32_t) {},
+        [](std::uint32_t, std::uint32_t) {},
         [&](std::size_t i, const Vec3& fi, const Vec3& ti) {
           bf[i] += fi;
           bt[i] += ti;

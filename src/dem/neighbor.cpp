@@ -14,6 +14,10 @@ namespace terra::dem {
 namespace {
 
 auto axis(const Vec3& v, int a) noexcept -> double { return a == 0 ? v.x : (a == 1 ? v.y : v.z); }
+// The cells' order, slowest axis first: y, then x, then z fastest. A bed is thin in z, so a cell's
+// 26 neighbours lie within about two rows of x-columns of it in memory, however wide the bed is
+// (x fastest put the z-neighbours a whole x-y layer away: out of the cache on a wide bed).
+constexpr std::array<int, 3> cell_axes{1, 0, 2};
 
 }  // namespace
 
@@ -90,14 +94,14 @@ void CellGrid::bin(const Box& box, std::span<const Vec3> x, double cutoff) {
   cell_of_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     std::size_t c = 0;
-    for (int a = 2; a >= 0; --a) {
+    for (const int a : cell_axes) {
       const double f = std::floor((axis(x[i], a) - lo_[a]) * inv_edge_[a]);
       const int k = static_cast<int>(std::clamp(f, 0.0, static_cast<double>(dims_[a] - 1)));
       c = c * static_cast<std::size_t>(dims_[a]) + static_cast<std::size_t>(k);
     }
     cell_of_[i] = static_cast<std::uint32_t>(c);
   }
-  // Counting sort by cell (x fastest, then y, then z): stable.
+  // Counting sort by cell (z fastest, then x, then y: cell_axes): stable.
   cell_start_.assign(ncell + 1, 0);
   for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
   for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
@@ -126,24 +130,28 @@ void CellGrid::build(const Box& box, std::span<const Vec3> x, std::span<const do
   const bool px = box.periodic_x;
   const bool py = box.periodic_y;
 
-  // The 13 forward cells of the half stencil: (dz, dy, dx) lexicographically after (0, 0, 0).
+  // The 13 forward cells of the half stencil: (dy, dx, dz) lexicographically after (0, 0, 0), the
+  // cells' own order (cell_axes), so that every partner j of i comes after it.
   struct Offset {
     int dx, dy, dz;
   };
   std::array<Offset, 13> stencil{};
   {
     std::size_t k = 0;
-    for (int dz = 0; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx)
-          if (dz > 0 || dy > 0 || (dy == 0 && dx > 0)) stencil[k++] = {dx, dy, dz};
+    for (int dy = 0; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dz = -1; dz <= 1; ++dz)
+          if (dy > 0 || dx > 0 || (dx == 0 && dz > 0)) stencil[k++] = {dx, dy, dz};
   }
+  const auto cell_index = [&](int jx, int jy, int jz) {
+    return (static_cast<std::size_t>(jy) * nx + static_cast<std::size_t>(jx)) * nz + static_cast<std::size_t>(jz);
+  };
 
   std::size_t i = 0;
-  for (int iz = 0; iz < nz; ++iz) {
-    for (int iy = 0; iy < ny; ++iy) {
-      for (int ix = 0; ix < nx; ++ix) {
-        const std::size_t c = (static_cast<std::size_t>(iz) * ny + iy) * nx + ix;
+  for (int iy = 0; iy < ny; ++iy) {
+    for (int ix = 0; ix < nx; ++ix) {
+      for (int iz = 0; iz < nz; ++iz) {
+        const std::size_t c = cell_index(ix, iy, iz);
         // The neighbour cells of this cell, with the image each is seen through.
         std::array<std::uint32_t, 13> ncell{};
         std::array<std::uint8_t, 13> nimage{};
@@ -154,7 +162,7 @@ void CellGrid::build(const Box& box, std::span<const Vec3> x, std::span<const do
           const int jz = iz + o.dz;
           int sx = 0;
           int sy = 0;
-          if (jz >= nz) continue;
+          if (jz < 0 || jz >= nz) continue;
           if (jx < 0 || jx >= nx) {
             if (!px) continue;
             sx = jx < 0 ? -1 : 1;
@@ -165,7 +173,7 @@ void CellGrid::build(const Box& box, std::span<const Vec3> x, std::span<const do
             sy = jy < 0 ? -1 : 1;
             jy -= sy * ny;
           }
-          ncell[nn] = static_cast<std::uint32_t>((static_cast<std::size_t>(jz) * ny + jy) * nx + jx);
+          ncell[nn] = static_cast<std::uint32_t>(cell_index(jx, jy, jz));
           nimage[nn] = NeighborList::code(sx, sy);
           ++nn;
         }

@@ -249,20 +249,28 @@ TEST_CASE("engine: a poured bed of 486 spheres comes to rest on the floor") {
 }
 
 TEST_CASE("engine: 1 and 2 threads give the same forces (gather: bit for bit, buffers: to rounding)") {
+  // The gather scheme sums a sphere's reactions straight where one thread's rows make them all and
+  // through per-entry slots elsewhere (thread boundaries, periodic images): 1, 2 and 3 threads, the
+  // periodic bed, every step the same bits.
   dem::Engine a = bed_engine(1);
   dem::Engine b = bed_engine(2);
+  dem::Engine b3 = bed_engine(3);
   const double dt = bed_dt(a);
   for (int k = 0; k < 250; ++k) {
     a.step(dt);
     b.step(dt);
+    b3.step(dt);
   }
   REQUIRE(a.stats().sphere_contacts > 100);
   for (std::uint32_t id = 1; id <= 486; ++id) {
     const auto i = a.index_of(id);
-    const auto j = b.index_of(id);
-    REQUIRE(a.particles().position[i] == b.particles().position[j]);
-    REQUIRE(a.particles().force[i] == b.particles().force[j]);
-    REQUIRE(a.particles().torque[i] == b.particles().torque[j]);
+    for (const dem::Engine* e : {&b, &b3}) {
+      const auto j = e->index_of(id);
+      REQUIRE(a.particles().position[i] == e->particles().position[j]);
+      REQUIRE(a.particles().velocity[i] == e->particles().velocity[j]);
+      REQUIRE(a.particles().force[i] == e->particles().force[j]);
+      REQUIRE(a.particles().torque[i] == e->particles().torque[j]);
+    }
   }
   // The buffers scheme on the same state (a's, through a checkpoint): equal to rounding, with 1
   // and 2 threads, and equal to the gather scheme's.

@@ -7,10 +7,12 @@
 //
 // Force pass. Each pair is evaluated once (Newton's third law). Two schemes for the writes to j,
 // measured against each other on the settled bed (`terra dem bench --scheme`):
-//  - gather (default): the pass over i stores each pair's reaction on j (force, torque) in the
-//    entry's slot; a second pass over j adds its entries through the reverse list. Every sum has a
-//    fixed order, so the forces are bit-identical for any thread count; no atomics, no per-thread
-//    arrays.
+//  - gather (default): j's force is its own row's sum plus R_j, the sum of its reactions from
+//    zero in list-entry order. Where every entry naming j lies in one thread's rows (most spheres;
+//    all of them on one thread) the pass adds the reactions straight into a per-sphere sum, in
+//    that order; elsewhere (thread boundaries, periodic images) it stores each in the entry's slot
+//    and a second pass over j adds them through the reverse list. Every sum has a fixed order, so
+//    the forces are bit-identical for any thread count; no atomics, no per-thread arrays.
 //  - buffers: each thread adds into its own force/torque arrays (LAMMPS OPENMP habit), reduced in
 //    thread order after the pass; equal across thread counts only to rounding.
 // The final half kick of velocity Verlet is fused into the last pass, the first kick and the drift
@@ -158,6 +160,7 @@ class BasicEngine {
   void compute_forces();
   /// Wrap, re-sort by cell, rebuild the neighbour list, carry the histories.
   void rebuild();
+  void mark_owned_reactions();
 
   /// Write positions, velocities, angular velocities, forces, torques and contact histories
   /// (binary, atomically: a temporary file then rename). Re-neighbours first, so that a run
@@ -248,6 +251,10 @@ class BasicEngine {
   std::vector<Vec3> xi_;                 // per list entry: δ_τ
   std::vector<Vec3> fj_;                 // per list entry: force on j (gather scheme)
   std::vector<Vec3> tj_;                 // per list entry: torque on j
+  std::vector<std::uint8_t> own_;        // per particle: its reactions all come from one thread's rows
+  std::vector<Vec3> racc_;               // per particle: those reactions' force sum (gather scheme)
+  std::vector<Vec3> tacc_;               // and torque sum
+  int own_threads_ = 0;                  // the thread count own_ was marked for
   std::vector<Vec3> buf_f_;              // per thread × particle (buffers scheme)
   std::vector<Vec3> buf_t_;
   std::vector<Carried> carried_;
