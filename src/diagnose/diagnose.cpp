@@ -290,6 +290,28 @@ auto start_grid(const FitParam& p, double at) -> std::vector<double> {
   return v;
 }
 
+// Starts a parameter's meaning reads off the data, beside the grid: for `rim_friction` the torque
+// ratios T / (r W) of the driven rows (a rim at its friction cap turns at T = μ_r r W; the largest
+// ratio, and the mean of the upper half), so that a cap above the grid's reach is still found.
+auto data_starts(const FitParam& p, const Model<double>& m, const Dataset& d) -> std::vector<double> {
+  std::vector<double> v;
+  if (p.id != Param::rim_friction) return v;
+  const double r = m.wheel.equivalent_radius();
+  std::vector<double> ratio;
+  for (const Row& row : d.rows) {
+    const auto t = static_cast<std::size_t>(Channel::torque);
+    if (row.has[t] && row.load > 0.0 && row.slip.s > 0.0 && r > 0.0) ratio.push_back(row.value[t] / (r * row.load));
+  }
+  if (ratio.empty()) return v;
+  std::sort(ratio.begin(), ratio.end());
+  const std::size_t half = ratio.size() / 2;
+  const double upper = std::accumulate(ratio.begin() + static_cast<std::ptrdiff_t>(half), ratio.end(), 0.0) /
+                       static_cast<double>(ratio.size() - half);
+  for (const double x : {ratio.back(), upper})
+    if (x > p.lo && x < p.hi) v.push_back(x);
+  return v;
+}
+
 // Each estimated channel's weight inflated by a fit's own lack of fit there, sqrt(chi^2 / dof) where
 // above 1 (the Birge ratio): a channel the model misses in shape is weighed by its misfit, so that it does
 // not swamp or dilute an effect seen in another; never by more than its noise allows (the factor
@@ -344,6 +366,7 @@ auto fit_noise(const Model<double>& start, const std::vector<FitParam>& params, 
       }
       for (const Model<double>& base : bases) {
         std::vector<double> xs = start_grid(p, get(from, p.id));
+        for (const double x : data_starts(p, base, d)) xs.push_back(x);
         if (&base != &bases.front()) xs.push_back(get(from, p.id));
         for (double x : xs) {
           Model<double> m = base;

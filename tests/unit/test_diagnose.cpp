@@ -179,7 +179,8 @@ TEST_CASE("diagnose: noiseless data name each effect and recover its parameter",
   };
   for (const Hidden& h : {Hidden{Param::slip_sinkage, 0.1}, Hidden{Param::stress_peak_shift, 0.05},
                           Hidden{Param::exit_rebound, 0.05}, Hidden{Param::bulldozing, 8e4},
-                          Hidden{Param::tread_radius, 0.01}, Hidden{Param::slip_shear_modulus, 1.0}}) {
+                          Hidden{Param::tread_radius, 0.01}, Hidden{Param::slip_shear_modulus, 1.0},
+                          Hidden{Param::rim_friction, 0.4}}) {
     INFO(info(h.p).name);
     Model<double> truth = base;
     set(truth, h.p, h.value);
