@@ -4,7 +4,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -757,6 +756,15 @@ template <bool Update, class Law, class Start, class Sink, class Miss, class Fin
   std::array<std::uint32_t, max_rows> rows{};
   std::array<std::uint32_t, max_rows + 1> first{};
   std::size_t nrows = 0;
+  if (D.single != nullptr) {
+    for (std::size_t c = 0; c < batch_size; ++c) {
+      b.youngs[c] = D.single->youngs_eff;
+      b.shear[c] = D.single->shear_eff;
+      b.beta[c] = D.single->beta;
+      b.mu[c] = D.single->friction;
+      b.mu_r[c] = D.single->rolling_friction;
+    }
+  }
   auto flush = [&] {
     first[nrows] = static_cast<std::uint32_t>(b.n);
     if (b.n > 0) {
@@ -779,12 +787,14 @@ template <bool Update, class Law, class Start, class Sink, class Miss, class Fin
           b.vjx[c] = vj.x, b.vjy[c] = vj.y, b.vjz[c] = vj.z;
           b.wix[c] = wi.x, b.wiy[c] = wi.y, b.wiz[c] = wi.z;
           b.wjx[c] = wj.x, b.wjy[c] = wj.y, b.wjz[c] = wj.z;
-          const PairCoefficients& pc = D.single != nullptr ? *D.single : D.mt->pair(D.mat[i], D.mat[j]);
-          b.youngs[c] = pc.youngs_eff;
-          b.shear[c] = pc.shear_eff;
-          b.beta[c] = pc.beta;
-          b.mu[c] = pc.friction;
-          b.mu_r[c] = pc.rolling_friction;
+          if (D.single == nullptr) {  // one material: every lane holds its coefficients already
+            const PairCoefficients& pc = D.mt->pair(D.mat[i], D.mat[j]);
+            b.youngs[c] = pc.youngs_eff;
+            b.shear[c] = pc.shear_eff;
+            b.beta[c] = pc.beta;
+            b.mu[c] = pc.friction;
+            b.mu_r[c] = pc.rolling_friction;
+          }
         }
       }
       for (std::size_t c = b.n; c % 4 != 0; ++c) copy_lane(b, b.n - 1, c);  // padding: finite, ignored
