@@ -575,8 +575,21 @@ auto main(int argc, char** argv) -> int {
   const double cold = reporter.seconds_per_iteration("BM_solve_cold");
   const double ref = reporter.seconds_per_iteration("BM_solve_reference");
   std::fflush(stdout);
-  std::fprintf(notes, "per solve: warm %.1f ns, cold %.1f ns, reference %.1f us\n", warm * 1e9, cold * 1e9,
-               ref * 1e6);
+  // "what: a ns, b ns, c us" with the parts that ran (a --benchmark_filter may skip some)
+  auto times = [&](const char* what, double w, double c, double r) {
+    std::string parts;
+    auto part = [&](const char* name, double v, double scale, const char* unit) {
+      if (!std::isfinite(v)) return;
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%s%s %.1f %s", parts.empty() ? "" : ", ", name, v * scale, unit);
+      parts += buf;
+    };
+    part("warm", w, 1e9, "ns");
+    part("cold", c, 1e9, "ns");
+    part("reference", r, 1e6, "us");
+    if (!parts.empty()) std::fprintf(notes, "%s: %s\n", what, parts.c_str());
+  };
+  times("per solve", warm, cold, ref);
   if (std::isfinite(ref) && std::isfinite(cold)) {
     std::fprintf(notes, "ratio reference/cold = %.1fx\n", ref / cold);
   }
@@ -586,8 +599,7 @@ auto main(int argc, char** argv) -> int {
   const double skid_warm = reporter.seconds_per_iteration("BM_solve_skid_warm");
   const double skid_cold = reporter.seconds_per_iteration("BM_solve_skid_cold");
   const double skid_ref = reporter.seconds_per_iteration("BM_solve_skid_reference");
-  std::fprintf(notes, "per skid solve: warm %.1f ns, cold %.1f ns, reference %.1f us\n", skid_warm * 1e9,
-               skid_cold * 1e9, skid_ref * 1e6);
+  times("per skid solve", skid_warm, skid_cold, skid_ref);
   if (std::isfinite(skid_ref) && std::isfinite(skid_warm)) {
     std::fprintf(notes, "ratio skid reference/cold = %.1fx, reference/warm = %.1fx\n", skid_ref / skid_cold,
                  skid_ref / skid_warm);
