@@ -84,6 +84,7 @@ template <class Law>
 void BasicEngine<Law>::set_threads(int threads) {
   if (threads < 1 || threads > 1024) raise_field("threads", fmt::format("{}", threads), "must satisfy 1 <= threads <= 1024");
   settings_.threads = threads;
+  mark_owned_reactions();  // the rows' split among the threads changed
 }
 
 template <class Law>
@@ -285,7 +286,6 @@ void BasicEngine<Law>::mark_owned_reactions() {
   own_.assign(n, 1);
   racc_.assign(n, Vec3{});
   tacc_.assign(n, Vec3{});
-  own_threads_ = settings_.threads;
   if (list_.rstart.size() != n + 1) return;
   // entry_end[t]: the end of thread t's entries
   std::vector<std::uint32_t> entry_end(nt);
@@ -962,7 +962,6 @@ template <bool Update, bool Kick, class L>
   Vec3* const tj = tj_.data();
   const std::uint32_t* const rstart = list_.rstart.data();
   const std::uint32_t* const rentry = list_.rentry.data();
-  if (own_threads_ != settings_.threads) mark_owned_reactions();
   Vec3* const racc = racc_.data();
   Vec3* const tacc = tacc_.data();
   const std::uint8_t* const own = own_.data();
@@ -978,11 +977,12 @@ template <bool Update, bool Kick, class L>
     // walked in order, so the same sums), else through the per-entry slots fj/tj, gathered below.
     // A team smaller than asked for (OMP_DYNAMIC) takes the slots for every j.
     const bool owned = team_size() == static_cast<std::size_t>(settings_.threads);
+    auto direct = [&](std::uint32_t j) { return owned && own[j] != 0; };
     Counts counts;
     force_rows<Update>(
         D, law, settings_.batch, dt, nn, counts, [&](std::size_t i) { return D.m[i] * g; },
         [&](std::uint32_t k, std::uint32_t j, const Vec3& f, const Vec3& t) {
-          if (owned && own[j] != 0) {
+          if (direct(j)) {
             racc[j] += f;
             tacc[j] += t;
           } else {
@@ -991,7 +991,7 @@ template <bool Update, bool Kick, class L>
           }
         },
         [&](std::uint32_t k, std::uint32_t j) {
-          if (!(owned && own[j] != 0)) {
+          if (!direct(j)) {
             fj[k] = Vec3{};
             tj[k] = Vec3{};
           }
@@ -1006,7 +1006,7 @@ template <bool Update, bool Kick, class L>
     complete_and_kick<Kick>(nn, force, torque, vel, omega, inv_m, inv_i, half, [&](std::size_t j, Vec3& f, Vec3& t) {
       Vec3 rf{};
       Vec3 rt{};
-      if (owned && own[j] != 0) {
+      if (direct(static_cast<std::uint32_t>(j))) {
         rf = racc[j];
         rt = tacc[j];
         racc[j] = Vec3{};

@@ -160,7 +160,6 @@ class BasicEngine {
   void compute_forces();
   /// Wrap, re-sort by cell, rebuild the neighbour list, carry the histories.
   void rebuild();
-  void mark_owned_reactions();
 
   /// Write positions, velocities, angular velocities, forces, torques and contact histories
   /// (binary, atomically: a temporary file then rename). Re-neighbours first, so that a run
@@ -208,6 +207,8 @@ class BasicEngine {
     Vec3 xi;  ///< δ_τ of the contact seen from a
   };
   auto row_data() noexcept -> detail::RowData;
+  // own_ for the list and the thread count (after every rebuild and set_threads)
+  void mark_owned_reactions();
   // L: the concrete law of the pass (with_concrete_law: a chosen law's pass is compiled per choice)
   template <bool Update, bool Kick, class L>
   void pass_gather(double dt, double half, const L& law_in);
@@ -254,7 +255,6 @@ class BasicEngine {
   std::vector<std::uint8_t> own_;        // per particle: its reactions all come from one thread's rows
   std::vector<Vec3> racc_;               // per particle: those reactions' force sum (gather scheme)
   std::vector<Vec3> tacc_;               // and torque sum
-  int own_threads_ = 0;                  // the thread count own_ was marked for
   std::vector<Vec3> buf_f_;              // per thread × particle (buffers scheme)
   std::vector<Vec3> buf_t_;
   std::vector<Carried> carried_;

@@ -20,9 +20,9 @@
 //
 // Selection rule (forward selection, at most max_steps steps). At each step every remaining
 // candidate (the MODEL.md §7 effects and a refit of each base parameter not in --fit) is fitted on
-// top of the current model, multi-started (a small grid over its box plus the current optimum; rim_friction also from the data's
-// torque ratios T / (r W), the cap a rim at its friction turns at),
-// under the step's weights: the noise, each channel's scale inflated by the current model's lack of
+// top of the current model, multi-started (a small grid over its box plus the current optimum;
+// rim_friction also from the data's torque ratios T / (r W), the cap a rim at its friction turns
+// at), under the step's weights: the noise, each channel's scale inflated by the current model's lack of
 // fit there where it has one (sqrt(chi^2/dof) above 1, so that a channel missed in shape does not
 // dilute the test of an effect seen in another, and no channel weighs more than its noise). It is
 // compared with the current model by the extra-sum-of-squares F-test (one extra parameter) and by
