@@ -40,7 +40,7 @@ if(TARGET terra_cli)
   # The braked wheel to the lock and the wheel spinning in place, both slip conventions (make_braked_cases.py).
   add_test(NAME "reference: braked-wheel cases" COMMAND Python3::Interpreter
                 ${CMAKE_CURRENT_SOURCE_DIR}/reference/test_model_cases.py $<TARGET_FILE:terra_cli>
-                --cases ${CMAKE_CURRENT_SOURCE_DIR}/reference/braked_cases.csv --min-cases 36)
+                --cases ${CMAKE_CURRENT_SOURCE_DIR}/reference/braked_cases.csv --min-cases 39)
   # An extra check where the project sits beside a ../shared with its own checker of the same
   # cases: that checker must pass too, on a CSV equal to the repository's copy. Registered only
   # where it exists (said at configure time), never counted as passed when it is absent.

@@ -40,7 +40,7 @@ extern "C" {
 #endif
 
 #define TERRA_API_VERSION 3 /* 3: slip conventions and the locked wheel (terra_solve_slip), the braked shear's timing,
-                               the skid-side effects and rim_friction; 2: every effect, the speed */
+                               the skid-side effects, rim_friction, slip_excavation and lug_inertia; 2: every effect, the speed */
 #define TERRA_MESSAGE_SIZE 512 /* a buffer this size holds any message */
 
 typedef enum terra_status {
@@ -102,6 +102,7 @@ typedef struct terra_effects {
   double skid_bulldozing;    /* k_s, N/m^3: R_s = k_s i_s b z0^2 */
   double rim_friction;       /* tan of the rim-soil friction angle (0: off) */
   double slip_excavation;    /* k_x: the reported sinkage z_c (1 + k_x |s|) */
+  double lug_inertia;        /* k_a: the soil the lugs throw, k_a b L rho v_s |v_s| (needs lugs, speed_m_s) */
 } terra_effects;
 
 typedef struct terra_params {

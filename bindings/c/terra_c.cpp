@@ -90,7 +90,7 @@ constexpr auto effect_fields = c_fields<terra::Effects<double>, terra_effects>(
     TERRA_C_FIELD(terra_effects, rate), TERRA_C_FIELD(terra_effects, lug_thrust),
     TERRA_C_FIELD(terra_effects, two_sided_sinkage), TERRA_C_FIELD(terra_effects, skid_sinkage),
     TERRA_C_FIELD(terra_effects, skid_bulldozing), TERRA_C_FIELD(terra_effects, rim_friction),
-    TERRA_C_FIELD(terra_effects, slip_excavation));
+    TERRA_C_FIELD(terra_effects, slip_excavation), TERRA_C_FIELD(terra_effects, lug_inertia));
 #undef TERRA_C_FIELD
 
 template <class C, class S, std::size_t N>

@@ -89,6 +89,8 @@ inline auto check_model(const Model<double>& m) noexcept -> std::optional<Violat
     return v;
   if (e.lug_thrust > 0.0 && !(w.lug_height > 0.0))
     return Violation{"effects.lug_thrust", e.lug_thrust, "must be 0 on a wheel without lugs (wheel.tread.lug_height 0)"};
+  if (e.lug_inertia > 0.0 && !(w.lug_height > 0.0))
+    return Violation{"effects.lug_inertia", e.lug_inertia, "must be 0 on a wheel without lugs (wheel.tread.lug_height 0)"};
   if (!(finite(m.speed) && m.speed >= 0.0)) return Violation{"speed_m_s", m.speed, "must be >= 0 (m/s)"};
   if (!(1.0 + e.rate * m.speed / rate_reference_speed > 0.0))
     return Violation{"1 + effects.rate * speed_m_s", 1.0 + e.rate * m.speed / rate_reference_speed,
@@ -131,6 +133,10 @@ inline auto check_operating_point(const Model<double>& m, double load, const Sli
   const double k = slip.locked() ? 1.0 : 1.0 + e.slip_shear_modulus * i;
   if (!(k > 0.0))
     return Violation{"1 + effects.slip_shear_modulus * slip", k, "must be > 0 (the shear modulus K(i) > 0)"};
+  if (e.lug_inertia > 0.0 && m.speed > 0.0 && !(slip.s < 1.0))
+    return Violation{"slip", slip.in(given),
+                     "must be < 1 with effects.lug_inertia and a speed > 0 (a wheel spinning in place at a forward "
+                     "speed turns infinitely fast: its slip speed v i / (1 - i) has no value)"};
   return std::nullopt;
 }
 

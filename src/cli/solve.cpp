@@ -9,6 +9,7 @@
 #include "terra/io/state_columns.hpp"
 #include "terra/bekker/equilibrium.hpp"
 #include "terra/reference.hpp"
+#include "terra/validate.hpp"
 
 namespace terra::cli {
 namespace {
@@ -20,11 +21,14 @@ struct SolveOptions {
   bool json = false;
   bool exact = false;
   bool reference = false;
+  double speed = 0.0;  ///< --speed: the forward speed v that the rate and lug_inertia effects read
   SlipConvention convention = SlipConvention::terra;
 };
 
 void run_solve(const SolveOptions& o) {
-  const io::ModelSpec spec = load(o.model);
+  io::ModelSpec spec = load(o.model);
+  spec.model.speed = o.speed;
+  if (const auto v = check_model(spec.model)) raise(errc::bad_input, describe(*v, "--speed"));
   const Slip slip = Slip::from(o.convention, o.slip);
   spec.check_operating_point(o.load, slip);
   const WheelState<double> s = o.reference ? reference::solve(spec.model, o.load, slip)
@@ -70,6 +74,8 @@ void setup_solve(CLI::App& app) {
                   "(omega r - v)/max(v, omega r) in [-1, 1] (-1: locked)")
       ->required();
   add_slip_convention(*sub, o->convention);
+  sub->add_option("--speed", o->speed,
+                  "Forward speed v, m/s (default 0: quasi-static), read by the effects rate and lug_inertia (MODEL.md §7)");
   CLI::Option* json = sub->add_flag("--json", o->json, "Print one JSON object keyed like the sweep's CSV columns");
   sub->add_flag("--exact", o->exact,
                 "With --json: every number as the shortest text that reads back to the same double (default: 12 "

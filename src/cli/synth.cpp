@@ -46,7 +46,7 @@ void run_synth(const SynthCli& o) {
     if (eq == std::string::npos || !p || !info(*p).effect)
       raise_field("--effect", e, "must be NAME=VALUE with NAME one of the effects of MODEL.md §7 (slip_sinkage, "
                                  "stress_peak_shift, exit_rebound, bulldozing, tread_radius, slip_shear_modulus, rate, "
-                                 "lug_thrust, two_sided_sinkage, skid_sinkage, skid_bulldozing, rim_friction)");
+                                 "lug_thrust, two_sided_sinkage, skid_sinkage, skid_bulldozing, rim_friction, slip_excavation, lug_inertia)");
     mo.overrides.push_back(fmt::format("effects.{}", e));
   }
   const io::ModelSpec spec = load(mo);

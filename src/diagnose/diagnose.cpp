@@ -37,6 +37,7 @@ auto typical_scale(Param p, const Model<double>& m, const Dataset& d) -> double 
     case Param::skid_sinkage: return 0.5;
     case Param::rim_friction: return 0.1;
     case Param::slip_excavation: return 0.5;
+    case Param::lug_inertia: return 0.01;
     case Param::skid_bulldozing:
     case Param::bulldozing: {
       // k_b such that R_b = k_b b z0^2 is a tenth of the load at the model's mean sinkage
@@ -849,6 +850,25 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
       }
       if (e == Param::lug_thrust && !(mc.wheel.lug_height > 0.0)) {
         why[i] = "lug_thrust: the wheel has no lugs (wheel.tread.lug_height 0)";
+        return;
+      }
+      if (e == Param::lug_inertia && !(mc.wheel.lug_height > 0.0)) {
+        why[i] = "lug_inertia: the wheel has no lugs (wheel.tread.lug_height 0)";
+        return;
+      }
+      if (e == Param::lug_inertia && !d.has_speed()) {
+        why[i] = "lug_inertia: the data hold no speed (no speed_m_s column, no --speed): the lugs' slip speed is "
+                 "unknown";
+        return;
+      }
+      if (e == Param::lug_inertia && std::any_of(d.rows.begin(), d.rows.end(), [](const Row& r) {
+            return r.speed > 0.0 && !(r.slip.s < 1.0);
+          })) {
+        why[i] = "lug_inertia: a row spins in place (slip 1) at a forward speed, where the slip speed has no value";
+        return;
+      }
+      if (e == Param::lug_inertia && !(mc.soil.density > 0.0)) {
+        why[i] = "lug_inertia: the soil has no density (soil.density), the thrown soil's mass";
         return;
       }
       if ((e == Param::two_sided_sinkage || e == Param::skid_sinkage || e == Param::skid_bulldozing) &&

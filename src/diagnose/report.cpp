@@ -101,6 +101,10 @@ auto explain(Param p, double v, const Model<double>& m, const Model<double>& giv
       return fmt::format("the soil stiffens with speed: the moduli x (1 {:+.3g} v / (1 m/s))", v);
     case Param::lug_thrust:
       return fmt::format("the lugs' faces push on {:.3g} of the contact's area (b_L / pitch is the geometric share)", v);
+    case Param::lug_inertia:
+      return fmt::format("the lugs throw soil rearward at the rim's slip speed v_s: a thrust {:.3g} b L rho v_s^2 (the "
+                         "acceleration term of a cutting blade; {:.3g} N per m of arc and (m/s)^2 on this wheel)", v,
+                         v * m.wheel.width * m.soil.density);
     case Param::rim_friction:
       return fmt::format("the rim-soil interface shears at tan delta = {:.3g} (delta = {:.1f} deg), below the soil's phi = "
                          "{:.1f} deg (tan phi {:.3g})", v, std::atan(v) * deg, m.soil.friction_angle * deg,

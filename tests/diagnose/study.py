@@ -106,6 +106,10 @@ CASES = [
     ("none", None, BRAKED, "", []),
     ("none", None, BRAKED + ["--no-sigma"], "k_phi", []),
     ("none", None, RIG, "k_phi", []),
+    # (appended) the soil the lugs throw at a forward speed (5 m/s: the slip speed 14 m/s at 74 %),
+    # and the same lugged wheel at that speed without it
+    ("lug_inertia",       "lug_inertia=0.02",       LUG_SYNTH + ["--speed", "5"], "", LUGS),
+    ("none", None, LUG_SYNTH + ["--speed", "5"], "", LUGS),
 ]
 
 

@@ -16,7 +16,8 @@ the same operating points in terra's convention i = 1 - v/(omega r) (i down to -
 spinning in place (s = i = 1), both timings of a braked wheel's shear (contact.braked_shear:
 "janosi", by the rim's turn, full mobilisation at the lock; "wong", by the travel, finite there)
 and the effects of MODEL.md §7 written for the skid side (two_sided_sinkage, skid_sinkage,
-skid_bulldozing, slip_excavation) and the rim-soil interface (rim_friction).
+skid_bulldozing, slip_excavation), the rim-soil interface (rim_friction) and the soil the lugs
+throw (lug_inertia, at a forward speed: the column speed_m_s).
 """
 import argparse
 import csv
@@ -75,6 +76,10 @@ CASES = [
     (224, "sandy_loam", "treaded", (0.5, 0.0, 0.0), "wong", "rim_friction", 0.25, 2000.0, "skid", -0.4),
     (225, "cmu_soil", "cmu", (0.5, 0.0, 0.0), "janosi", "slip_excavation", 1.5, 20.0, "skid", -1.0),
     (226, "lete_sand", "treaded", (0.43, 0.0, 0.0), "wong", "slip_excavation", 0.5, 2500.0, "skid", 0.9),
+    # the lugs' thrown soil at a forward speed (SPEEDS): drive, deep skid, the lock
+    (227, "dry_sand", "treaded", (0.43, 0.32, 0.0), "janosi", "lug_inertia", 0.005, 1000.0, "terra", 0.8),
+    (228, "lete_sand", "treaded", (0.43, 0.0, 0.0), "wong", "lug_inertia", 0.02, 2500.0, "skid", -0.6),
+    (229, "toyoura_sand", "lugged_small", (0.4, 0.0, 0.0), "janosi", "lug_inertia", 0.1, 80.0, "skid", -1.0),
     # terra's convention: deep skid (i = s / (1 + s)) and the wheel spinning in place
     (231, "dry_sand", "slick", (0.5, 0.0, 0.0), "janosi", "", 0.0, 1000.0, "terra", -1.5),
     (232, "lete_sand", "treaded", (0.43, 0.0, 0.0), "wong", "", 0.0, 2500.0, "terra", -3.0),
@@ -89,7 +94,9 @@ CASES = [
 ]
 
 EFFECTS = ("slip_sinkage", "stress_peak_shift", "exit_rebound", "bulldozing", "tread_radius", "slip_shear_modulus",
-           "two_sided_sinkage", "skid_sinkage", "skid_bulldozing", "rim_friction", "slip_excavation")
+           "two_sided_sinkage", "skid_sinkage", "skid_bulldozing", "rim_friction", "slip_excavation", "lug_inertia")
+SPEEDS = {227: 5.0, 228: 3.0, 229: 0.5}  # v, m/s, of the cases whose effect reads it (the others: none)
+BEKKER_DENSITY = 1600.0  # the density test_model_cases.py writes for a Bekker soil (lug_inertia reads it)
 
 
 def slips(convention, x):
@@ -106,7 +113,7 @@ def slips(convention, x):
 class Point:
     """The model of MODEL.md at one slip and entry angle."""
 
-    def __init__(self, soil, wheel, contact, braked, effect, value, i, s, theta1):
+    def __init__(self, soil, wheel, contact, braked, effect, value, i, s, theta1, speed=0.0):
         e = {k: 0.0 for k in EFFECTS}
         if effect:
             e[effect] = value
@@ -134,6 +141,11 @@ class Point:
         self.t2 = -(cc + e["exit_rebound"]) * theta1
         self.kb = (e["bulldozing"] + e["skid_bulldozing"] * i_s) * b
         self.excavation = e["slip_excavation"] * abs(s)
+        # MODEL.md §7 lug_inertia: the slip speed v_s = omega r - v of the rim, from the skid convention
+        # (braking v_s = v s; driving omega r = v / (1 - s)); H_a = k_a b L rho v_s |v_s|
+        v_s = 0.0 if speed == 0.0 else (speed * s if s < 0 else speed * s / (1 - s))
+        rho = soil["density"] if soil["pressure_law"] == "reece" else BEKKER_DENSITY
+        self.inertia = e["lug_inertia"] * b * rho * v_s * abs(v_s) * self.r * (theta1 - self.t2)
         self.s = s
         self.braked = braked
 
@@ -205,8 +217,10 @@ def solve(row):
     soil = SOILS[soil_name]
     i, s = slips(conv, x)
 
+    speed = SPEEDS.get(case, 0.0)
+
     def W(t1):
-        return Point(soil, wheel, contact, braked, effect, value, i, s, t1).integrals()["W"] - load
+        return Point(soil, wheel, contact, braked, effect, value, i, s, t1, speed).integrals()["W"] - load
 
     top = math.pi / 2
     n = 400
@@ -221,8 +235,11 @@ def solve(row):
     if hi is None:
         raise SystemExit("case %d: buried" % case)
     t1 = optimize.brentq(W, lo, hi, xtol=1e-15, rtol=9e-16, maxiter=200)
-    pt = Point(soil, wheel, contact, braked, effect, value, i, s, t1)
+    pt = Point(soil, wheel, contact, braked, effect, value, i, s, t1, speed)
     res = pt.integrals()
+    # the thrown soil: tangential at the rim, H_a to the thrust and r H_a to the torque (W unchanged)
+    res["H"] += pt.inertia
+    res["T"] += pt.r * pt.inertia
     zc = pt.r * (1 - math.cos(t1))  # where the rim meets the soil
     R = res["R"] + pt.kb * zc * zc
     return t1, pt, res, zc * (1 + pt.excavation), R
@@ -235,7 +252,7 @@ def main():
     cols = ["case", "soil", "pressure_law", "n", "k_c", "k_phi", "k_c_prime", "k_phi_prime", "density", "cohesion",
             "friction_angle_deg", "shear_modulus", "radius", "width", "lug_height", "equivalence_coefficient", "a", "b",
             "c", "braked_shear", "effect", "effect_value", "load_N", "slip_convention", "slip", "theta1_rad",
-            "theta_m_rad", "theta2_rad", "sinkage_m", "drawbar_pull_N", "torque_Nm", "thrust_N", "resistance_N"]
+            "theta_m_rad", "theta2_rad", "sinkage_m", "drawbar_pull_N", "torque_Nm", "thrust_N", "resistance_N", "speed_m_s"]
     rows = []
     for row in CASES:
         case, soil_name, wheel, contact, braked, effect, value, load, conv, x = row
@@ -250,7 +267,8 @@ def main():
                      repr(soil["K"]), repr(r0), repr(b), repr(bl), repr(k), repr(contact[0]), repr(contact[1]),
                      repr(contact[2]), braked, effect, repr(value) if effect else "", repr(load), conv, repr(x),
                      "%.12g" % t1, "%.12g" % pt.tm, "%.12g" % (pt.t2 + 0.0), "%.12g" % z0,
-                     "%.12g" % (res["H"] - R), "%.12g" % res["T"], "%.12g" % res["H"], "%.12g" % R])
+                     "%.12g" % (res["H"] - R), "%.12g" % res["T"], "%.12g" % res["H"], "%.12g" % R,
+                     repr(SPEEDS[case]) if case in SPEEDS else ""])
         print("case %d: theta1 %.9f, z0 %.3f mm, DP %.4g N, T %.4g N m" % (case, t1, 1e3 * z0, res["H"] - R, res["T"]))
     tmp = a.out + ".tmp"
     with open(tmp, "w", newline="") as f:

@@ -84,8 +84,9 @@ def run_cases(terra, rows):
             with open(path, "w") as f:
                 f.write(model_file(c))
             convention = c.get("slip_convention") or "terra"
+            speed = ["--speed", c["speed_m_s"]] if c.get("speed_m_s") else []  # the effects that read v
             p = subprocess.run([terra, "solve", "--model", path, "--load", c["load_N"], "--slip", c["slip"], "--json",
-                                "--slip-convention", convention], capture_output=True, text=True, timeout=120)
+                                "--slip-convention", convention] + speed, capture_output=True, text=True, timeout=120)
             what = "case %s (%s%s, W %s N, %s %s)" % (c["case"], c["soil"], ", " + c["effect"] if c["effect"] else "",
                                                       c["load_N"], "i" if convention == "terra" else "s", c["slip"])
             if p.returncode != 0:

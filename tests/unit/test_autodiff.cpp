@@ -73,15 +73,17 @@ TEST_CASE("the forward model differentiates through every effect", "[autodiff]")
   const double theta1 = 0.5;
   const double slip = 0.3;
   const char* names[] = {"slip_sinkage", "stress_peak_shift", "exit_rebound", "bulldozing", "tread_radius",
-                         "slip_shear_modulus", "rate", "lug_thrust", "lug_thrust at 0"};
-  for (int e = 0; e < 9; ++e) {
+                         "slip_shear_modulus", "rate", "lug_thrust", "lug_thrust at 0", "lug_inertia",
+                         "lug_inertia at 0"};
+  for (int e = 0; e < 11; ++e) {
     Model<Gradient<1>> ma = to_gradient<1>(m);
-    ma.speed = 2.0;  // the rate effect's v (the others do not read it)
+    ma.speed = 2.0;  // the rate effect's v and lug_inertia's (v_s = v i / (1 - i))
     Gradient<1>* fields[] = {&ma.effects.slip_sinkage, &ma.effects.stress_peak_shift, &ma.effects.exit_rebound,
                              &ma.effects.bulldozing,   &ma.effects.tread_radius,      &ma.effects.slip_shear_modulus,
-                             &ma.effects.rate,         &ma.effects.lug_thrust,        &ma.effects.lug_thrust};
-    // the last: the derivative at k_g = 0, where the plain-double path skips the term
-    const double x0[] = {0.1, 0.1, 0.1, 1e5, 0.005, 0.5, 0.4, 0.2, 0.0};
+                             &ma.effects.rate,         &ma.effects.lug_thrust,        &ma.effects.lug_thrust,
+                             &ma.effects.lug_inertia,  &ma.effects.lug_inertia};
+    // "at 0": the derivative at k = 0, where the plain-double path skips the term
+    const double x0[] = {0.1, 0.1, 0.1, 1e5, 0.005, 0.5, 0.4, 0.2, 0.0, 0.01, 0.0};
     *fields[e] = seed<1>(x0[e], 0);
     const WheelState<Gradient<1>> s =
         bekker::state_at(bekker::at_slip(ma, constant<1>(slip)), constant<1>(theta1), constant<1>(1000.0));
@@ -90,7 +92,8 @@ TEST_CASE("the forward model differentiates through every effect", "[autodiff]")
       mm.speed = 2.0;
       double* f[] = {&mm.effects.slip_sinkage, &mm.effects.stress_peak_shift, &mm.effects.exit_rebound,
                      &mm.effects.bulldozing,   &mm.effects.tread_radius,      &mm.effects.slip_shear_modulus,
-                     &mm.effects.rate,         &mm.effects.lug_thrust,        &mm.effects.lug_thrust};
+                     &mm.effects.rate,         &mm.effects.lug_thrust,        &mm.effects.lug_thrust,
+                     &mm.effects.lug_inertia,  &mm.effects.lug_inertia};
       *f[e] = x;
       return bekker::state_at(bekker::at_slip(mm, slip), theta1, 1000.0).drawbar_pull;
     };

@@ -85,6 +85,9 @@ auto draw(std::mt19937_64& rng) -> Draw {
   if (pick(0.2)) e.skid_bulldozing = log_uniform(rng, 1.0, 1e7);
   if (pick(0.2)) e.rim_friction = u(rng);
   if (pick(0.2)) e.slip_excavation = 3.0 * u(rng);
+  // the thrown soil: on lugs, at a forward speed (refused at slip 1 with a speed, and without lugs)
+  if (pick(0.2)) e.lug_inertia = 0.5 * u(rng);
+  if (pick(0.3)) d.model.speed = 30.0 * u(rng);
   d.load = log_uniform(rng, 1e-2, 1e6);
   return d;
 }
@@ -126,7 +129,8 @@ TEST_CASE("over the whole valid domain a solve is finite and meets the load, or 
                  << " effects " << m.effects.slip_sinkage << "," << m.effects.stress_peak_shift << ","
                  << m.effects.exit_rebound << "," << m.effects.bulldozing << "," << m.effects.tread_radius << ","
                  << m.effects.two_sided_sinkage << "," << m.effects.skid_sinkage << "," << m.effects.skid_bulldozing
-                 << "," << m.effects.rim_friction << "," << m.effects.slip_excavation << " braked "
+                 << "," << m.effects.rim_friction << "," << m.effects.slip_excavation << "," << m.effects.lug_inertia
+                 << " speed " << m.speed << " lugs " << m.wheel.lug_height << " braked "
                  << to_string(m.contact.braked_shear) << " load " << d.load << " slip i " << d.slip.i << " s "
                  << d.slip.s);
     REQUIRE(sol.status != bekker::SolveStatus::no_convergence);

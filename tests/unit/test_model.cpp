@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 
 #include "support.hpp"
 #include "terra/bekker/equilibrium.hpp"
@@ -127,6 +128,57 @@ TEST_CASE("the lug thrust adds Rankine's passive pressure on the lug faces to H 
   bad.wheel.lug_height = 0.0;
   REQUIRE(check_model(bad));
   CHECK(std::string(check_model(bad)->rule).find("without lugs") != std::string::npos);
+}
+
+TEST_CASE("the lugs' thrown soil adds k_a b L rho v_s |v_s| to H and r times it to T, nothing to W", "[model][lug_inertia]") {
+  Model<double> m = test::default_model();
+  m.soil.density = 1500.0;
+  m.wheel.lug_height = 0.01;
+  m.contact = {0.43, 0.32, 0.1};
+  m.speed = 4.0;
+  const double th = 0.4, k = 0.02;
+  // terra's i, with the slip speed v_s = omega r - v = v i / (1 - i) by hand; the lock: v_s = -v
+  for (const double i : {0.8, 0.3, 0.0, -0.5, -std::numeric_limits<double>::infinity()}) {
+    INFO("slip " << i);
+    const Slip sl = std::isinf(i) ? Slip::from_skid(-1.0) : Slip::from_terra(i);
+    const WheelState<double> base = bekker::state_at(bekker::at_slip(m, sl), th, 1000.0);
+    Model<double> e = m;
+    e.effects.lug_inertia = k;
+    const WheelState<double> s = bekker::state_at(bekker::at_slip(e, sl), th, 1000.0);
+    const double r = m.wheel.equivalent_radius(), b = m.wheel.width, theta2 = -0.1 * th;
+    const double v_s = std::isinf(i) ? -4.0 : 4.0 * i / (1.0 - i);
+    const double ha = k * b * r * (th - theta2) * 1500.0 * v_s * std::abs(v_s);
+    CHECK(s.thrust - base.thrust == Approx(ha).margin(1e-9));
+    CHECK(s.drawbar_pull - base.drawbar_pull == Approx(ha).margin(1e-9));
+    CHECK(s.torque - base.torque == Approx(r * ha).margin(1e-9));
+    CHECK(s.load_check == base.load_check);
+    CHECK(s.sinkage == base.sinkage);
+    if (i > 0.0) CHECK(ha > 0.0);
+    if (i < 0.0) CHECK(ha < 0.0);
+    // without a speed it does nothing
+    e.speed = 0.0;
+    Model<double> still = m;
+    still.speed = 0.0;
+    CHECK(bekker::state_at(bekker::at_slip(e, sl), th, 1000.0).drawbar_pull ==
+          bekker::state_at(bekker::at_slip(still, sl), th, 1000.0).drawbar_pull);
+  }
+  // validation: >= 0, only on a wheel with lugs, and no slip 1 at a forward speed (v_s infinite)
+  Model<double> bad = m;
+  bad.effects.lug_inertia = -0.1;
+  REQUIRE(check_model(bad));
+  CHECK(check_model(bad)->field == std::string("effects.lug_inertia"));
+  bad.effects.lug_inertia = 0.1;
+  bad.wheel.lug_height = 0.0;
+  REQUIRE(check_model(bad));
+  CHECK(std::string(check_model(bad)->rule).find("without lugs") != std::string::npos);
+  Model<double> spin = m;
+  spin.effects.lug_inertia = 0.1;
+  REQUIRE_FALSE(check_model(spin));
+  REQUIRE(check_operating_point(spin, 1000.0, 1.0));
+  CHECK(check_operating_point(spin, 1000.0, 1.0)->field == std::string("slip"));
+  CHECK_FALSE(check_operating_point(spin, 1000.0, 0.99));
+  spin.speed = 0.0;  // spinning in place without a forward speed: the effect is off, the point valid
+  CHECK_FALSE(check_operating_point(spin, 1000.0, 1.0));
 }
 
 TEST_CASE("the rate effect scales k_p, c and tan(phi) by 1 + k_v v / v_ref, and is off at speed 0", "[model][rate]") {

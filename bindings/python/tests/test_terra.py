@@ -111,12 +111,14 @@ def test_params_hold_every_field_and_make_the_same_model():
                                                "effects.slip_shear_modulus=0.5", "effects.rate=0.1",
                                                "effects.lug_thrust=0.2", "effects.two_sided_sinkage=0.1",
                                                "effects.skid_sinkage=0.05", "effects.skid_bulldozing=2e4",
-                                               "effects.rim_friction=0.3", "effects.slip_excavation=0.2"])
+                                               "effects.rim_friction=0.3", "effects.slip_excavation=0.2",
+                                               "effects.lug_inertia=0.005"])
         p = m.params
         assert list(p) == ["soil", "wheel", "contact", "effects"]
         assert list(p["effects"]) == ["slip_sinkage", "stress_peak_shift", "exit_rebound", "bulldozing",
                                       "tread_radius", "slip_shear_modulus", "rate", "lug_thrust", "two_sided_sinkage",
-                                      "skid_sinkage", "skid_bulldozing", "rim_friction", "slip_excavation"]
+                                      "skid_sinkage", "skid_bulldozing", "rim_friction", "slip_excavation",
+                                      "lug_inertia"]
         assert all(v != 0 for v in p["effects"].values())
         other = ("k_c", "k_phi") if p["soil"]["pressure_law"] == "reece" else ("k_c_prime", "k_phi_prime")
         assert all(p["soil"][k] == 0 for k in other)

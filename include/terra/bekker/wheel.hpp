@@ -57,6 +57,7 @@ struct SlipPoint {
   S lug_gamma{};     ///< ½ γ N_φ, Pa/m: σ_g = lug_gamma (z0 + b_L) + lug_cohesion
   S lug_cohesion{};  ///< 2 c √N_φ, Pa
   S lug_height{};    ///< b_L, m
+  S inertia{};       ///< k_a b ρ v_s |v_s|, N/m: the thrown soil's thrust H_a = inertia L (0: off)
 };
 
 namespace detail {
@@ -130,6 +131,18 @@ auto prepare(const Model<S>& m, const S& slip, double skid, bool from_skid) -> S
     p.lug_gamma = 0.5 * m.soil.density * standard_gravity * n_phi;
     p.lug_cohesion = 2.0 * p.cohesion * t;
     p.lug_height = m.wheel.lug_height;
+  }
+  // The acceleration term of the earth-moving equation (McKyes 1985, Soil Cutting and Tillage §4;
+  // Swick & Perumpral 1988): the lug faces throw soil at the rim's slip speed v_s = ω r − v, which
+  // is v i / (1 − i) in terra's slip (−v locked).
+  // At slip 1 with a speed v_s is infinite: validate.hpp refuses the effect there, and where it is
+  // 0 it adds nothing (nor a derivative).
+  p.inertia = S(0.0);
+  if (!effect_off(m.effects.lug_inertia) && m.speed > 0.0 && value_of(slip) < 1.0) {
+    const S v_s = !(value_of(slip) > -std::numeric_limits<double>::infinity()) ? S(-m.speed)
+                                                                                  : S(m.speed * slip / (1.0 - slip));
+    const S v_abs_v = value_of(v_s) < 0.0 ? S(0.0 - v_s * v_s) : S(v_s * v_s);
+    p.inertia = m.effects.lug_inertia * p.width * m.soil.density * v_abs_v;
   }
   // A rim–soil interface weaker than the soil (Wong, smooth wheels) shears at δ, tan δ = μ_r, with
   // the adhesion in the same ratio, c_a = c tan δ / tan φ; a stronger one changes nothing (the soil
@@ -438,7 +451,9 @@ auto assemble(const SlipPoint<S>& p, const T& theta1, const Resultants<T>& res, 
   s.theta2 = 0.0 - p.exit * theta1;  // +0, not -0, when there is no rear region
   const T contact_sinkage = p.radius * (1.0 - cos(theta1));  // z_c, where the rim meets the soil
   const T bulldoze = p.bulldozing * contact_sinkage * contact_sinkage;  // R_b = k_b b z_c²
-  const T lugs = lug_thrust(p, theta1, s.theta2, contact_sinkage);
+  // the lugs' passive thrust and the soil they throw (MODEL.md §7, lug_thrust and lug_inertia)
+  const T lugs = lug_thrust(p, theta1, s.theta2, contact_sinkage) +
+                 (detail::effect_off(p.inertia) ? T(0.0) : T(p.inertia * p.radius * (theta1 - s.theta2)));
   // the rut a slipping rim digs lowers the wheel by k_x |s| z_c more (MODEL.md §7, slip_excavation)
   s.sinkage = detail::effect_off(p.excavation) ? contact_sinkage : T(contact_sinkage * (1.0 + p.excavation));
   s.thrust = res.thrust + lugs;

@@ -139,6 +139,7 @@ struct Effects {
   T skid_bulldozing = T(0.0);    ///< k_s, N/m³: the soil a braked wheel pushes ahead, R_s = k_s i_s b z0²
   T rim_friction = T(0.0);       ///< μ_r = tan δ: a rim–soil interface weaker than the soil (δ < φ) shears at δ
   T slip_excavation = T(0.0);    ///< k_x: the soil a slipping rim carries away lowers the wheel, z = z_c (1 + k_x |s|)
+  T lug_inertia = T(0.0);        ///< k_a: the soil the lugs throw, H_a = k_a b L ρ v_s |v_s|, v_s = ω r − v (MODEL.md §7)
 };
 
 /// The rate effect's reference speed v_ref (m/s): k_v is the relative rise of the moduli per v_ref.
@@ -182,6 +183,10 @@ struct FieldTable<Effects<T>> {
       F{"effects.slip_excavation", &Effects<T>::slip_excavation, "-", Scale::one,
         rule::at_least(0.0, "must be >= 0 (the rut dug by slip, per unit of |slip| and of the contact's sinkage)"),
         {0.0, 10.0}, Law::any, Need::optional, {0.0, 4.0}},
+      // and 0 on a wheel without lugs, and finite: not at slip 1 with a speed (terra/validate.hpp)
+      F{"effects.lug_inertia", &Effects<T>::lug_inertia, "-", Scale::one,
+        rule::at_least(0.0, "must be >= 0 (the lug faces' inertial share: N_a b_L / pitch)"), {0.0, 2.0}, Law::any,
+        Need::optional, {0.0, 0.5}},
   };
 };
 

@@ -43,6 +43,7 @@ enum class Param : int {
   skid_bulldozing,
   rim_friction,
   slip_excavation,
+  lug_inertia,
 };
 
 /// Where a parameter's field lives: its struct and its row there.
@@ -134,10 +135,10 @@ constexpr auto names_match_the_table() -> bool {
       {Param::slip_shear_modulus, "slip_shear_modulus"}, {Param::rate, "rate"}, {Param::lug_thrust, "lug_thrust"},
       {Param::two_sided_sinkage, "two_sided_sinkage"}, {Param::skid_sinkage, "skid_sinkage"},
       {Param::skid_bulldozing, "skid_bulldozing"}, {Param::rim_friction, "rim_friction"},
-      {Param::slip_excavation, "slip_excavation"}};
+      {Param::slip_excavation, "slip_excavation"}, {Param::lug_inertia, "lug_inertia"}};
   for (const auto& [p, name] : named)
     if (!terra::detail::same(info(p).name, name) || info(p).id != p) return false;
-  return static_cast<std::size_t>(Param::slip_excavation) + 1 == parameters.size();
+  return static_cast<std::size_t>(Param::lug_inertia) + 1 == parameters.size();
 }
 static_assert(names_match_the_table(), "Param: an enumerator that is not its row of the field tables");
 }  // namespace detail

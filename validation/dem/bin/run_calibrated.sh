@@ -10,7 +10,9 @@
 # TREADED (default `treaded`) is the treaded tire given to --tire: `terra dem tire --tread treaded`
 # writes the same mesh as an STL, which is how the calibration ran it (validation/dem/bin §6).
 # SLIPS (default 0:0.6:0.2) are the sweep's slips besides the 30 % point; MORE_SLIPS (default
-# 0.1:0.8:0.35) the treaded tire's further ones, a third store.
+# 0.1:0.8:0.35) the treaded tire's further ones, a third store, and HIGH_SLIPS (default
+# 0.7:0.75:0.05) its high-slip ones between 60 and 80 %, a fourth (one core each, beside a rerun
+# of 80 % with this binary in WORK/treaded_80again, which the data do not use: a check).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 terra=$(realpath "${1:-build/terra}")
@@ -18,6 +20,7 @@ work=$(realpath -m "${2:-/tmp/terra_bin_calibrated}")
 treaded=${TREADED:-treaded}
 slips=${SLIPS:-0:0.6:0.2}  # the sweep's slips besides 0.3 (a shorter range gathers what has finished)
 more=${MORE_SLIPS:-0.1:0.8:0.35}  # the treaded tire's further slips (0.1, 0.45, 0.8; two points at a time)
+high=${HIGH_SLIPS:-0.7:0.75:0.05}  # and 0.7, 0.75 (issue 30: where the pull rises again)
 out=$here/calibrated
 mkdir -p "$work" "$out"
 for t in slick treaded; do
@@ -34,7 +37,12 @@ for t in slick treaded; do
   if [ "$t" = treaded ]; then
     nice -n 10 "$terra" dem sweep --scale default --tire "$tire" --slips "$more" --out "$work/${t}_more" \
       --work "$work/beds" --threads 2 --progress
-    stores="$stores $work/${t}_more/sweep.csv"
+    nice -n 10 "$terra" dem sweep --scale default --tire "$tire" --slips "$high" --out "$work/${t}_high" \
+      --work "$work/beds" --threads 1 --progress &
+    nice -n 10 "$terra" dem sweep --scale default --tire "$tire" --slips 0.8 --out "$work/${t}_80again" \
+      --work "$work/beds" --threads 1 --progress &
+    wait
+    stores="$stores $work/${t}_more/sweep.csv $work/${t}_high/sweep.csv"
   fi
   mkdir -p "$out/$t"
   # one sweep.csv, rows in slip order (both stores share the header)
@@ -52,12 +60,12 @@ with open(sys.argv[-1] + ".tmp", "w", newline="") as f:
 import os; os.replace(sys.argv[-1] + ".tmp", sys.argv[-1])
 EOF
   made="terra dem sweep --scale default --tire $t --slips $slips and --slips 0.3"
-  for s in sweep 30 more; do
+  for s in sweep 30 more high; do
     [ -d "$work/${t}_$s" ] || continue
     cp "$work/${t}_$s/points.csv" "$out/$t/points_$s.csv"
     cp "$work/${t}_$s"/series_slip*_seed1.csv "$out/$t/"
   done
-  [ "$t" = treaded ] && made="$made and --slips $more --threads 2"
+  [ "$t" = treaded ] && made="$made and --slips $more --threads 2 and --slips $high"
   python3 "$here/../sweep_to_data.py" "$out/$t/sweep.csv" "$out/${t}_data.csv" "$made (bed seed 1, friction 0.20)"
 done
 cd "$out"
