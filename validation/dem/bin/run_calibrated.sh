@@ -23,24 +23,24 @@ more=${MORE_SLIPS:-0.1:0.8:0.35}  # the treaded tire's further slips (0.1, 0.45,
 high=${HIGH_SLIPS:-0.7:0.75:0.05}  # and 0.7, 0.75 (issue 30: where the pull rises again)
 out=$here/calibrated
 mkdir -p "$work" "$out"
+# one store: sweep TIRE SLIPS STORE THREADS (a default-scale sweep of the tire into WORK/STORE)
+sweep() {
+  nice -n 10 "$terra" dem sweep --scale default --tire "$1" --slips "$2" --out "$work/$3" \
+    --work "$work/beds" --threads "$4" --progress
+}
 for t in slick treaded; do
   tire=$t
   [ "$t" = treaded ] && tire=$treaded
   # the two stores run side by side, one core each
-  nice -n 10 "$terra" dem sweep --scale default --tire "$tire" --slips "$slips" --out "$work/${t}_sweep" \
-    --work "$work/beds" --threads 1 --progress &
-  nice -n 10 "$terra" dem sweep --scale default --tire "$tire" --slips 0.3 --out "$work/${t}_30" \
-    --work "$work/beds" --threads 1 --progress &
+  sweep "$tire" "$slips" "${t}_sweep" 1 &
+  sweep "$tire" 0.3 "${t}_30" 1 &
   wait
   # the treaded tire's sweep filled in (issue 30: five points named nothing at the Bonferroni level)
   stores="$work/${t}_sweep/sweep.csv $work/${t}_30/sweep.csv"
   if [ "$t" = treaded ]; then
-    nice -n 10 "$terra" dem sweep --scale default --tire "$tire" --slips "$more" --out "$work/${t}_more" \
-      --work "$work/beds" --threads 2 --progress
-    nice -n 10 "$terra" dem sweep --scale default --tire "$tire" --slips "$high" --out "$work/${t}_high" \
-      --work "$work/beds" --threads 1 --progress &
-    nice -n 10 "$terra" dem sweep --scale default --tire "$tire" --slips 0.8 --out "$work/${t}_80again" \
-      --work "$work/beds" --threads 1 --progress &
+    sweep "$tire" "$more" "${t}_more" 2
+    sweep "$tire" "$high" "${t}_high" 1 &
+    sweep "$tire" 0.8 "${t}_80again" 1 &
     wait
     stores="$stores $work/${t}_more/sweep.csv $work/${t}_high/sweep.csv"
   fi
