@@ -196,6 +196,45 @@ TEST_CASE("diagnose: noiseless data name each effect and recover its parameter",
   }
 }
 
+TEST_CASE("diagnose: the lugs' thrown soil is named on a lugged wheel at a speed, skipped without lugs or speed",
+          "[diagnose][lug_inertia]") {
+  Model<double> base = test::default_model();
+  base.wheel.lug_height = 0.008;
+  base.wheel.equivalence_coefficient = 0.5;
+  base.soil.density = 1600.0;
+  Model<double> truth = base;
+  truth.effects.lug_inertia = 0.02;
+  SynthOptions so;
+  so.loads = {3000.0, 5000.0};
+  for (int k = 0; k < 10; ++k) so.slips.push_back(0.02 + 0.08 * k);
+  so.speeds = {5.0};
+  so.noise = 1e-6;
+  so.seed = 5;
+  const Dataset d = synthesize(truth, so);
+  REQUIRE(d.has_speed());
+  const Diagnosis dg = diagnose::diagnose(base, d);
+  REQUIRE(dg.chosen().size() == 1);
+  CHECK(dg.effect_name() == "lug_inertia");
+  CHECK(dg.final_model().fit.value.back() == Approx(0.02).epsilon(1e-3));
+  CHECK(dg.holdout_after() < 0.01 * dg.holdout_before());
+  // without the speed, and on the wheel without lugs: not evaluated, with the reason
+  DiagnoseOptions o;
+  o.candidates = {Param::lug_inertia, Param::slip_sinkage};
+  o.max_steps = 1;
+  Dataset still = d;
+  for (Row& r : still.rows) r.speed = 0.0;
+  still.speed_column = false;
+  const Diagnosis ds = diagnose::diagnose(base, still, o);
+  REQUIRE(ds.steps.size() == 1);
+  REQUIRE(ds.steps.front().skipped.size() == 1);
+  CHECK_THAT(ds.steps.front().skipped.front(), Catch::Matchers::Contains("lug_inertia: the data hold no speed"));
+  Model<double> slick = base;
+  slick.wheel.lug_height = 0.0;
+  const Diagnosis dn = diagnose::diagnose(slick, d, o);
+  REQUIRE(dn.steps.front().skipped.size() == 1);
+  CHECK_THAT(dn.steps.front().skipped.front(), Catch::Matchers::Contains("lug_inertia: the wheel has no lugs"));
+}
+
 TEST_CASE("diagnose: a hidden rate effect in data at several speeds is named, and without speed it is skipped",
           "[diagnose][rate]") {
   const Model<double> base = test::default_model();
