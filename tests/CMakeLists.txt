@@ -81,6 +81,9 @@ if(TARGET terra_cli)
   add_test(NAME "diagnose: rig tests from the lock to drive" COMMAND Python3::Interpreter
                 ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/rig_test.py $<TARGET_FILE:terra_cli>)
   set_tests_properties("diagnose: rig tests from the lock to drive" PROPERTIES TIMEOUT 900)
+  # Issue 30's acceptance on the calibrated DEM sweeps (validation/dem/bin/calibrated), both tires.
+  add_test(NAME "diagnose: the calibrated DEM sweeps" COMMAND Python3::Interpreter
+                ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/dem_sweeps.py $<TARGET_FILE:terra_cli>)
   # diagnose --batch over many files killed (SIGKILL) at random moments and resumed.
   add_test(NAME "diagnose: batch kill" COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/test_diagnose_kill.py
                                                $<TARGET_FILE:terra_cli>)

@@ -827,21 +827,25 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
     if (contains(o.fit, p) || contains(fitset, p) || contains(pool, p)) continue;
     pool.push_back(p);
   }
-  const Scored* current = &out.base;
   // where some channel's noise is estimated, each candidate is tested under two weightings
   int weightings = 1;
   for (std::size_t c = 0; c < channel_count; ++c)
     if (noise.source[c] == NoiseSource::replicates || noise.source[c] == NoiseSource::differences ||
         noise.source[c] == NoiseSource::pilot)
       weightings = 2;
-  for (int step = 0; step < steps && !pool.empty(); ++step) {
+  // One forward-selection path from the base: at each step the qualifying candidate of largest F,
+  // or at the first step `first` where it qualifies there.
+  auto forward = [&](std::vector<Param> left, std::optional<Param> first) -> std::vector<Step> {
+  std::vector<Step> path;
+  const Scored* current = &out.base;
+  for (int step = 0; step < steps && !left.empty(); ++step) {
     Step st;
     const Model<double>& mc = current->fit.model;
-    // every candidate of the step is independent: evaluated on worker threads, kept in pool order
-    std::vector<std::optional<Candidate>> found(pool.size());
-    std::vector<std::string> why(pool.size());
+    // every candidate of the step is independent: evaluated on worker threads, kept in left order
+    std::vector<std::optional<Candidate>> found(left.size());
+    std::vector<std::string> why(left.size());
     auto evaluate = [&](std::size_t i) {
-      const Param e = pool[i];
+      const Param e = left[i];
       if (e == Param::rate && !d.has_speed()) {
         // MODEL.md §7: at one speed of zero the rate factor is 1; without a speed k_v has no data
         why[i] = "rate: the data hold no speed (no speed_m_s column, no --speed), so a rate effect cannot be told "
@@ -938,8 +942,8 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
       found[i] = std::move(c);
     };
     const unsigned hw = o.threads > 0 ? static_cast<unsigned>(o.threads) : std::max(1u, std::thread::hardware_concurrency());
-    runtime::for_each_parallel(pool.size(), hw, evaluate);  // rethrows the first candidate's failure
-    for (std::size_t i = 0; i < pool.size(); ++i) {
+    runtime::for_each_parallel(left.size(), hw, evaluate);  // rethrows the first candidate's failure
+    for (std::size_t i = 0; i < left.size(); ++i) {
       if (found[i]) st.candidates.push_back(std::move(*found[i]));
       else st.skipped.push_back(why[i]);
     }
@@ -977,11 +981,58 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
       return a.p_value < b.p_value;
     });
     if (!st.candidates.empty() && qualifies(st.candidates.front())) st.chosen = 0;
-    out.steps.push_back(std::move(st));
-    const Step& done = out.steps.back();
+    if (step == 0 && first) {
+      st.chosen.reset();
+      for (std::size_t q = 0; q < st.candidates.size(); ++q)
+        if (st.candidates[q].effect == *first && qualifies(st.candidates[q])) st.chosen = q;
+    }
+    path.push_back(std::move(st));
+    const Step& done = path.back();
     if (!done.chosen) break;
     current = &done.candidates[*done.chosen].scored;
-    pool.erase(std::find(pool.begin(), pool.end(), done.candidates[*done.chosen].effect));
+    left.erase(std::find(left.begin(), left.end(), done.candidates[*done.chosen].effect));
+  }
+  return path;
+  };
+  out.steps = forward(pool, std::nullopt);
+  // Forward selection is greedy: where other candidates explain the first step nearly as well (F at
+  // least half the chosen one's), the search follows each of them too and keeps the path whose
+  // final model predicts the held-out points best, when it does so by at least the practical gain
+  // (o.min_gain); in a near tie (within 1 %) a path that opens with a §7 effect is preferred to one
+  // that opens with a refit of a measured base parameter.
+  if (!out.steps.empty() && out.steps.front().chosen) {
+    const Step& s0 = out.steps.front();
+    const Candidate& c0 = s0.candidates[*s0.chosen];
+    auto qualifies0 = [](const Candidate& c) { return c.significant && c.practical && c.plausible; };
+    auto final_holdout = [&](const std::vector<Step>& path) {
+      const Scored* f = &out.base;
+      for (const Step& st : path)
+        if (st.chosen) f = &st.candidates[*st.chosen].scored;
+      return normalised_rmse(f->holdout_cells, d, noise.scales);
+    };
+    const double usual = final_holdout(out.steps);
+    std::optional<std::vector<Step>> best;
+    double best_h = usual;
+    bool best_effect = false;
+    for (const Candidate& c : s0.candidates) {
+      if (c.effect == c0.effect || !qualifies0(c) || !(c.f_statistic >= 0.5 * c0.f_statistic)) continue;
+      std::vector<Step> alt = forward(pool, c.effect);
+      const double h = final_holdout(alt);
+      const bool effect = info(c.effect).effect;
+      out.alternatives.push_back({c.effect, h, static_cast<std::size_t>(std::count_if(alt.begin(), alt.end(), [](const Step& st) { return st.chosen.has_value(); }))});
+      const bool better = best ? (h < best_h * 0.99 || (h <= best_h * 1.01 && effect && !best_effect))
+                               : h <= (1.0 - o.min_gain) * usual;
+      if (better) {
+        best = std::move(alt);
+        best_h = h;
+        best_effect = effect;
+      }
+    }
+    out.usual_holdout = usual;
+    if (best) {
+      out.alternative_taken = best->front().candidates[*best->front().chosen].effect;
+      out.steps = std::move(*best);
+    }
   }
 
   // Every figure under the noise model (model-free; not the steps' inflated weights).

@@ -196,6 +196,18 @@ auto to_json(const Diagnosis& dg, const Dataset& data, double seconds) -> std::s
   j["noise"] = std::move(noise);
   j["chi2"] = std::move(chi2);
   j["steps"] = std::move(steps);
+  // the other first steps followed, each path's final held-out error; the first step of the path kept
+  Value alts = Value::array();
+  for (const Diagnosis::Alternative& a : dg.alternatives) {
+    Value x = Value::object();
+    x["first"] = info(a.first).name;
+    x["holdout_rmse"] = a.holdout;
+    x["steps"] = static_cast<double>(a.steps);
+    alts.push_back(std::move(x));
+  }
+  j["alternatives"] = std::move(alts);
+  j["alternative_taken"] = dg.alternative_taken ? Value(info(*dg.alternative_taken).name) : Value(nullptr);
+  j["greedy_holdout_rmse"] = dg.usual_holdout;
   j["candidates"] = dg.steps.empty() ? Value::array() : json_candidates(dg.steps.front().candidates);
   j["ranking"] = "F among the candidates that qualify";
   j["test"] =

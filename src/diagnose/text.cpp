@@ -208,12 +208,24 @@ auto to_text(const Diagnosis& dg, const Dataset& data, const TextContext& ctx) -
     for (const std::string& sk : st.skipped) out += fmt::format("  not evaluated: {}\n", sk);
     if (st.chosen) {
       const Candidate& c = st.candidates[*st.chosen];
-      out += fmt::format("  -> taken: {} = {}{} (p = {:.2g}; held-out error {:.1f} % lower)\n", info(c.effect).name,
-                 value_with_se(c.value(), c.se(), c.at_bound()), unit_of(c.effect), c.p_value, 100.0 * c.gain);
+      out += fmt::format("  -> taken: {} = {}{} (p = {:.2g}; held-out error {:.1f} % lower{})\n", info(c.effect).name,
+                 value_with_se(c.value(), c.se(), c.at_bound()), unit_of(c.effect), c.p_value, 100.0 * c.gain,
+                 k == 0 && dg.alternative_taken ? "; not the largest F: its path predicts the held-out points best, below"
+                                                : "");
     } else {
       out += fmt::format("  -> none taken (no candidate is significant, plausible and {:.0f} % better held out)\n",
                  100.0 * dg.min_gain);
     }
+  }
+  if (!dg.alternatives.empty()) {
+    // the other first steps followed (diagnose.hpp: Diagnosis::alternatives)
+    out += fmt::format("\nOther first steps followed (F at least half the largest), each path's final held-out error "
+                       "(the path of the largest F: {:.4g}):\n", dg.usual_holdout);
+    for (const Diagnosis::Alternative& a : dg.alternatives)
+      out += fmt::format("  {:<24} {:>9.4g}  ({} step{}){}\n", info(a.first).name, a.holdout, a.steps,
+                         a.steps == 1 ? "" : "s", dg.alternative_taken == a.first ? "  <- kept" : "");
+    if (!dg.alternative_taken)
+      out += fmt::format("  none {:.0f} % better than the path of the largest F: that path is kept\n", 100.0 * dg.min_gain);
   }
   const std::vector<Param> effects = dg.effects(), refits = dg.refits();
   std::string eff, ref, sug;

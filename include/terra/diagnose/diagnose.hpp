@@ -180,7 +180,17 @@ struct Diagnosis {
   Scored base;                           ///< the identifiable --fit set refitted, no candidate
   std::vector<Held> held;                ///< --fit parameters held for identifiability
   std::vector<std::string> remarks;      ///< what was changed in the request, in words
-  std::vector<Step> steps;               ///< forward selection, in order
+  std::vector<Step> steps;               ///< forward selection, in order (the path kept)
+  /// The other first steps followed (a candidate of the first step with at least half the chosen
+  /// one's F): the first candidate, the final held-out error of its path, its steps.
+  struct Alternative {
+    Param first;
+    double holdout = 0.0;
+    std::size_t steps = 0;  ///< candidates taken on it
+  };
+  std::vector<Alternative> alternatives;
+  std::optional<Param> alternative_taken;  ///< the first step of the path kept, where it is an alternative
+  double usual_holdout = 0.0;              ///< the final held-out error of the plain greedy path
   std::string folds;                     ///< how the data were split, in words
   std::size_t fold_count = 0;
   double alpha = 0.01;
