@@ -835,11 +835,17 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
       weightings = 2;
   // One forward-selection path from the base: at each step the qualifying candidate of largest F,
   // or at the first step `first` where it qualifies there.
-  auto forward = [&](std::vector<Param> left, std::optional<Param> first) -> std::vector<Step> {
+  // `step0`: the first step already evaluated (every path starts from the base: the same step).
+  auto forward = [&](std::vector<Param> left, std::optional<Param> first, const Step* step0) -> std::vector<Step> {
   std::vector<Step> path;
   const Scored* current = &out.base;
   for (int step = 0; step < steps && !left.empty(); ++step) {
     Step st;
+    auto qualifies = [](const Candidate& c) { return c.significant && c.practical && c.plausible; };
+    if (step == 0 && step0 != nullptr) {
+      st = *step0;
+      st.chosen.reset();
+    } else {
     const Model<double>& mc = current->fit.model;
     // every candidate of the step is independent: evaluated on worker threads, kept in left order
     std::vector<std::optional<Candidate>> found(left.size());
@@ -973,13 +979,13 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
     for (Candidate& c : st.candidates) c.practical = c.gain >= o.min_gain;
     // the candidates that qualify (significant, plausible, and practically: the held-out gain) by
     // their in-sample evidence (F: with one parameter each, the likelihood's order), then the others by p
-    auto qualifies = [](const Candidate& c) { return c.significant && c.practical && c.plausible; };
     std::stable_sort(st.candidates.begin(), st.candidates.end(), [&](const Candidate& a, const Candidate& b) {
       const bool qa = qualifies(a), qb = qualifies(b);
       if (qa != qb) return qa;
       if (qa) return a.f_statistic > b.f_statistic;
       return a.p_value < b.p_value;
     });
+    }
     if (!st.candidates.empty() && qualifies(st.candidates.front())) st.chosen = 0;
     if (step == 0 && first) {
       st.chosen.reset();
@@ -994,7 +1000,7 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
   }
   return path;
   };
-  out.steps = forward(pool, std::nullopt);
+  out.steps = forward(pool, std::nullopt, nullptr);
   // Forward selection is greedy: where other candidates explain the first step nearly as well (F at
   // least half the chosen one's), the search follows each of them too and keeps the path whose
   // final model predicts the held-out points best, when it does so by at least the practical gain
@@ -1016,7 +1022,7 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
     bool best_effect = false;
     for (const Candidate& c : s0.candidates) {
       if (c.effect == c0.effect || !qualifies0(c) || !(c.f_statistic >= 0.5 * c0.f_statistic)) continue;
-      std::vector<Step> alt = forward(pool, c.effect);
+      std::vector<Step> alt = forward(pool, c.effect, &s0);
       const double h = final_holdout(alt);
       const bool effect = info(c.effect).effect;
       out.alternatives.push_back({c.effect, h, static_cast<std::size_t>(std::count_if(alt.begin(), alt.end(), [](const Step& st) { return st.chosen.has_value(); }))});
