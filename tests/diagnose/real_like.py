@@ -143,6 +143,11 @@ def sinkage(terra, mfile, load, slip):
         "sinkage_m"]
 
 
+# Both fits of every set; TERRA_REAL_LIKE_FITS=k_phi runs the first alone (the sanitizer run in .ci/test:
+# the same assertions on half the diagnoses; the release run keeps both).
+FITS = tuple(os.environ.get("TERRA_REAL_LIKE_FITS", "k_phi;k_phi,n,shear_modulus").split(";"))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("terra")
@@ -160,7 +165,7 @@ def main():
             _, rows = read_csv(data)
             z = [float(r["sinkage_m"]) for r in rows]
             growth = z[-1] / z[0]
-            for fit in ("k_phi", "k_phi,n,shear_modulus"):
+            for fit in FITS:
                 out = os.path.join(tmp, f"{name}_{fit.replace(',', '_')}.toml")
                 j = json.loads(run([a.terra, "diagnose", "--model", *mdl, "--data", data, "--fit", fit, "--json",
                                     "--out-model", out]))
