@@ -644,12 +644,20 @@ auto normalised_rmse(const std::vector<Cell>& cells, const Dataset& d, const Sca
   return std::sqrt(ss / static_cast<double>(cells.size()));
 }
 
-auto Diagnosis::chosen() const -> std::vector<const Candidate*> {
+namespace {
+// The candidates a forward-selection path took, in order.
+auto taken(const std::vector<Step>& path) -> std::vector<const Candidate*> {
   std::vector<const Candidate*> v;
-  for (const Step& s : steps)
+  for (const Step& s : path)
     if (s.chosen) v.push_back(&s.candidates[*s.chosen]);
   return v;
 }
+
+// A candidate that may be taken: significant, plausible, and practically (the held-out gain).
+auto qualifies(const Candidate& c) -> bool { return c.significant && c.practical && c.plausible; }
+}  // namespace
+
+auto Diagnosis::chosen() const -> std::vector<const Candidate*> { return taken(steps); }
 
 auto Diagnosis::effects() const -> std::vector<Param> {
   std::vector<Param> v;
@@ -841,7 +849,6 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
   const Scored* current = &out.base;
   for (int step = 0; step < steps && !left.empty(); ++step) {
     Step st;
-    auto qualifies = [](const Candidate& c) { return c.significant && c.practical && c.plausible; };
     if (step == 0 && step0 != nullptr) {
       st = *step0;
       st.chosen.reset();
@@ -858,28 +865,23 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
                  "from the moduli";
         return;
       }
-      if (e == Param::lug_thrust && !(mc.wheel.lug_height > 0.0)) {
-        why[i] = "lug_thrust: the wheel has no lugs (wheel.tread.lug_height 0)";
+      if ((e == Param::lug_thrust || e == Param::lug_inertia) && !(mc.wheel.lug_height > 0.0)) {
+        why[i] = fmt::format("{}: the wheel has no lugs (wheel.tread.lug_height 0)", info(e).name);
         return;
       }
-      if (e == Param::lug_inertia && !(mc.wheel.lug_height > 0.0)) {
-        why[i] = "lug_inertia: the wheel has no lugs (wheel.tread.lug_height 0)";
-        return;
-      }
-      if (e == Param::lug_inertia && !d.has_speed()) {
-        why[i] = "lug_inertia: the data hold no speed (no speed_m_s column, no --speed): the lugs' slip speed is "
-                 "unknown";
-        return;
-      }
-      if (e == Param::lug_inertia && std::any_of(d.rows.begin(), d.rows.end(), [](const Row& r) {
-            return r.speed > 0.0 && !(r.slip.s < 1.0);
-          })) {
-        why[i] = "lug_inertia: a row spins in place (slip 1) at a forward speed, where the slip speed has no value";
-        return;
-      }
-      if (e == Param::lug_inertia && !(mc.soil.density > 0.0)) {
-        why[i] = "lug_inertia: the soil has no density (soil.density), the thrown soil's mass";
-        return;
+      if (e == Param::lug_inertia) {
+        const bool spins = std::any_of(d.rows.begin(), d.rows.end(),
+                                       [](const Row& r) { return r.speed > 0.0 && !(r.slip.s < 1.0); });
+        const char* reason = !d.has_speed() ? "the data hold no speed (no speed_m_s column, no --speed): the lugs' "
+                                              "slip speed is unknown"
+                             : spins ? "a row spins in place (slip 1) at a forward speed, where the slip speed has no "
+                                       "value"
+                             : !(mc.soil.density > 0.0) ? "the soil has no density (soil.density), the thrown soil's mass"
+                                                        : nullptr;
+        if (reason != nullptr) {
+          why[i] = fmt::format("lug_inertia: {}", reason);
+          return;
+        }
       }
       if ((e == Param::two_sided_sinkage || e == Param::skid_sinkage || e == Param::skid_bulldozing) &&
           !d.has_braking()) {
@@ -1009,23 +1011,20 @@ auto diagnose(const Model<double>& m, const Dataset& d, const DiagnoseOptions& o
   if (!out.steps.empty() && out.steps.front().chosen) {
     const Step& s0 = out.steps.front();
     const Candidate& c0 = s0.candidates[*s0.chosen];
-    auto qualifies0 = [](const Candidate& c) { return c.significant && c.practical && c.plausible; };
     auto final_holdout = [&](const std::vector<Step>& path) {
-      const Scored* f = &out.base;
-      for (const Step& st : path)
-        if (st.chosen) f = &st.candidates[*st.chosen].scored;
-      return normalised_rmse(f->holdout_cells, d, noise.scales);
+      const auto t = taken(path);
+      return normalised_rmse((t.empty() ? out.base : t.back()->scored).holdout_cells, d, noise.scales);
     };
     const double usual = final_holdout(out.steps);
     std::optional<std::vector<Step>> best;
     double best_h = usual;
     bool best_effect = false;
     for (const Candidate& c : s0.candidates) {
-      if (c.effect == c0.effect || !qualifies0(c) || !(c.f_statistic >= 0.5 * c0.f_statistic)) continue;
+      if (c.effect == c0.effect || !qualifies(c) || !(c.f_statistic >= 0.5 * c0.f_statistic)) continue;
       std::vector<Step> alt = forward(pool, c.effect, &s0);
       const double h = final_holdout(alt);
       const bool effect = info(c.effect).effect;
-      out.alternatives.push_back({c.effect, h, static_cast<std::size_t>(std::count_if(alt.begin(), alt.end(), [](const Step& st) { return st.chosen.has_value(); }))});
+      out.alternatives.push_back({c.effect, h, taken(alt).size()});
       const bool better = best ? (h < best_h * 0.99 || (h <= best_h * 1.01 && effect && !best_effect))
                                : h <= (1.0 - o.min_gain) * usual;
       if (better) {
