@@ -2,7 +2,7 @@
 # friction), particle storage, contact history, velocity Verlet, single collisions, and the
 # many-sphere engine (linked cells, periodic x/y, planes, cylinders, STL meshes, OpenMP force loop;
 # engine.hpp), CSV monitors, the repose workflow.
-add_library(terra_dem STATIC material.cpp integrator.cpp collision.cpp neighbor.cpp engine.cpp contact_batch.cpp contact_batch_avx2.cpp contact_choice.cpp checkpoint.cpp bed_io.cpp fill.cpp
+add_library(terra_dem STATIC material.cpp integrator.cpp collision.cpp neighbor.cpp engine.cpp contact_batch.cpp contact_batch_avx2.cpp contact_batch_avx512.cpp contact_choice.cpp checkpoint.cpp bed_io.cpp fill.cpp
                              mesh.cpp monitor.cpp repose.cpp sand_bed.cpp bevameter.cpp bevameter_experiments.cpp tire.cpp bin.cpp sweep.cpp point_store.cpp
                              liggghts.cpp bench.cpp bin_report.cpp fields.cpp repose_report.cpp bevameter_report.cpp)
 add_library(terra::dem ALIAS terra_dem)
@@ -20,3 +20,5 @@ if(OpenMP_CXX_FOUND)
 endif()
 # sqrt without the errno branch in the contact loop (results unchanged: only errno is not set).
 set_source_files_properties(engine.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+# AVX-512F has the fused multiply-add: no contraction, so that each lane rounds as the scalar law.
+set_source_files_properties(contact_batch_avx512.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

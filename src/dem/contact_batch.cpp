@@ -1,4 +1,5 @@
-// The batch kernel's dispatch: AVX2 where the CPU has it, else one contact at a time.
+// The batch kernel's dispatch: AVX-512F (eight lanes) or AVX2 (four) where the CPU has it, else one
+// contact at a time.
 #include "contact_batch.hpp"
 
 #include "terra/numerics/simd.hpp"
@@ -7,10 +8,18 @@ namespace terra::dem::detail {
 
 #if !TERRA_HAVE_SIMD
 void run_batch_avx2(ContactBatch& b, const BatchLaw& law, double dt) { run_batch_scalar(b, law, dt); }
+void run_batch_avx512(ContactBatch& b, const BatchLaw& law, double dt) { run_batch_scalar(b, law, dt); }
+auto avx512_available() noexcept -> bool { return false; }
+#else
+auto avx512_available() noexcept -> bool {
+  static const bool ok = numerics::simd::available() && __builtin_cpu_supports("avx512f");
+  return ok;
+}
 #endif
 
 void run_batch(ContactBatch& b, const BatchLaw& law, double dt) {
-  if (numerics::simd::available()) run_batch_avx2(b, law, dt);
+  if (avx512_available()) run_batch_avx512(b, law, dt);
+  else if (numerics::simd::available()) run_batch_avx2(b, law, dt);
   else run_batch_scalar(b, law, dt);
 }
 

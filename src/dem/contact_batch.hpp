@@ -250,7 +250,16 @@ inline void run_batch_scalar(ContactBatch& b, const BatchLaw& law, double dt) {
 /// numerics::simd::available()). The padding lanes up to a multiple of 4 are computed and ignored.
 void run_batch_avx2(ContactBatch& b, const BatchLaw& law, double dt);
 
-/// run_batch_avx2 where the CPU has AVX2 (and the build the kernel), else run_batch_scalar.
+/// The whole batch, eight contacts at a time while more than four remain, then four
+/// (contact_batch_avx512.cpp, contact_batch_avx2.cpp; needs avx512_available()).
+void run_batch_avx512(ContactBatch& b, const BatchLaw& law, double dt);
+/// The eight-lane groups of run_batch_avx512; returns the first lane left to the four-lane kernel.
+auto run_batch_avx512_groups(ContactBatch& b, const BatchLaw& law, double dt) -> std::size_t;
+/// Whether this CPU (and the build) has the eight-lane kernel: AVX-512F, checked once.
+auto avx512_available() noexcept -> bool;
+
+/// run_batch_avx512 where the CPU has AVX-512F, else run_batch_avx2 where it has AVX2 (and the
+/// build the kernels), else run_batch_scalar.
 void run_batch(ContactBatch& b, const BatchLaw& law, double dt);
 
 }  // namespace terra::dem::detail

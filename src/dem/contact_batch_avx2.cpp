@@ -47,6 +47,11 @@ struct Ops<v4d> {
 void run_batch_avx2(ContactBatch& b, const BatchLaw& law, double dt) {
   for (std::size_t o = 0; o < b.n; o += 4) batch_lanes<v4d>(b, o, law, dt);
 }
+
+void run_batch_avx512(ContactBatch& b, const BatchLaw& law, double dt) {
+  // eight lanes while more than four remain, then four (the padding stays below a multiple of 4)
+  for (std::size_t o = run_batch_avx512_groups(b, law, dt); o < b.n; o += 4) batch_lanes<v4d>(b, o, law, dt);
+}
 #endif
 
 }  // namespace terra::dem::detail

@@ -218,6 +218,7 @@ void BasicEngine<Law>::size_wall_arrays() {
   wall_f_.assign(walls * n, Vec3{});
   wall_t_.assign(walls * n, Vec3{});
   wall_touch_.assign(walls * n, 0);
+  wall_part_.assign(walls * ((n + wall_block - 1) / wall_block), WallLoad{});
   plane_load_.resize(planes_.size());
   cylinder_load_.resize(cylinders_.size());
   mesh_load_.resize(meshes_.size());
@@ -241,26 +242,54 @@ void BasicEngine<Law>::mark_wall_histories() {
   mark(cyl_xi_, planes_.size() * n);
 }
 
+// The wall loads in two parts: each fixed block of wall_block spheres summed on its own (inside the
+// force pass's parallel region, any thread taking any block), then the blocks added in their order
+// (after it). The blocks do not depend on the thread count, so neither do the sums.
 template <class Law>
-void BasicEngine<Law>::sum_wall_loads() {
-  // In particle-index order, one wall after the other: the same sums for any thread count.
+void BasicEngine<Law>::sum_wall_blocks() {
   const std::size_t n = p_.size();
-  const std::size_t np = planes_.size();
-  const std::size_t nc = cylinders_.size();
-  for (std::size_t w = 0; w < wall_count(); ++w) {
-    WallLoad l;
+  const std::size_t walls = wall_count();
+  if (walls == 0) return;
+  const std::size_t blocks = (n + wall_block - 1) / wall_block;
+  const auto nb = static_cast<std::int64_t>(blocks * walls);
+  WallLoad* const part = wall_part_.data();
+  TERRA_OMP(omp for schedule(static) nowait)
+  for (std::int64_t bw = 0; bw < nb; ++bw) {
+    const std::size_t w = static_cast<std::size_t>(bw) / blocks;
+    const std::size_t b = static_cast<std::size_t>(bw) % blocks;
+    const std::size_t i0 = b * wall_block;
+    const std::size_t i1 = std::min(n, i0 + wall_block);
     // Without a branch per sphere: a slot not touched adds zero (its stale values times 0, finite).
     const Vec3* const f = wall_f_.data() + w * n;
     const Vec3* const t = wall_t_.data() + w * n;
     const std::uint8_t* const touch = wall_touch_.data() + w * n;
+    WallLoad l;
     std::size_t contacts = 0;
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = i0; i < i1; ++i) {
       const double on = touch[i];
       l.force += on * f[i];
       l.torque += on * t[i];
       contacts += touch[i];
     }
     l.contacts = contacts;
+    part[static_cast<std::size_t>(bw)] = l;
+  }
+}
+
+template <class Law>
+void BasicEngine<Law>::sum_wall_loads() {
+  const std::size_t n = p_.size();
+  const std::size_t np = planes_.size();
+  const std::size_t nc = cylinders_.size();
+  const std::size_t blocks = (n + wall_block - 1) / wall_block;
+  for (std::size_t w = 0; w < wall_count(); ++w) {
+    WallLoad l;
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const WallLoad& q = wall_part_[w * blocks + b];
+      l.force += q.force;
+      l.torque += q.torque;
+      l.contacts += q.contacts;
+    }
     if (w < np) plane_load_[w] = l;
     else if (w < np + nc) cylinder_load_[w - np] = l;
     else mesh_load_[w - np - nc] = l;
@@ -1002,6 +1031,7 @@ template <bool Update, bool Kick, class L>
         });
     add_counts(counts, n_sphere, n_plane, n_cyl, n_mesh);
     TERRA_OMP(omp barrier)
+    sum_wall_blocks();
     // f_j = (j's row) + R_j, for any thread count the same sums; then the kick.
     complete_and_kick<Kick>(nn, force, torque, vel, omega, inv_m, inv_i, half, [&](std::size_t j, Vec3& f, Vec3& t) {
       Vec3 rf{};
@@ -1083,6 +1113,7 @@ template <bool Update, bool Kick, class L>
         });
     add_counts(counts, n_sphere, n_plane, n_cyl, n_mesh);
     TERRA_OMP(omp barrier)
+    sum_wall_blocks();
     // Reduce in thread order, then kick.
     complete_and_kick<Kick>(nn, force, torque, vel, omega, inv_m, inv_i, half, [&](std::size_t j, Vec3& f, Vec3& tq) {
       for (std::size_t q = 0; q + 1 < nt; ++q) {

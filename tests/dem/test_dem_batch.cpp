@@ -1,11 +1,13 @@
 // The batch kernel (src/dem/contact_batch.hpp) against the scalar laws of contact.hpp: on random
 // contacts covering every branch of the laws (sticking and sliding, net tension, a history with a
 // normal part small and large, zero and sub-floor spins, no rolling friction, polydisperse pairs),
-// each lane of both kernels (one at a time, and four at a time with AVX2 where the CPU has it)
+// each lane of the kernels (one at a time, four at a time with AVX2 and eight with AVX-512F where
+// the CPU has them)
 // must give the scalar law's force, torques and history bit for bit; and the engine gives the same
 // state with the batches and without them.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cstring>
 #include <random>
 #include <vector>
@@ -77,9 +79,12 @@ void check_law(const Law& law, std::uint32_t seed) {
   const double dt = 3e-6;
   std::size_t mismatches = 0;
   std::size_t slid = 0;
-  for (std::size_t start = 0; start < cases.size(); start += detail::batch_size - 3) {
+  // batches of every fill: full, and with 1..3 padding lanes after a tail of 8 or of 4 lanes
+  const std::array<std::size_t, 6> fills{29, 26, 32, 21, 27, 4};
+  std::size_t batches = 0;
+  for (std::size_t start = 0; start < cases.size(); start += fills[batches++ % fills.size()]) {
     detail::ContactBatch b;
-    b.n = std::min(detail::batch_size - 3, cases.size() - start);  // not a multiple of 4: padding runs
+    b.n = std::min(fills[batches % fills.size()], cases.size() - start);
     for (std::size_t c = 0; c < b.n; ++c) {
       const Case& k = cases[start + c];
       b.dx[c] = k.d.x, b.dy[c] = k.d.y, b.dz[c] = k.d.z, b.dist2[c] = dem::norm2(k.d);
@@ -96,6 +101,9 @@ void check_law(const Law& law, std::uint32_t seed) {
     detail::ContactBatch four = b;
     if (terra::numerics::simd::available()) detail::run_batch_avx2(four, kernel, dt);
     else four = one;
+    detail::ContactBatch eight = b;
+    if (detail::avx512_available()) detail::run_batch_avx512(eight, kernel, dt);
+    else eight = four;
     for (std::size_t c = 0; c < b.n; ++c) {
       const Case& k = cases[start + c];
       dem::ContactGeometry g;
@@ -104,7 +112,7 @@ void check_law(const Law& law, std::uint32_t seed) {
       const dem::ContactForce f = law(g, k.p, h, dt);
       const double cap = k.p.friction * std::abs(f.normal_force);
       if (dem::norm2(f.force - f.normal_force * g.normal) >= 0.999 * cap * cap) ++slid;
-      for (const detail::ContactBatch* r : {&one, &four}) {
+      for (const detail::ContactBatch* r : {&one, &four, &eight}) {
         const bool ok = same_bits(f.force, Vec3{r->fx[c], r->fy[c], r->fz[c]}) &&
                         same_bits(f.torque_i, Vec3{r->tix[c], r->tiy[c], r->tiz[c]}) &&
                         same_bits(f.torque_j, Vec3{r->tjx[c], r->tjy[c], r->tjz[c]}) &&

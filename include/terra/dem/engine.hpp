@@ -216,7 +216,10 @@ class BasicEngine {
   void pass_buffers(double dt, double half, const L& law_in);
   void force_pass(bool update, double dt, double half);
   void collect_histories();
+  // the wall loads: per block of wall_block spheres inside the pass's parallel region, then in order
+  void sum_wall_blocks();
   void sum_wall_loads();
+  static constexpr std::size_t wall_block = 2048;
   void size_wall_arrays();
   void mark_wall_histories();
   void build_mesh_lists();
@@ -244,6 +247,7 @@ class BasicEngine {
   std::vector<Vec3> wall_f_;             // [(planes + cylinders + mesh) * n + i]: force on the wall from i
   std::vector<Vec3> wall_t_;             // the same for its moment about the wall's point
   std::vector<std::uint8_t> wall_touch_;  // the same: 1 when touching
+  std::vector<WallLoad> wall_part_;      // [wall * blocks + block]: the blocks' sums (sum_wall_blocks)
   std::vector<std::uint8_t> wall_hist_;   // [(planes + cylinders) * n + i]: 0 where that wall's δ_τ is +0
   std::vector<WallLoad> plane_load_;
   std::vector<WallLoad> cylinder_load_;
