@@ -47,14 +47,20 @@ auto team_size() noexcept -> std::size_t {
 #endif
 }
 
-/// Thread t's rows of a force pass on n rows shared by nt threads: contiguous, in thread order,
-/// the first n % nt threads one row more (OpenMP's static schedule, written out: the ownership of
-/// reactions, own_, is computed for it).
+/// The rows of a force pass in blocks of wall_block: each block's wall loads are summed on their
+/// own, in row order, by the one thread that has the block (the same sums for any thread count).
+constexpr std::size_t wall_block = 256;
+auto wall_blocks(std::size_t n) noexcept -> std::size_t { return (n + wall_block - 1) / wall_block; }
+
+/// Thread t's rows of a force pass on n rows shared by nt threads: contiguous whole blocks of
+/// wall_block rows, in thread order, the first (blocks % nt) threads one block more (OpenMP's static
+/// schedule over the blocks, written out: the ownership of reactions, own_, is computed for it).
 auto row_range(std::size_t n, std::size_t nt, std::size_t t) noexcept -> std::pair<std::size_t, std::size_t> {
-  const std::size_t q = n / nt;
-  const std::size_t r = n % nt;
+  const std::size_t nb = wall_blocks(n);
+  const std::size_t q = nb / nt;
+  const std::size_t r = nb % nt;
   const std::size_t s = t * q + std::min(t, r);
-  return {s, s + q + (t < r ? 1 : 0)};
+  return {std::min(n, s * wall_block), std::min(n, (s + q + (t < r ? 1 : 0)) * wall_block)};
 }
 
 template <class T>
@@ -186,7 +192,7 @@ auto BasicEngine<Law>::add_mesh(const TriangleMesh& mesh, const Vec3& point, Mat
   st.wall.one_sided = one_sided;
   st.point_at_build = point;
   meshes_.push_back(std::move(st));
-  if (wall_f_.size() != wall_count() * p_.size()) size_wall_arrays();
+  if (wall_part_.size() != wall_count() * wall_blocks(p_.size())) size_wall_arrays();
   listed_ = false;  // the candidate lists are built with the neighbour list
   ready_ = false;
   return meshes_.size() - 1;
@@ -215,10 +221,7 @@ template <class Law>
 void BasicEngine<Law>::size_wall_arrays() {
   const std::size_t walls = wall_count();
   const std::size_t n = p_.size();
-  wall_f_.assign(walls * n, Vec3{});
-  wall_t_.assign(walls * n, Vec3{});
-  wall_touch_.assign(walls * n, 0);
-  wall_part_.assign(walls * ((n + wall_block - 1) / wall_block), WallLoad{});
+  wall_part_.assign(walls * wall_blocks(n), WallLoad{});
   plane_load_.resize(planes_.size());
   cylinder_load_.resize(cylinders_.size());
   mesh_load_.resize(meshes_.size());
@@ -242,46 +245,13 @@ void BasicEngine<Law>::mark_wall_histories() {
   mark(cyl_xi_, planes_.size() * n);
 }
 
-// The wall loads in two parts: each fixed block of wall_block spheres summed on its own (inside the
-// force pass's parallel region, any thread taking any block), then the blocks added in their order
-// (after it). The blocks do not depend on the thread count, so neither do the sums.
-template <class Law>
-void BasicEngine<Law>::sum_wall_blocks() {
-  const std::size_t n = p_.size();
-  const std::size_t walls = wall_count();
-  if (walls == 0) return;
-  const std::size_t blocks = (n + wall_block - 1) / wall_block;
-  const auto nb = static_cast<std::int64_t>(blocks * walls);
-  WallLoad* const part = wall_part_.data();
-  TERRA_OMP(omp for schedule(static) nowait)
-  for (std::int64_t bw = 0; bw < nb; ++bw) {
-    const std::size_t w = static_cast<std::size_t>(bw) / blocks;
-    const std::size_t b = static_cast<std::size_t>(bw) % blocks;
-    const std::size_t i0 = b * wall_block;
-    const std::size_t i1 = std::min(n, i0 + wall_block);
-    // Without a branch per sphere: a slot not touched adds zero (its stale values times 0, finite).
-    const Vec3* const f = wall_f_.data() + w * n;
-    const Vec3* const t = wall_t_.data() + w * n;
-    const std::uint8_t* const touch = wall_touch_.data() + w * n;
-    WallLoad l;
-    std::size_t contacts = 0;
-    for (std::size_t i = i0; i < i1; ++i) {
-      const double on = touch[i];
-      l.force += on * f[i];
-      l.torque += on * t[i];
-      contacts += touch[i];
-    }
-    l.contacts = contacts;
-    part[static_cast<std::size_t>(bw)] = l;
-  }
-}
-
+// The wall loads: the blocks' sums (each made in row order by the row pass) added in block order,
+// one wall after the other: the same sums for any thread count.
 template <class Law>
 void BasicEngine<Law>::sum_wall_loads() {
-  const std::size_t n = p_.size();
   const std::size_t np = planes_.size();
   const std::size_t nc = cylinders_.size();
-  const std::size_t blocks = (n + wall_block - 1) / wall_block;
+  const std::size_t blocks = wall_blocks(p_.size());
   for (std::size_t w = 0; w < wall_count(); ++w) {
     WallLoad l;
     for (std::size_t b = 0; b < blocks; ++b) {
@@ -346,7 +316,7 @@ void BasicEngine<Law>::rebuild() {
   resize_blocks(plane_xi_, planes_.size());
   resize_blocks(cyl_xi_, cylinders_.size());
   if (!meshes_.empty()) mesh_slot_.resize(n * mesh_slots);  // added spheres: no contacts yet
-  if (wall_f_.size() != wall_count() * n) size_wall_arrays();
+  if (wall_part_.size() != wall_count() * wall_blocks(n)) size_wall_arrays();
 
   CellGrid::wrap(settings_.box, p_.position);
   double rmax = 0.0;
@@ -540,9 +510,8 @@ struct RowData {
   const std::uint32_t* mesh_start;
   const MeshCandidate* mesh_cand;
   MeshSlot* mesh_slot;
-  Vec3* wall_f;              // [(planes + cylinders + mesh) * n + i]
-  Vec3* wall_t;
-  std::uint8_t* wall_touch;
+  WallLoad* wall_part;       // [(planes + cylinders + mesh) * blocks + i / wall_block]: the blocks' loads
+  std::size_t blocks;
   std::uint8_t* wall_hist;   // [(planes + cylinders) * n + i]: 0 where that history is +0
   std::size_t n;
   const PairCoefficients* single;  // the one pair's coefficients when there is one material
@@ -627,21 +596,23 @@ template <bool Update, class Law>
   const Vec3 vi = D.v[i];
   const Vec3 wi = D.w[i];
   ContactGeometry geo;
-  // Walls: geometry.hpp's wall geometry, the law as for a plane (R_j, m_j infinite). Each (wall, sphere)
-  // slot of wall_f/wall_t gets the force on the wall and its moment about the wall's point,
-  // −((x_i − p) × F_i + τ_i) (so that sphere + wall conserve angular momentum).
+  // Walls: geometry.hpp's wall geometry, the law as for a plane (R_j, m_j infinite). The force on
+  // the wall and its moment about the wall's point, −((x_i − p) × F_i + τ_i) (so that sphere + wall
+  // conserve angular momentum), are added to the load of the wall's block of rows.
   // The law on the wall geometry in geo (a wall is not spinning), the history in xi_w, and the
-  // wall's monitor slot.
-  auto wall_contact = [&](MaterialId wall_material, const Vec3& wall_point, Vec3& xi_w, std::size_t slot) {
+  // wall's index.
+  const std::size_t block = i / wall_block;
+  auto wall_contact = [&](MaterialId wall_material, const Vec3& wall_point, Vec3& xi_w, std::size_t wall) {
     const PairCoefficients& pc = D.mt->pair(D.mat[i], wall_material);
     ContactHistory h{xi_w};
     const ContactForce c = law(geo, pc, h, dt);
     if constexpr (Update) xi_w = h.tangential_overlap;
     fi += c.force;
     ti += c.torque_i;
-    D.wall_f[slot] = -c.force;
-    D.wall_t[slot] = -(cross(xi - wall_point, c.force) + c.torque_i);
-    D.wall_touch[slot] = 1;
+    WallLoad& load = D.wall_part[wall * D.blocks + block];
+    load.force += -c.force;
+    load.torque += -(cross(xi - wall_point, c.force) + c.torque_i);
+    ++load.contacts;
   };
   for (std::size_t q = 0; q < D.nplanes; ++q) {
     const Plane& pl = D.planes[q];
@@ -651,11 +622,10 @@ template <bool Update, class Law>
     const std::size_t slot = q * D.n + i;
     if (!(delta > 0.0)) {
       if constexpr (Update) clear_history(pxi, D.wall_hist[slot]);
-      D.wall_touch[slot] = 0;
       continue;
     }
     sphere_wall_geometry(pl.normal, delta, hgt, ri, mi, vi, wi, pl.velocity, geo);
-    wall_contact(pl.material, pl.point, pxi, slot);
+    wall_contact(pl.material, pl.point, pxi, q);
     if constexpr (Update) D.wall_hist[slot] = 1;
     ++counts.plane;
   }
@@ -668,11 +638,10 @@ template <bool Update, class Law>
     double arm = 0.0;
     if (!sphere_cylinder_contact(xi, ri, cw, normal, delta, arm)) {
       if constexpr (Update) clear_history(cxi, D.wall_hist[slot]);
-      D.wall_touch[slot] = 0;
       continue;
     }
     sphere_wall_geometry(normal, delta, arm, ri, mi, vi, wi, cw.velocity, geo);
-    wall_contact(cw.material, cw.point, cxi, slot);
+    wall_contact(cw.material, cw.point, cxi, D.nplanes + q);
     if constexpr (Update) D.wall_hist[slot] = 1;
     ++counts.cylinder;
   }
@@ -680,11 +649,9 @@ template <bool Update, class Law>
   // Meshes: the contacts among the candidates (mesh.hpp's rules; a point found twice, as rounding
   // can make it at a shared edge or vertex, counts once), each with the history of the nearest
   // previous contact point on the same mesh within r/2.
-  // Most spheres have no candidate (they are far from every mesh): for them nothing but the touch
-  // flags is written; the wall slots' forces are left as they are (summed only where touching; the
-  // first hit sets them).
+  // Most spheres have no candidate (they are far from every mesh): for them nothing is written.
+  // A sphere touching a mesh at several points adds each to the block's load, and counts once.
   const std::size_t base = D.nplanes + D.ncylinders;
-  for (std::size_t q = 0; q < D.nmeshes; ++q) D.wall_touch[(base + q) * D.n + i] = 0;
   if (D.mesh_start[i] == D.mesh_start[i + 1]) return;  // its slots are empty (build_mesh_lists)
   MeshSlot* const old = D.mesh_slot + i * mesh_slots;
   struct Hit {
@@ -741,14 +708,12 @@ template <bool Update, class Law>
     const ContactForce c = law(geo, pc, hist, dt);
     fi += c.force;
     ti += c.torque_i;
-    const std::size_t slot = (base + H.mesh) * D.n + i;
-    if (D.wall_touch[slot] == 0) {  // the first hit on this mesh: the sums start from zero
-      D.wall_f[slot] = Vec3{};
-      D.wall_t[slot] = Vec3{};
-    }
-    D.wall_f[slot] += -c.force;
-    D.wall_t[slot] += -(cross(xi - W.point, c.force) + c.torque_i);
-    D.wall_touch[slot] = 1;
+    WallLoad& load = D.wall_part[(base + H.mesh) * D.blocks + i / wall_block];
+    load.force += -c.force;
+    load.torque += -(cross(xi - W.point, c.force) + c.torque_i);
+    bool again = false;  // an earlier hit of this sphere on the same mesh
+    for (std::size_t e = 0; e < h; ++e) again = again || hits[e].mesh == H.mesh;
+    if (!again) ++load.contacts;
     next[h] = {H.point_body, hist.tangential_overlap, H.mesh};
     ++counts.mesh;
   }
@@ -894,6 +859,12 @@ template <bool Update, class Law, class Start, class Sink, class Miss, class Fin
 [[gnu::always_inline]] inline void force_rows(const RowData& D, const Law& law, bool batch, double dt, std::int64_t nn,
                                               Counts& counts, Start&& start, Sink&& sink, Miss&& no_contact,
                                               Finish&& finish) {
+  {  // this thread's blocks of wall loads start from zero
+    const auto [r0, r1] = row_range(static_cast<std::size_t>(nn), team_size(), static_cast<std::size_t>(thread_id()));
+    const std::size_t walls = D.nplanes + D.ncylinders + D.nmeshes;
+    for (std::size_t w = 0; w < walls; ++w)
+      for (std::size_t b = r0 / wall_block; b * wall_block < r1; ++b) D.wall_part[w * D.blocks + b] = WallLoad{};
+  }
   if constexpr (batch_law_of<Law>::available) {
     if (batch) {
       batched_rows<Update>(D, law, batch_law_of<Law>::of(law), dt, nn, counts, start, sink, no_contact, finish);
@@ -965,9 +936,8 @@ auto BasicEngine<Law>::row_data() noexcept -> RowData {
   D.mesh_start = mesh_start_.data();
   D.mesh_cand = mesh_cand_.data();
   D.mesh_slot = mesh_slot_.data();
-  D.wall_f = wall_f_.data();
-  D.wall_t = wall_t_.data();
-  D.wall_touch = wall_touch_.data();
+  D.wall_part = wall_part_.data();
+  D.blocks = wall_blocks(p_.size());
   D.wall_hist = wall_hist_.data();
   D.n = p_.size();
   D.single = materials_.size() == 1 ? &materials_.pair(0, 0) : nullptr;
@@ -999,7 +969,10 @@ template <bool Update, bool Kick, class L>
   std::size_t n_cyl = 0;
   std::size_t n_mesh = 0;
   const auto nn = static_cast<std::int64_t>(D.n);
-  TERRA_OMP(omp parallel num_threads(settings_.threads))
+  // firstprivate: each thread's own copies of what the loops read, in registers (a shared variable
+  // of the region lives in memory and is reloaded after every store that might alias it).
+  TERRA_OMP(omp parallel num_threads(settings_.threads) firstprivate(D, law, g, force, torque, vel, omega, inv_m, inv_i, \
+                                                                     fj, tj, rstart, rentry, racc, tacc, own, dt, half, nn))
   {
     // The reactions on j, R_j, are summed from zero in entry order and then added to j's row:
     // straight into racc[j] where every row that names j is one thread's (own_: those rows are
@@ -1031,7 +1004,6 @@ template <bool Update, bool Kick, class L>
         });
     add_counts(counts, n_sphere, n_plane, n_cyl, n_mesh);
     TERRA_OMP(omp barrier)
-    sum_wall_blocks();
     // f_j = (j's row) + R_j, for any thread count the same sums; then the kick.
     complete_and_kick<Kick>(nn, force, torque, vel, omega, inv_m, inv_i, half, [&](std::size_t j, Vec3& f, Vec3& t) {
       Vec3 rf{};
@@ -1113,7 +1085,6 @@ template <bool Update, bool Kick, class L>
         });
     add_counts(counts, n_sphere, n_plane, n_cyl, n_mesh);
     TERRA_OMP(omp barrier)
-    sum_wall_blocks();
     // Reduce in thread order, then kick.
     complete_and_kick<Kick>(nn, force, torque, vel, omega, inv_m, inv_i, half, [&](std::size_t j, Vec3& f, Vec3& tq) {
       for (std::size_t q = 0; q + 1 < nt; ++q) {

@@ -28,9 +28,10 @@
 // infinite radius and mass for the law; each may translate at a prescribed velocity
 // (set_plane_velocity, set_cylinder_velocity), a mesh also turn (set_mesh_motion): its reference
 // point advances by v dt in the drift of every step, and the wall's velocity at the contact point
-// enters the contact's relative velocity. After each force pass every wall's load (sum of the
-// contact forces on it and their moment about its reference point) is summed in particle-index
-// order (the same for any thread count) and read with plane_load / cylinder_load / mesh_load.
+// enters the contact's relative velocity. Every wall's load (sum of the contact forces on it and
+// their moment about its reference point) is summed by the force pass in particle-index order per
+// block of 256 rows (a thread's rows are whole blocks), then the blocks in order: the same for any
+// thread count. Read with plane_load / cylinder_load / mesh_load.
 //
 // Meshes. Each mesh keeps a uniform grid of its triangles in its body frame (built once per
 // largest sphere radius), and the engine a candidate list of (sphere, triangle) pairs closer than
@@ -216,10 +217,7 @@ class BasicEngine {
   void pass_buffers(double dt, double half, const L& law_in);
   void force_pass(bool update, double dt, double half);
   void collect_histories();
-  // the wall loads: per block of wall_block spheres inside the pass's parallel region, then in order
-  void sum_wall_blocks();
   void sum_wall_loads();
-  static constexpr std::size_t wall_block = 2048;
   void size_wall_arrays();
   void mark_wall_histories();
   void build_mesh_lists();
@@ -244,10 +242,7 @@ class BasicEngine {
   std::vector<detail::MeshSlot> mesh_slot_;    // [i * mesh_slots + s]: contacts and histories
   std::vector<Vec3> xm0_;                      // positions at the last mesh candidate build
   std::vector<WallLoad> mesh_load_;
-  std::vector<Vec3> wall_f_;             // [(planes + cylinders + mesh) * n + i]: force on the wall from i
-  std::vector<Vec3> wall_t_;             // the same for its moment about the wall's point
-  std::vector<std::uint8_t> wall_touch_;  // the same: 1 when touching
-  std::vector<WallLoad> wall_part_;      // [wall * blocks + block]: the blocks' sums (sum_wall_blocks)
+  std::vector<WallLoad> wall_part_;      // [wall * blocks + block]: each block of rows' load on each wall
   std::vector<std::uint8_t> wall_hist_;   // [(planes + cylinders) * n + i]: 0 where that wall's δ_τ is +0
   std::vector<WallLoad> plane_load_;
   std::vector<WallLoad> cylinder_load_;
