@@ -63,6 +63,11 @@ auto row_range(std::size_t n, std::size_t nt, std::size_t t) noexcept -> std::pa
   return {std::min(n, s * wall_block), std::min(n, (s + q + (t < r ? 1 : 0)) * wall_block)};
 }
 
+/// The calling thread's rows of a force pass on n rows, inside a parallel region (row_range).
+auto my_rows(std::size_t n) noexcept -> std::pair<std::size_t, std::size_t> {
+  return row_range(n, team_size(), static_cast<std::size_t>(thread_id()));
+}
+
 template <class T>
 void permute(std::vector<T>& v, std::span<const std::uint32_t> order, std::vector<T>& scratch) {
   scratch.resize(v.size());
@@ -812,7 +817,7 @@ template <bool Update, class Law, class Start, class Sink, class Miss, class Fin
     b.n = 0;
     nrows = 0;
   };
-  const auto [r0, r1] = row_range(static_cast<std::size_t>(nn), team_size(), static_cast<std::size_t>(thread_id()));
+  const auto [r0, r1] = my_rows(static_cast<std::size_t>(nn));
   for (std::size_t i = r0; i < r1; ++i) {
     const std::uint32_t k0 = D.start[i];
     const std::uint32_t k1 = D.start[i + 1];
@@ -860,7 +865,7 @@ template <bool Update, class Law, class Start, class Sink, class Miss, class Fin
                                               Counts& counts, Start&& start, Sink&& sink, Miss&& no_contact,
                                               Finish&& finish) {
   {  // this thread's blocks of wall loads start from zero
-    const auto [r0, r1] = row_range(static_cast<std::size_t>(nn), team_size(), static_cast<std::size_t>(thread_id()));
+    const auto [r0, r1] = my_rows(static_cast<std::size_t>(nn));
     const std::size_t walls = D.nplanes + D.ncylinders + D.nmeshes;
     for (std::size_t w = 0; w < walls; ++w)
       for (std::size_t b = r0 / wall_block; b * wall_block < r1; ++b) D.wall_part[w * D.blocks + b] = WallLoad{};
@@ -871,7 +876,7 @@ template <bool Update, class Law, class Start, class Sink, class Miss, class Fin
       return;
     }
   }
-  const auto [r0, r1] = row_range(static_cast<std::size_t>(nn), team_size(), static_cast<std::size_t>(thread_id()));
+  const auto [r0, r1] = my_rows(static_cast<std::size_t>(nn));
   for (std::size_t i = r0; i < r1; ++i) scalar_row<Update>(D, law, dt, i, counts, start, sink, no_contact, finish);
 }
 
@@ -890,13 +895,13 @@ inline void add_counts(const Counts& c, std::size_t& sphere, std::size_t& plane,
 
 // The last loop of a force pass, inside its parallel region: each sphere's force and torque
 // completed by add(j, f, t) (the scheme's reactions, in a fixed order) and, with Kick, the half
-// kick of velocity Verlet.
+// kick of velocity Verlet. Each thread takes the spheres of its own rows (row_range: their data is
+// still in its cache); the region's end is the barrier after it.
 template <bool Kick, class Add>
 [[gnu::always_inline]] inline void complete_and_kick(std::int64_t nn, Vec3* force, Vec3* torque, Vec3* vel, Vec3* omega,
                                                      const double* inv_m, const double* inv_i, double half, Add&& add) {
-  TERRA_OMP(omp for schedule(static))
-  for (std::int64_t jj = 0; jj < nn; ++jj) {
-    const auto j = static_cast<std::size_t>(jj);
+  const auto [j0, j1] = my_rows(static_cast<std::size_t>(nn));
+  for (std::size_t j = j0; j < j1; ++j) {
     Vec3 f = force[j];
     Vec3 t = torque[j];
     add(j, f, t);
@@ -1133,27 +1138,31 @@ void BasicEngine<Law>::step(double dt) {
   prepare();
   ParticleStore& s = p_;
   const double half = 0.5 * dt;
-  const std::int64_t nn = static_cast<std::int64_t>(s.size());
   double moved2 = 0.0;
   double moved_mesh2 = 0.0;  // since the last mesh candidate build
+  // Each thread the spheres of its rows in the force passes (row_range), whose data it holds.
   if (meshes_.empty()) {
-    TERRA_OMP(omp parallel for num_threads(settings_.threads) schedule(static) reduction(max : moved2))
-    for (std::int64_t ii = 0; ii < nn; ++ii) {
-      const auto i = static_cast<std::size_t>(ii);
-      s.velocity[i] += (half * s.inv_mass[i]) * s.force[i];
-      s.angular_velocity[i] += (half * s.inv_inertia[i]) * s.torque[i];
-      s.position[i] += dt * s.velocity[i];
-      moved2 = std::max(moved2, norm2(s.position[i] - x0_[i]));
+    TERRA_OMP(omp parallel num_threads(settings_.threads) reduction(max : moved2))
+    {
+      const auto [i0, i1] = my_rows(s.size());
+      for (std::size_t i = i0; i < i1; ++i) {
+        s.velocity[i] += (half * s.inv_mass[i]) * s.force[i];
+        s.angular_velocity[i] += (half * s.inv_inertia[i]) * s.torque[i];
+        s.position[i] += dt * s.velocity[i];
+        moved2 = std::max(moved2, norm2(s.position[i] - x0_[i]));
+      }
     }
   } else {
-    TERRA_OMP(omp parallel for num_threads(settings_.threads) schedule(static) reduction(max : moved2, moved_mesh2))
-    for (std::int64_t ii = 0; ii < nn; ++ii) {
-      const auto i = static_cast<std::size_t>(ii);
-      s.velocity[i] += (half * s.inv_mass[i]) * s.force[i];
-      s.angular_velocity[i] += (half * s.inv_inertia[i]) * s.torque[i];
-      s.position[i] += dt * s.velocity[i];
-      moved2 = std::max(moved2, norm2(s.position[i] - x0_[i]));
-      moved_mesh2 = std::max(moved_mesh2, norm2(s.position[i] - xm0_[i]));
+    TERRA_OMP(omp parallel num_threads(settings_.threads) reduction(max : moved2, moved_mesh2))
+    {
+      const auto [i0, i1] = my_rows(s.size());
+      for (std::size_t i = i0; i < i1; ++i) {
+        s.velocity[i] += (half * s.inv_mass[i]) * s.force[i];
+        s.angular_velocity[i] += (half * s.inv_inertia[i]) * s.torque[i];
+        s.position[i] += dt * s.velocity[i];
+        moved2 = std::max(moved2, norm2(s.position[i] - x0_[i]));
+        moved_mesh2 = std::max(moved_mesh2, norm2(s.position[i] - xm0_[i]));
+      }
     }
   }
   // Prescribed wall motion: the walls drift with the spheres (exact for a constant velocity and
