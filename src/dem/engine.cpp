@@ -288,6 +288,7 @@ void BasicEngine<Law>::mark_owned_reactions() {
   const std::size_t n = p_.size();
   const auto nt = static_cast<std::size_t>(std::max(settings_.threads, 1));
   own_.assign(n, 1);
+  all_owned_ = true;
   racc_.assign(n, Vec3{});
   tacc_.assign(n, Vec3{});
   if (list_.rstart.size() != n + 1) return;
@@ -301,6 +302,7 @@ void BasicEngine<Law>::mark_owned_reactions() {
     const std::uint32_t first = list_.rentry[r0];
     const auto t = static_cast<std::size_t>(std::upper_bound(entry_end.begin(), entry_end.end(), first) - entry_end.begin());
     own_[j] = static_cast<std::uint8_t>(t < nt && list_.rentry[r1 - 1] < entry_end[t]);
+    all_owned_ = all_owned_ && own_[j] != 0;
   }
 }
 
@@ -359,6 +361,10 @@ void BasicEngine<Law>::rebuild() {
     mesh_slot_.swap(slots);
   }
   for (std::size_t i = 0; i < n; ++i) index_of_[id_[i]] = static_cast<std::uint32_t>(i);
+  one_material_ = n > 0 && std::all_of(p_.material.begin(), p_.material.end(),
+                                       [&](MaterialId m) { return m == p_.material[0]; })
+                      ? static_cast<int>(p_.material[0])
+                      : -1;
 
   grid_.build(settings_.box, p_.position, p_.radius, settings_.skin, list_);
   const std::size_t m = list_.entries();
@@ -519,7 +525,7 @@ struct RowData {
   std::size_t blocks;
   std::uint8_t* wall_hist;   // [(planes + cylinders) * n + i]: 0 where that history is +0
   std::size_t n;
-  const PairCoefficients* single;  // the one pair's coefficients when there is one material
+  const PairCoefficients* single;  // the sphere-sphere coefficients when every sphere has one material
   const MaterialTable* mt;
 };
 
@@ -945,7 +951,9 @@ auto BasicEngine<Law>::row_data() noexcept -> RowData {
   D.blocks = wall_blocks(p_.size());
   D.wall_hist = wall_hist_.data();
   D.n = p_.size();
-  D.single = materials_.size() == 1 ? &materials_.pair(0, 0) : nullptr;
+  D.single = one_material_ >= 0 ? &materials_.pair(static_cast<MaterialId>(one_material_),
+                                                   static_cast<MaterialId>(one_material_))
+                               : nullptr;
   D.mt = &materials_;
   return D;
 }
@@ -969,6 +977,7 @@ template <bool Update, bool Kick, class L>
   Vec3* const racc = racc_.data();
   Vec3* const tacc = tacc_.data();
   const std::uint8_t* const own = own_.data();
+  const bool all_owned = all_owned_;
   std::size_t n_sphere = 0;
   std::size_t n_plane = 0;
   std::size_t n_cyl = 0;
@@ -977,14 +986,15 @@ template <bool Update, bool Kick, class L>
   // firstprivate: each thread's own copies of what the loops read, in registers (a shared variable
   // of the region lives in memory and is reloaded after every store that might alias it).
   TERRA_OMP(omp parallel num_threads(settings_.threads) firstprivate(D, law, g, force, torque, vel, omega, inv_m, inv_i, \
-                                                                     fj, tj, rstart, rentry, racc, tacc, own, dt, half, nn))
+                                                                     fj, tj, rstart, rentry, racc, tacc, own, all_owned, dt, half, nn))
   {
     // The reactions on j, R_j, are summed from zero in entry order and then added to j's row:
     // straight into racc[j] where every row that names j is one thread's (own_: those rows are
     // walked in order, so the same sums), else through the per-entry slots fj/tj, gathered below.
     // A team smaller than asked for (OMP_DYNAMIC) takes the slots for every j.
     const bool owned = team_size() == static_cast<std::size_t>(settings_.threads);
-    auto direct = [&](std::uint32_t j) { return owned && own[j] != 0; };
+    const bool all = owned && all_owned;  // every j (one thread): no test per entry
+    auto direct = [&](std::uint32_t j) { return all || (owned && own[j] != 0); };
     Counts counts;
     force_rows<Update>(
         D, law, settings_.batch, dt, nn, counts, [&](std::size_t i) { return D.m[i] * g; },

@@ -252,6 +252,8 @@ class BasicEngine {
   std::vector<Vec3> fj_;                 // per list entry: force on j (gather scheme)
   std::vector<Vec3> tj_;                 // per list entry: torque on j
   std::vector<std::uint8_t> own_;        // per particle: its reactions all come from one thread's rows
+  bool all_owned_ = true;                // every own_ is 1 (one thread)
+  int one_material_ = -1;                // the material of every sphere, or -1 (rebuild)
   std::vector<Vec3> racc_;               // per particle: those reactions' force sum (gather scheme)
   std::vector<Vec3> tacc_;               // and torque sum
   std::vector<Vec3> buf_f_;              // per thread × particle (buffers scheme)
