@@ -1,11 +1,12 @@
 // The sphere–sphere contacts of a force pass in batches: the engine collects up to batch_size
 // touching pairs (structure of arrays), one kernel computes the Hertz–Mindlin law on all of them,
-// four at a time with AVX2 where the CPU has it (contact_batch_avx2.cpp), and the engine adds the
-// results in its own order. The kernel is contact.hpp's laws written once more over a lane type T
-// (double, or four doubles): the same operations in the same order, every branch a select, so that
-// each lane's result equals the scalar law's bit for bit (tests/dem/test_dem_batch.cpp). Why: one
-// contact's law is a chain of three square roots and two divisions that the scalar loop waits on;
-// four independent contacts per instruction hide it.
+// eight at a time with AVX-512F or four with AVX2 where the CPU has them (contact_batch_avx512.cpp,
+// contact_batch_avx2.cpp), and the engine adds the results in its own order. The kernel is
+// contact.hpp's laws written once more over a lane type T (double, or four or eight doubles): the
+// same operations in the same order, every branch a select, so that each lane's result equals the
+// scalar law's bit for bit (tests/dem/test_dem_batch.cpp). Why: one contact's law is a chain of
+// three square roots and two divisions that the scalar loop waits on; independent contacts side by
+// side in one instruction hide it.
 #pragma once
 
 #include <array>
