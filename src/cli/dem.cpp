@@ -212,7 +212,7 @@ void setup_dem(CLI::App& app) {
   bc->add_option("--scheme", b->scheme, "Force pass: gather (deterministic) or buffers (per-thread arrays)")
       ->capture_default_str();
   bc->add_flag("--one-by-one{false}", b->s.batch,
-               "Contacts one pair after the other, not in batches of four (the same results: the reference path's speed)");
+               "Contacts one pair after the other, not in batches of 8 or 4 lanes (the same results: the reference path's speed)");
   bc->add_option("--vtk", b->s.vtk, "Write the final state as legacy VTK PolyData (ParaView)");
   bs.add("youngs_modulus", "Young's modulus E, Pa");
   bs.add("poisson", "Poisson's ratio nu");

@@ -2,6 +2,7 @@
 #include "terra/dem/bench.hpp"
 
 #include "common/json.hpp"
+#include "contact_batch.hpp"
 #include "contact_json.hpp"
 
 #include <fmt/format.h>
@@ -116,6 +117,7 @@ auto bench_json(const BenchSettings& s, const BenchResult& r) -> std::string {
   j["threads"] = s.threads;
   j["scheme"] = scheme;
   j["batch"] = s.batch;
+  j["lanes"] = s.batch ? detail::batch_lanes() : 1;  // contacts computed side by side
   add_contact_json(j, s.contact);
   j["replicate"] = {s.replicate_x, s.replicate_y};
   j["dt_s"] = s.dt;
@@ -140,7 +142,8 @@ auto bench_text(const BenchSettings& s, const BenchResult& r) -> std::string {
   out += fmt::format("# dem bench: {} spheres ({} x {} tiles of {}), {} steps of {} s ({:.3g} of the Rayleigh time), {} thread{}, {} scheme\n",
              r.particles, s.replicate_x, s.replicate_y, s.data, s.steps, s.dt, s.dt / r.rayleigh_step_s, s.threads,
              s.threads == 1 ? "" : "s", scheme);
-  out += fmt::format("{:<28} {:>14}\n", "contacts", s.batch ? "in batches" : "one by one");
+  out += fmt::format("{:<28} {:>14}\n", "contacts",
+                     s.batch ? fmt::format("in batches, {} lanes", detail::batch_lanes()) : "one by one");
   out += fmt::format("{:<28} {:>14.6g}\n", "particle-steps per second", rate);
   out += fmt::format("{:<28} {:>14.6g}\n", "ns per particle-step", 1e9 / rate);
   out += fmt::format("{:<28} {:>14.6g}\n", "seconds (steps only)", r.seconds);

@@ -17,6 +17,11 @@ auto avx512_available() noexcept -> bool {
 }
 #endif
 
+auto batch_lanes() noexcept -> int {
+  if (avx512_available()) return 8;
+  return numerics::simd::available() ? 4 : 1;
+}
+
 void run_batch(ContactBatch& b, const BatchLaw& law, double dt) {
   if (avx512_available()) run_batch_avx512(b, law, dt);
   else if (numerics::simd::available()) run_batch_avx2(b, law, dt);

@@ -259,6 +259,9 @@ auto run_batch_avx512_groups(ContactBatch& b, const BatchLaw& law, double dt) ->
 /// Whether this CPU (and the build) has the eight-lane kernel: AVX-512F, checked once.
 auto avx512_available() noexcept -> bool;
 
+/// The contacts run_batch computes side by side on this CPU: 8 (AVX-512F), 4 (AVX2) or 1.
+auto batch_lanes() noexcept -> int;
+
 /// run_batch_avx512 where the CPU has AVX-512F, else run_batch_avx2 where it has AVX2 (and the
 /// build the kernels), else run_batch_scalar.
 void run_batch(ContactBatch& b, const BatchLaw& law, double dt);

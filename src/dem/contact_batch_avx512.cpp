@@ -35,7 +35,11 @@ struct Ops<v8d> {
     return x;
   }
   static void store(double* p, v8d x) { std::memcpy(p, &x, sizeof x); }
-  static auto sqrt(v8d x) -> v8d { return reinterpret_cast<v8d>(_mm512_sqrt_pd(reinterpret_cast<__m512d>(x))); }
+  // _mm512_sqrt_pd's pass-through operand is _mm512_undefined_pd (GCC 12 warns of it): x itself,
+  // unused under a full mask
+  static auto sqrt(v8d x) -> v8d {
+    return __builtin_ia32_sqrtpd512_mask(x, x, static_cast<__mmask8>(0xff), _MM_FROUND_CUR_DIRECTION);
+  }
   static auto abs(v8d x) -> v8d {
     constexpr long long magnitude = 0x7fffffffffffffffLL;
     return reinterpret_cast<v8d>(reinterpret_cast<v8i>(x) & v8i{magnitude, magnitude, magnitude, magnitude, magnitude,
