@@ -1150,27 +1150,26 @@ void BasicEngine<Law>::step(double dt) {
   const double half = 0.5 * dt;
   double moved2 = 0.0;
   double moved_mesh2 = 0.0;  // since the last mesh candidate build
+  // The first kick and the drift of sphere i; its squared displacement since the last neighbour build.
+  auto drift = [&](std::size_t i) {
+    s.velocity[i] += (half * s.inv_mass[i]) * s.force[i];
+    s.angular_velocity[i] += (half * s.inv_inertia[i]) * s.torque[i];
+    s.position[i] += dt * s.velocity[i];
+    return norm2(s.position[i] - x0_[i]);
+  };
   // Each thread the spheres of its rows in the force passes (row_range), whose data it holds.
   if (meshes_.empty()) {
     TERRA_OMP(omp parallel num_threads(settings_.threads) reduction(max : moved2))
     {
       const auto [i0, i1] = my_rows(s.size());
-      for (std::size_t i = i0; i < i1; ++i) {
-        s.velocity[i] += (half * s.inv_mass[i]) * s.force[i];
-        s.angular_velocity[i] += (half * s.inv_inertia[i]) * s.torque[i];
-        s.position[i] += dt * s.velocity[i];
-        moved2 = std::max(moved2, norm2(s.position[i] - x0_[i]));
-      }
+      for (std::size_t i = i0; i < i1; ++i) moved2 = std::max(moved2, drift(i));
     }
   } else {
     TERRA_OMP(omp parallel num_threads(settings_.threads) reduction(max : moved2, moved_mesh2))
     {
       const auto [i0, i1] = my_rows(s.size());
       for (std::size_t i = i0; i < i1; ++i) {
-        s.velocity[i] += (half * s.inv_mass[i]) * s.force[i];
-        s.angular_velocity[i] += (half * s.inv_inertia[i]) * s.torque[i];
-        s.position[i] += dt * s.velocity[i];
-        moved2 = std::max(moved2, norm2(s.position[i] - x0_[i]));
+        moved2 = std::max(moved2, drift(i));
         moved_mesh2 = std::max(moved_mesh2, norm2(s.position[i] - xm0_[i]));
       }
     }
