@@ -35,8 +35,8 @@
 //                              a brake ramp to 3000 N m in 0.5 s: 0.4 s turning braked, then locked
 //                              and sliding; RK4 at 1 ms, 1 s; real_time_factor >= 50 is <= 2 % of a core
 //   BM_dem_bed_batched, BM_dem_bed_one_by_one  the DEM engine, 100 steps of the settled 20,825-sphere
-//                              bed on one thread: contacts in batches of four against one pair after
-//                              the other (the same results); counter "particle_steps_per_second"
+//                              bed on one thread: contacts in batches (8 or 4 lanes) against one pair
+//                              after the other (the same results); counter "particle_steps_per_second"
 // Counter "iters": mean W evaluations per solve (WheelState::iterations).
 //
 // At startup the binary compares fast and reference solves at the 61 slips and prints the largest
@@ -403,8 +403,8 @@ void BM_vehicle_adaptive(benchmark::State& state) {
 #if defined(TERRA_BENCH_DEM_DATA)
 // The DEM engine on the settled 20,825-sphere bed of validation/dem/bench (`terra dem bench`'s
 // case), 100 steps an iteration on one thread, timed without reading the bed: the contacts in
-// batches of four (the fast path) and one pair after the other (the reference path, the same
-// results to the bit). Counter "particle_steps_per_second".
+// batches, 8 or 4 lanes as the CPU has (the fast path), and one pair after the other (the
+// reference path, the same results to the bit). Counter "particle_steps_per_second".
 constexpr long long dem_steps = 100;
 std::size_t dem_particles = 0;  // the bed's, as the last run read it (for the summary line)
 void run_dem(benchmark::State& state, bool batch) {

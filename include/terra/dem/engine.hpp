@@ -100,9 +100,10 @@ struct EngineSettings {
   double skin = 0.0;          ///< Verlet skin, m (> 0)
   int threads = 1;            ///< OpenMP threads (1 without OpenMP)
   ForceScheme scheme = ForceScheme::gather;
-  /// The sphere–sphere pairs of the Hertz–Mindlin laws computed in batches, four at a time with
-  /// AVX2 where the CPU has it (src/dem/contact_batch.hpp); false: one pair after the other. The
-  /// results are the same to the bit either way (the batch kernel is the scalar law lane by lane).
+  /// The sphere–sphere pairs of the Hertz–Mindlin laws computed in batches, eight at a time with
+  /// AVX-512F or four with AVX2 where the CPU has them (src/dem/contact_batch.hpp); false: one pair
+  /// after the other. The results are the same to the bit either way (the batch kernel is the
+  /// scalar law lane by lane).
   bool batch = true;
 };
 
