@@ -23,9 +23,11 @@ auto batch_lanes() noexcept -> int {
 }
 
 void run_batch(ContactBatch& b, const BatchLaw& law, double dt) {
-  if (avx512_available()) run_batch_avx512(b, law, dt);
-  else if (numerics::simd::available()) run_batch_avx2(b, law, dt);
-  else run_batch_scalar(b, law, dt);
+  switch (batch_lanes()) {
+    case 8: run_batch_avx512(b, law, dt); break;
+    case 4: run_batch_avx2(b, law, dt); break;
+    default: run_batch_scalar(b, law, dt);
+  }
 }
 
 }  // namespace terra::dem::detail

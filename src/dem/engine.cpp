@@ -612,7 +612,10 @@ template <bool Update, class Law>
   // conserve angular momentum), are added to the load of the wall's block of rows.
   // The law on the wall geometry in geo (a wall is not spinning), the history in xi_w, and the
   // wall's index.
-  const std::size_t block = i / wall_block;
+  // this sphere's block's load on a wall
+  auto load_of = [&D, block = i / wall_block](std::size_t wall) -> WallLoad& {
+    return D.wall_part[wall * D.blocks + block];
+  };
   auto wall_contact = [&](MaterialId wall_material, const Vec3& wall_point, Vec3& xi_w, std::size_t wall) {
     const PairCoefficients& pc = D.mt->pair(D.mat[i], wall_material);
     ContactHistory h{xi_w};
@@ -620,7 +623,7 @@ template <bool Update, class Law>
     if constexpr (Update) xi_w = h.tangential_overlap;
     fi += c.force;
     ti += c.torque_i;
-    WallLoad& load = D.wall_part[wall * D.blocks + block];
+    WallLoad& load = load_of(wall);
     load.force += -c.force;
     load.torque += -(cross(xi - wall_point, c.force) + c.torque_i);
     ++load.contacts;
@@ -719,7 +722,7 @@ template <bool Update, class Law>
     const ContactForce c = law(geo, pc, hist, dt);
     fi += c.force;
     ti += c.torque_i;
-    WallLoad& load = D.wall_part[(base + H.mesh) * D.blocks + i / wall_block];
+    WallLoad& load = load_of(base + H.mesh);
     load.force += -c.force;
     load.torque += -(cross(xi - W.point, c.force) + c.torque_i);
     bool again = false;  // an earlier hit of this sphere on the same mesh

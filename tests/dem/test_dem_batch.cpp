@@ -2,9 +2,8 @@
 // contacts covering every branch of the laws (sticking and sliding, net tension, a history with a
 // normal part small and large, zero and sub-floor spins, no rolling friction, polydisperse pairs),
 // each lane of the kernels (one at a time, four at a time with AVX2 and eight with AVX-512F where
-// the CPU has them)
-// must give the scalar law's force, torques and history bit for bit; and the engine gives the same
-// state with the batches and without them.
+// the CPU has them) must give the scalar law's force, torques and history bit for bit; and the
+// engine gives the same state with the batches and without them.
 #include <catch2/catch.hpp>
 
 #include <array>
